@@ -1,1 +1,23 @@
-//! Stats placeholder.
+//! Small, self-contained statistics for comparing colonies: Mann-Whitney U, Vargha-Delaney A12,
+//! a seeded bootstrap of the median difference, Holm's correction and descriptive statistics.
+//!
+//! Everything here is a pure function of its inputs (no I/O, no global state). The conventions
+//! follow scipy / numpy / statsmodels, so results can be checked against them: see
+//! `scripts/stats_reference.py` and `tests/data/` for the reference values the tests use.
+
+pub mod bootstrap;
+pub mod descriptive;
+pub mod effect;
+pub mod error;
+pub mod holm;
+pub mod mannwhitney;
+pub mod normal;
+
+pub use bootstrap::{BootstrapConfig, Interval, bootstrap_median_difference};
+pub use descriptive::{Quartiles, iqr, mean, median, quantile, quartiles, sd};
+pub use effect::{a12, a12_smaller};
+pub use error::{Result, StatsError};
+pub use holm::holm;
+pub use mannwhitney::{
+    Alternative, MannWhitney, Method, mann_whitney_u, mann_whitney_u_with, u_statistic,
+};
