@@ -1,0 +1,690 @@
+//! The ant colony system on the layered graph: lockstep construction, local, join and global updates.
+//!
+//! One implementation serves `basic`, `improved` and every ablation: each of the paper's four
+//! changes is a switch read outside the inner loop.
+
+use super::random::UnitRng;
+use super::{
+    ColonyParams, Ends, GlobalRule, Heuristic, IterationRecord, MeetRule, PheromoneStore,
+    RunRecord, Switches,
+};
+use crate::model::{Path, Scenario, Window};
+
+/// One ant's state during an iteration. `trail[plane]` is the slot chosen on that plane, so a
+/// backward ant's trail reads start-to-goal once complete.
+struct Ant {
+    trail: Vec<u32>,
+    slot: usize,
+    cost: f64,
+    alive: bool,
+    forward: bool,
+}
+
+/// Shortest forward prefix (or backward suffix) through a node in this iteration, and its ant.
+#[derive(Clone, Copy)]
+struct Through {
+    cost: f64,
+    ant: u32,
+}
+
+const NOBODY: Through = Through {
+    cost: f64::INFINITY,
+    ant: u32::MAX,
+};
+
+pub(super) fn run(
+    scenario: &Scenario,
+    switches: &Switches,
+    params: &ColonyParams,
+    seed: u64,
+    optimum: f64,
+) -> RunRecord {
+    Colony::new(scenario, *switches, params, optimum).run(seed)
+}
+
+struct Colony<'a> {
+    sc: &'a Scenario,
+    sw: Switches,
+    p: &'a ColonyParams,
+    segments: usize,
+    slots: usize,
+    tau0: f64,
+    optimum: f64,
+    /// Node pheromone τ(plane, slot) (paper §3.1), when the store is `Node`.
+    node_tau: Vec<f64>,
+    /// Edge pheromone τ(a, from, to) between planes a and a + 1, when the store is `Edge`.
+    edge_tau: Vec<f64>,
+    /// Segment lengths by grid offset, when η^β depends on the offset only.
+    offset_lengths: Option<&'a [f64]>,
+    /// η^β by grid offset for the β in force (`table_beta`).
+    eta_table: Vec<f64>,
+    table_beta: f64,
+    weights: Vec<f64>,
+    scratch_tau: Vec<f64>,
+    scratch_eta: Vec<f64>,
+    ants: Vec<Ant>,
+    prefix: Vec<Through>,
+    suffix: Vec<Through>,
+    candidates: u64,
+}
+
+impl<'a> Colony<'a> {
+    fn new(sc: &'a Scenario, sw: Switches, p: &'a ColonyParams, optimum: f64) -> Self {
+        let segments = sc.segments();
+        let slots = sc.slots();
+        let planes = sc.planes();
+        let offset_lengths = match p.heuristic {
+            Heuristic::Segment => sc.offset_lengths(),
+            Heuristic::Goal => None,
+        };
+        let backward = match sw.ends {
+            Ends::StartOnly => 0,
+            Ends::TwoEnded => (p.ants as f64 * p.backward_share).floor() as usize,
+        };
+        let ants = (0..p.ants)
+            .map(|k| Ant {
+                trail: vec![0; planes],
+                slot: 0,
+                cost: 0.0,
+                alive: false,
+                forward: k < p.ants - backward,
+            })
+            .collect();
+        let two_ended = sw.ends == Ends::TwoEnded;
+        let mut colony = Colony {
+            sc,
+            sw,
+            p,
+            segments,
+            slots,
+            tau0: 0.0,
+            optimum,
+            node_tau: Vec::new(),
+            edge_tau: Vec::new(),
+            offset_lengths,
+            eta_table: vec![0.0; offset_lengths.map_or(0, <[f64]>::len)],
+            table_beta: f64::NAN,
+            weights: vec![0.0; slots],
+            scratch_tau: vec![0.0; sc.grid().1],
+            scratch_eta: vec![0.0; sc.grid().1],
+            ants,
+            prefix: if two_ended {
+                vec![NOBODY; planes * slots]
+            } else {
+                Vec::new()
+            },
+            suffix: if two_ended {
+                vec![NOBODY; planes * slots]
+            } else {
+                Vec::new()
+            },
+            candidates: 0,
+        };
+        colony.tau0 = p.tau0.unwrap_or_else(|| colony.greedy_tau0());
+        match sw.store {
+            PheromoneStore::Node => colony.node_tau = vec![colony.tau0; planes * slots],
+            PheromoneStore::Edge => colony.edge_tau = vec![colony.tau0; segments * slots * slots],
+        }
+        colony
+    }
+
+    /// τ0 = 1 / (N · L_greedy) (ACS convention), from one greedy path that always takes the
+    /// candidate with the largest η; if the greedy ant gets stuck, from the exact optimum instead.
+    fn greedy_tau0(&mut self) -> f64 {
+        let mut slot = self.sc.start_slot();
+        let mut length = 0.0;
+        for a in 0..self.segments {
+            let window = self.sc.forward_window(a, slot);
+            let row = self.sc.forward_row(a, slot);
+            let nk = self.sc.grid().1;
+            let mut best: Option<(f64, usize)> = None;
+            for i in window.i0 as usize..window.i1 as usize {
+                for k in window.k0 as usize..window.k1 as usize {
+                    let to = i * nk + k;
+                    if row[to] == 1 {
+                        let eta = self.eta(true, a, slot, to);
+                        if best.is_none_or(|(b, _)| eta > b) {
+                            best = Some((eta, to));
+                        }
+                    }
+                }
+            }
+            match best {
+                Some((_, to)) => {
+                    length += self.sc.edge_cost(a, slot, to);
+                    slot = to;
+                }
+                None => return 1.0 / (self.segments as f64 * self.optimum.max(f64::MIN_POSITIVE)),
+            }
+        }
+        1.0 / (self.segments as f64 * length)
+    }
+
+    /// η for a move (eq. (3.3), or the goal-aware option); `from` and `to` in the ant's direction.
+    #[inline]
+    fn eta(&self, forward: bool, a: usize, from: usize, to: usize) -> f64 {
+        let sc = self.sc;
+        let segment = if forward {
+            sc.edge_cost(a, from, to)
+        } else {
+            sc.edge_cost(a, to, from)
+        };
+        let cost = match self.p.heuristic {
+            Heuristic::Segment => segment,
+            Heuristic::Goal if forward => {
+                segment + sc.distance(a + 1, to, self.segments, sc.goal_slot())
+            }
+            Heuristic::Goal => segment + sc.distance(a, to, 0, sc.start_slot()),
+        };
+        1.0 / cost.max(f64::MIN_POSITIVE)
+    }
+
+    fn refresh_eta_table(&mut self, beta: f64) {
+        if let Some(lengths) = self.offset_lengths {
+            if beta != self.table_beta {
+                for (value, &length) in self.eta_table.iter_mut().zip(lengths) {
+                    *value = if length > 0.0 {
+                        pow(1.0 / length, beta)
+                    } else {
+                        0.0
+                    };
+                }
+                self.table_beta = beta;
+            }
+        }
+    }
+
+    fn run(mut self, seed: u64) -> RunRecord {
+        let mut rng = UnitRng::new(seed);
+        let mut records = Vec::with_capacity(self.p.iterations);
+        let mut best: Option<Path> = None;
+        let mut best_iteration = None;
+        let mut dead_ants = 0u64;
+        let mut joined = Path {
+            slots: vec![0; self.sc.planes()],
+            cost: 0.0,
+        };
+        for it in 0..self.p.iterations {
+            let beta = self.p.beta_at(self.sw.beta, it);
+            self.refresh_eta_table(beta);
+            dead_ants += self.construct(&mut rng, beta);
+
+            let mut finished = 0u32;
+            let mut sum = 0.0;
+            let mut iteration_best: Option<usize> = None;
+            let mut iteration_best_cost = f64::INFINITY;
+            for (k, ant) in self.ants.iter_mut().enumerate() {
+                if !ant.alive {
+                    continue;
+                }
+                if !ant.forward {
+                    // Sum in start-to-goal order so that the cost recomputes exactly.
+                    ant.cost = path_cost_unchecked(self.sc, &ant.trail);
+                }
+                finished += 1;
+                sum += ant.cost;
+                if ant.cost < iteration_best_cost {
+                    iteration_best = Some(k);
+                    iteration_best_cost = ant.cost;
+                }
+            }
+            if let Some(k) = iteration_best {
+                if best.as_ref().is_none_or(|b| self.ants[k].cost < b.cost) {
+                    let ant = &self.ants[k];
+                    best = Some(Path {
+                        slots: ant.trail.clone(),
+                        cost: ant.cost,
+                    });
+                    best_iteration = Some(it);
+                }
+            }
+            let mut join_best = false;
+            if self.sw.ends == Ends::TwoEnded && self.best_join(&mut joined) {
+                if best.as_ref().is_none_or(|b| joined.cost < b.cost) {
+                    // Eq. (3.10)–(3.12): the joined path replaces the best and reinforces its nodes.
+                    self.join_update(&joined);
+                    best = Some(joined.clone());
+                    best_iteration = Some(it);
+                    join_best = true;
+                }
+            }
+            if let Some(b) = &best {
+                self.global_update(b);
+            }
+            records.push(IterationRecord {
+                best_so_far: best.as_ref().map(|b| b.cost),
+                iteration_best: iteration_best.map(|_| iteration_best_cost),
+                iteration_mean: (finished > 0).then(|| sum / finished as f64),
+                ants_finished: finished,
+                beta,
+                join_best,
+            });
+        }
+        RunRecord {
+            iterations: records,
+            best,
+            best_iteration,
+            dead_ants,
+            tau0: self.tau0,
+            optimum: self.optimum,
+            candidates_weighed: self.candidates,
+        }
+    }
+
+    /// Builds every ant's path in lockstep, one plane per step, with the local update (3.9) right
+    /// after each move (§3.4). Returns the number of ants that died on an empty allowed set.
+    fn construct(&mut self, rng: &mut UnitRng, beta: f64) -> u64 {
+        let (start, goal, segments) = (self.sc.start_slot(), self.sc.goal_slot(), self.segments);
+        for ant in &mut self.ants {
+            ant.alive = true;
+            ant.cost = 0.0;
+            if ant.forward {
+                ant.slot = start;
+                ant.trail[0] = start as u32;
+            } else {
+                ant.slot = goal;
+                ant.trail[segments] = goal as u32;
+            }
+        }
+        let two_ended = self.sw.ends == Ends::TwoEnded;
+        if two_ended {
+            self.prefix.fill(NOBODY);
+            self.suffix.fill(NOBODY);
+        }
+        let mut dead = 0;
+        for step in 0..segments {
+            for k in 0..self.ants.len() {
+                if !self.ants[k].alive {
+                    continue;
+                }
+                let forward = self.ants[k].forward;
+                let from = self.ants[k].slot;
+                // Forward ants cross from plane `step` to `step + 1`; backward ants the other way.
+                let a = if forward { step } else { segments - 1 - step };
+                let target_plane = if forward { a + 1 } else { a };
+                let Some(to) = self.choose(rng, forward, a, from, beta) else {
+                    self.ants[k].alive = false;
+                    dead += 1;
+                    continue;
+                };
+                self.local_update(forward, a, from, to);
+                let cost = if forward {
+                    self.sc.edge_cost(a, from, to)
+                } else {
+                    self.sc.edge_cost(a, to, from)
+                };
+                let ant = &mut self.ants[k];
+                ant.cost += cost;
+                ant.slot = to;
+                ant.trail[target_plane] = to as u32;
+                let meets_here = match self.sw.meet {
+                    MeetRule::SharedNode => true,
+                    MeetRule::SameStep => 2 * target_plane == segments,
+                };
+                if two_ended && target_plane > 0 && target_plane < segments && meets_here {
+                    let cell = target_plane * self.slots + to;
+                    let table = if forward {
+                        &mut self.prefix
+                    } else {
+                        &mut self.suffix
+                    };
+                    if ant.cost < table[cell].cost {
+                        table[cell] = Through {
+                            cost: ant.cost,
+                            ant: k as u32,
+                        };
+                    }
+                }
+            }
+        }
+        dead
+    }
+
+    /// Transition rule (3.1)–(3.2): with probability q0 the allowed candidate with the largest
+    /// τ·η^β, otherwise one drawn with probability ∝ τ·η^β. `None` when the allowed set is empty.
+    fn choose(
+        &mut self,
+        rng: &mut UnitRng,
+        forward: bool,
+        a: usize,
+        from: usize,
+        beta: f64,
+    ) -> Option<usize> {
+        let sc = self.sc;
+        let (window, mask) = if forward {
+            (sc.forward_window(a, from), sc.forward_row(a, from))
+        } else {
+            (sc.backward_window(a, from), sc.backward_row(a, from))
+        };
+        if window.is_empty() {
+            return None;
+        }
+        let q = rng.unit();
+        let area = self.weigh(forward, a, from, window, mask, beta);
+        self.candidates += area as u64;
+        let weights = &self.weights[..area];
+        let position = if q <= self.p.q0 {
+            argmax(weights)?
+        } else {
+            let total: f64 = sum(weights);
+            if total <= 0.0 || !total.is_finite() {
+                return None;
+            }
+            roulette(weights, rng.unit() * total)
+        };
+        let width = (window.k1 - window.k0) as usize;
+        let i = window.i0 as usize + position / width;
+        let k = window.k0 as usize + position % width;
+        Some(i * sc.grid().1 + k)
+    }
+
+    /// Fills `weights[..area]` with τ·η^β over the window (0 where the move is not allowed).
+    fn weigh(
+        &mut self,
+        forward: bool,
+        a: usize,
+        from: usize,
+        window: Window,
+        mask: &[u8],
+        beta: f64,
+    ) -> usize {
+        let sc = self.sc;
+        let (ni, nk) = sc.grid();
+        let slots = self.slots;
+        let target_plane = if forward { a + 1 } else { a };
+        let width = (window.k1 - window.k0) as usize;
+        let (fi, fk) = sc.grid_index(from);
+        let mut position = 0;
+        for i in window.i0 as usize..window.i1 as usize {
+            let row_start = i * nk + window.k0 as usize;
+            let mask_row = &mask[row_start..row_start + width];
+            let tau_row: &[f64] = match (self.sw.store, forward) {
+                (PheromoneStore::Node, _) => {
+                    &self.node_tau[target_plane * slots + row_start..][..width]
+                }
+                (PheromoneStore::Edge, true) => {
+                    &self.edge_tau[(a * slots + from) * slots + row_start..][..width]
+                }
+                (PheromoneStore::Edge, false) => {
+                    for (c, value) in self.scratch_tau[..width].iter_mut().enumerate() {
+                        *value = self.edge_tau[(a * slots + row_start + c) * slots + from];
+                    }
+                    &self.scratch_tau[..width]
+                }
+            };
+            let eta_row: &[f64] = match self.offset_lengths {
+                Some(_) => {
+                    let start =
+                        (i + ni - 1 - fi) * (2 * nk - 1) + (window.k0 as usize + nk - 1 - fk);
+                    &self.eta_table[start..start + width]
+                }
+                None => {
+                    for c in 0..width {
+                        let value = if mask_row[c] == 0 {
+                            0.0
+                        } else {
+                            pow(self.eta(forward, a, from, row_start + c), beta)
+                        };
+                        self.scratch_eta[c] = value;
+                    }
+                    &self.scratch_eta[..width]
+                }
+            };
+            let out = &mut self.weights[position..position + width];
+            for c in 0..width {
+                let w = tau_row[c] * eta_row[c];
+                out[c] = if mask_row[c] != 0 { w } else { 0.0 };
+            }
+            position += width;
+        }
+        position
+    }
+
+    /// Eq. (3.9), applied each time an ant selects a node: τ ← (1 − μ)·τ + μ·τ0, on the node or
+    /// on the edge just traversed.
+    #[inline]
+    fn local_update(&mut self, forward: bool, a: usize, from: usize, to: usize) {
+        let mu = self.p.mu;
+        let tau = match self.sw.store {
+            PheromoneStore::Node => {
+                &mut self.node_tau[(if forward { a + 1 } else { a }) * self.slots + to]
+            }
+            PheromoneStore::Edge => {
+                let (f, t) = if forward { (from, to) } else { (to, from) };
+                &mut self.edge_tau[(a * self.slots + f) * self.slots + t]
+            }
+        };
+        *tau = local_rule(*tau, mu, self.tau0);
+    }
+
+    /// The best join of this iteration (eq. (3.10)): over every interior node, the shortest
+    /// forward prefix plus the shortest backward suffix through it. Writes it into `out`.
+    fn best_join(&self, out: &mut Path) -> bool {
+        let mut best = (f64::INFINITY, 0usize, 0usize);
+        for plane in 1..self.segments {
+            for slot in 0..self.slots {
+                let cell = plane * self.slots + slot;
+                let total = self.prefix[cell].cost + self.suffix[cell].cost;
+                if total < best.0 {
+                    best = (total, plane, slot);
+                }
+            }
+        }
+        if !best.0.is_finite() {
+            return false;
+        }
+        let (_, plane, slot) = best;
+        let cell = plane * self.slots + slot;
+        let forward = &self.ants[self.prefix[cell].ant as usize];
+        let backward = &self.ants[self.suffix[cell].ant as usize];
+        out.slots[..=plane].copy_from_slice(&forward.trail[..=plane]);
+        out.slots[plane..].copy_from_slice(&backward.trail[plane..]);
+        out.cost = path_cost_unchecked(self.sc, &out.slots);
+        true
+    }
+
+    /// Eq. (3.11)–(3.12): the nodes (or edges) of a join that beat the best get
+    /// τ ← (1 − μ)·τ + μ·Δτ with Δτ = 1/L_new.
+    fn join_update(&mut self, path: &Path) {
+        let deposit = 1.0 / path.cost;
+        let mu = self.p.mu;
+        self.for_each_on_path(path, |tau| *tau = local_rule(*tau, mu, deposit));
+    }
+
+    /// Eq. (3.5)–(3.7) in the chosen reading.
+    fn global_update(&mut self, best: &Path) {
+        let rho = self.p.rho;
+        match self.sw.global {
+            GlobalRule::BestTour => {
+                let deposit = 1.0 / best.cost;
+                self.for_each_on_path(best, |tau| *tau = global_rule(*tau, rho, deposit));
+            }
+            GlobalRule::AllAnts => {
+                let store = match self.sw.store {
+                    PheromoneStore::Node => &mut self.node_tau,
+                    PheromoneStore::Edge => &mut self.edge_tau,
+                };
+                for tau in store.iter_mut() {
+                    *tau *= 1.0 - rho;
+                }
+                for k in 0..self.ants.len() {
+                    if !self.ants[k].alive {
+                        continue;
+                    }
+                    let deposit = rho / self.ants[k].cost;
+                    let trail = std::mem::take(&mut self.ants[k].trail);
+                    self.for_each_on_trail(&trail, |tau| *tau += deposit);
+                    self.ants[k].trail = trail;
+                }
+            }
+        }
+    }
+
+    fn for_each_on_path(&mut self, path: &Path, f: impl FnMut(&mut f64)) {
+        self.for_each_on_trail(&path.slots, f);
+    }
+
+    /// Visits the pheromone of every node (interior planes) or every edge of a start-to-goal trail.
+    fn for_each_on_trail(&mut self, trail: &[u32], mut f: impl FnMut(&mut f64)) {
+        let slots = self.slots;
+        match self.sw.store {
+            PheromoneStore::Node => {
+                for (plane, &slot) in trail.iter().enumerate().take(self.segments).skip(1) {
+                    f(&mut self.node_tau[plane * slots + slot as usize]);
+                }
+            }
+            PheromoneStore::Edge => {
+                for a in 0..self.segments {
+                    let (from, to) = (trail[a] as usize, trail[a + 1] as usize);
+                    f(&mut self.edge_tau[(a * slots + from) * slots + to]);
+                }
+            }
+        }
+    }
+}
+
+/// Eq. (3.9) (and (3.11) with Δτ in place of τ0): τ ← (1 − μ)·τ + μ·deposit.
+#[inline]
+pub(crate) fn local_rule(tau: f64, mu: f64, deposit: f64) -> f64 {
+    (1.0 - mu) * tau + mu * deposit
+}
+
+/// Eq. (3.5): τ ← (1 − ρ)·τ + ρ·Δτ.
+#[inline]
+pub(crate) fn global_rule(tau: f64, rho: f64, deposit: f64) -> f64 {
+    (1.0 - rho) * tau + rho * deposit
+}
+
+/// x^β with the common exponents taken exactly (β = 1, 2 give the same bits as a product).
+#[inline]
+fn pow(x: f64, beta: f64) -> f64 {
+    if beta == 2.0 {
+        x * x
+    } else if beta == 1.0 {
+        x
+    } else if beta == 0.0 {
+        1.0
+    } else {
+        x.powf(beta)
+    }
+}
+
+/// Cost of a trail the colony built through allowed moves, summed start to goal.
+fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
+    let mut cost = 0.0;
+    for a in 0..trail.len() - 1 {
+        cost += sc.edge_cost(a, trail[a] as usize, trail[a + 1] as usize);
+    }
+    cost
+}
+
+/// Position of the first largest positive weight, or `None` when every weight is 0.
+#[inline]
+fn argmax(weights: &[f64]) -> Option<usize> {
+    // Four lanes find the maximum without a loop-carried index, then one scan finds its place.
+    let mut lanes = [0.0f64; 4];
+    let mut chunks = weights.chunks_exact(4);
+    for chunk in &mut chunks {
+        for lane in 0..4 {
+            lanes[lane] = if chunk[lane] > lanes[lane] {
+                chunk[lane]
+            } else {
+                lanes[lane]
+            };
+        }
+    }
+    let mut max = lanes[0].max(lanes[1]).max(lanes[2].max(lanes[3]));
+    for &w in chunks.remainder() {
+        max = if w > max { w } else { max };
+    }
+    if max <= 0.0 {
+        return None;
+    }
+    weights.iter().position(|&w| w == max)
+}
+
+#[inline]
+fn sum(weights: &[f64]) -> f64 {
+    let mut lanes = [0.0f64; 4];
+    let mut chunks = weights.chunks_exact(4);
+    for chunk in &mut chunks {
+        for lane in 0..4 {
+            lanes[lane] += chunk[lane];
+        }
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + chunks.remainder().iter().sum::<f64>()
+}
+
+/// Roulette wheel (eq. (3.2)): the first position whose cumulative weight exceeds `target`;
+/// rounding at the very end falls back to the last positive weight.
+#[inline]
+fn roulette(weights: &[f64], target: f64) -> usize {
+    let mut acc = 0.0;
+    let mut last_positive = 0;
+    for (position, &w) in weights.iter().enumerate() {
+        if w > 0.0 {
+            acc += w;
+            last_positive = position;
+            if acc > target {
+                return position;
+            }
+        }
+    }
+    last_positive
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq_3_9_local_update_moves_tau_towards_tau0() {
+        assert!((local_rule(1.0, 0.1, 0.5) - 0.95).abs() < 1e-15);
+        assert_eq!(local_rule(0.5, 0.3, 0.5), 0.5, "τ0 is a fixed point");
+        assert_eq!(local_rule(2.0, 1.0, 0.25), 0.25, "μ = 1 resets to τ0");
+    }
+
+    #[test]
+    fn eq_3_5_global_update_evaporates_and_deposits() {
+        assert!(
+            (global_rule(1.0, 0.1, 0.0) - 0.9).abs() < 1e-15,
+            "no deposit: evaporation only"
+        );
+        assert!((global_rule(1.0, 0.1, 1.0 / 20.0) - (0.9 + 0.005)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn eq_3_1_exploitation_takes_the_first_largest_weight() {
+        assert_eq!(argmax(&[0.0, 0.3, 0.7, 0.7, 0.1, 0.0, 0.2]), Some(2));
+        assert_eq!(argmax(&[0.0, 0.0, 0.0, 0.0, 0.0]), None);
+        assert_eq!(argmax(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.5]), Some(5));
+    }
+
+    #[test]
+    fn eq_3_2_roulette_draws_in_proportion_to_weight() {
+        let weights = [0.0, 1.0, 0.0, 3.0];
+        assert_eq!(roulette(&weights, 0.0), 1);
+        assert_eq!(roulette(&weights, 0.999), 1);
+        assert_eq!(roulette(&weights, 1.0), 3);
+        assert_eq!(roulette(&weights, 3.999), 3);
+        assert_eq!(
+            roulette(&weights, 4.0),
+            3,
+            "rounding at the end keeps the last positive weight"
+        );
+        let mut rng = UnitRng::new(3);
+        let mut hits = [0usize; 4];
+        for _ in 0..40_000 {
+            hits[roulette(&weights, rng.unit() * 4.0)] += 1;
+        }
+        assert_eq!(hits[0] + hits[2], 0);
+        let share = hits[3] as f64 / 40_000.0;
+        assert!((share - 0.75).abs() < 0.01, "share {share}");
+    }
+
+    #[test]
+    fn lane_sum_matches_a_plain_sum() {
+        let w: Vec<f64> = (0..23).map(|i| i as f64 * 0.5).collect();
+        assert_eq!(sum(&w), w.iter().sum::<f64>());
+    }
+}

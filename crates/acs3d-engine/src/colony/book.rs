@@ -1,0 +1,176 @@
+//! The teaching program's own colony (`book-case.md`): roulette on η·τ, halving at x + 1, elitist update.
+
+use super::random::UnitRng;
+use super::{ColonyParams, IterationRecord, RunRecord};
+use crate::model::{Path, Scenario};
+
+/// Heuristic of the book program for candidate (y', h') on plane x, coming from (y, h):
+/// η = S · M · D with M = 30 / |h' + 1| and
+/// D = 50 / (√(1 + (0.2h − 0.2h')² + (y' − y)²) + √((x_goal − x)² + (0.2·h_goal − 0.2h')² + (y_goal − y)²)).
+/// S (the node is above the seabed) is the scenario's allowed set. The second root uses the
+/// *current* y, as the program does.
+pub(crate) fn book_eta(x: f64, y: f64, h: f64, y_next: f64, h_next: f64, goal: [f64; 3]) -> f64 {
+    let step = (1.0 + (0.2 * h - 0.2 * h_next).powi(2) + (y_next - y).powi(2)).sqrt();
+    let to_goal =
+        ((goal[0] - x).powi(2) + (0.2 * goal[2] - 0.2 * h_next).powi(2) + (goal[1] - y).powi(2))
+            .sqrt();
+    let d = 50.0 / (step + to_goal);
+    let m = 30.0 / (h_next + 1.0).abs();
+    m * d
+}
+
+/// The program's elitist global update on the best-so-far nodes: τ ← 0.8·τ + 0.2·(100 / F_best).
+pub(crate) fn book_global_rule(tau: f64, best_fitness: f64) -> f64 {
+    0.8 * tau + 0.2 * (100.0 / best_fitness)
+}
+
+/// Runs the book program: ants one after another (as its loop does), each choosing every plane by
+/// roulette on η·τ, and halving τ at (x + 1, y', h') after choosing (y', h') on plane x.
+pub(super) fn run(sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> RunRecord {
+    let mut rng = UnitRng::new(seed);
+    let slots = sc.slots();
+    let segments = sc.segments();
+    let nk = sc.grid().1;
+    let mut tau = vec![1.0f64; sc.planes() * slots];
+    let goal = sc.labels(segments, sc.goal_slot());
+    let mut weights = vec![0.0f64; slots];
+    let mut trail = vec![0u32; sc.planes()];
+    let mut best: Option<Path> = None;
+    let mut best_iteration = None;
+    let mut dead_ants = 0u64;
+    let mut candidates = 0u64;
+    let mut records = Vec::with_capacity(p.iterations);
+    for it in 0..p.iterations {
+        let mut finished = 0u32;
+        let mut sum = 0.0;
+        let mut iteration_best: Option<Path> = None;
+        for _ant in 0..p.ants {
+            let mut slot = sc.start_slot();
+            trail[0] = slot as u32;
+            let mut alive = true;
+            for a in 0..segments {
+                let window = sc.forward_window(a, slot);
+                let row = sc.forward_row(a, slot);
+                let here = sc.labels(a, slot);
+                let x = sc.labels(a + 1, 0)[0];
+                let mut position = 0;
+                let mut total = 0.0;
+                for i in window.i0 as usize..window.i1 as usize {
+                    for k in window.k0 as usize..window.k1 as usize {
+                        let to = i * nk + k;
+                        let w = if row[to] == 0 {
+                            0.0
+                        } else if a + 1 == segments {
+                            // The goal is appended without weighing (the program's last step).
+                            1.0
+                        } else {
+                            let next = sc.labels(a + 1, to);
+                            book_eta(x, here[1], here[2], next[1], next[2], goal)
+                                * tau[(a + 1) * slots + to]
+                        };
+                        weights[position] = w;
+                        total += w;
+                        position += 1;
+                    }
+                }
+                candidates += position as u64;
+                if total <= 0.0 || !total.is_finite() {
+                    alive = false;
+                    break;
+                }
+                let target = rng.unit() * total;
+                let mut acc = 0.0;
+                let mut chosen = position - 1;
+                let mut last_positive = 0;
+                for (j, &w) in weights[..position].iter().enumerate() {
+                    if w > 0.0 {
+                        acc += w;
+                        last_positive = j;
+                        if acc > target {
+                            chosen = j;
+                            break;
+                        }
+                    }
+                    chosen = last_positive;
+                }
+                let width = (window.k1 - window.k0) as usize;
+                let to = (window.i0 as usize + chosen / width) * nk
+                    + window.k0 as usize
+                    + chosen % width;
+                // The program halves τ one plane beyond the chosen node: τ(x + 1, y', h') ← 0.5·τ.
+                if a + 2 < sc.planes() {
+                    tau[(a + 2) * slots + to] *= 0.5;
+                }
+                slot = to;
+                trail[a + 1] = to as u32;
+            }
+            if !alive {
+                dead_ants += 1;
+                continue;
+            }
+            let mut cost = 0.0;
+            for a in 0..segments {
+                cost += sc.edge_cost(a, trail[a] as usize, trail[a + 1] as usize);
+            }
+            finished += 1;
+            sum += cost;
+            if iteration_best.as_ref().is_none_or(|b| cost < b.cost) {
+                iteration_best = Some(Path {
+                    slots: trail.clone(),
+                    cost,
+                });
+            }
+        }
+        let iteration_best_cost = iteration_best.as_ref().map(|b| b.cost);
+        if let Some(candidate) = iteration_best {
+            if best.as_ref().is_none_or(|b| candidate.cost < b.cost) {
+                best = Some(candidate);
+                best_iteration = Some(it);
+            }
+        }
+        if let Some(b) = &best {
+            for plane in 1..segments {
+                let cell = plane * slots + b.slots[plane] as usize;
+                tau[cell] = book_global_rule(tau[cell], b.cost);
+            }
+        }
+        records.push(IterationRecord {
+            best_so_far: best.as_ref().map(|b| b.cost),
+            iteration_best: iteration_best_cost,
+            iteration_mean: (finished > 0).then(|| sum / finished as f64),
+            ants_finished: finished,
+            beta: 1.0,
+            join_best: false,
+        });
+    }
+    RunRecord {
+        iterations: records,
+        best,
+        best_iteration,
+        dead_ants,
+        tau0: 1.0,
+        optimum,
+        candidates_weighed: candidates,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn book_heuristic_matches_the_programs_formula() {
+        // From (y, h) = (10, 4) on plane 1 to (11, 5) on plane x = 2, goal (21, 8, 5).
+        let eta = book_eta(2.0, 10.0, 4.0, 11.0, 5.0, [21.0, 8.0, 5.0]);
+        let step = (1.0f64 + 0.04 + 1.0).sqrt();
+        let to_goal = (19.0f64 * 19.0 + 0.0 + 4.0).sqrt();
+        let expected = 30.0 / 6.0 * 50.0 / (step + to_goal);
+        assert!((eta - expected).abs() < 1e-12, "{eta} vs {expected}");
+    }
+
+    #[test]
+    fn book_global_update_is_elitist_with_weight_0_2() {
+        assert!((book_global_rule(1.0, 100.0) - (0.8 + 0.2)).abs() < 1e-15);
+        assert!((book_global_rule(0.5, 200.0) - (0.4 + 0.1)).abs() < 1e-15);
+    }
+}

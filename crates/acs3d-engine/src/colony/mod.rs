@@ -1,0 +1,456 @@
+//! Colony parameters, the variant switches and presets, run records, and the `run` entry point.
+
+mod acs;
+mod book;
+mod random;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::EngineError;
+use crate::model::{Objective, Path, Scenario};
+
+pub use random::UnitRng;
+
+/// Where pheromone is stored: on edges between adjacent planes (ACS) or on nodes (paper §3.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PheromoneStore {
+    Edge,
+    Node,
+}
+
+/// Constant β, or the schedule of eq. (3.4) up to the critical moment t.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BetaMode {
+    Constant,
+    Schedule,
+}
+
+/// The global update after each iteration (eq. (3.5)–(3.7)); `paper-reading.md` §2 gives both readings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GlobalRule {
+    /// Only the best-so-far path: τ ← (1 − ρ)·τ + ρ/L_best (as ACS does).
+    BestTour,
+    /// Every node or edge: τ ← (1 − ρ)·τ + ρ·Σ_k 1/L_k over the ants of this iteration through it.
+    AllAnts,
+}
+
+/// Where the ants start: all at the start, or part of them at the goal (eq. (3.10)–(3.12)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Ends {
+    StartOnly,
+    TwoEnded,
+}
+
+/// When a forward and a backward ant "meet" (eq. (3.10)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeetRule {
+    /// Their trails share a node of the same plane, at any time in the iteration.
+    SharedNode,
+    /// They stand on the same node at the same construction step (only the middle plane).
+    SameStep,
+}
+
+/// The heuristic η (eq. (3.3)), the same for every variant of one comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Heuristic {
+    /// η = 1 / d(P_a, P_{a+1}), eq. (3.3).
+    Segment,
+    /// η = 1 / (d(P_a, P_{a+1}) + d(P_{a+1}, goal)), goal-aware.
+    Goal,
+}
+
+impl Heuristic {
+    pub fn name(self) -> &'static str {
+        match self {
+            Heuristic::Segment => "segment",
+            Heuristic::Goal => "goal",
+        }
+    }
+}
+
+/// The four independent changes from basic to improved ACS, plus the meeting rule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Switches {
+    pub store: PheromoneStore,
+    pub beta: BetaMode,
+    pub global: GlobalRule,
+    pub ends: Ends,
+    #[serde(default = "default_meet")]
+    pub meet: MeetRule,
+}
+
+fn default_meet() -> MeetRule {
+    MeetRule::SharedNode
+}
+
+impl Switches {
+    /// The original ACS (Dorigo & Gambardella 1997) on the layered graph.
+    pub const BASIC: Switches = Switches {
+        store: PheromoneStore::Edge,
+        beta: BetaMode::Constant,
+        global: GlobalRule::BestTour,
+        ends: Ends::StartOnly,
+        meet: MeetRule::SharedNode,
+    };
+    /// The paper's improved ACS, with the best-tour reading of the global rule.
+    pub const IMPROVED: Switches = Switches {
+        store: PheromoneStore::Node,
+        beta: BetaMode::Schedule,
+        global: GlobalRule::BestTour,
+        ends: Ends::TwoEnded,
+        meet: MeetRule::SharedNode,
+    };
+    /// The improved ACS with eq. (3.5)–(3.7) read literally (all ants deposit).
+    pub const IMPROVED_LITERAL: Switches = Switches {
+        global: GlobalRule::AllAnts,
+        ..Switches::IMPROVED
+    };
+}
+
+/// A colony: an ACS with switches (basic, improved and every ablation), or the book's program.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Algorithm {
+    Acs(Switches),
+    Book,
+}
+
+/// Preset names accepted by [`Algorithm::preset`].
+pub const PRESETS: &[&str] = &["basic", "improved", "improved-literal", "book"];
+
+impl Algorithm {
+    pub fn preset(name: &str) -> Result<Algorithm, EngineError> {
+        match name {
+            "basic" => Ok(Algorithm::Acs(Switches::BASIC)),
+            "improved" => Ok(Algorithm::Acs(Switches::IMPROVED)),
+            "improved-literal" => Ok(Algorithm::Acs(Switches::IMPROVED_LITERAL)),
+            "book" => Ok(Algorithm::Book),
+            other => Err(EngineError::InvalidParameter {
+                name: "variant",
+                value: other.to_string(),
+                reason: "must be basic, improved, improved-literal or book",
+            }),
+        }
+    }
+
+    /// Whether the critical moment t matters (the β schedule is on).
+    pub fn uses_critical_t(&self) -> bool {
+        matches!(self, Algorithm::Acs(s) if s.beta == BetaMode::Schedule)
+    }
+
+    /// Whether q0, ρ, μ, β and the heuristic matter (every ACS; not the book program).
+    pub fn uses_acs_parameters(&self) -> bool {
+        matches!(self, Algorithm::Acs(_))
+    }
+}
+
+/// Colony parameters. Defaults: the ACS literature's q0 = 0.9, ρ = 0.1, μ = 0.1, β = 2, with the
+/// paper's 20 ants × 400 iterations; t = 100 (the paper gives no value).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColonyParams {
+    pub ants: usize,
+    pub iterations: usize,
+    pub q0: f64,
+    pub rho: f64,
+    pub mu: f64,
+    /// Constant β, or the final β of the schedule (eq. (3.4) runs from 2β down to β).
+    pub beta: f64,
+    pub critical_t: usize,
+    /// τ0; `None` takes the ACS convention 1 / (N · L_greedy).
+    pub tau0: Option<f64>,
+    pub heuristic: Heuristic,
+    /// Share of the colony that starts at the goal when the ants are two-ended.
+    pub backward_share: f64,
+}
+
+impl Default for ColonyParams {
+    fn default() -> Self {
+        ColonyParams {
+            ants: 20,
+            iterations: 400,
+            q0: 0.9,
+            rho: 0.1,
+            mu: 0.1,
+            beta: 2.0,
+            critical_t: 100,
+            tau0: None,
+            heuristic: Heuristic::Segment,
+            backward_share: 0.5,
+        }
+    }
+}
+
+fn bad(name: &'static str, value: impl ToString, reason: &'static str) -> EngineError {
+    EngineError::InvalidParameter {
+        name,
+        value: value.to_string(),
+        reason,
+    }
+}
+
+impl ColonyParams {
+    /// Refuses values outside their ranges, naming the parameter and the value.
+    pub fn validate(&self) -> Result<(), EngineError> {
+        if self.ants == 0 {
+            return Err(bad("ants", self.ants, "must be at least 1"));
+        }
+        if self.ants > 100_000 {
+            return Err(bad("ants", self.ants, "must be at most 100000"));
+        }
+        if self.iterations == 0 {
+            return Err(bad("iterations", self.iterations, "must be at least 1"));
+        }
+        if !(0.0..=1.0).contains(&self.q0) {
+            return Err(bad("q0", self.q0, "must lie in [0, 1]"));
+        }
+        if !(self.rho > 0.0 && self.rho <= 1.0) {
+            return Err(bad("rho", self.rho, "must lie in (0, 1]"));
+        }
+        if !(self.mu > 0.0 && self.mu <= 1.0) {
+            return Err(bad("mu", self.mu, "must lie in (0, 1]"));
+        }
+        if !(self.beta >= 0.0 && self.beta.is_finite()) {
+            return Err(bad("beta", self.beta, "must be a finite number ≥ 0"));
+        }
+        if self.critical_t == 0 {
+            return Err(bad("critical_t", self.critical_t, "must be at least 1"));
+        }
+        if let Some(tau0) = self.tau0 {
+            if !(tau0 > 0.0 && tau0.is_finite()) {
+                return Err(bad("tau0", tau0, "must be a finite number > 0"));
+            }
+        }
+        if !(0.0..1.0).contains(&self.backward_share) {
+            return Err(bad(
+                "backward_share",
+                self.backward_share,
+                "must lie in [0, 1)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// β in force at iteration `it` (0-based): eq. (3.4) read with q = it and the critical moment t,
+    /// β(it) = β·(2 − it/t) for it < t, else β; with β = 2 this is (4t − 2·it)/t.
+    pub fn beta_at(&self, mode: BetaMode, it: usize) -> f64 {
+        match mode {
+            BetaMode::Constant => self.beta,
+            BetaMode::Schedule if it < self.critical_t => {
+                self.beta * (2.0 * self.critical_t as f64 - it as f64) / self.critical_t as f64
+            }
+            BetaMode::Schedule => self.beta,
+        }
+    }
+}
+
+/// What one iteration did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IterationRecord {
+    pub best_so_far: Option<f64>,
+    pub iteration_best: Option<f64>,
+    /// Mean cost over the ants that finished.
+    pub iteration_mean: Option<f64>,
+    pub ants_finished: u32,
+    pub beta: f64,
+    /// A join of a forward and a backward ant set a new best-so-far.
+    pub join_best: bool,
+}
+
+/// The outcome of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRecord {
+    pub iterations: Vec<IterationRecord>,
+    pub best: Option<Path>,
+    /// 0-based iteration in which the best-so-far was last improved.
+    pub best_iteration: Option<usize>,
+    pub dead_ants: u64,
+    pub tau0: f64,
+    pub optimum: f64,
+    /// Candidates weighed by the transition rule, summed over the run (for benchmarks).
+    pub candidates_weighed: u64,
+}
+
+impl RunRecord {
+    /// Relative gap of the best cost to the exact optimum: (best − optimum) / optimum.
+    pub fn gap(&self) -> Option<f64> {
+        self.best
+            .as_ref()
+            .map(|b| relative_gap(b.cost, self.optimum))
+    }
+}
+
+/// (cost − optimum) / optimum, or the absolute difference when the optimum is 0.
+pub fn relative_gap(cost: f64, optimum: f64) -> f64 {
+    if optimum == 0.0 {
+        cost - optimum
+    } else {
+        (cost - optimum) / optimum
+    }
+}
+
+/// One run: a pure function of (scenario, algorithm, parameters, seed).
+pub fn run(
+    scenario: &Scenario,
+    algorithm: &Algorithm,
+    params: &ColonyParams,
+    seed: u64,
+) -> Result<RunRecord, EngineError> {
+    params.validate()?;
+    check_supported(scenario, algorithm)?;
+    let optimum = scenario
+        .optimum()
+        .ok_or_else(|| EngineError::NoFeasiblePath {
+            scenario: scenario.name().to_string(),
+        })?
+        .cost;
+    match algorithm {
+        Algorithm::Acs(switches) => Ok(acs::run(scenario, switches, params, seed, optimum)),
+        Algorithm::Book => Ok(book::run(scenario, params, seed, optimum)),
+    }
+}
+
+/// Refuses a variant the scenario cannot support (the book program needs the book's rules).
+pub fn check_supported(scenario: &Scenario, algorithm: &Algorithm) -> Result<(), EngineError> {
+    if *algorithm == Algorithm::Book && scenario.objective() != Objective::BookFitness {
+        return Err(EngineError::UnsupportedVariant {
+            variant: "book".into(),
+            scenario: scenario.name().to_string(),
+            reason: "the book program needs a scenario with the book's fitness and grid (use book-case)",
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq_3_4_beta_schedule_runs_from_4_to_2_then_stays() {
+        let p = ColonyParams {
+            critical_t: 100,
+            beta: 2.0,
+            ..ColonyParams::default()
+        };
+        assert_eq!(p.beta_at(BetaMode::Schedule, 0), 4.0);
+        assert_eq!(p.beta_at(BetaMode::Schedule, 50), 3.0);
+        assert!((p.beta_at(BetaMode::Schedule, 99) - (400.0 - 198.0) / 100.0).abs() < 1e-12);
+        assert_eq!(p.beta_at(BetaMode::Schedule, 100), 2.0);
+        assert_eq!(p.beta_at(BetaMode::Schedule, 399), 2.0);
+        assert_eq!(p.beta_at(BetaMode::Constant, 0), 2.0);
+    }
+
+    #[test]
+    fn parameters_out_of_range_are_refused_by_name() {
+        let cases: Vec<(ColonyParams, &str)> = vec![
+            (
+                ColonyParams {
+                    q0: 1.5,
+                    ..Default::default()
+                },
+                "q0",
+            ),
+            (
+                ColonyParams {
+                    q0: -0.1,
+                    ..Default::default()
+                },
+                "q0",
+            ),
+            (
+                ColonyParams {
+                    rho: 0.0,
+                    ..Default::default()
+                },
+                "rho",
+            ),
+            (
+                ColonyParams {
+                    rho: 1.1,
+                    ..Default::default()
+                },
+                "rho",
+            ),
+            (
+                ColonyParams {
+                    mu: 0.0,
+                    ..Default::default()
+                },
+                "mu",
+            ),
+            (
+                ColonyParams {
+                    ants: 0,
+                    ..Default::default()
+                },
+                "ants",
+            ),
+            (
+                ColonyParams {
+                    iterations: 0,
+                    ..Default::default()
+                },
+                "iterations",
+            ),
+            (
+                ColonyParams {
+                    critical_t: 0,
+                    ..Default::default()
+                },
+                "critical_t",
+            ),
+            (
+                ColonyParams {
+                    beta: -1.0,
+                    ..Default::default()
+                },
+                "beta",
+            ),
+            (
+                ColonyParams {
+                    beta: f64::NAN,
+                    ..Default::default()
+                },
+                "beta",
+            ),
+        ];
+        for (params, name) in cases {
+            match params.validate() {
+                Err(EngineError::InvalidParameter { name: got, .. }) => assert_eq!(got, name),
+                other => panic!("{name}: expected an error, got {other:?}"),
+            }
+        }
+        assert!(
+            ColonyParams {
+                q0: 1.0,
+                rho: 1.0,
+                mu: 1.0,
+                beta: 0.0,
+                ..Default::default()
+            }
+            .validate()
+            .is_ok()
+        );
+    }
+
+    #[test]
+    fn presets_are_the_documented_switches() {
+        assert_eq!(
+            Algorithm::preset("basic").unwrap(),
+            Algorithm::Acs(Switches::BASIC)
+        );
+        assert_eq!(
+            Algorithm::preset("improved").unwrap(),
+            Algorithm::Acs(Switches::IMPROVED)
+        );
+        assert!(Algorithm::preset("fancy").is_err());
+        assert!(!Algorithm::preset("basic").unwrap().uses_critical_t());
+        assert!(Algorithm::preset("improved").unwrap().uses_critical_t());
+    }
+}

@@ -1,0 +1,69 @@
+//! The engine's error types: bad terrain, bad scenario, bad parameters, unsupported variants.
+
+use thiserror::Error;
+
+/// What is wrong with a terrain table (CSV matrix or ESRI ASCII grid).
+///
+/// Lines and columns are 1-based, as an editor shows them.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum TerrainError {
+    #[error("terrain is empty: no numeric rows")]
+    Empty,
+    #[error("terrain line {line}: {found} values, expected {expected} (ragged table)")]
+    Ragged {
+        line: usize,
+        expected: usize,
+        found: usize,
+    },
+    #[error("terrain line {line}, column {column}: '{text}' is not a number")]
+    NonNumeric {
+        line: usize,
+        column: usize,
+        text: String,
+    },
+    #[error("terrain line {line}, column {column}: value '{text}' is not finite")]
+    NotFinite {
+        line: usize,
+        column: usize,
+        text: String,
+    },
+    #[error("ESRI ASCII header, line {line}: {message}")]
+    AscHeader { line: usize, message: String },
+    #[error(
+        "ESRI ASCII grid: cell at row {row}, column {column} is NODATA ({value}); fill it or crop the grid"
+    )]
+    NoData {
+        row: usize,
+        column: usize,
+        value: f64,
+    },
+    #[error(
+        "ESRI ASCII grid: {found} values after the header, expected nrows × ncols = {expected}"
+    )]
+    AscCount { expected: usize, found: usize },
+}
+
+/// Everything the engine can refuse. Each message names the field and the value.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum EngineError {
+    #[error("{0}")]
+    Terrain(#[from] TerrainError),
+    #[error("invalid parameter {name} = {value}: {reason}")]
+    InvalidParameter {
+        name: &'static str,
+        value: String,
+        reason: &'static str,
+    },
+    #[error("invalid scenario field {field}: {message}")]
+    InvalidScenario { field: String, message: String },
+    #[error("unknown scenario '{0}' (try `acs3d scenarios`)")]
+    UnknownScenario(String),
+    #[error("variant {variant} cannot run on scenario {scenario}: {reason}")]
+    UnsupportedVariant {
+        variant: String,
+        scenario: String,
+        reason: &'static str,
+    },
+    #[error("scenario {scenario} has no feasible path from start to goal")]
+    NoFeasiblePath { scenario: String },
+}
