@@ -25,6 +25,9 @@ set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 here=$repo/scripts/slurm
+# Paths given relative to the caller's folder stay valid; the default ones are in the repository.
+if [[ ${1:-} != --shell && -n ${1:-} && $1 != /* && -f $1 ]]; then set -- "$PWD/$1" "${@:2}"; fi
+if [[ -n ${ACS3D_BIN:-} && $ACS3D_BIN != /* && -e $ACS3D_BIN ]]; then ACS3D_BIN=$PWD/$ACS3D_BIN; fi
 cd "$repo"
 
 mode="test"
