@@ -32,10 +32,17 @@ pub(crate) fn sorted(name: &'static str, x: &[f64]) -> Result<Vec<f64>> {
     Ok(s)
 }
 
-/// numpy's `_lerp`: `a + (b - a)·t` for `t < 1/2`, `b - (b - a)·(1 - t)` otherwise, `a` when `a == b`.
+/// numpy's `_lerp`: `a + (b - a)·t` for `t < 1/2`, `b - (b - a)·(1 - t)` otherwise; exactly `a`
+/// at `t = 0` or when `a == b`, `b` at `t = 1`, and the infinite end when one end is infinite.
 fn lerp(a: f64, b: f64, t: f64) -> f64 {
-    if a == b {
+    if a == b || t == 0.0 {
         return a;
+    }
+    if t == 1.0 {
+        return b;
+    }
+    if a.is_infinite() || b.is_infinite() {
+        return a + b;
     }
     let d = b - a;
     if t < 0.5 {
@@ -152,5 +159,15 @@ mod tests {
             f64::INFINITY
         );
         assert_eq!(median(&[7.0]).unwrap(), 7.0);
+        // An infinite neighbour does not leak into an exact order statistic.
+        assert_eq!(
+            median(&[1.0, 2.0, 3.0, f64::INFINITY, f64::INFINITY]).unwrap(),
+            3.0
+        );
+        assert_eq!(median(&[1.0, f64::INFINITY]).unwrap(), f64::INFINITY);
+        assert_eq!(
+            quantile(&[f64::NEG_INFINITY, 1.0], 0.5).unwrap(),
+            f64::NEG_INFINITY
+        );
     }
 }
