@@ -60,6 +60,12 @@ pub fn segment_clears_terrain(
     exempt_a: bool,
     exempt_b: bool,
 ) -> bool {
+    // Above every table value in the cells the segment can touch: clear without the per-cell
+    // test (the bilinear surface never exceeds its cell corners).
+    let lowest = a.height.min(b.height) - clearance;
+    if lowest > terrain.max_height() || lowest > local_max(terrain, a, b) {
+        return true;
+    }
     let max_row = (terrain.rows() - 1) as f64;
     let max_col = (terrain.cols() - 1) as f64;
     let (d_row, d_col, d_z) = (b.row - a.row, b.col - a.col, b.height - a.height);
@@ -149,6 +155,23 @@ pub fn segment_clears_terrain(
         previous = next;
     }
     true
+}
+
+/// Largest table value over the cells spanned by the segment's bounding box.
+fn local_max(terrain: &Terrain, a: TablePoint, b: TablePoint) -> f64 {
+    let clamp_row = |v: f64| v.clamp(0.0, (terrain.rows() - 1) as f64);
+    let clamp_col = |v: f64| v.clamp(0.0, (terrain.cols() - 1) as f64);
+    let r0 = clamp_row(a.row.min(b.row).floor()) as usize;
+    let r1 = clamp_row(a.row.max(b.row).ceil()) as usize;
+    let c0 = clamp_col(a.col.min(b.col).floor()) as usize;
+    let c1 = clamp_col(a.col.max(b.col).ceil()) as usize;
+    let mut max = f64::NEG_INFINITY;
+    for r in r0..=r1 {
+        for c in c0..=c1 {
+            max = max.max(terrain.height(r, c));
+        }
+    }
+    max
 }
 
 #[cfg(test)]
@@ -252,7 +275,7 @@ mod tests {
 
     #[test]
     fn exempt_endpoint_on_the_surface_must_leave_upwards() {
-        let t = parse_csv_matrix("800,800\n800,800\n").unwrap();
+        let t = parse_csv_matrix("800,800,800\n800,800,800\n800,800,0\n").unwrap(); // min 0 keeps 800
         let start = TablePoint {
             row: 0.0,
             col: 0.0,

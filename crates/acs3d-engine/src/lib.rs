@@ -10,7 +10,7 @@ pub mod optimum;
 pub mod scenario;
 pub mod terrain;
 
-pub use colony::{Algorithm, ColonyParams, IterationRecord, RunRecord, run};
+pub use colony::{Algorithm, ColonyParams, Heuristic, IterationRecord, RunRecord, run};
 pub use error::{EngineError, TerrainError};
 pub use model::{Objective, Path, Scenario, TableOrientation};
 pub use scenario::{BUILTIN, ScenarioSpec, SeabedSpec, SphereSpec, builtin};

@@ -127,9 +127,9 @@ pub struct Scenario {
     obstacles: Obstacles,
     active: Vec<bool>,
     forward_mask: Vec<u8>,
-    forward_window: Vec<Window>,
     backward_mask: Vec<u8>,
-    backward_window: Vec<Window>,
+    forward: DirectionIndex,
+    backward: DirectionIndex,
     offset_length: Option<Vec<f64>>,
     optimum: Option<Path>,
 }
@@ -139,11 +139,20 @@ impl Scenario {
         let ni = parts.lateral.len();
         let nk = parts.vertical.len();
         let planes = parts.travel.len();
-        if planes < 2 || ni == 0 || nk == 0 || ni > u16::MAX as usize || nk > u16::MAX as usize {
+        if planes < 2 || ni == 0 || nk == 0 {
             return Err(EngineError::InvalidScenario {
                 field: "grid".into(),
                 message: format!(
                     "needs at least 2 planes and a non-empty grid, got {planes} planes of {ni} × {nk}"
+                ),
+            });
+        }
+        // Allowed sets are dense per plane pair: keep them within a few hundred megabytes.
+        if ni * nk > MAX_SLOTS || (planes - 1) * (ni * nk) * (ni * nk) > MAX_MASK_BYTES {
+            return Err(EngineError::InvalidScenario {
+                field: "grid".into(),
+                message: format!(
+                    "{planes} planes of {ni} × {nk} nodes is too large (at most {MAX_SLOTS} nodes per plane and {MAX_MASK_BYTES} plane-pair entries)"
                 ),
             });
         }
@@ -162,25 +171,11 @@ impl Scenario {
             }
         }
         let mut forward_mask = vec![0u8; segments * slots * slots];
-        let mut forward_window = vec![Window::default(); segments * slots];
         for a in 0..segments {
-            for from in 0..slots {
-                if !active[a * slots + from] {
-                    continue;
-                }
+            let unchecked = a + 1 == segments && parts.final_jump_unchecked;
+            for from in (0..slots).filter(|&from| active[a * slots + from]) {
                 let (fi, fk) = (from / nk, from % nk);
-                let last = a + 1 == segments;
-                let unchecked = last && parts.final_jump_unchecked;
-                let mut window = Window {
-                    i0: u16::MAX,
-                    i1: 0,
-                    k0: u16::MAX,
-                    k1: 0,
-                };
-                for to in 0..slots {
-                    if !active[(a + 1) * slots + to] {
-                        continue;
-                    }
+                for to in (0..slots).filter(|&to| active[(a + 1) * slots + to]) {
                     let (ti, tk) = (to / nk, to % nk);
                     if !unchecked {
                         if let Some(w) = parts.step_limit {
@@ -193,41 +188,20 @@ impl Scenario {
                         }
                     }
                     forward_mask[(a * slots + from) * slots + to] = 1;
-                    window.i0 = window.i0.min(ti as u16);
-                    window.i1 = window.i1.max(ti as u16 + 1);
-                    window.k0 = window.k0.min(tk as u16);
-                    window.k1 = window.k1.max(tk as u16 + 1);
-                }
-                if window.i1 > 0 {
-                    forward_window[a * slots + from] = window;
                 }
             }
         }
         let mut backward_mask = vec![0u8; segments * slots * slots];
-        let mut backward_window = vec![Window::default(); segments * slots];
         for a in 0..segments {
             for from in 0..slots {
-                let mut window = Window {
-                    i0: u16::MAX,
-                    i1: 0,
-                    k0: u16::MAX,
-                    k1: 0,
-                };
                 for to in 0..slots {
-                    if forward_mask[(a * slots + to) * slots + from] == 1 {
-                        backward_mask[(a * slots + from) * slots + to] = 1;
-                        let (ti, tk) = (to / nk, to % nk);
-                        window.i0 = window.i0.min(ti as u16);
-                        window.i1 = window.i1.max(ti as u16 + 1);
-                        window.k0 = window.k0.min(tk as u16);
-                        window.k1 = window.k1.max(tk as u16 + 1);
-                    }
-                }
-                if window.i1 > 0 {
-                    backward_window[a * slots + from] = window;
+                    backward_mask[(a * slots + from) * slots + to] =
+                        forward_mask[(a * slots + to) * slots + from];
                 }
             }
         }
+        let forward = DirectionIndex::new(&forward_mask, &active, segments, ni, nk, 1);
+        let backward = DirectionIndex::new(&backward_mask, &active, segments, ni, nk, 0);
         let offset_length = uniform_offset_lengths(&parts);
         let mut scenario = Scenario {
             name: parts.name,
@@ -250,9 +224,9 @@ impl Scenario {
             obstacles: parts.obstacles,
             active,
             forward_mask,
-            forward_window,
             backward_mask,
-            backward_window,
+            forward,
+            backward,
             offset_length,
             optimum: None,
         };
@@ -349,7 +323,20 @@ impl Scenario {
 
     #[inline]
     pub fn forward_window(&self, a: usize, from: usize) -> Window {
-        self.forward_window[a * self.slots() + from]
+        self.forward.windows[a * self.slots() + from]
+    }
+
+    /// Active targets inside the forward window of `from` that are nevertheless not allowed
+    /// (blocked segments, step limit): the only ones a colony must zero besides inactive nodes.
+    #[inline]
+    pub fn forward_exceptions(&self, a: usize, from: usize) -> &[u16] {
+        self.forward.exceptions(a * self.slots() + from)
+    }
+
+    /// As [`Scenario::forward_exceptions`], for moves from plane `a + 1` towards plane `a`.
+    #[inline]
+    pub fn backward_exceptions(&self, a: usize, from: usize) -> &[u16] {
+        self.backward.exceptions(a * self.slots() + from)
     }
 
     /// The allowed mask row of `from` on plane `a + 1` over plane `a` (moves towards the start).
@@ -361,7 +348,7 @@ impl Scenario {
 
     #[inline]
     pub fn backward_window(&self, a: usize, from: usize) -> Window {
-        self.backward_window[a * self.slots() + from]
+        self.backward.windows[a * self.slots() + from]
     }
 
     /// Segment lengths indexed by grid offset when the cost depends on (Δi, Δk) only: see
@@ -452,6 +439,82 @@ impl Scenario {
     /// The exact optimum (dynamic programme over the planes), if any path is feasible.
     pub fn optimum(&self) -> Option<&Path> {
         self.optimum.as_ref()
+    }
+}
+
+const MAX_SLOTS: usize = 4096;
+const MAX_MASK_BYTES: usize = 256 << 20;
+
+/// Per source node, for one direction: the window a colony weighs and the exceptions in it.
+#[derive(Debug, Clone)]
+struct DirectionIndex {
+    windows: Vec<Window>,
+    exception_start: Vec<u32>,
+    exception_slots: Vec<u16>,
+}
+
+impl DirectionIndex {
+    /// `target_shift` is 1 when moves go from plane a to a + 1, 0 when from a + 1 to a.
+    fn new(
+        mask: &[u8],
+        active: &[bool],
+        segments: usize,
+        ni: usize,
+        nk: usize,
+        target_shift: usize,
+    ) -> Self {
+        let slots = ni * nk;
+        let mut windows = vec![Window::default(); segments * slots];
+        let mut exception_start = Vec::with_capacity(segments * slots + 1);
+        let mut exception_slots = Vec::new();
+        for a in 0..segments {
+            let target_plane = a + target_shift;
+            for from in 0..slots {
+                exception_start.push(exception_slots.len() as u32);
+                let row = &mask[(a * slots + from) * slots..(a * slots + from + 1) * slots];
+                let mut w = Window {
+                    i0: u16::MAX,
+                    i1: 0,
+                    k0: u16::MAX,
+                    k1: 0,
+                };
+                for (to, _) in row.iter().enumerate().filter(|(_, allowed)| **allowed == 1) {
+                    let (ti, tk) = ((to / nk) as u16, (to % nk) as u16);
+                    w.i0 = w.i0.min(ti);
+                    w.i1 = w.i1.max(ti + 1);
+                    w.k0 = w.k0.min(tk);
+                    w.k1 = w.k1.max(tk + 1);
+                }
+                if w.i1 == 0 {
+                    continue;
+                }
+                if 2 * (w.k1 - w.k0) as usize > nk {
+                    // Whole rows: the window becomes one contiguous run of slots.
+                    w.k0 = 0;
+                    w.k1 = nk as u16;
+                }
+                windows[a * slots + from] = w;
+                for i in w.i0 as usize..w.i1 as usize {
+                    for k in w.k0 as usize..w.k1 as usize {
+                        let to = i * nk + k;
+                        if row[to] == 0 && active[target_plane * slots + to] {
+                            exception_slots.push(to as u16);
+                        }
+                    }
+                }
+            }
+        }
+        exception_start.push(exception_slots.len() as u32);
+        DirectionIndex {
+            windows,
+            exception_start,
+            exception_slots,
+        }
+    }
+
+    fn exceptions(&self, source: usize) -> &[u16] {
+        &self.exception_slots
+            [self.exception_start[source] as usize..self.exception_start[source + 1] as usize]
     }
 }
 

@@ -21,16 +21,28 @@ struct Ant {
 }
 
 /// Shortest forward prefix (or backward suffix) through a node in this iteration, and its ant.
+/// `iteration` stamps the entry, so that stale entries need no clearing between iterations.
 #[derive(Clone, Copy)]
 struct Through {
     cost: f64,
     ant: u32,
+    iteration: u32,
 }
 
 const NOBODY: Through = Through {
     cost: f64::INFINITY,
     ant: u32::MAX,
+    iteration: u32::MAX,
 };
+
+/// The best join seen so far in this iteration: total cost, plane, forward and backward ant.
+#[derive(Clone, Copy)]
+struct Join {
+    cost: f64,
+    plane: usize,
+    forward_ant: u32,
+    backward_ant: u32,
+}
 
 pub(super) fn run(
     scenario: &Scenario,
@@ -58,6 +70,9 @@ struct Colony<'a> {
     offset_lengths: Option<&'a [f64]>,
     /// η^β by grid offset for the β in force (`table_beta`).
     eta_table: Vec<f64>,
+    /// The same values laid out per source vertical index fk as [fk][Δi][tk], so that a window
+    /// spanning whole rows reads η^β as one contiguous run (one flat loop per step).
+    eta_by_source_k: Vec<f64>,
     table_beta: f64,
     weights: Vec<f64>,
     scratch_tau: Vec<f64>,
@@ -65,6 +80,8 @@ struct Colony<'a> {
     ants: Vec<Ant>,
     prefix: Vec<Through>,
     suffix: Vec<Through>,
+    iteration: u32,
+    join: Option<Join>,
     candidates: u64,
 }
 
@@ -103,6 +120,13 @@ impl<'a> Colony<'a> {
             edge_tau: Vec::new(),
             offset_lengths,
             eta_table: vec![0.0; offset_lengths.map_or(0, <[f64]>::len)],
+            eta_by_source_k: vec![
+                0.0;
+                offset_lengths.map_or(0, |_| {
+                    let (ni, nk) = sc.grid();
+                    nk * (2 * ni - 1) * nk
+                })
+            ],
             table_beta: f64::NAN,
             weights: vec![0.0; slots],
             scratch_tau: vec![0.0; sc.grid().1],
@@ -118,12 +142,39 @@ impl<'a> Colony<'a> {
             } else {
                 Vec::new()
             },
+            iteration: 0,
+            join: None,
             candidates: 0,
         };
         colony.tau0 = p.tau0.unwrap_or_else(|| colony.greedy_tau0());
+        // τ0 where a move is possible and 0 elsewhere: inactive nodes and forbidden edges then
+        // weigh 0 without a mask, and no update ever makes them positive.
         match sw.store {
-            PheromoneStore::Node => colony.node_tau = vec![colony.tau0; planes * slots],
-            PheromoneStore::Edge => colony.edge_tau = vec![colony.tau0; segments * slots * slots],
+            PheromoneStore::Node => {
+                colony.node_tau = (0..planes * slots)
+                    .map(|cell| {
+                        if sc.is_active(cell / slots, cell % slots) {
+                            colony.tau0
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+            }
+            PheromoneStore::Edge => {
+                colony.edge_tau = vec![0.0; segments * slots * slots];
+                for a in 0..segments {
+                    for from in 0..slots {
+                        let row = sc.forward_row(a, from);
+                        let taus = &mut colony.edge_tau[(a * slots + from) * slots..][..slots];
+                        for (tau, &allowed) in taus.iter_mut().zip(row) {
+                            if allowed == 1 {
+                                *tau = colony.tau0;
+                            }
+                        }
+                    }
+                }
+            }
         }
         colony
     }
@@ -189,6 +240,16 @@ impl<'a> Colony<'a> {
                         0.0
                     };
                 }
+                let (ni, nk) = self.sc.grid();
+                let offsets_per_row = 2 * nk - 1;
+                let mut out = 0;
+                for fk in 0..nk {
+                    for di in 0..(2 * ni - 1) {
+                        let row = &self.eta_table[di * offsets_per_row + (nk - 1 - fk)..][..nk];
+                        self.eta_by_source_k[out..out + nk].copy_from_slice(row);
+                        out += nk;
+                    }
+                }
                 self.table_beta = beta;
             }
         }
@@ -205,6 +266,7 @@ impl<'a> Colony<'a> {
             cost: 0.0,
         };
         for it in 0..self.p.iterations {
+            self.iteration = it as u32;
             let beta = self.p.beta_at(self.sw.beta, it);
             self.refresh_eta_table(beta);
             dead_ants += self.construct(&mut rng, beta);
@@ -287,10 +349,7 @@ impl<'a> Colony<'a> {
             }
         }
         let two_ended = self.sw.ends == Ends::TwoEnded;
-        if two_ended {
-            self.prefix.fill(NOBODY);
-            self.suffix.fill(NOBODY);
-        }
+        self.join = None;
         let mut dead = 0;
         for step in 0..segments {
             for k in 0..self.ants.len() {
@@ -322,18 +381,8 @@ impl<'a> Colony<'a> {
                     MeetRule::SameStep => 2 * target_plane == segments,
                 };
                 if two_ended && target_plane > 0 && target_plane < segments && meets_here {
-                    let cell = target_plane * self.slots + to;
-                    let table = if forward {
-                        &mut self.prefix
-                    } else {
-                        &mut self.suffix
-                    };
-                    if ant.cost < table[cell].cost {
-                        table[cell] = Through {
-                            cost: ant.cost,
-                            ant: k as u32,
-                        };
-                    }
+                    let cost = ant.cost;
+                    self.record_meeting(forward, target_plane, to, cost, k as u32);
                 }
             }
         }
@@ -359,13 +408,23 @@ impl<'a> Colony<'a> {
         if window.is_empty() {
             return None;
         }
+
         let q = rng.unit();
-        let area = self.weigh(forward, a, from, window, mask, beta);
+        let exploit = q <= self.p.q0;
+        let (area, best) = self.weigh(forward, a, from, window, mask, beta, exploit);
         self.candidates += area as u64;
-        let weights = &self.weights[..area];
-        let position = if q <= self.p.q0 {
-            argmax(weights)?
+        let position = if exploit {
+            let (max, block_start, block_end) = best;
+            if max <= 0.0 {
+                return None;
+            }
+            // The first position of the largest weight, searched only in the block that holds it.
+            block_start
+                + self.weights[block_start..block_end]
+                    .iter()
+                    .position(|&w| w == max)?
         } else {
+            let weights = &self.weights[..area];
             let total: f64 = sum(weights);
             if total <= 0.0 || !total.is_finite() {
                 return None;
@@ -378,7 +437,10 @@ impl<'a> Colony<'a> {
         Some(i * sc.grid().1 + k)
     }
 
-    /// Fills `weights[..area]` with τ·η^β over the window (0 where the move is not allowed).
+    /// Fills `weights[..area]` with τ·η^β over the window (0 where the move is not allowed) and
+    /// returns the area; with `track_max`, also the largest weight and the start of its row
+    /// (the first row holding it), so that exploitation needs no second pass over the window.
+    #[allow(clippy::too_many_arguments)]
     fn weigh(
         &mut self,
         forward: bool,
@@ -387,13 +449,53 @@ impl<'a> Colony<'a> {
         window: Window,
         mask: &[u8],
         beta: f64,
-    ) -> usize {
+        track_max: bool,
+    ) -> (usize, (f64, usize, usize)) {
         let sc = self.sc;
         let (ni, nk) = sc.grid();
         let slots = self.slots;
         let target_plane = if forward { a + 1 } else { a };
         let width = (window.k1 - window.k0) as usize;
         let (fi, fk) = sc.grid_index(from);
+        let mut best = (0.0f64, 0usize, 0usize);
+        let strided_tau = self.sw.store == PheromoneStore::Edge && !forward;
+        if width == nk && self.offset_lengths.is_some() && !strided_tau {
+            // Fast path: mask, τ and η^β are each one contiguous run over the window.
+            let base = window.i0 as usize * nk;
+            let len = (window.i1 - window.i0) as usize * nk;
+            let tau = match self.sw.store {
+                PheromoneStore::Node => &self.node_tau[target_plane * slots + base..][..len],
+                PheromoneStore::Edge => &self.edge_tau[(a * slots + from) * slots + base..][..len],
+            };
+            let eta_start = (fk * (2 * ni - 1) + (window.i0 as usize + ni - 1 - fi)) * nk;
+            let eta = &self.eta_by_source_k[eta_start..eta_start + len];
+            let out = &mut self.weights[..len];
+            for c in 0..len {
+                out[c] = tau[c] * eta[c];
+            }
+            // τ is 0 on inactive nodes; what is left to forbid are the blocked segments.
+            let exceptions = if forward {
+                sc.forward_exceptions(a, from)
+            } else {
+                sc.backward_exceptions(a, from)
+            };
+            for &to in exceptions {
+                out[to as usize - base] = 0.0;
+            }
+            if track_max {
+                for (block, chunk) in out.chunks(MAX_BLOCK).enumerate() {
+                    let block_max = max_of(chunk);
+                    if block_max > best.0 {
+                        best = (
+                            block_max,
+                            block * MAX_BLOCK,
+                            block * MAX_BLOCK + chunk.len(),
+                        );
+                    }
+                }
+            }
+            return (len, best);
+        }
         let mut position = 0;
         for i in window.i0 as usize..window.i1 as usize {
             let row_start = i * nk + window.k0 as usize;
@@ -435,9 +537,15 @@ impl<'a> Colony<'a> {
                 let w = tau_row[c] * eta_row[c];
                 out[c] = if mask_row[c] != 0 { w } else { 0.0 };
             }
+            if track_max {
+                let row_max = max_of(out);
+                if row_max > best.0 {
+                    best = (row_max, position, position + width);
+                }
+            }
             position += width;
         }
-        position
+        (position, best)
     }
 
     /// Eq. (3.9), applied each time an ant selects a node: τ ← (1 − μ)·τ + μ·τ0, on the node or
@@ -457,26 +565,54 @@ impl<'a> Colony<'a> {
         *tau = local_rule(*tau, mu, self.tau0);
     }
 
-    /// The best join of this iteration (eq. (3.10)): over every interior node, the shortest
-    /// forward prefix plus the shortest backward suffix through it. Writes it into `out`.
-    fn best_join(&self, out: &mut Path) -> bool {
-        let mut best = (f64::INFINITY, 0usize, 0usize);
-        for plane in 1..self.segments {
-            for slot in 0..self.slots {
-                let cell = plane * self.slots + slot;
-                let total = self.prefix[cell].cost + self.suffix[cell].cost;
-                if total < best.0 {
-                    best = (total, plane, slot);
-                }
-            }
-        }
-        if !best.0.is_finite() {
-            return false;
-        }
-        let (_, plane, slot) = best;
+    /// Keeps the shortest forward prefix and backward suffix through each node in this
+    /// iteration, and the best join (eq. (3.10): L_new = L(k1) + L(k2)) as they arrive. Every
+    /// improvement of either side re-adds the pair, so the running minimum equals the minimum
+    /// over nodes of best prefix + best suffix, in O(1) per move.
+    #[inline]
+    fn record_meeting(&mut self, forward: bool, plane: usize, slot: usize, cost: f64, ant: u32) {
         let cell = plane * self.slots + slot;
-        let forward = &self.ants[self.prefix[cell].ant as usize];
-        let backward = &self.ants[self.suffix[cell].ant as usize];
+        let now = self.iteration;
+        let (mine, theirs) = if forward {
+            (&mut self.prefix[cell], self.suffix[cell])
+        } else {
+            (&mut self.suffix[cell], self.prefix[cell])
+        };
+        if mine.iteration == now && mine.cost <= cost {
+            return;
+        }
+        *mine = Through {
+            cost,
+            ant,
+            iteration: now,
+        };
+        if theirs.iteration != now {
+            return;
+        }
+        let total = cost + theirs.cost;
+        if self.join.is_none_or(|j| total < j.cost) {
+            let (forward_ant, backward_ant) = if forward {
+                (ant, theirs.ant)
+            } else {
+                (theirs.ant, ant)
+            };
+            self.join = Some(Join {
+                cost: total,
+                plane,
+                forward_ant,
+                backward_ant,
+            });
+        }
+    }
+
+    /// The best join of this iteration, written into `out` with its cost summed start to goal.
+    fn best_join(&self, out: &mut Path) -> bool {
+        let Some(join) = self.join else {
+            return false;
+        };
+        let plane = join.plane;
+        let forward = &self.ants[join.forward_ant as usize];
+        let backward = &self.ants[join.backward_ant as usize];
         out.slots[..=plane].copy_from_slice(&forward.trail[..=plane]);
         out.slots[plane..].copy_from_slice(&backward.trail[plane..]);
         out.cost = path_cost_unchecked(self.sc, &out.slots);
@@ -578,10 +714,12 @@ fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
     cost
 }
 
-/// Position of the first largest positive weight, or `None` when every weight is 0.
+/// Block length over which exploitation keeps a running maximum before the final scan.
+const MAX_BLOCK: usize = 32;
+
+/// The largest weight (0 for none), in four lanes so that the loop vectorises.
 #[inline]
-fn argmax(weights: &[f64]) -> Option<usize> {
-    // Four lanes find the maximum without a loop-carried index, then one scan finds its place.
+fn max_of(weights: &[f64]) -> f64 {
     let mut lanes = [0.0f64; 4];
     let mut chunks = weights.chunks_exact(4);
     for chunk in &mut chunks {
@@ -597,10 +735,7 @@ fn argmax(weights: &[f64]) -> Option<usize> {
     for &w in chunks.remainder() {
         max = if w > max { w } else { max };
     }
-    if max <= 0.0 {
-        return None;
-    }
-    weights.iter().position(|&w| w == max)
+    max
 }
 
 #[inline]
@@ -654,10 +789,11 @@ mod tests {
     }
 
     #[test]
-    fn eq_3_1_exploitation_takes_the_first_largest_weight() {
-        assert_eq!(argmax(&[0.0, 0.3, 0.7, 0.7, 0.1, 0.0, 0.2]), Some(2));
-        assert_eq!(argmax(&[0.0, 0.0, 0.0, 0.0, 0.0]), None);
-        assert_eq!(argmax(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.5]), Some(5));
+    fn eq_3_1_exploitation_maximum_over_lanes() {
+        assert_eq!(max_of(&[0.0, 0.3, 0.7, 0.7, 0.1, 0.0, 0.2]), 0.7);
+        assert_eq!(max_of(&[0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
+        assert_eq!(max_of(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.5]), 0.5);
+        assert_eq!(max_of(&[]), 0.0);
     }
 
     #[test]
