@@ -1,14 +1,2 @@
 pub mod compare;
 pub mod plot;
-pub mod app;
-pub mod assemble;
-pub mod cli;
-pub mod error;
-pub mod experiment;
-pub mod export;
-pub mod fsutil;
-pub mod journal;
-pub mod progress;
-pub mod scenario_file;
-pub mod sweep;
-pub mod tables;
