@@ -1,0 +1,336 @@
+//! What each subcommand does: the glue between the CLI and the library modules.
+
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
+use std::time::Instant;
+
+use acs3d_engine::colony::Heuristic;
+use acs3d_engine::{Algorithm, BUILTIN, ColonyParams, Scenario};
+use anyhow::{Context, Result};
+use clap::Parser;
+
+use crate::cli::{Cli, Command, CompareArgs, HeuristicArg, OptimumArgs, RunArgs, ScenarioArgs};
+use crate::error::{exit_status, input, one_line, report};
+use crate::experiment::Cell;
+use crate::export::{OptimumReport, RunReport, exporter};
+use crate::fsutil::write_atomic;
+use crate::scenario_file::{self, LoadedScenario};
+use crate::sweep::{SweepOptions, merge, sweep};
+use crate::tables::{CONVERGENCE_HEADER, PATHS_HEADER, RunLabel, execute, nodes, run_rows};
+
+/// The binary's entry point: parse, dispatch, report errors on one line.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return ExitCode::from(
+                    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                        2
+                    } else {
+                        0
+                    },
+                );
+            }
+            let text = e.to_string();
+            let first = text
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("invalid arguments");
+            eprintln!("acs3d: {}", first.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    match dispatch(cli.command) {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("acs3d: error: {}", report(&err));
+            ExitCode::from(exit_status(&err))
+        }
+    }
+}
+
+fn interrupt_flag() -> Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        let f = Arc::clone(&flag);
+        let _ = ctrlc::set_handler(move || {
+            if f.swap(true, Ordering::SeqCst) {
+                eprintln!("acs3d: second interrupt, exiting now (finished runs are saved)");
+                std::process::exit(130);
+            }
+            eprintln!(
+                "acs3d: interrupt: letting the runs in flight finish (Ctrl-C again to quit now)"
+            );
+        });
+        flag
+    })
+    .clone()
+}
+
+fn dispatch(command: Command) -> Result<ExitCode> {
+    let stdout = std::io::stdout();
+    match command {
+        Command::Scenarios => {
+            let mut out = stdout.lock();
+            for (name, description) in BUILTIN {
+                writeln!(out, "{name:<16} {description}")?;
+            }
+        }
+        Command::Optimum(args) => optimum(&args)?,
+        Command::Run(args) => run(&args)?,
+        Command::Sweep(a) => {
+            let opts = SweepOptions {
+                experiment: a.experiment,
+                out: a.out,
+                threads: a.threads,
+                shard: a.shard,
+                resume: a.resume,
+                dry_run: a.dry_run,
+                quiet: a.quiet,
+                force: a.force,
+            };
+            let flag = if opts.dry_run {
+                Arc::new(AtomicBool::new(false))
+            } else {
+                interrupt_flag()
+            };
+            sweep(&opts, &flag)?;
+        }
+        Command::Merge(a) => {
+            let n = merge(&a.out, &a.shards, a.force)?;
+            eprintln!(
+                "merged {} shard folders: {n} runs -> {}",
+                a.shards.len(),
+                a.out.display()
+            );
+        }
+        Command::Compare(a) => return compare(&a),
+        Command::Plot(a) => {
+            let written = crate::plot::plot(&a.dir, &|name: &str| resolve_for_plot(&a.dir, name))?;
+            for f in written {
+                println!("{}", f.display());
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn compare(a: &CompareArgs) -> Result<ExitCode> {
+    use crate::compare::{CompareOptions, Metric};
+    let metrics = a
+        .metrics
+        .iter()
+        .map(|m| {
+            m.parse::<Metric>()
+                .map_err(|e| input(format!("--metric {m}: {e}")))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let options = CompareOptions {
+        baseline: a.baseline.clone(),
+        metrics: if metrics.is_empty() {
+            Metric::ALL.to_vec()
+        } else {
+            metrics
+        },
+        alpha: a.alpha,
+        require_improvement: a.require_improvement,
+        ..CompareOptions::default()
+    };
+    let report = crate::compare::compare(&a.dir, &options)?;
+    print!("{}", report.markdown);
+    if let Err(e) = report.enforce() {
+        eprintln!("acs3d: {}", one_line(&e.to_string()));
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A scenario named in a sweep's tables: a built-in, or a `[[scenario]]` of its experiment.toml.
+fn resolve_for_plot(dir: &Path, name: &str) -> Result<Scenario> {
+    let spec = match acs3d_engine::builtin(name) {
+        Ok(spec) => spec,
+        Err(_) => {
+            let text = std::fs::read_to_string(dir.join("experiment.toml")).with_context(|| {
+                format!("scenario {name}: no experiment.toml in {}", dir.display())
+            })?;
+            let table: toml::Table = toml::from_str(&text).context("experiment.toml")?;
+            let source = table
+                .get("scenario")
+                .and_then(|v| v.as_array())
+                .and_then(|list| {
+                    list.iter()
+                        .find(|s| s.get("name").and_then(|n| n.as_str()) == Some(name))
+                })
+                .and_then(|s| s.get("source").and_then(|v| v.as_str()))
+                .map(str::to_string)
+                .unwrap_or_else(|| name.to_string());
+            let candidates = [
+                Path::new(".").join(&source),
+                Path::new("experiments").join(&source),
+            ];
+            let path = candidates
+                .iter()
+                .find(|p| p.is_file())
+                .ok_or_else(|| input(format!("scenario {name}: file {source} not found")))?;
+            scenario_file::load_file(path)?.spec
+        }
+    };
+    spec.build()
+        .map_err(|e| input(format!("scenario {name}: {e}")))
+}
+
+fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
+    let mut loaded = scenario_file::load(&args.scenario, Path::new(""))?;
+    if let Some(t) = &args.terrain {
+        scenario_file::replace_terrain(&mut loaded, t)?;
+    }
+    Ok(loaded)
+}
+
+fn build(loaded: &LoadedScenario) -> Result<Scenario> {
+    loaded
+        .spec
+        .build()
+        .map_err(|e| input(format!("scenario {}: {e}", loaded.spec.name())))
+}
+
+fn optimum(args: &OptimumArgs) -> Result<()> {
+    let loaded = load_scenario(&args.scenario)?;
+    let scenario = build(&loaded)?;
+    let best = scenario.optimum().ok_or_else(|| {
+        input(format!(
+            "scenario {} has no feasible path from start to goal",
+            scenario.name()
+        ))
+    })?;
+    let report = OptimumReport {
+        scenario: scenario.name().to_string(),
+        unit: scenario.unit().to_string(),
+        optimum: best.cost,
+        path: nodes(&scenario, &best.slots),
+    };
+    exporter(args.json).optimum(&report, &mut std::io::stdout().lock())?;
+    Ok(())
+}
+
+fn run_params(args: &RunArgs) -> Result<ColonyParams> {
+    let d = ColonyParams::default();
+    let params = ColonyParams {
+        ants: args.ants.unwrap_or(d.ants),
+        iterations: args.iterations.unwrap_or(d.iterations),
+        q0: args.q0.unwrap_or(d.q0),
+        rho: args.rho.unwrap_or(d.rho),
+        mu: args.mu.unwrap_or(d.mu),
+        beta: args.beta.unwrap_or(d.beta),
+        critical_t: args.critical_t.unwrap_or(d.critical_t),
+        tau0: args.tau0.or(d.tau0),
+        heuristic: match args.heuristic {
+            Some(HeuristicArg::Goal) => Heuristic::Goal,
+            Some(HeuristicArg::Segment) => Heuristic::Segment,
+            None => d.heuristic,
+        },
+        backward_share: d.backward_share,
+    };
+    params.validate().map_err(|e| input(e.to_string()))?;
+    Ok(params)
+}
+
+fn run(args: &RunArgs) -> Result<()> {
+    let params = run_params(args)?;
+    let algorithm = Algorithm::preset(&args.variant).map_err(|e| input(e.to_string()))?;
+    let loaded = load_scenario(&args.scenario)?;
+    let scenario = build(&loaded)?;
+    acs3d_engine::colony::check_supported(&scenario, &algorithm)
+        .map_err(|e| input(e.to_string()))?;
+    if let Some(dir) = &args.out
+        && dir.exists()
+        && !dir.is_dir()
+    {
+        return Err(input(format!("--out {}: not a folder", dir.display())));
+    }
+    let cell = Cell {
+        key: "default".into(),
+        params,
+    };
+    eprintln!(
+        "acs3d: {} on {} ({} ants × {} iterations, seed {})",
+        args.variant,
+        scenario.name(),
+        cell.params.ants,
+        cell.params.iterations,
+        args.seed
+    );
+    let t = Instant::now();
+    let record =
+        execute(&scenario, &algorithm, &cell, args.seed).map_err(|e| input(e.to_string()))?;
+    let wall = t.elapsed().as_secs_f64();
+    if let Some(dir) = &args.out {
+        let label = RunLabel {
+            run_id: 0,
+            scenario: scenario.name(),
+            variant: &args.variant,
+            algorithm: &algorithm,
+            cell: &cell,
+            seed_index: 0,
+            seed: args.seed,
+        };
+        let rows = run_rows(&label, &scenario, record.as_ref(), wall);
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let table = |header: &str, lines: &[String]| {
+            let mut s = String::with_capacity(64 * (lines.len() + 1));
+            s.push_str(header);
+            s.push('\n');
+            for l in lines {
+                s.push_str(l);
+                s.push('\n');
+            }
+            s
+        };
+        write_atomic(
+            &dir.join("convergence.csv"),
+            table(CONVERGENCE_HEADER, &rows.convergence).as_bytes(),
+        )?;
+        write_atomic(
+            &dir.join("path.csv"),
+            table(PATHS_HEADER, &rows.paths).as_bytes(),
+        )?;
+    }
+    let best = record.as_ref().and_then(|r| r.best.as_ref());
+    let report = RunReport {
+        scenario: scenario.name().to_string(),
+        variant: args.variant.clone(),
+        unit: scenario.unit().to_string(),
+        seed: args.seed,
+        ants: cell.params.ants,
+        iterations: cell.params.iterations,
+        status: if best.is_some() {
+            "ok".into()
+        } else {
+            "no_path".into()
+        },
+        best: best.map(|b| b.cost),
+        best_iteration: record
+            .as_ref()
+            .and_then(|r| r.best_iteration)
+            .filter(|_| best.is_some()),
+        optimum: scenario.optimum().map(|o| o.cost),
+        gap: record.as_ref().and_then(|r| r.gap()),
+        dead_ants: record.as_ref().map_or(0, |r| r.dead_ants),
+        wall_seconds: wall,
+        path: best.map(|b| nodes(&scenario, &b.slots)).unwrap_or_default(),
+    };
+    exporter(args.json).run(&report, &mut std::io::stdout().lock())?;
+    Ok(())
+}

@@ -1,0 +1,163 @@
+//! The command line: subcommands and their flags (clap derive).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::sweep::Shard;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "acs3d",
+    version,
+    about = "Ant colony systems for 3-D AUV path planning: runs, sweeps, statistics, figures"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the built-in scenarios.
+    Scenarios,
+    /// Print the exact optimum of a scenario and its path.
+    Optimum(OptimumArgs),
+    /// One colony run: summary on stdout, optional tables in --out.
+    Run(RunArgs),
+    /// Run an experiment file: scenarios × variants × grid cells × seeds.
+    Sweep(SweepArgs),
+    /// Merge the shard folders of one sweep into the tables of an unsharded sweep.
+    Merge(MergeArgs),
+    /// Compare every variant with the baseline (writes comparison.csv and comparison.md).
+    Compare(CompareArgs),
+    /// Draw the figures of a sweep folder into DIR/figures/.
+    Plot(PlotArgs),
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct ScenarioArgs {
+    /// A built-in scenario (`acs3d scenarios`) or a scenario TOML file.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub scenario: String,
+    /// Replace the terrain of a seabed scenario (CSV matrix, or ESRI ASCII grid `.asc`).
+    #[arg(long, value_name = "FILE")]
+    pub terrain: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct OptimumArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Which heuristic η the colony uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum HeuristicArg {
+    Segment,
+    Goal,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// basic, improved, improved-literal or book.
+    #[arg(long, default_value = "improved")]
+    pub variant: String,
+    #[arg(long)]
+    pub ants: Option<usize>,
+    #[arg(long)]
+    pub iterations: Option<usize>,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    #[arg(long)]
+    pub q0: Option<f64>,
+    #[arg(long)]
+    pub rho: Option<f64>,
+    #[arg(long)]
+    pub mu: Option<f64>,
+    #[arg(long)]
+    pub beta: Option<f64>,
+    /// Critical moment t of the β schedule.
+    #[arg(long)]
+    pub critical_t: Option<usize>,
+    /// τ0; default 1 / (N · L_greedy).
+    #[arg(long)]
+    pub tau0: Option<f64>,
+    #[arg(long, value_enum)]
+    pub heuristic: Option<HeuristicArg>,
+    /// Write DIR/convergence.csv and DIR/path.csv.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The experiment file (TOML).
+    pub experiment: PathBuf,
+    /// Output folder (default results/<name>/, or results/<name>/shards/K-of-N/ with --shard).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Run only shard K of N (1-based): run r belongs to shard (r mod N) + 1.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
+    /// Continue a sweep: skip the runs already in the journal.
+    #[arg(long)]
+    pub resume: bool,
+    /// Print the number of runs and cells and exit.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// No progress and no summary line.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Replace a folder that holds another experiment (or start this one over).
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Folder of the merged tables.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Write into a folder that already holds acs3d output.
+    #[arg(long)]
+    pub force: bool,
+    /// The shard folders (all N of them).
+    #[arg(required = true, value_name = "SHARD_DIR")]
+    pub shards: Vec<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// A sweep folder (with runs.csv and convergence.csv).
+    pub dir: PathBuf,
+    /// The baseline variant.
+    #[arg(long, default_value = "basic")]
+    pub baseline: String,
+    /// Significance level of the Holm-adjusted p-values.
+    #[arg(long, default_value_t = 0.05)]
+    pub alpha: f64,
+    /// Metrics to compare (final, hit1, auc); default all.
+    #[arg(long = "metric", value_name = "METRIC")]
+    pub metrics: Vec<String>,
+    /// Exit with status 1 unless every variant beats the baseline on `final` in every cell.
+    #[arg(long)]
+    pub require_improvement: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A sweep folder.
+    pub dir: PathBuf,
+}

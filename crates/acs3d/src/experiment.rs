@@ -1,0 +1,747 @@
+//! The experiment file (TOML): scenarios × variants × grid cells × seeds, resolved and expanded.
+//!
+//! ```toml
+//! name = "demo"                       # results go to results/<name>/
+//! scenarios = ["paper-spheres", "scenarios/my-seabed.toml"]   # built-ins or files (relative to this file)
+//! variants = ["basic", "improved",
+//!             { name = "improved-constant-beta", base = "improved", beta = "constant" }]
+//! seeds = 10                          # seed indices 0 … 9, or a list such as [0, 4, 7]
+//! master_seed = 1                     # default 1
+//!
+//! [params]                            # fixed values (defaults: ColonyParams::default())
+//! ants = 20
+//! iterations = 400
+//!
+//! [grid]                              # axes: every value a list; the runs are the product
+//! q0 = [0.5, 0.9]
+//! critical_t = [50, 100]              # multiplies only the variants with a β schedule
+//! ```
+//!
+//! Canonical run order: scenario, variant, cell, seed (seeds innermost). Cells enumerate the axes
+//! that apply to the variant in the key order `ants;iterations;q0;rho;mu;beta;critical_t;heuristic`
+//! (first key outermost), values in the order written. Run r's seed is
+//! [`run_seed`]`(master_seed, seed_index)`, the same for every scenario, variant and cell.
+
+use std::collections::BTreeSet;
+use std::fmt::{self, Write as _};
+use std::path::Path;
+
+use acs3d_engine::colony::{
+    BetaMode, Ends, GlobalRule, Heuristic, MeetRule, PheromoneStore, Switches,
+};
+use acs3d_engine::{Algorithm, ColonyParams, ScenarioSpec};
+use anyhow::Result;
+use serde::de::{self, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer};
+use sha2::{Digest, Sha256};
+
+use crate::error::{input, toml_error};
+use crate::scenario_file::{self, check_name, hex};
+
+/// The master seed when the file gives none.
+pub const DEFAULT_MASTER_SEED: u64 = 1;
+
+/// The fixed key order of the grid axes (also the order of `cell` keys).
+pub const AXES: [&str; 8] = [
+    "ants",
+    "iterations",
+    "q0",
+    "rho",
+    "mu",
+    "beta",
+    "critical_t",
+    "heuristic",
+];
+
+/// SplitMix64's finaliser: a bijective mix of 64 bits.
+pub fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The seed of every run with this seed index: a function of the master seed and the index only.
+pub fn run_seed(master_seed: u64, seed_index: u64) -> u64 {
+    splitmix64(master_seed ^ splitmix64(seed_index))
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExperimentFile {
+    name: String,
+    scenarios: Vec<String>,
+    variants: Vec<VariantEntry>,
+    seeds: Seeds,
+    master_seed: Option<u64>,
+    #[serde(default)]
+    params: FixedParams,
+    #[serde(default)]
+    grid: GridAxes,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum Seeds {
+    Count(u64),
+    List(Vec<u64>),
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FixedParams {
+    ants: Option<usize>,
+    iterations: Option<usize>,
+    q0: Option<f64>,
+    rho: Option<f64>,
+    mu: Option<f64>,
+    beta: Option<f64>,
+    critical_t: Option<usize>,
+    heuristic: Option<Heuristic>,
+    tau0: Option<f64>,
+    backward_share: Option<f64>,
+}
+
+/// The grid axes; each present axis multiplies the runs of the variants it applies to.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridAxes {
+    pub ants: Option<Vec<usize>>,
+    pub iterations: Option<Vec<usize>>,
+    pub q0: Option<Vec<f64>>,
+    pub rho: Option<Vec<f64>>,
+    pub mu: Option<Vec<f64>>,
+    pub beta: Option<Vec<f64>>,
+    pub critical_t: Option<Vec<usize>>,
+    pub heuristic: Option<Vec<Heuristic>>,
+}
+
+/// A variant entry: a preset name, or a table with switches (and an optional preset `base`).
+#[derive(Debug)]
+enum VariantEntry {
+    Preset(String),
+    Custom(CustomVariant),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CustomVariant {
+    name: String,
+    base: Option<String>,
+    store: Option<PheromoneStore>,
+    beta: Option<BetaMode>,
+    global: Option<GlobalRule>,
+    ends: Option<Ends>,
+    meet: Option<MeetRule>,
+}
+
+impl<'de> Deserialize<'de> for VariantEntry {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct EntryVisitor;
+        impl<'de> Visitor<'de> for EntryVisitor {
+            type Value = VariantEntry;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a preset name or a table { name = ..., store = ..., beta = ..., global = ..., ends = ... }")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<VariantEntry, E> {
+                Ok(VariantEntry::Preset(v.to_string()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<VariantEntry, A::Error> {
+                CustomVariant::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(VariantEntry::Custom)
+            }
+        }
+        deserializer.deserialize_any(EntryVisitor)
+    }
+}
+
+/// A named variant of the experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    pub name: String,
+    pub algorithm: Algorithm,
+}
+
+/// A scenario of the experiment: how it was named in the file and its spec.
+#[derive(Debug, Clone)]
+pub struct ScenarioEntry {
+    pub source: String,
+    pub spec: ScenarioSpec,
+    pub digest: Option<String>,
+}
+
+/// One grid cell of one variant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    /// `key=value;…` of the axes that apply, or `default`.
+    pub key: String,
+    pub params: ColonyParams,
+}
+
+/// One run in canonical order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunSpec {
+    pub id: usize,
+    pub scenario: usize,
+    pub variant: usize,
+    pub cell: usize,
+    pub seed_index: u64,
+    pub seed: u64,
+}
+
+/// A resolved experiment: every default filled in.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    pub name: String,
+    pub master_seed: u64,
+    pub seed_indices: Vec<u64>,
+    pub scenarios: Vec<ScenarioEntry>,
+    pub variants: Vec<Variant>,
+    pub fixed: ColonyParams,
+    pub grid: GridAxes,
+    /// `cells[v]`: the cells of variant v.
+    pub cells: Vec<Vec<Cell>>,
+}
+
+impl Experiment {
+    /// Reads, checks and resolves an experiment file. Nothing is written.
+    pub fn load(path: &Path) -> Result<Experiment> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            input(format!(
+                "cannot read experiment file {}: {e}",
+                path.display()
+            ))
+        })?;
+        let file: ExperimentFile =
+            toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Experiment::resolve(file, &base).map_err(|e| {
+            if e.is::<crate::error::InputError>() {
+                input(format!("{}: {e}", path.display()))
+            } else {
+                e
+            }
+        })
+    }
+
+    fn resolve(file: ExperimentFile, base: &Path) -> Result<Experiment> {
+        check_name("experiment name", &file.name)?;
+        if file.scenarios.is_empty() {
+            return Err(input("scenarios is empty: give at least one"));
+        }
+        let mut scenarios = Vec::new();
+        let mut names = BTreeSet::new();
+        for source in &file.scenarios {
+            let loaded = scenario_file::load(source, base)?;
+            if !names.insert(loaded.spec.name().to_string()) {
+                return Err(input(format!(
+                    "scenario {} is listed twice",
+                    loaded.spec.name()
+                )));
+            }
+            scenarios.push(ScenarioEntry {
+                source: source.clone(),
+                spec: loaded.spec,
+                digest: loaded.digest,
+            });
+        }
+        if file.variants.is_empty() {
+            return Err(input("variants is empty: give at least one"));
+        }
+        let mut variants = Vec::new();
+        let mut vnames = BTreeSet::new();
+        for entry in file.variants {
+            let variant = resolve_variant(entry)?;
+            if !vnames.insert(variant.name.clone()) {
+                return Err(input(format!("variant {} is listed twice", variant.name)));
+            }
+            variants.push(variant);
+        }
+        let seed_indices = match file.seeds {
+            Seeds::Count(0) => return Err(input("seeds = 0: need at least one seed")),
+            Seeds::Count(n) if n > 1_000_000 => {
+                return Err(input(format!("seeds = {n}: at most 1000000")));
+            }
+            Seeds::Count(n) => (0..n).collect(),
+            Seeds::List(list) => {
+                if list.is_empty() {
+                    return Err(input("seeds = []: need at least one seed index"));
+                }
+                let mut seen = BTreeSet::new();
+                for &s in &list {
+                    if !seen.insert(s) {
+                        return Err(input(format!("seeds: index {s} is listed twice")));
+                    }
+                }
+                list
+            }
+        };
+        let d = ColonyParams::default();
+        let p = file.params;
+        let fixed = ColonyParams {
+            ants: p.ants.unwrap_or(d.ants),
+            iterations: p.iterations.unwrap_or(d.iterations),
+            q0: p.q0.unwrap_or(d.q0),
+            rho: p.rho.unwrap_or(d.rho),
+            mu: p.mu.unwrap_or(d.mu),
+            beta: p.beta.unwrap_or(d.beta),
+            critical_t: p.critical_t.unwrap_or(d.critical_t),
+            heuristic: p.heuristic.unwrap_or(d.heuristic),
+            tau0: p.tau0.or(d.tau0),
+            backward_share: p.backward_share.unwrap_or(d.backward_share),
+        };
+        let g = &file.grid;
+        let both = [
+            ("ants", p.ants.is_some(), g.ants.is_some()),
+            ("iterations", p.iterations.is_some(), g.iterations.is_some()),
+            ("q0", p.q0.is_some(), g.q0.is_some()),
+            ("rho", p.rho.is_some(), g.rho.is_some()),
+            ("mu", p.mu.is_some(), g.mu.is_some()),
+            ("beta", p.beta.is_some(), g.beta.is_some()),
+            ("critical_t", p.critical_t.is_some(), g.critical_t.is_some()),
+            ("heuristic", p.heuristic.is_some(), g.heuristic.is_some()),
+        ];
+        for (key, in_params, in_grid) in both {
+            if in_params && in_grid {
+                return Err(input(format!(
+                    "{key} is both in [params] and in [grid]: give it in one of them"
+                )));
+            }
+        }
+        check_axes(g)?;
+        fixed
+            .validate()
+            .map_err(|e| input(format!("[params]: {e}")))?;
+        let cells: Vec<Vec<Cell>> = variants
+            .iter()
+            .map(|v| expand_cells(&v.algorithm, &fixed, g))
+            .collect();
+        for (v, list) in variants.iter().zip(&cells) {
+            for cell in list {
+                cell.params
+                    .validate()
+                    .map_err(|e| input(format!("[grid] cell {} of {}: {e}", cell.key, v.name)))?;
+            }
+        }
+        Ok(Experiment {
+            name: file.name,
+            master_seed: file.master_seed.unwrap_or(DEFAULT_MASTER_SEED),
+            seed_indices,
+            scenarios,
+            variants,
+            fixed,
+            grid: file.grid,
+            cells,
+        })
+    }
+
+    /// Number of runs.
+    pub fn run_count(&self) -> usize {
+        let per_scenario: usize =
+            self.cells.iter().map(Vec::len).sum::<usize>() * self.seed_indices.len();
+        per_scenario * self.scenarios.len()
+    }
+
+    /// Number of cells over scenarios × variants.
+    pub fn cell_count(&self) -> usize {
+        self.cells.iter().map(Vec::len).sum::<usize>() * self.scenarios.len()
+    }
+
+    /// Every run in canonical order: scenario, variant, cell, seed.
+    pub fn runs(&self) -> impl Iterator<Item = RunSpec> + '_ {
+        let seeds = &self.seed_indices;
+        let master = self.master_seed;
+        (0..self.scenarios.len())
+            .flat_map(move |s| {
+                (0..self.variants.len()).flat_map(move |v| {
+                    (0..self.cells[v].len()).flat_map(move |c| {
+                        seeds.iter().map(move |&seed_index| (s, v, c, seed_index))
+                    })
+                })
+            })
+            .enumerate()
+            .map(move |(id, (scenario, variant, cell, seed_index))| RunSpec {
+                id,
+                scenario,
+                variant,
+                cell,
+                seed_index,
+                seed: run_seed(master, seed_index),
+            })
+    }
+
+    /// The resolved spec as TOML, without `spec_hash` (the hashed canonical text).
+    fn canonical_body(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "name = {}", quote(&self.name));
+        let _ = writeln!(s, "master_seed = {}", self.master_seed);
+        let _ = writeln!(s, "seeds = [{}]", join(self.seed_indices.iter()));
+        let _ = writeln!(s, "runs = {}", self.run_count());
+        let _ = writeln!(s, "cells = {}", self.cell_count());
+        for sc in &self.scenarios {
+            let _ = writeln!(s, "\n[[scenario]]");
+            let _ = writeln!(s, "name = {}", quote(sc.spec.name()));
+            let _ = writeln!(s, "source = {}", quote(&sc.source));
+            if let Some(d) = &sc.digest {
+                let _ = writeln!(s, "sha256 = {}", quote(d));
+            }
+        }
+        for v in &self.variants {
+            let _ = writeln!(s, "\n[[variant]]");
+            let _ = writeln!(s, "name = {}", quote(&v.name));
+            match v.algorithm {
+                Algorithm::Book => {
+                    let _ = writeln!(s, "program = \"book\"");
+                }
+                Algorithm::Acs(sw) => {
+                    let _ = writeln!(s, "program = \"acs\"");
+                    let _ = writeln!(s, "store = {}", quote(&kebab(&sw.store)));
+                    let _ = writeln!(s, "beta = {}", quote(&kebab(&sw.beta)));
+                    let _ = writeln!(s, "global = {}", quote(&kebab(&sw.global)));
+                    let _ = writeln!(s, "ends = {}", quote(&kebab(&sw.ends)));
+                    let _ = writeln!(s, "meet = {}", quote(&kebab(&sw.meet)));
+                }
+            }
+        }
+        let f = &self.fixed;
+        let _ = writeln!(s, "\n[params]");
+        let _ = writeln!(s, "ants = {}", f.ants);
+        let _ = writeln!(s, "iterations = {}", f.iterations);
+        let _ = writeln!(s, "q0 = {}", float(f.q0));
+        let _ = writeln!(s, "rho = {}", float(f.rho));
+        let _ = writeln!(s, "mu = {}", float(f.mu));
+        let _ = writeln!(s, "beta = {}", float(f.beta));
+        let _ = writeln!(s, "critical_t = {}", f.critical_t);
+        let _ = writeln!(s, "heuristic = {}", quote(f.heuristic.name()));
+        if let Some(t) = f.tau0 {
+            let _ = writeln!(s, "tau0 = {}", float(t));
+        }
+        let _ = writeln!(s, "backward_share = {}", float(f.backward_share));
+        let _ = writeln!(s, "\n[grid]");
+        let g = &self.grid;
+        let line = |s: &mut String, key: &str, values: Option<String>| {
+            if let Some(v) = values {
+                let _ = writeln!(s, "{key} = [{v}]");
+            }
+        };
+        line(&mut s, "ants", g.ants.as_ref().map(|v| join(v.iter())));
+        line(
+            &mut s,
+            "iterations",
+            g.iterations.as_ref().map(|v| join(v.iter())),
+        );
+        line(&mut s, "q0", g.q0.as_ref().map(|v| join_f(v)));
+        line(&mut s, "rho", g.rho.as_ref().map(|v| join_f(v)));
+        line(&mut s, "mu", g.mu.as_ref().map(|v| join_f(v)));
+        line(&mut s, "beta", g.beta.as_ref().map(|v| join_f(v)));
+        line(
+            &mut s,
+            "critical_t",
+            g.critical_t.as_ref().map(|v| join(v.iter())),
+        );
+        line(
+            &mut s,
+            "heuristic",
+            g.heuristic.as_ref().map(|v| {
+                v.iter()
+                    .map(|h| quote(h.name()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }),
+        );
+        s
+    }
+
+    /// Hex SHA-256 of the canonical resolved spec.
+    pub fn spec_hash(&self) -> String {
+        hex(&Sha256::digest(self.canonical_body().as_bytes()))
+    }
+
+    /// The `experiment.toml` written into every output folder.
+    pub fn resolved_toml(&self) -> String {
+        format!(
+            "# acs3d experiment as run, every default resolved (docs/tables.md)\nspec_hash = {}\n{}",
+            quote(&self.spec_hash()),
+            self.canonical_body()
+        )
+    }
+}
+
+fn kebab<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_value(value)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+fn quote(s: &str) -> String {
+    serde_json::to_string(s).unwrap_or_else(|_| format!("\"{s}\""))
+}
+
+fn float(x: f64) -> String {
+    let s = format!("{x}");
+    if s.contains(['.', 'e', 'E']) || !x.is_finite() {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+fn join<T: fmt::Display>(values: impl Iterator<Item = T>) -> String {
+    values.map(|v| v.to_string()).collect::<Vec<_>>().join(", ")
+}
+
+fn join_f(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|&v| float(v))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn resolve_variant(entry: VariantEntry) -> Result<Variant> {
+    match entry {
+        VariantEntry::Preset(name) => {
+            let algorithm = Algorithm::preset(&name).map_err(|e| input(e.to_string()))?;
+            Ok(Variant { name, algorithm })
+        }
+        VariantEntry::Custom(c) => {
+            check_name("variant name", &c.name)?;
+            let base = match &c.base {
+                Some(b) => match Algorithm::preset(b)
+                    .map_err(|e| input(format!("variant {}: base: {e}", c.name)))?
+                {
+                    Algorithm::Acs(sw) => Some(sw),
+                    Algorithm::Book => {
+                        return Err(input(format!(
+                            "variant {}: base = \"book\" has no switches to change",
+                            c.name
+                        )));
+                    }
+                },
+                None => None,
+            };
+            let missing = |field: &str| {
+                input(format!(
+                    "variant {}: missing {field} (give it, or a base preset)",
+                    c.name
+                ))
+            };
+            let store = c
+                .store
+                .or(base.map(|b| b.store))
+                .ok_or_else(|| missing("store"))?;
+            let beta = c
+                .beta
+                .or(base.map(|b| b.beta))
+                .ok_or_else(|| missing("beta"))?;
+            let global = c
+                .global
+                .or(base.map(|b| b.global))
+                .ok_or_else(|| missing("global"))?;
+            let ends = c
+                .ends
+                .or(base.map(|b| b.ends))
+                .ok_or_else(|| missing("ends"))?;
+            let meet = c
+                .meet
+                .or(base.map(|b| b.meet))
+                .unwrap_or(MeetRule::SharedNode);
+            Ok(Variant {
+                name: c.name,
+                algorithm: Algorithm::Acs(Switches {
+                    store,
+                    beta,
+                    global,
+                    ends,
+                    meet,
+                }),
+            })
+        }
+    }
+}
+
+fn check_axes(g: &GridAxes) -> Result<()> {
+    let lens = [
+        ("ants", g.ants.as_ref().map(Vec::len)),
+        ("iterations", g.iterations.as_ref().map(Vec::len)),
+        ("q0", g.q0.as_ref().map(Vec::len)),
+        ("rho", g.rho.as_ref().map(Vec::len)),
+        ("mu", g.mu.as_ref().map(Vec::len)),
+        ("beta", g.beta.as_ref().map(Vec::len)),
+        ("critical_t", g.critical_t.as_ref().map(Vec::len)),
+        ("heuristic", g.heuristic.as_ref().map(Vec::len)),
+    ];
+    for (key, len) in lens {
+        if len == Some(0) {
+            return Err(input(format!(
+                "[grid] {key} = []: a grid axis needs at least one value"
+            )));
+        }
+    }
+    let dup_f = |key: &str, v: &Option<Vec<f64>>| -> Result<()> {
+        if let Some(v) = v {
+            for (i, a) in v.iter().enumerate() {
+                if v[..i].iter().any(|b| b.to_bits() == a.to_bits()) {
+                    return Err(input(format!("[grid] {key}: value {a} is listed twice")));
+                }
+            }
+        }
+        Ok(())
+    };
+    dup_f("q0", &g.q0)?;
+    dup_f("rho", &g.rho)?;
+    dup_f("mu", &g.mu)?;
+    dup_f("beta", &g.beta)?;
+    let dup_u = |key: &str, v: &Option<Vec<usize>>| -> Result<()> {
+        if let Some(v) = v {
+            for (i, a) in v.iter().enumerate() {
+                if v[..i].contains(a) {
+                    return Err(input(format!("[grid] {key}: value {a} is listed twice")));
+                }
+            }
+        }
+        Ok(())
+    };
+    dup_u("ants", &g.ants)?;
+    dup_u("iterations", &g.iterations)?;
+    dup_u("critical_t", &g.critical_t)?;
+    if let Some(h) = &g.heuristic {
+        for (i, a) in h.iter().enumerate() {
+            if h[..i].contains(a) {
+                return Err(input(format!(
+                    "[grid] heuristic: value {} is listed twice",
+                    a.name()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One axis value applied to the parameters, with its `key=value` text.
+type Setter = Box<dyn Fn(&mut ColonyParams)>;
+
+/// The cells of a variant: the product of the axes that apply to it.
+pub fn expand_cells(algorithm: &Algorithm, fixed: &ColonyParams, g: &GridAxes) -> Vec<Cell> {
+    let acs = algorithm.uses_acs_parameters();
+    let schedule = algorithm.uses_critical_t();
+    let mut axes: Vec<Vec<(String, Setter)>> = Vec::new();
+    fn axis<T: Copy + 'static>(
+        values: &Option<Vec<T>>,
+        applies: bool,
+        key: &'static str,
+        show: impl Fn(T) -> String,
+        set: fn(&mut ColonyParams, T),
+    ) -> Option<Vec<(String, Setter)>> {
+        let values = values.as_ref().filter(|_| applies)?;
+        Some(
+            values
+                .iter()
+                .map(|&v| {
+                    let setter: Setter = Box::new(move |p: &mut ColonyParams| set(p, v));
+                    (format!("{key}={}", show(v)), setter)
+                })
+                .collect(),
+        )
+    }
+    let f = |x: f64| format!("{x}");
+    axes.extend(axis(
+        &g.ants,
+        true,
+        "ants",
+        |v: usize| v.to_string(),
+        |p, v| p.ants = v,
+    ));
+    axes.extend(axis(
+        &g.iterations,
+        true,
+        "iterations",
+        |v: usize| v.to_string(),
+        |p, v| p.iterations = v,
+    ));
+    axes.extend(axis(&g.q0, acs, "q0", f, |p, v| p.q0 = v));
+    axes.extend(axis(&g.rho, acs, "rho", f, |p, v| p.rho = v));
+    axes.extend(axis(&g.mu, acs, "mu", f, |p, v| p.mu = v));
+    axes.extend(axis(&g.beta, acs, "beta", f, |p, v| p.beta = v));
+    axes.extend(axis(
+        &g.critical_t,
+        schedule,
+        "critical_t",
+        |v: usize| v.to_string(),
+        |p, v| p.critical_t = v,
+    ));
+    axes.extend(axis(
+        &g.heuristic,
+        acs,
+        "heuristic",
+        |v: Heuristic| v.name().to_string(),
+        |p, v| p.heuristic = v,
+    ));
+    if axes.is_empty() {
+        return vec![Cell {
+            key: "default".into(),
+            params: fixed.clone(),
+        }];
+    }
+    let mut cells: Vec<(Vec<String>, ColonyParams)> = vec![(Vec::new(), fixed.clone())];
+    for axis in &axes {
+        let mut next = Vec::with_capacity(cells.len() * axis.len());
+        for (keys, params) in &cells {
+            for (text, set) in axis {
+                let mut p = params.clone();
+                set(&mut p);
+                let mut k = keys.clone();
+                k.push(text.clone());
+                next.push((k, p));
+            }
+        }
+        cells = next;
+    }
+    cells
+        .into_iter()
+        .map(|(keys, params)| Cell {
+            key: keys.join(";"),
+            params,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_depend_on_master_and_index_only() {
+        assert_eq!(run_seed(1, 3), run_seed(1, 3));
+        assert_ne!(run_seed(1, 3), run_seed(1, 4));
+        assert_ne!(run_seed(1, 3), run_seed(2, 3));
+    }
+
+    #[test]
+    fn critical_t_does_not_multiply_constant_beta_variants() {
+        let g = GridAxes {
+            q0: Some(vec![0.5, 0.9]),
+            critical_t: Some(vec![50, 100, 200]),
+            ..GridAxes::default()
+        };
+        let basic = expand_cells(
+            &Algorithm::preset("basic").unwrap(),
+            &ColonyParams::default(),
+            &g,
+        );
+        let improved = expand_cells(
+            &Algorithm::preset("improved").unwrap(),
+            &ColonyParams::default(),
+            &g,
+        );
+        assert_eq!(basic.len(), 2);
+        assert_eq!(improved.len(), 6);
+        assert_eq!(basic[1].key, "q0=0.9");
+        assert_eq!(improved[1].key, "q0=0.5;critical_t=100");
+        assert_eq!(improved[1].params.critical_t, 100);
+        let book = expand_cells(&Algorithm::Book, &ColonyParams::default(), &g);
+        assert_eq!(book.len(), 1);
+        assert_eq!(book[0].key, "default");
+    }
+}

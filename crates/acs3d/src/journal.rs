@@ -1,0 +1,221 @@
+//! The per-run journal: each finished run is one file `DIR/.journal/run-<id>.csv`, written under a
+//! temporary name, fsynced and renamed, so a sweep killed at any moment loses only runs in flight.
+//!
+//! An entry holds the run's rows of every table, in sections with counts, and ends with the
+//! SHA-256 of everything before it:
+//!
+//! ```text
+//! acs3d-journal 1 run 17
+//! runs 1
+//! <runs.csv row>
+//! convergence 400
+//! <convergence.csv rows>
+//! paths 22
+//! <paths.csv rows>
+//! timings 1
+//! <timings.csv row>
+//! sha256 <hex>
+//! ```
+//!
+//! `DIR/.journal/meta.toml` names the experiment (`spec_hash`) and the shard of the folder.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow, bail};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::fsutil::write_atomic;
+use crate::scenario_file::hex;
+use crate::tables::RunRows;
+
+pub const JOURNAL_DIR: &str = ".journal";
+pub const META_FILE: &str = "meta.toml";
+
+/// What a sweep folder holds: which experiment, which shard, how many runs.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Meta {
+    pub spec_hash: String,
+    pub experiment: String,
+    /// Shard K of N (1-based); 1 of 1 for an unsharded sweep.
+    pub shard: usize,
+    pub shards: usize,
+    /// Runs of the whole experiment.
+    pub total_runs: usize,
+}
+
+impl Meta {
+    /// Whether run `id` belongs to this folder's shard: shard (id mod N) + 1.
+    pub fn owns(&self, id: usize) -> bool {
+        id % self.shards + 1 == self.shard
+    }
+
+    /// The run ids of this shard, ascending.
+    pub fn run_ids(&self) -> impl Iterator<Item = usize> + use<> {
+        (self.shard - 1..self.total_runs).step_by(self.shards)
+    }
+}
+
+pub fn journal_dir(dir: &Path) -> PathBuf {
+    dir.join(JOURNAL_DIR)
+}
+
+pub fn entry_path(dir: &Path, id: usize) -> PathBuf {
+    journal_dir(dir).join(format!("run-{id}.csv"))
+}
+
+pub fn read_meta(dir: &Path) -> Result<Option<Meta>> {
+    let path = journal_dir(dir).join(META_FILE);
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let meta: Meta = toml::from_str(&text).map_err(|e| {
+        anyhow!(
+            "{}: {}",
+            path.display(),
+            crate::error::one_line(e.message())
+        )
+    })?;
+    Ok(Some(meta))
+}
+
+pub fn write_meta(dir: &Path, meta: &Meta) -> Result<()> {
+    let text = toml::to_string(meta).context("cannot encode journal meta")?;
+    write_atomic(&journal_dir(dir).join(META_FILE), text.as_bytes())
+}
+
+/// The bytes of a journal entry.
+pub fn encode(id: usize, rows: &RunRows) -> String {
+    let mut s = String::with_capacity(64 * (rows.convergence.len() + rows.paths.len() + 4));
+    let _ = writeln!(s, "acs3d-journal 1 run {id}");
+    let _ = writeln!(s, "runs 1\n{}", rows.runs);
+    let _ = writeln!(s, "convergence {}", rows.convergence.len());
+    for line in &rows.convergence {
+        s.push_str(line);
+        s.push('\n');
+    }
+    let _ = writeln!(s, "paths {}", rows.paths.len());
+    for line in &rows.paths {
+        s.push_str(line);
+        s.push('\n');
+    }
+    let _ = writeln!(s, "timings 1\n{}", rows.timing);
+    let digest = hex(&Sha256::digest(s.as_bytes()));
+    let _ = writeln!(s, "sha256 {digest}");
+    s
+}
+
+/// Parses and checks a journal entry.
+pub fn decode(id: usize, text: &str) -> Result<RunRows> {
+    let body_end = text
+        .rfind("sha256 ")
+        .ok_or_else(|| anyhow!("no checksum line"))?;
+    let (body, trailer) = text.split_at(body_end);
+    let expected = trailer.trim_end().trim_start_matches("sha256 ");
+    if hex(&Sha256::digest(body.as_bytes())) != expected {
+        bail!("checksum mismatch");
+    }
+    let mut lines = body.lines();
+    if lines.next() != Some(&format!("acs3d-journal 1 run {id}")[..]) {
+        bail!("not the journal of run {id}");
+    }
+    let mut section = |name: &str| -> Result<Vec<String>> {
+        let head = lines
+            .next()
+            .ok_or_else(|| anyhow!("missing section {name}"))?;
+        let count: usize = head
+            .strip_prefix(name)
+            .and_then(|r| r.trim().parse().ok())
+            .ok_or_else(|| anyhow!("bad section header '{head}', expected {name}"))?;
+        (0..count)
+            .map(|_| {
+                lines
+                    .next()
+                    .map(str::to_string)
+                    .ok_or_else(|| anyhow!("section {name} is short"))
+            })
+            .collect()
+    };
+    let mut runs = section("runs")?;
+    let convergence = section("convergence")?;
+    let paths = section("paths")?;
+    let mut timing = section("timings")?;
+    Ok(RunRows {
+        runs: runs.pop().unwrap_or_default(),
+        convergence,
+        paths,
+        timing: timing.pop().unwrap_or_default(),
+    })
+}
+
+/// Makes run `id` durable.
+pub fn write_entry(dir: &Path, id: usize, rows: &RunRows) -> Result<()> {
+    write_atomic(&entry_path(dir, id), encode(id, rows).as_bytes())
+}
+
+/// Reads run `id`'s entry: `Ok(None)` when absent, an error when it is damaged.
+pub fn read_entry(dir: &Path, id: usize) -> Result<Option<RunRows>> {
+    let path = entry_path(dir, id);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    decode(id, &text)
+        .map(Some)
+        .with_context(|| format!("damaged journal entry {}", path.display()))
+}
+
+/// Whether run `id` has a valid entry (a damaged one counts as not done).
+pub fn is_done(dir: &Path, id: usize) -> bool {
+    matches!(read_entry(dir, id), Ok(Some(_)))
+}
+
+/// Removes leftovers of writes interrupted by a kill.
+pub fn remove_temp_files(dir: &Path) {
+    if let Ok(entries) = std::fs::read_dir(journal_dir(dir)) {
+        for e in entries.flatten() {
+            if e.file_name().to_string_lossy().contains(".tmp-") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entries_round_trip_and_detect_damage() {
+        let rows = RunRows {
+            runs: "3,a,b,default".into(),
+            convergence: vec!["3,0,1.5".into(), "3,1,1.25".into()],
+            paths: vec![],
+            timing: "3,0.25".into(),
+        };
+        let text = encode(3, &rows);
+        assert_eq!(decode(3, &text).unwrap(), rows);
+        assert!(decode(4, &text).is_err());
+        let damaged = text.replace("1.25", "1.24");
+        assert!(decode(3, &damaged).is_err());
+        assert!(decode(3, &text[..text.len() / 2]).is_err());
+    }
+
+    #[test]
+    fn shards_interleave() {
+        let meta = Meta {
+            spec_hash: String::new(),
+            experiment: "x".into(),
+            shard: 2,
+            shards: 3,
+            total_runs: 8,
+        };
+        assert_eq!(meta.run_ids().collect::<Vec<_>>(), vec![1, 4, 7]);
+        assert!(meta.owns(4) && !meta.owns(5));
+    }
+}

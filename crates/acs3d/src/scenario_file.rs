@@ -1,0 +1,283 @@
+//! Scenarios by name or from a TOML file (`kind = "spheres"` or `"seabed"`), and terrain files.
+//!
+//! Every field of a scenario file is optional and defaults to the paper's value
+//! ([`SphereSpec::paper`], [`SeabedSpec::paper`]); unknown keys are refused with file, line and
+//! column. A seabed's `terrain` is a CSV matrix or an ESRI ASCII grid (`.asc`), relative to the
+//! scenario file; without it the book's terrain is used.
+
+use std::path::Path;
+
+use acs3d_engine::geometry::Sphere;
+use acs3d_engine::terrain::{Terrain, parse_csv_matrix, parse_esri_ascii};
+use acs3d_engine::{Objective, ScenarioSpec, SeabedSpec, SphereSpec, TableOrientation, builtin};
+use anyhow::Result;
+use serde::Deserialize;
+use sha2::{Digest, Sha256};
+
+use crate::error::{input, toml_error};
+
+/// A scenario spec and where it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedScenario {
+    pub spec: ScenarioSpec,
+    /// Hex SHA-256 of the scenario file and its terrain file; `None` for a built-in.
+    pub digest: Option<String>,
+}
+
+/// Characters allowed in scenario, variant and experiment names (they go into CSV and folders).
+pub fn check_name(what: &str, name: &str) -> Result<()> {
+    let ok = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | '+'));
+    if ok {
+        Ok(())
+    } else {
+        Err(input(format!(
+            "{what} '{name}' must be non-empty and use only letters, digits, '-', '_', '.', '+'"
+        )))
+    }
+}
+
+/// A built-in name, or else a scenario file (relative paths from `base`).
+pub fn load(arg: &str, base: &Path) -> Result<LoadedScenario> {
+    if let Ok(spec) = builtin(arg) {
+        return Ok(LoadedScenario { spec, digest: None });
+    }
+    let path = base.join(arg);
+    if !path.is_file() {
+        return Err(input(format!(
+            "unknown scenario '{arg}': not a built-in (try `acs3d scenarios`) and no such file"
+        )));
+    }
+    load_file(&path)
+}
+
+/// Reads a scenario file.
+pub fn load_file(path: &Path) -> Result<LoadedScenario> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("cannot read scenario file {}: {e}", path.display())))?;
+    let table: toml::Table = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
+    let kind = match table.get("kind") {
+        Some(toml::Value::String(kind)) => kind.clone(),
+        Some(other) => {
+            return Err(input(format!(
+                "{}: kind = {other} must be \"spheres\" or \"seabed\"",
+                path.display()
+            )));
+        }
+        None => {
+            return Err(input(format!(
+                "{}: missing key kind (\"spheres\" or \"seabed\")",
+                path.display()
+            )));
+        }
+    };
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scenario".into());
+    let mut hasher = Sha256::new();
+    hasher.update(text.as_bytes());
+    let spec = match kind.as_str() {
+        "spheres" => {
+            let file: SpheresFile =
+                toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
+            ScenarioSpec::Spheres(file.into_spec(stem))
+        }
+        "seabed" => {
+            let file: SeabedFile =
+                toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
+            let terrain = match &file.terrain {
+                Some(rel) => {
+                    let terrain_path = path.parent().unwrap_or(Path::new(".")).join(rel);
+                    let (terrain, bytes) = read_terrain(&terrain_path)?;
+                    hasher.update(b"\0terrain\0");
+                    hasher.update(&bytes);
+                    Some(terrain)
+                }
+                None => None,
+            };
+            ScenarioSpec::Seabed(file.into_spec(stem, terrain))
+        }
+        other => {
+            return Err(input(format!(
+                "{}: kind = \"{other}\" must be \"spheres\" or \"seabed\"",
+                path.display()
+            )));
+        }
+    };
+    check_name("scenario name", spec.name())
+        .map_err(|e| input(format!("{}: {e}", path.display())))?;
+    Ok(LoadedScenario {
+        spec,
+        digest: Some(hex(&hasher.finalize())),
+    })
+}
+
+/// Lower-case hex of bytes.
+pub fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Reads a terrain table: ESRI ASCII grid for `.asc`, else a CSV matrix. Returns the raw bytes too.
+pub fn read_terrain(path: &Path) -> Result<(Terrain, Vec<u8>)> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| input(format!("cannot read terrain file {}: {e}", path.display())))?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|_| input(format!("terrain file {}: not UTF-8 text", path.display())))?;
+    let is_asc = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("asc"));
+    let parsed = if is_asc {
+        parse_esri_ascii(text)
+    } else {
+        parse_csv_matrix(text)
+    };
+    let terrain = parsed.map_err(|e| input(format!("terrain file {}: {e}", path.display())))?;
+    Ok((terrain, bytes))
+}
+
+/// Replaces the terrain of a seabed scenario (`--terrain FILE`).
+pub fn replace_terrain(loaded: &mut LoadedScenario, path: &Path) -> Result<()> {
+    let ScenarioSpec::Seabed(spec) = &mut loaded.spec else {
+        return Err(input(format!(
+            "--terrain {}: scenario {} has spheres, not a seabed",
+            path.display(),
+            loaded.spec.name()
+        )));
+    };
+    let (terrain, bytes) = read_terrain(path)?;
+    spec.terrain = terrain;
+    let mut hasher = Sha256::new();
+    hasher.update(
+        loaded
+            .digest
+            .as_deref()
+            .unwrap_or(spec.name.as_str())
+            .as_bytes(),
+    );
+    hasher.update(b"\0terrain\0");
+    hasher.update(&bytes);
+    loaded.digest = Some(hex(&hasher.finalize()));
+    Ok(())
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SphereEntry {
+    centre: [f64; 3],
+    radius: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpheresFile {
+    #[allow(dead_code)]
+    kind: String,
+    name: Option<String>,
+    half_width: Option<f64>,
+    divisions: Option<usize>,
+    length: Option<f64>,
+    segments: Option<usize>,
+    spheres: Option<Vec<SphereEntry>>,
+    margin: Option<f64>,
+    start: Option<(usize, usize)>,
+    goal: Option<(usize, usize)>,
+    step_limit: Option<usize>,
+}
+
+impl SpheresFile {
+    fn into_spec(self, stem: String) -> SphereSpec {
+        let paper = SphereSpec::paper();
+        SphereSpec {
+            name: self.name.unwrap_or(stem),
+            half_width: self.half_width.unwrap_or(paper.half_width),
+            divisions: self.divisions.unwrap_or(paper.divisions),
+            length: self.length.unwrap_or(paper.length),
+            segments: self.segments.unwrap_or(paper.segments),
+            spheres: match self.spheres {
+                Some(list) => list
+                    .into_iter()
+                    .map(|s| Sphere {
+                        centre: nalgebra::Vector3::new(s.centre[0], s.centre[1], s.centre[2]),
+                        radius: s.radius,
+                    })
+                    .collect(),
+                None => paper.spheres,
+            },
+            margin: self.margin.unwrap_or(paper.margin),
+            start: self.start.unwrap_or(paper.start),
+            goal: self.goal.unwrap_or(paper.goal),
+            step_limit: self.step_limit.or(paper.step_limit),
+        }
+    }
+}
+
+/// Mirrors [`TableOrientation`] for serde.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+enum Orientation {
+    RowIsTravel,
+    RowIsLateral,
+}
+
+/// Mirrors [`Objective`] for serde.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+enum ObjectiveName {
+    Length,
+    BookFitness,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SeabedFile {
+    #[allow(dead_code)]
+    kind: String,
+    name: Option<String>,
+    terrain: Option<String>,
+    orientation: Option<Orientation>,
+    cell_km: Option<f64>,
+    level_m: Option<f64>,
+    lateral_range: Option<(usize, usize)>,
+    level_range: Option<(usize, usize)>,
+    start: Option<(usize, usize, usize)>,
+    goal: Option<(usize, usize, usize)>,
+    clearance_m: Option<f64>,
+    step_limit: Option<usize>,
+    objective: Option<ObjectiveName>,
+    segment_test: Option<bool>,
+    final_jump_unchecked: Option<bool>,
+}
+
+impl SeabedFile {
+    fn into_spec(self, stem: String, terrain: Option<Terrain>) -> SeabedSpec {
+        let orientation = match self.orientation {
+            Some(Orientation::RowIsLateral) => TableOrientation::RowIsLateral,
+            Some(Orientation::RowIsTravel) | None => TableOrientation::RowIsTravel,
+        };
+        let paper = SeabedSpec::paper(orientation);
+        SeabedSpec {
+            name: self.name.unwrap_or(stem),
+            terrain: terrain.unwrap_or(paper.terrain),
+            orientation,
+            cell_km: self.cell_km.unwrap_or(paper.cell_km),
+            level_m: self.level_m.unwrap_or(paper.level_m),
+            lateral_range: self.lateral_range.unwrap_or(paper.lateral_range),
+            level_range: self.level_range.unwrap_or(paper.level_range),
+            start: self.start.unwrap_or(paper.start),
+            goal: self.goal.unwrap_or(paper.goal),
+            clearance_m: self.clearance_m.unwrap_or(paper.clearance_m),
+            step_limit: self.step_limit.or(paper.step_limit),
+            objective: match self.objective {
+                Some(ObjectiveName::BookFitness) => Objective::BookFitness,
+                Some(ObjectiveName::Length) | None => paper.objective,
+            },
+            segment_test: self.segment_test.unwrap_or(paper.segment_test),
+            final_jump_unchecked: self
+                .final_jump_unchecked
+                .unwrap_or(paper.final_jump_unchecked),
+        }
+    }
+}

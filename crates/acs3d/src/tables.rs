@@ -1,0 +1,197 @@
+//! The pinned CSV tables (`docs/tables.md`): headers and the rows of one run.
+//!
+//! Names are restricted to characters that never need CSV quoting, so a row is its fields joined
+//! by commas; floats use Rust's shortest round-trip `{}`.
+
+use acs3d_engine::{Algorithm, EngineError, RunRecord, Scenario};
+
+use crate::experiment::Cell;
+
+pub const RUNS_HEADER: &str = "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status";
+pub const CONVERGENCE_HEADER: &str =
+    "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best";
+pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
+pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z";
+pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
+
+/// Column of `optimum` in a runs row, and of the grouping keys.
+pub const RUNS_SCENARIO: usize = 1;
+pub const RUNS_VARIANT: usize = 2;
+pub const RUNS_CELL: usize = 3;
+pub const RUNS_OPTIMUM: usize = 17;
+/// Column of `best_so_far` in a convergence row.
+pub const CONVERGENCE_BEST: usize = 2;
+
+/// A float as written in the tables.
+pub fn num(x: f64) -> String {
+    format!("{x}")
+}
+
+/// An optional float; empty when missing.
+pub fn opt(x: Option<f64>) -> String {
+    x.map(num).unwrap_or_default()
+}
+
+/// The rows one run contributes to each table (lines without their `\n`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRows {
+    pub runs: String,
+    pub convergence: Vec<String>,
+    pub paths: Vec<String>,
+    pub timing: String,
+}
+
+/// A run's identity and settings, for its `runs.csv` row.
+pub struct RunLabel<'a> {
+    pub run_id: usize,
+    pub scenario: &'a str,
+    pub variant: &'a str,
+    pub algorithm: &'a Algorithm,
+    pub cell: &'a Cell,
+    pub seed_index: u64,
+    pub seed: u64,
+}
+
+/// Runs the colony; a scenario without any feasible path is `Ok(None)` (status `no_path`).
+pub fn execute(
+    scenario: &Scenario,
+    algorithm: &Algorithm,
+    cell: &Cell,
+    seed: u64,
+) -> Result<Option<RunRecord>, EngineError> {
+    match acs3d_engine::run(scenario, algorithm, &cell.params, seed) {
+        Ok(record) => Ok(Some(record)),
+        Err(EngineError::NoFeasiblePath { .. }) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// The rows of one run.
+pub fn run_rows(
+    label: &RunLabel<'_>,
+    scenario: &Scenario,
+    record: Option<&RunRecord>,
+    wall_seconds: f64,
+) -> RunRows {
+    let p = &label.cell.params;
+    let acs = label.algorithm.uses_acs_parameters();
+    let when = |b: bool, s: String| if b { s } else { String::new() };
+    let global = match label.algorithm {
+        Algorithm::Acs(sw) => match sw.global {
+            acs3d_engine::colony::GlobalRule::BestTour => "best-tour",
+            acs3d_engine::colony::GlobalRule::AllAnts => "all-ants",
+        },
+        Algorithm::Book => "",
+    };
+    let best = record.and_then(|r| r.best.as_ref());
+    let status = if best.is_some() { "ok" } else { "no_path" };
+    let optimum = record
+        .map(|r| r.optimum)
+        .or_else(|| scenario.optimum().map(|o| o.cost));
+    let fields = [
+        label.run_id.to_string(),
+        label.scenario.to_string(),
+        label.variant.to_string(),
+        label.cell.key.clone(),
+        p.ants.to_string(),
+        p.iterations.to_string(),
+        when(acs, num(p.q0)),
+        when(acs, num(p.rho)),
+        when(acs, num(p.mu)),
+        when(acs, num(p.beta)),
+        when(label.algorithm.uses_critical_t(), p.critical_t.to_string()),
+        when(acs, p.heuristic.name().to_string()),
+        global.to_string(),
+        label.seed_index.to_string(),
+        label.seed.to_string(),
+        opt(best.map(|b| b.cost)),
+        record
+            .and_then(|r| r.best_iteration)
+            .filter(|_| best.is_some())
+            .map(|i| i.to_string())
+            .unwrap_or_default(),
+        opt(optimum),
+        opt(record.and_then(RunRecord::gap)),
+        record.map(|r| r.dead_ants.to_string()).unwrap_or_default(),
+        status.to_string(),
+    ];
+    let convergence = record
+        .map(|r| {
+            r.iterations
+                .iter()
+                .enumerate()
+                .map(|(it, rec)| {
+                    format!(
+                        "{},{it},{},{},{},{},{},{}",
+                        label.run_id,
+                        opt(rec.best_so_far),
+                        opt(rec.iteration_best),
+                        opt(rec.iteration_mean),
+                        rec.ants_finished,
+                        num(rec.beta),
+                        u8::from(rec.join_best)
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let paths = best
+        .map(|b| path_rows(label.run_id, scenario, &b.slots))
+        .unwrap_or_default();
+    RunRows {
+        runs: fields.join(","),
+        convergence,
+        paths,
+        timing: format!("{},{}", label.run_id, num(wall_seconds)),
+    }
+}
+
+/// One node of a path: plane, grid indices and physical coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Node {
+    pub plane: usize,
+    pub i: usize,
+    pub k: usize,
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+/// The nodes of a path given as one slot per plane.
+pub fn nodes(scenario: &Scenario, slots: &[u32]) -> Vec<Node> {
+    slots
+        .iter()
+        .enumerate()
+        .map(|(plane, &slot)| {
+            let (i, k) = scenario.grid_index(slot as usize);
+            let [x, y, z] = scenario.position(plane, slot as usize);
+            Node {
+                plane,
+                i,
+                k,
+                x,
+                y,
+                z,
+            }
+        })
+        .collect()
+}
+
+/// `paths.csv` rows of a path.
+pub fn path_rows(run_id: usize, scenario: &Scenario, slots: &[u32]) -> Vec<String> {
+    nodes(scenario, slots)
+        .iter()
+        .enumerate()
+        .map(|(position, n)| {
+            format!(
+                "{run_id},{position},{},{},{},{},{},{}",
+                n.plane,
+                n.i,
+                n.k,
+                num(n.x),
+                num(n.y),
+                num(n.z)
+            )
+        })
+        .collect()
+}
