@@ -1,2 +1,14 @@
+pub mod app;
+pub mod assemble;
+pub mod cli;
 pub mod compare;
+pub mod error;
+pub mod experiment;
+pub mod export;
+pub mod fsutil;
+pub mod journal;
 pub mod plot;
+pub mod progress;
+pub mod scenario_file;
+pub mod sweep;
+pub mod tables;
