@@ -153,9 +153,6 @@ pub fn builtin(name: &str) -> Result<ScenarioSpec, EngineError> {
         "paper-seabed" => Ok(ScenarioSpec::Seabed(SeabedSpec::paper(
             TableOrientation::RowIsTravel,
         ))),
-        "paper-seabed-book-orientation" => Ok(ScenarioSpec::Seabed(SeabedSpec::paper(
-            TableOrientation::RowIsLateral,
-        ))),
         "book-case" => Ok(ScenarioSpec::Seabed(SeabedSpec::book_case())),
         other => Err(EngineError::UnknownScenario(other.to_string())),
     }

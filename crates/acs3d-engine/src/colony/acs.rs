@@ -18,6 +18,8 @@ struct Ant {
     cost: f64,
     alive: bool,
     forward: bool,
+    /// Moves made in this iteration (the trail is valid for that many planes from its end).
+    steps: usize,
 }
 
 /// Shortest forward prefix (or backward suffix) through a node in this iteration, and its ant.
@@ -105,6 +107,7 @@ impl<'a> Colony<'a> {
                 cost: 0.0,
                 alive: false,
                 forward: k < p.ants - backward,
+                steps: 0,
             })
             .collect();
         let two_ended = sw.ends == Ends::TwoEnded;
@@ -340,6 +343,7 @@ impl<'a> Colony<'a> {
         for ant in &mut self.ants {
             ant.alive = true;
             ant.cost = 0.0;
+            ant.steps = 0;
             if ant.forward {
                 ant.slot = start;
                 ant.trail[0] = start as u32;
@@ -376,6 +380,7 @@ impl<'a> Colony<'a> {
                 ant.cost += cost;
                 ant.slot = to;
                 ant.trail[target_plane] = to as u32;
+                ant.steps += 1;
                 let meets_here = match self.sw.meet {
                     MeetRule::SharedNode => true,
                     MeetRule::SameStep => 2 * target_plane == segments,
@@ -771,6 +776,7 @@ fn roulette(weights: &[f64], target: f64) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::colony::BetaMode;
 
     #[test]
     fn eq_3_9_local_update_moves_tau_towards_tau0() {
@@ -816,6 +822,154 @@ mod tests {
         assert_eq!(hits[0] + hits[2], 0);
         let share = hits[3] as f64 / 40_000.0;
         assert!((share - 0.75).abs() < 0.01, "share {share}");
+    }
+
+    fn colony_on<'a>(sc: &'a Scenario, sw: Switches, p: &'a ColonyParams) -> Colony<'a> {
+        let optimum = sc.optimum().expect("feasible").cost;
+        Colony::new(sc, sw, p, optimum)
+    }
+
+    /// Cost of the moves of a trail between two planes, summed in start-to-goal order.
+    fn cost_between(sc: &Scenario, trail: &[u32], from_plane: usize, to_plane: usize) -> f64 {
+        (from_plane..to_plane)
+            .map(|a| sc.edge_cost(a, trail[a] as usize, trail[a + 1] as usize))
+            .sum()
+    }
+
+    #[test]
+    fn eq_3_10_best_join_is_the_cheapest_prefix_plus_suffix_over_shared_nodes() {
+        let sc = crate::builtin("paper-spheres").unwrap().build().unwrap();
+        let params = ColonyParams {
+            ants: 30,
+            q0: 0.3,
+            ..ColonyParams::default()
+        };
+        let mut colony = colony_on(&sc, Switches::IMPROVED, &params);
+        let mut rng = UnitRng::new(11);
+        let n = sc.segments();
+        let mut joins_seen = 0;
+        for it in 0..20 {
+            colony.iteration = it;
+            colony.refresh_eta_table(params.beta_at(BetaMode::Schedule, it as usize));
+            colony.construct(&mut rng, params.beta_at(BetaMode::Schedule, it as usize));
+            // Brute force over every forward × backward pair and every interior plane.
+            let mut brute = f64::INFINITY;
+            for f in colony.ants.iter().filter(|a| a.forward) {
+                for b in colony.ants.iter().filter(|a| !a.forward) {
+                    for plane in 1..n {
+                        let f_reached = plane <= f.steps;
+                        let b_reached = n - plane <= b.steps;
+                        if f_reached && b_reached && f.trail[plane] == b.trail[plane] {
+                            let total = cost_between(&sc, &f.trail, 0, plane)
+                                + cost_between(&sc, &b.trail, plane, n);
+                            brute = brute.min(total);
+                        }
+                    }
+                }
+            }
+            let mut joined = Path {
+                slots: vec![0; sc.planes()],
+                cost: 0.0,
+            };
+            if colony.best_join(&mut joined) {
+                joins_seen += 1;
+                let recorded = colony.join.unwrap().cost;
+                assert!(
+                    (recorded - brute).abs() < 1e-9,
+                    "join {recorded} vs brute force {brute}"
+                );
+                assert_eq!(
+                    sc.path_cost(&joined.slots),
+                    Some(joined.cost),
+                    "the joined path is feasible"
+                );
+                assert!((joined.cost - brute).abs() < 1e-9);
+            } else {
+                assert!(brute.is_infinite());
+            }
+        }
+        assert!(
+            joins_seen > 10,
+            "the trails meet in most iterations ({joins_seen})"
+        );
+    }
+
+    #[test]
+    fn eq_3_6_3_7_all_ants_deposit_sums_1_over_l_of_each_ant_through_the_node() {
+        let sc = crate::builtin("paper-spheres").unwrap().build().unwrap();
+        let params = ColonyParams {
+            ants: 8,
+            rho: 0.2,
+            ..ColonyParams::default()
+        };
+        let mut colony = colony_on(&sc, Switches::IMPROVED_LITERAL, &params);
+        let mut rng = UnitRng::new(5);
+        colony.refresh_eta_table(4.0);
+        colony.construct(&mut rng, 4.0);
+        for ant in colony.ants.iter_mut().filter(|a| a.alive) {
+            ant.cost = path_cost_unchecked(&sc, &ant.trail);
+        }
+        let before = colony.node_tau.clone();
+        let best = colony
+            .ants
+            .iter()
+            .find(|a| a.alive)
+            .map(|a| Path {
+                slots: a.trail.clone(),
+                cost: a.cost,
+            })
+            .unwrap();
+        colony.global_update(&best);
+        let slots = sc.slots();
+        for plane in 1..sc.segments() {
+            for slot in 0..slots {
+                let deposit: f64 = colony
+                    .ants
+                    .iter()
+                    .filter(|a| a.alive && a.trail[plane] as usize == slot)
+                    .map(|a| 1.0 / a.cost)
+                    .sum();
+                let expected = (1.0 - 0.2) * before[plane * slots + slot] + 0.2 * deposit;
+                let got = colony.node_tau[plane * slots + slot];
+                assert!(
+                    (got - expected).abs() <= 1e-15 * expected.max(1e-300),
+                    "plane {plane} slot {slot}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn eq_3_3_segment_heuristic_is_the_inverse_distance_and_goal_adds_the_rest() {
+        let sc = crate::builtin("paper-spheres").unwrap().build().unwrap();
+        let segment = ColonyParams::default();
+        let colony = colony_on(&sc, Switches::BASIC, &segment);
+        let (from, to) = (sc.start_slot(), sc.start_slot() + 3);
+        let d = sc.distance(0, from, 1, to);
+        assert!((colony.eta(true, 0, from, to) - 1.0 / d).abs() < 1e-15);
+        let goal = ColonyParams {
+            heuristic: Heuristic::Goal,
+            ..ColonyParams::default()
+        };
+        let colony = colony_on(&sc, Switches::BASIC, &goal);
+        let rest = sc.distance(1, to, sc.segments(), sc.goal_slot());
+        assert!((colony.eta(true, 0, from, to) - 1.0 / (d + rest)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn tau0_follows_the_acs_convention_from_a_greedy_path() {
+        let sc = crate::builtin("paper-spheres").unwrap().build().unwrap();
+        let p = ColonyParams::default();
+        let colony = colony_on(&sc, Switches::BASIC, &p);
+        // The greedy path on the sphere cube is no shorter than the optimum.
+        let optimum = sc.optimum().unwrap().cost;
+        let greedy_length = 1.0 / (colony.tau0 * sc.segments() as f64);
+        assert!(greedy_length >= optimum - 1e-12);
+        let fixed = ColonyParams {
+            tau0: Some(0.125),
+            ..ColonyParams::default()
+        };
+        assert_eq!(colony_on(&sc, Switches::BASIC, &fixed).tau0, 0.125);
     }
 
     #[test]
