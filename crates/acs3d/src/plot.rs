@@ -515,6 +515,51 @@ pub fn plot(dir: &Path, scenarios: &dyn Fn(&str) -> Result<Scenario>) -> Result<
     Ok(written)
 }
 
+/// Splits `root` into a header strip (for [`draw_header`]) and the rest.
+pub(crate) fn split_header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
+    root.split_vertically(92)
+}
+
+/// Draws a title and a subtitle, centred, in a header strip.
+pub(crate) fn draw_header<DB: DrawingBackend>(
+    head: &DrawingArea<DB, Shift>,
+    title: &str,
+    subtitle: &str,
+) -> Result<()> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let (w, _) = head.dim_in_pixel();
+    let centre = Pos::new(HPos::Center, VPos::Center);
+    head.draw(&Text::new(
+        title.to_string(),
+        (w as i32 / 2, 32),
+        (FONT, 31).into_font().color(&BLACK).pos(centre),
+    ))
+    .map_err(draw_err)?;
+    head.draw(&Text::new(
+        subtitle.to_string(),
+        (w as i32 / 2, 70),
+        (FONT, 20)
+            .into_font()
+            .color(&RGBColor(70, 70, 70))
+            .pos(centre),
+    ))
+    .map_err(draw_err)?;
+    Ok(())
+}
+
+/// [`split_header`] and [`draw_header`] in one.
+pub(crate) fn header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    subtitle: &str,
+) -> Result<DrawingArea<DB, Shift>> {
+    let (head, body) = split_header(root);
+    draw_header(&head, title, subtitle)?;
+    Ok(body)
+}
+
 /// "Nice" bounds: `[lo, hi]` widened by `pad` of its span on both sides (a unit span if empty).
 pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
     let span = hi - lo;

@@ -151,9 +151,9 @@ fn plot_writes_convergence_and_path_figures() -> Result<()> {
         if stem.starts_with("convergence") {
             assert_eq!((w, h), (1500, 820), "{stem}.png");
         } else if stem.ends_with("_3d") {
-            assert_eq!((w, h), (1520, 1050), "{stem}.png");
+            assert_eq!((w, h), (1630, 1050), "{stem}.png");
         } else {
-            assert_eq!(w, 1520, "{stem}.png");
+            assert_eq!(w, 1630, "{stem}.png");
             assert!((600..=1200).contains(&h), "{stem}.png height {h}");
         }
         let svg = std::fs::read_to_string(dir.join("figures").join(format!("{stem}.svg")))?;

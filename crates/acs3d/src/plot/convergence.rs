@@ -53,10 +53,17 @@ pub(super) fn write(
         let final_median = points.last().map_or(f64::NAN, |p| p.1);
         curves.push(Curve {
             label: variant.clone(),
-            detail: format!(
-                "final median {} · n = {seeds}",
-                short(final_median, group.scenario.unit())
-            ),
+            detail: match optimum.filter(|o| *o > 0.0) {
+                Some(o) => format!(
+                    "final median {} (+{:.1} %) · n = {seeds}",
+                    short(final_median, group.scenario.unit()),
+                    (final_median / o - 1.0) * 100.0
+                ),
+                None => format!(
+                    "final median {} · n = {seeds}",
+                    short(final_median, group.scenario.unit())
+                ),
+            },
             colour: variant_colour(*colour),
             points,
         });
@@ -98,15 +105,7 @@ impl Figure for Convergence {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
-        let area = root
-            .titled(&self.title, (FONT, 34).into_font().color(&BLACK))
-            .map_err(draw_err)?;
-        let area = area
-            .titled(
-                &self.subtitle,
-                (FONT, 21).into_font().color(&RGBColor(70, 70, 70)),
-            )
-            .map_err(draw_err)?;
+        let area = super::header(root, &self.title, &self.subtitle)?;
         let (plot_area, legend_area) = area.split_horizontally(1160);
 
         let x_lo = self

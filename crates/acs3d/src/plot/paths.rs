@@ -17,7 +17,7 @@ use super::{FONT, Figure, Group, Paths, RunRow, draw_err, padded, tick_format, v
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 /// Width of the chart part of every path figure; the rest is the legend panel.
 const CHART_W: u32 = 1160;
-const LEGEND_W: u32 = 360;
+const LEGEND_W: u32 = 470;
 const TERRAIN_LOW: RGBColor = RGBColor(247, 247, 245);
 const TERRAIN_HIGH: RGBColor = RGBColor(128, 126, 120);
 const OBSTACLE: RGBColor = RGBColor(120, 120, 120);
@@ -318,7 +318,7 @@ impl Scene<'_> {
         format!("{name}, {role} ({})", self.coord_unit)
     }
 
-    fn legend_entries(&self) -> Vec<Entry> {
+    fn legend_entries(&self, view: View) -> Vec<Entry> {
         let mut entries: Vec<Entry> = self
             .lines
             .iter()
@@ -345,18 +345,56 @@ impl Scene<'_> {
             detail: None,
             swatch: Swatch::Marker(BLACK),
         });
-        entries.push(match &self.seabed {
-            Some(_) => Entry {
+        match (&self.seabed, view) {
+            (Some(_), View::Side) => {
+                let (lo, hi) = self.bounds[1];
+                entries.push(Entry {
+                    label: "seabed, highest point across".into(),
+                    detail: Some(format!(
+                        "{} = {lo} … {hi} {}",
+                        AXIS_NAMES[self.axes[1]], self.coord_unit
+                    )),
+                    swatch: Swatch::Fill(terrain_colour(0.35, 1.0), 1.0),
+                });
+                if self.optimum.is_some() {
+                    entries.push(Entry {
+                        label: "seabed beneath the optimum".into(),
+                        detail: None,
+                        swatch: Swatch::Fill(TERRAIN_HIGH, 0.75),
+                    });
+                }
+            }
+            (Some(sb), View::Top) => entries.push(Entry {
+                label: "seabed".into(),
+                detail: Some(format!(
+                    "shade = height, contours every {} m",
+                    contour_step(sb.max_km() * 1000.0, 8.0)
+                )),
+                swatch: Swatch::Fill(TERRAIN_HIGH, 0.6),
+            }),
+            (Some(_), View::ThreeD) => entries.push(Entry {
                 label: "seabed".into(),
                 detail: Some("shade = height, see the scale".into()),
                 swatch: Swatch::Fill(TERRAIN_HIGH, 0.6),
-            },
-            None => Entry {
+            }),
+            (None, View::ThreeD) => {
+                entries.push(Entry {
+                    label: "spherical obstacles".into(),
+                    detail: None,
+                    swatch: Swatch::Fill(OBSTACLE, 0.35),
+                });
+                entries.push(Entry {
+                    label: "paths' shadows on the floor".into(),
+                    detail: None,
+                    swatch: Swatch::Line(RGBColor(170, 170, 170), 2),
+                });
+            }
+            (None, _) => entries.push(Entry {
                 label: "spherical obstacles".into(),
-                detail: None,
+                detail: Some("outlines in projection".into()),
                 swatch: Swatch::Fill(OBSTACLE, 0.35),
-            },
-        });
+            }),
+        }
         entries
     }
 
@@ -371,13 +409,12 @@ impl Scene<'_> {
     }
 }
 
-/// Inner pixel size of a 2-D chart and the figure height, keeping equal scales when sensible.
-fn layout_2d(h_span: f64, v_span: f64) -> (u32, f64) {
+/// Figure height of a 2-D view: equal scales on both axes when that fits.
+fn layout_2d(h_span: f64, v_span: f64) -> u32 {
     let inner_w = (CHART_W - 130) as f64;
     let ideal = inner_w * v_span / h_span.max(1e-9);
-    let inner_h = ideal.clamp(420.0, 900.0);
-    let exaggeration = inner_h / ideal.max(1e-9);
-    ((inner_h + 230.0) as u32, exaggeration)
+    let inner_h = ideal.clamp(420.0, 1000.0);
+    (inner_h + 190.0) as u32
 }
 
 impl Figure for PathFigure<'_, '_> {
@@ -387,65 +424,63 @@ impl Figure for PathFigure<'_, '_> {
             View::ThreeD => (CHART_W + LEGEND_W, 1050),
             View::Top => (
                 CHART_W + LEGEND_W,
-                layout_2d(b[0].1 - b[0].0, b[1].1 - b[1].0).0,
+                layout_2d(b[0].1 - b[0].0, b[1].1 - b[1].0),
             ),
             View::Side => (
                 CHART_W + LEGEND_W,
-                layout_2d(b[0].1 - b[0].0, b[2].1 - b[2].0).0,
+                layout_2d(b[0].1 - b[0].0, b[2].1 - b[2].0),
             ),
         }
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let s = self.scene;
-        let b = &s.bounds;
-        let (view_name, exaggeration) = match self.view {
-            View::ThreeD => ("3-D view", 1.0),
-            View::Top => (
-                "seen from above",
-                layout_2d(b[0].1 - b[0].0, b[1].1 - b[1].0).1,
-            ),
-            View::Side => (
-                "seen from the side",
-                layout_2d(b[0].1 - b[0].0, b[2].1 - b[2].0).1,
-            ),
+        let view_name = match self.view {
+            View::ThreeD => "3-D view",
+            View::Top => "seen from above",
+            View::Side => "seen from the side",
         };
-        let title = format!(
-            "{} — median-cost path of each variant and the exact optimum, {view_name}",
-            s.title
-        );
-        let mut subtitle = s.cell.clone();
-        if (exaggeration - 1.0).abs() > 0.05 {
-            subtitle.push_str(&format!(" · vertical scale exaggerated ×{exaggeration:.1}"));
-        }
-        if self.view == View::ThreeD {
-            subtitle.push_str(" · vertical axis stretched to the box");
-        }
-        let area = root
-            .titled(&title, (FONT, 28).into_font().color(&BLACK))
-            .map_err(draw_err)?;
-        let area = area
-            .titled(
-                &subtitle,
-                (FONT, 20).into_font().color(&RGBColor(70, 70, 70)),
-            )
-            .map_err(draw_err)?;
-        let (chart_area, legend_area) = area.split_horizontally(CHART_W);
-        let entries = s.legend_entries();
-        draw_legend(&legend_area, &entries, 30)?;
+        let (head, body) = super::split_header(root);
+        let (chart_area, legend_area) = body.split_horizontally(CHART_W);
+        let entries = s.legend_entries(self.view);
+        draw_legend(&legend_area, &entries, 20)?;
         let legend_h: i32 = entries
             .iter()
             .map(|e| if e.detail.is_some() { 58 } else { 38 })
             .sum::<i32>()
-            + 70;
-        if let Some(seabed) = &s.seabed {
+            + 60;
+        if let (Some(seabed), false) = (&s.seabed, self.view == View::Side) {
             draw_colour_scale(&legend_area, legend_h, seabed.max_km() * 1000.0)?;
         }
-        match self.view {
-            View::ThreeD => draw_3d(s, &chart_area),
-            View::Top => draw_2d(s, &chart_area, 1),
-            View::Side => draw_2d(s, &chart_area, 2),
+        let note = match self.view {
+            View::ThreeD => {
+                if s.seabed.is_some() {
+                    " · vertical axis stretched to fill the box".to_string()
+                } else {
+                    String::new()
+                }
+            }
+            View::Top => {
+                draw_2d(s, &chart_area, 1)?;
+                " · equal scales on both axes".to_string()
+            }
+            View::Side => {
+                let e = draw_2d(s, &chart_area, 2)?;
+                if (e - 1.0).abs() > 0.02 {
+                    format!(" · vertical scale exaggerated ×{e:.1}")
+                } else {
+                    " · equal scales on both axes".to_string()
+                }
+            }
+        };
+        if self.view == View::ThreeD {
+            draw_3d(s, &chart_area)?;
         }
+        let title = format!(
+            "{} — median-cost path of each variant and the exact optimum, {view_name}",
+            s.title
+        );
+        super::draw_header(&head, &title, &format!("{}{note}", s.cell))
     }
 }
 
@@ -492,20 +527,49 @@ fn draw_colour_scale<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Draws the top (`vertical` = 1) or side (`vertical` = 2) view; returns the vertical
+/// exaggeration (pixels per unit up over pixels per unit across).
 fn draw_2d<DB: DrawingBackend>(
     s: &Scene<'_>,
     area: &DrawingArea<DB, Shift>,
     vertical: usize,
-) -> Result<()> {
-    let (h_lo, h_hi) = padded(s.bounds[0].0, s.bounds[0].1, 0.02);
-    let (v_lo, v_hi) = padded(s.bounds[vertical].0, s.bounds[vertical].1, 0.03);
-    let mut chart = ChartBuilder::on(area)
-        .margin_top(10)
-        .margin_left(10)
-        .margin_right(30)
-        .margin_bottom(10)
-        .x_label_area_size(70)
-        .y_label_area_size(100)
+) -> Result<f64> {
+    let (mut h_lo, mut h_hi) = padded(s.bounds[0].0, s.bounds[0].1, 0.02);
+    let (mut v_lo, mut v_hi) = padded(s.bounds[vertical].0, s.bounds[vertical].1, 0.03);
+    let builder = || {
+        let mut b = ChartBuilder::on(area);
+        b.margin_top(10)
+            .margin_left(10)
+            .margin_right(30)
+            .margin_bottom(10)
+            .x_label_area_size(70)
+            .y_label_area_size(100);
+        b
+    };
+    // Measure the plotting area, then widen one range so that both axes share one scale, unless
+    // that would flatten a seabed side view (then its exaggeration is reported).
+    let (pw, ph) = builder()
+        .build_cartesian_2d(h_lo..h_hi, v_lo..v_hi)
+        .map_err(draw_err)?
+        .plotting_area()
+        .dim_in_pixel();
+    let sx = pw as f64 / (h_hi - h_lo);
+    let sy = ph as f64 / (v_hi - v_lo);
+    let flatten_ok = !(s.seabed.is_some() && vertical == 2);
+    let exaggeration = if sx > sy {
+        let w = pw as f64 / sy;
+        let mid = (h_lo + h_hi) / 2.0;
+        (h_lo, h_hi) = (mid - w / 2.0, mid + w / 2.0);
+        1.0
+    } else if flatten_ok || sy / sx < 1.02 {
+        let h = ph as f64 / sx;
+        let mid = (v_lo + v_hi) / 2.0;
+        (v_lo, v_hi) = (mid - h / 2.0, mid + h / 2.0);
+        1.0
+    } else {
+        sy / sx
+    };
+    let mut chart = builder()
         .build_cartesian_2d(h_lo..h_hi, v_lo..v_hi)
         .map_err(draw_err)?;
     let x_fmt = tick_format(h_hi - h_lo);
@@ -679,7 +743,7 @@ fn draw_2d<DB: DrawingBackend>(
         let pb = (b[0], b[vertical]);
         draw_end_markers(&chart, pa, pb)?;
     }
-    Ok(())
+    Ok(exaggeration)
 }
 
 fn draw_end_markers<DB: DrawingBackend, CT: plotters::coord::CoordTranslate>(
@@ -691,19 +755,25 @@ where
     CT::From: Clone,
 {
     let area = chart.plotting_area();
+    let style = (FONT, 20)
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Bottom));
     for (p, fill, text) in [(start, WHITE, "start"), (goal, BLACK, "goal")] {
         area.draw(&Circle::new(p.clone(), 9, fill.filled()))
             .map_err(draw_err)?;
         area.draw(&Circle::new(p.clone(), 9, BLACK.stroke_width(2)))
             .map_err(draw_err)?;
-        let px = area.map_coordinate(&p);
-        let style = (FONT, 20)
-            .into_font()
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Left, VPos::Bottom));
-        let root = area.strip_coord_spec();
-        root.draw(&Text::new(text, (px.0 + 10, px.1 - 10), style))
-            .map_err(draw_err)?;
+        let (dx, anchor) = if text == "goal" {
+            (-10, HPos::Right)
+        } else {
+            (10, HPos::Left)
+        };
+        area.draw(
+            &(EmptyElement::at(p)
+                + Text::new(text, (dx, -10), style.pos(Pos::new(anchor, VPos::Bottom)))),
+        )
+        .map_err(draw_err)?;
     }
     Ok(())
 }
@@ -833,6 +903,25 @@ fn draw_3d<DB: DrawingBackend>(s: &Scene<'_>, area: &DrawingArea<DB, Shift>) -> 
         let m = s.model(p);
         (m[0], m[2], m[1])
     };
+    if s.seabed.is_none() {
+        // Shadows on the floor help to read depth.
+        for line in s.lines.iter().chain(s.optimum.iter()) {
+            let shadow: Vec<(f64, f64, f64)> = line
+                .points
+                .iter()
+                .map(|p| {
+                    let (a, _, c) = to3(p);
+                    (a, v_lo, c)
+                })
+                .collect();
+            chart
+                .draw_series([PathElement::new(
+                    shadow,
+                    RGBColor(170, 170, 170).stroke_width(2),
+                )])
+                .map_err(draw_err)?;
+        }
+    }
     for line in &s.lines {
         let pts: Vec<(f64, f64, f64)> = line.points.iter().map(to3).collect();
         chart
@@ -864,23 +953,67 @@ fn draw_3d<DB: DrawingBackend>(s: &Scene<'_>, area: &DrawingArea<DB, Shift>) -> 
     if let Some((a, b)) = s.ends() {
         draw_end_markers(&chart, (a[0], a[2], a[1]), (b[0], b[2], b[1]))?;
     }
-    // Axis titles at the middle of the three front edges.
+    // Axis titles beside the three edges that carry tick labels.
     let style = (FONT, 21).into_font().color(&BLACK);
-    let labels = [
-        (s.axis_label(0), ((t_lo + t_hi) / 2.0, v_lo, l_lo), (0, 45)),
-        (s.axis_label(1), (t_hi, v_lo, (l_lo + l_hi) / 2.0), (10, 45)),
-        (s.axis_label(2), (t_lo, (v_lo + v_hi) / 2.0, l_lo), (-40, 0)),
-    ];
+    let centre = Pos::new(HPos::Center, VPos::Center);
     let plot = chart.plotting_area();
-    let root = plot.strip_coord_spec();
-    for (text, p, (dx, dy)) in labels {
-        let px = plot.map_coordinate(&p);
-        root.draw(&Text::new(
-            text,
-            (px.0 + dx, px.1 + dy),
-            style.clone().pos(Pos::new(HPos::Center, VPos::Center)),
-        ))
-        .map_err(draw_err)?;
-    }
+    plot.draw(
+        &(EmptyElement::at(((t_lo + t_hi) / 2.0, v_lo, l_hi))
+            + Text::new(s.axis_label(0), (-40, 60), style.pos(centre))),
+    )
+    .map_err(draw_err)?;
+    plot.draw(
+        &(EmptyElement::at((t_hi, v_lo, (l_lo + l_hi) / 2.0))
+            + Text::new(s.axis_label(1), (50, 60), style.pos(centre))),
+    )
+    .map_err(draw_err)?;
+    plot.draw(
+        &(EmptyElement::at((t_lo, (v_lo + v_hi) / 2.0, l_hi))
+            + Text::new(
+                s.axis_label(2),
+                (-75, 0),
+                style.transform(FontTransform::Rotate270).pos(centre),
+            )),
+    )
+    .map_err(draw_err)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The optimum's nodes lie on or above the seabed as drawn: the table is mapped onto
+    /// (travel, lateral) the way the scenario reads it, for both orientations.
+    #[test]
+    fn seabed_mapping_follows_the_orientation() {
+        for name in ["book-case", "paper-seabed"] {
+            let scenario = acs3d_engine::builtin(name).unwrap().build().unwrap();
+            let Obstacles::Seabed {
+                terrain,
+                orientation,
+                cell_km,
+                ..
+            } = scenario.obstacles()
+            else {
+                panic!("{name} is a seabed");
+            };
+            let sb = Seabed {
+                terrain,
+                orientation: *orientation,
+                cell_km: *cell_km,
+            };
+            let axes = scenario.axes();
+            let opt = scenario.optimum().unwrap();
+            let mut closest = f64::INFINITY;
+            for (plane, &slot) in opt.slots.iter().enumerate() {
+                let p = scenario.position(plane, slot as usize);
+                let ground = sb.height_km(p[axes.travel], p[axes.lateral]);
+                assert!(p[axes.vertical] >= ground - 1e-9, "{name} plane {plane}");
+                closest = closest.min(p[axes.vertical] - ground);
+            }
+            // The optimum hugs the seabed somewhere, so a transposed table would show.
+            assert!(closest < 0.2, "{name}: closest {closest}");
+        }
+    }
 }
