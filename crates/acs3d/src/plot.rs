@@ -194,7 +194,7 @@ impl Table {
         Ok(out)
     }
 
-    fn text<'r>(rec: &'r csv::StringRecord, col: usize) -> &'r str {
+    fn text(rec: &csv::StringRecord, col: usize) -> &str {
         rec.get(col).unwrap_or("").trim()
     }
 

@@ -85,6 +85,8 @@ struct Scene<'a> {
     axes: [usize; 3],
     /// Bounds of (travel, lateral, vertical) in physical units.
     bounds: [(f64, f64); 3],
+    /// Lateral extent of the node grid (the side view's seabed silhouette spans it).
+    grid_lateral: (f64, f64),
     seabed: Option<Seabed<'a>>,
 }
 
@@ -178,6 +180,7 @@ pub(super) fn write(
     for (m, &a) in axes.iter().enumerate() {
         bounds[m] = (lo[a].min(hi[a]), lo[a].max(hi[a]));
     }
+    let grid_lateral = bounds[1];
     if let Some(s) = &seabed {
         let (nt, nl) = s.extent();
         bounds[0] = (
@@ -220,6 +223,7 @@ pub(super) fn write(
         coord_unit,
         axes,
         bounds,
+        grid_lateral,
         seabed,
     };
     for (view, suffix) in [
@@ -347,7 +351,7 @@ impl Scene<'_> {
         });
         match (&self.seabed, view) {
             (Some(_), View::Side) => {
-                let (lo, hi) = self.bounds[1];
+                let (lo, hi) = self.grid_lateral;
                 entries.push(Entry {
                     label: "seabed, highest point across".into(),
                     detail: Some(format!(
@@ -493,12 +497,16 @@ fn draw_colour_scale<DB: DrawingBackend>(
     let (w, h) = area.dim_in_pixel();
     let bottom = (h as i32 - 20).max(top + 120);
     let height = (bottom - top).min(380);
-    let sub = area.margin(top as u32, (h as i32 - top - height).max(0) as u32, 10, 0);
-    let (_, _) = (w, h);
+    let sub = area.margin(
+        top as u32,
+        (h as i32 - top - height).max(0) as u32,
+        10,
+        (w as i32 - 260).max(0) as u32,
+    );
     let max = if max_m > 0.0 { max_m } else { 1.0 };
     let mut chart = ChartBuilder::on(&sub)
         .margin(8)
-        .y_label_area_size(150)
+        .y_label_area_size(90)
         .caption("seabed height (m)", (FONT, 19))
         .build_cartesian_2d(0.0..1.0, 0.0..max)
         .map_err(draw_err)?;
@@ -620,7 +628,7 @@ fn draw_2d<DB: DrawingBackend>(
             }
         } else {
             // Side: the highest seabed across the lateral grid, and the seabed under the optimum.
-            let (l_lo, l_hi) = s.bounds[1];
+            let (l_lo, l_hi) = s.grid_lateral;
             let steps = ((s.bounds[0].1 - s.bounds[0].0) / sb.cell_km * 8.0)
                 .ceil()
                 .max(16.0) as usize;
@@ -764,16 +772,14 @@ where
             .map_err(draw_err)?;
         area.draw(&Circle::new(p.clone(), 9, BLACK.stroke_width(2)))
             .map_err(draw_err)?;
-        let (dx, anchor) = if text == "goal" {
-            (-10, HPos::Right)
+        // "start" above right of its marker, "goal" below left (goals sit at the right edge).
+        let (offset, anchor) = if text == "goal" {
+            ((-10, 12), Pos::new(HPos::Right, VPos::Top))
         } else {
-            (10, HPos::Left)
+            ((10, -10), Pos::new(HPos::Left, VPos::Bottom))
         };
-        area.draw(
-            &(EmptyElement::at(p)
-                + Text::new(text, (dx, -10), style.pos(Pos::new(anchor, VPos::Bottom)))),
-        )
-        .map_err(draw_err)?;
+        area.draw(&(EmptyElement::at(p) + Text::new(text, offset, style.pos(anchor))))
+            .map_err(draw_err)?;
     }
     Ok(())
 }
@@ -841,7 +847,7 @@ fn draw_3d<DB: DrawingBackend>(s: &Scene<'_>, area: &DrawingArea<DB, Shift>) -> 
             }
         }
         // Far quads first (larger depth is farther from the viewer).
-        quads.sort_by(|a, b| b.0.cmp(&a.0));
+        quads.sort_by_key(|q| std::cmp::Reverse(q.0));
         for (_, pts, mean) in quads {
             let mut closed = pts.clone();
             closed.push(pts[0]);
