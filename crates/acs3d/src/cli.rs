@@ -74,19 +74,19 @@ pub struct RunArgs {
     pub iterations: Option<usize>,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub q0: Option<f64>,
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rho: Option<f64>,
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mu: Option<f64>,
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub beta: Option<f64>,
     /// Critical moment t of the β schedule.
     #[arg(long)]
     pub critical_t: Option<usize>,
     /// τ0; default 1 / (N · L_greedy).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub tau0: Option<f64>,
     #[arg(long, value_enum)]
     pub heuristic: Option<HeuristicArg>,

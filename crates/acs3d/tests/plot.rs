@@ -149,7 +149,7 @@ fn plot_writes_convergence_and_path_figures() -> Result<()> {
         assert!(png.len() > 10_000, "{stem}.png is only {} bytes", png.len());
         let (w, h) = png_size(&png);
         if stem.starts_with("convergence") {
-            assert_eq!((w, h), (1500, 820), "{stem}.png");
+            assert_eq!((w, h), (1640, 820), "{stem}.png");
         } else if stem.ends_with("_3d") {
             assert_eq!((w, h), (1630, 1050), "{stem}.png");
         } else {

@@ -1,0 +1,41 @@
+# acs3d: the main commands. `make sweep` is the README's main command.
+#
+#   make sweep      the q0 × ρ × μ × t sweep of experiments/sweep.toml -> results/sweep/
+#   make run        one paper run (improved ACS on paper-seabed)
+#   make test       every test of the workspace (the engine is optimised even in test builds)
+#   make bench      criterion benchmarks (engine and runner)
+#   make lint       rustfmt check + clippy -D warnings
+#   make paper      the paper's experiment, comparison and figures -> results/paper/
+#   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
+
+CARGO ?= cargo
+ACS3D := $(CARGO) run --release -q -p acs3d --
+
+.PHONY: sweep sweep-full run test bench lint paper
+
+sweep:
+	$(ACS3D) sweep experiments/sweep.toml
+
+sweep-full:
+	$(ACS3D) sweep experiments/sweep-full.toml
+
+run:
+	$(ACS3D) run --scenario paper-seabed --variant improved
+
+test:
+	$(CARGO) test --workspace
+
+bench:
+	$(CARGO) bench --workspace
+
+lint:
+	$(CARGO) fmt --all -- --check
+	$(CARGO) clippy --workspace --all-targets -- -D warnings
+
+# Filled in by the compare/plot owners; the sweep step is the runner's.
+paper:
+	$(ACS3D) sweep experiments/paper.toml --out results/paper
+	$(ACS3D) compare results/paper
+	$(ACS3D) plot results/paper
+
+include scripts/slurm/slurm.mk

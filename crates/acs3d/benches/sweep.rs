@@ -1,0 +1,81 @@
+//! Runner throughput: runs per second of `acs3d sweep` with 1 and 2 threads, and the runner's own
+//! overhead (spec expansion, journal, tables) against the bare engine runs.
+//!
+//! `cargo bench -p acs3d --bench sweep` (a plain timing harness; results in docs/performance.md).
+//! `ACS3D_BENCH_SEEDS` sets the seeds per cell (default 24; 2 variants → 2 × seeds runs).
+
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use acs3d::experiment::Experiment;
+use acs3d::sweep::{SweepOptions, sweep};
+use acs3d::tables::execute;
+
+fn main() {
+    let seeds: usize = std::env::var("ACS3D_BENCH_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(24);
+    let dir = tempfile::tempdir().expect("temp dir");
+    let exp_path = dir.path().join("bench.toml");
+    std::fs::write(
+        &exp_path,
+        format!(
+            "name = \"bench\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\", \"improved\"]\nseeds = {seeds}\n[params]\nants = 20\niterations = 400\n"
+        ),
+    )
+    .expect("write experiment");
+
+    // The bare engine: the same runs, one after the other, no runner.
+    let exp = Experiment::load(&exp_path).expect("experiment");
+    let t = Instant::now();
+    let scenario = exp.scenarios[0].spec.build().expect("scenario");
+    let build = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    for r in exp.runs() {
+        let v = &exp.variants[r.variant];
+        execute(
+            &scenario,
+            &v.algorithm,
+            &exp.cells[r.variant][r.cell],
+            r.seed,
+        )
+        .expect("run");
+    }
+    let engine = t.elapsed().as_secs_f64();
+    let runs = exp.run_count();
+
+    let mut timed = |threads: usize| {
+        let opts = SweepOptions {
+            experiment: exp_path.clone(),
+            out: Some(dir.path().join(format!("out-{threads}"))),
+            threads: Some(threads),
+            shard: None,
+            resume: false,
+            dry_run: false,
+            quiet: true,
+            force: true,
+        };
+        let t = Instant::now();
+        sweep(&opts, &AtomicBool::new(false)).expect("sweep");
+        t.elapsed().as_secs_f64()
+    };
+    let one = timed(1);
+    let two = timed(2);
+    let overhead = (one - build - engine) / one;
+    println!("runs: {runs} (paper-spheres, basic + improved, 20 ants x 400 iterations)");
+    println!(
+        "engine alone, 1 thread: {engine:.2} s ({:.2} runs/s), scenario build {build:.2} s",
+        runs as f64 / engine
+    );
+    println!(
+        "sweep, 1 thread: {one:.2} s ({:.2} runs/s)",
+        runs as f64 / one
+    );
+    println!(
+        "sweep, 2 threads: {two:.2} s ({:.2} runs/s)",
+        runs as f64 / two
+    );
+    println!("speed-up 2 vs 1 thread: {:.2}x", one / two);
+    println!("runner overhead (1 thread): {:.2} %", 100.0 * overhead);
+}
