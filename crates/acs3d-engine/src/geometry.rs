@@ -11,6 +11,15 @@ pub struct Sphere {
     pub radius: f64,
 }
 
+impl Sphere {
+    pub fn new(centre: [f64; 3], radius: f64) -> Self {
+        Sphere {
+            centre: Vector3::new(centre[0], centre[1], centre[2]),
+            radius,
+        }
+    }
+}
+
 /// Closest distance from point `p` to the segment `a`–`b`.
 pub fn segment_point_distance(a: &Vector3<f64>, b: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
     let ab = b - a;

@@ -1,6 +1,18 @@
 //! acs3d-engine: the layered 3-D model, scenarios, ant colony systems and the exact optimum.
 //!
 //! No I/O, no CLI, no threads: a run is a pure function of (scenario, parameters, seed).
+//!
+//! ```
+//! use acs3d_engine::{Algorithm, ColonyParams, builtin, run};
+//!
+//! let scenario = builtin("book-case")?.build()?;
+//! let params = ColonyParams { ants: 10, iterations: 20, ..ColonyParams::default() };
+//! let record = run(&scenario, &Algorithm::preset("improved")?, &params, 7)?;
+//! let best = record.best.as_ref().expect("a path");
+//! assert_eq!(scenario.path_cost(&best.slots), Some(best.cost));
+//! assert!(best.cost >= scenario.optimum().expect("feasible").cost);
+//! # Ok::<(), acs3d_engine::EngineError>(())
+//! ```
 
 pub mod colony;
 pub mod error;

@@ -5,7 +5,8 @@ use crate::geometry::Sphere;
 use crate::terrain::Terrain;
 
 /// What a path costs (paper eq. (2.2)–(2.3), or the book program's fitness).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Objective {
     /// Sum of Euclidean segment lengths in physical units (eq. (2.2)–(2.3)).
     Length,
@@ -15,7 +16,8 @@ pub enum Objective {
 }
 
 /// How the seabed table's rows and columns map onto the travel and lateral axes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum TableOrientation {
     /// H(x, y) = row x, column y: the paper's reading, where its start and goal lie on the seabed.
     RowIsTravel,
@@ -178,10 +180,10 @@ impl Scenario {
                 for to in (0..slots).filter(|&to| active[(a + 1) * slots + to]) {
                     let (ti, tk) = (to / nk, to % nk);
                     if !unchecked {
-                        if let Some(w) = parts.step_limit {
-                            if fi.abs_diff(ti) > w || fk.abs_diff(tk) > w {
-                                continue;
-                            }
+                        if let Some(w) = parts.step_limit
+                            && (fi.abs_diff(ti) > w || fk.abs_diff(tk) > w)
+                        {
+                            continue;
                         }
                         if !(parts.segment_clear)(a, (fi, fk), (ti, tk)) {
                             continue;

@@ -211,7 +211,7 @@ fn build_spheres(spec: &SphereSpec) -> Result<Scenario, EngineError> {
         return Err(invalid("margin", format!("{} must be ≥ 0", spec.margin)));
     }
     for (n, s) in spec.spheres.iter().enumerate() {
-        if !(s.radius.is_finite() && s.radius > 0.0) || !s.centre.iter().all(|c| c.is_finite()) {
+        if !(s.radius.is_finite() && s.radius > 0.0 && s.centre.iter().all(|c| c.is_finite())) {
             return Err(invalid(
                 &format!("spheres[{n}]"),
                 "centre must be finite and radius positive".into(),

@@ -122,7 +122,7 @@ pub fn parse_csv_matrix(text: &str) -> Result<Terrain, TerrainError> {
             continue;
         }
         let fields: Vec<&str> = trimmed
-            .split(|ch: char| ch == ',' || ch == ';' || ch == '\t' || ch == ' ')
+            .split([',', ';', '\t', ' '])
             .filter(|field| !field.is_empty())
             .collect();
         if rows == 0 {
@@ -253,15 +253,13 @@ pub fn parse_esri_ascii(text: &str) -> Result<Terrain, TerrainError> {
     for (index, raw) in lines {
         for (c, field) in raw.split_whitespace().enumerate() {
             let value = parse_value(field, index + 1, c + 1)?;
-            if values.len() < nrows * ncols {
-                if nodata == Some(value) {
-                    let cell = values.len();
-                    return Err(TerrainError::NoData {
-                        row: cell / ncols + 1,
-                        column: cell % ncols + 1,
-                        value,
-                    });
-                }
+            if values.len() < nrows * ncols && nodata == Some(value) {
+                let cell = values.len();
+                return Err(TerrainError::NoData {
+                    row: cell / ncols + 1,
+                    column: cell % ncols + 1,
+                    value,
+                });
             }
             values.push(value);
         }

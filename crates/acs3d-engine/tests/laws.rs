@@ -90,14 +90,14 @@ fn brute_force(sc: &Scenario) -> Option<f64> {
     let total = (slots as u64).pow(interior as u32);
     for code in 0..total {
         let mut c = code;
-        for plane in 1..=interior {
-            path[plane] = (c % slots as u64) as u32;
+        for node in &mut path[1..=interior] {
+            *node = (c % slots as u64) as u32;
             c /= slots as u64;
         }
-        if let Some(cost) = sc.path_cost(&path) {
-            if best.is_none_or(|b| cost < b) {
-                best = Some(cost);
-            }
+        if let Some(cost) = sc.path_cost(&path)
+            && best.is_none_or(|b| cost < b)
+        {
+            best = Some(cost);
         }
     }
     best

@@ -31,6 +31,10 @@ struct Through {
     iteration: u32,
 }
 
+/// Pheromone, η^β and weights are stored in single precision: the transition rule only ranks and
+/// samples them, and half-width values halve the memory traffic of the weighing loop.
+type Weight = f32;
+
 const NOBODY: Through = Through {
     cost: f64::INFINITY,
     ant: u32::MAX,
@@ -65,20 +69,20 @@ struct Colony<'a> {
     tau0: f64,
     optimum: f64,
     /// Node pheromone τ(plane, slot) (paper §3.1), when the store is `Node`.
-    node_tau: Vec<f64>,
+    node_tau: Vec<Weight>,
     /// Edge pheromone τ(a, from, to) between planes a and a + 1, when the store is `Edge`.
-    edge_tau: Vec<f64>,
+    edge_tau: Vec<Weight>,
     /// Segment lengths by grid offset, when η^β depends on the offset only.
     offset_lengths: Option<&'a [f64]>,
     /// η^β by grid offset for the β in force (`table_beta`).
-    eta_table: Vec<f64>,
+    eta_table: Vec<Weight>,
     /// The same values laid out per source vertical index fk as [fk][Δi][tk], so that a window
     /// spanning whole rows reads η^β as one contiguous run (one flat loop per step).
-    eta_by_source_k: Vec<f64>,
+    eta_by_source_k: Vec<Weight>,
     table_beta: f64,
-    weights: Vec<f64>,
-    scratch_tau: Vec<f64>,
-    scratch_eta: Vec<f64>,
+    weights: Vec<Weight>,
+    scratch_tau: Vec<Weight>,
+    scratch_eta: Vec<Weight>,
     ants: Vec<Ant>,
     prefix: Vec<Through>,
     suffix: Vec<Through>,
@@ -157,7 +161,7 @@ impl<'a> Colony<'a> {
                 colony.node_tau = (0..planes * slots)
                     .map(|cell| {
                         if sc.is_active(cell / slots, cell % slots) {
-                            colony.tau0
+                            colony.tau0 as Weight
                         } else {
                             0.0
                         }
@@ -172,7 +176,7 @@ impl<'a> Colony<'a> {
                         let taus = &mut colony.edge_tau[(a * slots + from) * slots..][..slots];
                         for (tau, &allowed) in taus.iter_mut().zip(row) {
                             if allowed == 1 {
-                                *tau = colony.tau0;
+                                *tau = colony.tau0 as Weight;
                             }
                         }
                     }
@@ -234,27 +238,27 @@ impl<'a> Colony<'a> {
     }
 
     fn refresh_eta_table(&mut self, beta: f64) {
-        if let Some(lengths) = self.offset_lengths {
-            if beta != self.table_beta {
-                for (value, &length) in self.eta_table.iter_mut().zip(lengths) {
-                    *value = if length > 0.0 {
-                        pow(1.0 / length, beta)
-                    } else {
-                        0.0
-                    };
-                }
-                let (ni, nk) = self.sc.grid();
-                let offsets_per_row = 2 * nk - 1;
-                let mut out = 0;
-                for fk in 0..nk {
-                    for di in 0..(2 * ni - 1) {
-                        let row = &self.eta_table[di * offsets_per_row + (nk - 1 - fk)..][..nk];
-                        self.eta_by_source_k[out..out + nk].copy_from_slice(row);
-                        out += nk;
-                    }
-                }
-                self.table_beta = beta;
+        if let Some(lengths) = self.offset_lengths
+            && beta != self.table_beta
+        {
+            for (value, &length) in self.eta_table.iter_mut().zip(lengths) {
+                *value = if length > 0.0 {
+                    pow(1.0 / length, beta) as Weight
+                } else {
+                    0.0
+                };
             }
+            let (ni, nk) = self.sc.grid();
+            let offsets_per_row = 2 * nk - 1;
+            let mut out = 0;
+            for fk in 0..nk {
+                for di in 0..(2 * ni - 1) {
+                    let row = &self.eta_table[di * offsets_per_row + (nk - 1 - fk)..][..nk];
+                    self.eta_by_source_k[out..out + nk].copy_from_slice(row);
+                    out += nk;
+                }
+            }
+            self.table_beta = beta;
         }
     }
 
@@ -293,25 +297,26 @@ impl<'a> Colony<'a> {
                     iteration_best_cost = ant.cost;
                 }
             }
-            if let Some(k) = iteration_best {
-                if best.as_ref().is_none_or(|b| self.ants[k].cost < b.cost) {
-                    let ant = &self.ants[k];
-                    best = Some(Path {
-                        slots: ant.trail.clone(),
-                        cost: ant.cost,
-                    });
-                    best_iteration = Some(it);
-                }
+            if let Some(k) = iteration_best
+                && best.as_ref().is_none_or(|b| self.ants[k].cost < b.cost)
+            {
+                let ant = &self.ants[k];
+                best = Some(Path {
+                    slots: ant.trail.clone(),
+                    cost: ant.cost,
+                });
+                best_iteration = Some(it);
             }
             let mut join_best = false;
-            if self.sw.ends == Ends::TwoEnded && self.best_join(&mut joined) {
-                if best.as_ref().is_none_or(|b| joined.cost < b.cost) {
-                    // Eq. (3.10)–(3.12): the joined path replaces the best and reinforces its nodes.
-                    self.join_update(&joined);
-                    best = Some(joined.clone());
-                    best_iteration = Some(it);
-                    join_best = true;
-                }
+            if self.sw.ends == Ends::TwoEnded
+                && self.best_join(&mut joined)
+                && best.as_ref().is_none_or(|b| joined.cost < b.cost)
+            {
+                // Eq. (3.10)–(3.12): the joined path replaces the best and reinforces its nodes.
+                self.join_update(&joined);
+                best = Some(joined.clone());
+                best_iteration = Some(it);
+                join_best = true;
             }
             if let Some(b) = &best {
                 self.global_update(b);
@@ -430,7 +435,7 @@ impl<'a> Colony<'a> {
                     .position(|&w| w == max)?
         } else {
             let weights = &self.weights[..area];
-            let total: f64 = sum(weights);
+            let total = f64::from(sum(weights));
             if total <= 0.0 || !total.is_finite() {
                 return None;
             }
@@ -455,14 +460,14 @@ impl<'a> Colony<'a> {
         mask: &[u8],
         beta: f64,
         track_max: bool,
-    ) -> (usize, (f64, usize, usize)) {
+    ) -> (usize, (Weight, usize, usize)) {
         let sc = self.sc;
         let (ni, nk) = sc.grid();
         let slots = self.slots;
         let target_plane = if forward { a + 1 } else { a };
         let width = (window.k1 - window.k0) as usize;
         let (fi, fk) = sc.grid_index(from);
-        let mut best = (0.0f64, 0usize, 0usize);
+        let mut best: (Weight, usize, usize) = (0.0, 0, 0);
         let strided_tau = self.sw.store == PheromoneStore::Edge && !forward;
         if width == nk && self.offset_lengths.is_some() && !strided_tau {
             // Fast path: mask, τ and η^β are each one contiguous run over the window.
@@ -505,7 +510,7 @@ impl<'a> Colony<'a> {
         for i in window.i0 as usize..window.i1 as usize {
             let row_start = i * nk + window.k0 as usize;
             let mask_row = &mask[row_start..row_start + width];
-            let tau_row: &[f64] = match (self.sw.store, forward) {
+            let tau_row: &[Weight] = match (self.sw.store, forward) {
                 (PheromoneStore::Node, _) => {
                     &self.node_tau[target_plane * slots + row_start..][..width]
                 }
@@ -519,18 +524,18 @@ impl<'a> Colony<'a> {
                     &self.scratch_tau[..width]
                 }
             };
-            let eta_row: &[f64] = match self.offset_lengths {
+            let eta_row: &[Weight] = match self.offset_lengths {
                 Some(_) => {
                     let start =
                         (i + ni - 1 - fi) * (2 * nk - 1) + (window.k0 as usize + nk - 1 - fk);
                     &self.eta_table[start..start + width]
                 }
                 None => {
-                    for c in 0..width {
-                        let value = if mask_row[c] == 0 {
+                    for (c, &allowed) in mask_row.iter().enumerate() {
+                        let value = if allowed == 0 {
                             0.0
                         } else {
-                            pow(self.eta(forward, a, from, row_start + c), beta)
+                            pow(self.eta(forward, a, from, row_start + c), beta) as Weight
                         };
                         self.scratch_eta[c] = value;
                     }
@@ -567,7 +572,7 @@ impl<'a> Colony<'a> {
                 &mut self.edge_tau[(a * self.slots + f) * self.slots + t]
             }
         };
-        *tau = local_rule(*tau, mu, self.tau0);
+        *tau = local_rule(f64::from(*tau), mu, self.tau0) as Weight;
     }
 
     /// Keeps the shortest forward prefix and backward suffix through each node in this
@@ -629,7 +634,9 @@ impl<'a> Colony<'a> {
     fn join_update(&mut self, path: &Path) {
         let deposit = 1.0 / path.cost;
         let mu = self.p.mu;
-        self.for_each_on_path(path, |tau| *tau = local_rule(*tau, mu, deposit));
+        self.for_each_on_path(path, |tau| {
+            *tau = local_rule(f64::from(*tau), mu, deposit) as Weight
+        });
     }
 
     /// Eq. (3.5)–(3.7) in the chosen reading.
@@ -638,7 +645,9 @@ impl<'a> Colony<'a> {
         match self.sw.global {
             GlobalRule::BestTour => {
                 let deposit = 1.0 / best.cost;
-                self.for_each_on_path(best, |tau| *tau = global_rule(*tau, rho, deposit));
+                self.for_each_on_path(best, |tau| {
+                    *tau = global_rule(f64::from(*tau), rho, deposit) as Weight
+                });
             }
             GlobalRule::AllAnts => {
                 let store = match self.sw.store {
@@ -646,7 +655,7 @@ impl<'a> Colony<'a> {
                     PheromoneStore::Edge => &mut self.edge_tau,
                 };
                 for tau in store.iter_mut() {
-                    *tau *= 1.0 - rho;
+                    *tau = (f64::from(*tau) * (1.0 - rho)) as Weight;
                 }
                 for k in 0..self.ants.len() {
                     if !self.ants[k].alive {
@@ -654,19 +663,21 @@ impl<'a> Colony<'a> {
                     }
                     let deposit = rho / self.ants[k].cost;
                     let trail = std::mem::take(&mut self.ants[k].trail);
-                    self.for_each_on_trail(&trail, |tau| *tau += deposit);
+                    self.for_each_on_trail(&trail, |tau| {
+                        *tau = (f64::from(*tau) + deposit) as Weight
+                    });
                     self.ants[k].trail = trail;
                 }
             }
         }
     }
 
-    fn for_each_on_path(&mut self, path: &Path, f: impl FnMut(&mut f64)) {
+    fn for_each_on_path(&mut self, path: &Path, f: impl FnMut(&mut Weight)) {
         self.for_each_on_trail(&path.slots, f);
     }
 
     /// Visits the pheromone of every node (interior planes) or every edge of a start-to-goal trail.
-    fn for_each_on_trail(&mut self, trail: &[u32], mut f: impl FnMut(&mut f64)) {
+    fn for_each_on_trail(&mut self, trail: &[u32], mut f: impl FnMut(&mut Weight)) {
         let slots = self.slots;
         match self.sw.store {
             PheromoneStore::Node => {
@@ -724,8 +735,8 @@ const MAX_BLOCK: usize = 32;
 
 /// The largest weight (0 for none), in four lanes so that the loop vectorises.
 #[inline]
-fn max_of(weights: &[f64]) -> f64 {
-    let mut lanes = [0.0f64; 4];
+fn max_of(weights: &[Weight]) -> Weight {
+    let mut lanes: [Weight; 4] = [0.0; 4];
     let mut chunks = weights.chunks_exact(4);
     for chunk in &mut chunks {
         for lane in 0..4 {
@@ -744,26 +755,26 @@ fn max_of(weights: &[f64]) -> f64 {
 }
 
 #[inline]
-fn sum(weights: &[f64]) -> f64 {
-    let mut lanes = [0.0f64; 4];
+fn sum(weights: &[Weight]) -> Weight {
+    let mut lanes: [Weight; 4] = [0.0; 4];
     let mut chunks = weights.chunks_exact(4);
     for chunk in &mut chunks {
         for lane in 0..4 {
             lanes[lane] += chunk[lane];
         }
     }
-    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + chunks.remainder().iter().sum::<f64>()
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + chunks.remainder().iter().sum::<Weight>()
 }
 
 /// Roulette wheel (eq. (3.2)): the first position whose cumulative weight exceeds `target`;
 /// rounding at the very end falls back to the last positive weight.
 #[inline]
-fn roulette(weights: &[f64], target: f64) -> usize {
+fn roulette(weights: &[Weight], target: f64) -> usize {
     let mut acc = 0.0;
     let mut last_positive = 0;
     for (position, &w) in weights.iter().enumerate() {
         if w > 0.0 {
-            acc += w;
+            acc += f64::from(w);
             last_positive = position;
             if acc > target {
                 return position;
@@ -929,10 +940,12 @@ mod tests {
                     .filter(|a| a.alive && a.trail[plane] as usize == slot)
                     .map(|a| 1.0 / a.cost)
                     .sum();
-                let expected = (1.0 - 0.2) * before[plane * slots + slot] + 0.2 * deposit;
-                let got = colony.node_tau[plane * slots + slot];
+                let expected =
+                    (1.0 - 0.2) * f64::from(before[plane * slots + slot]) + 0.2 * deposit;
+                let got = f64::from(colony.node_tau[plane * slots + slot]);
+                // τ is stored in single precision.
                 assert!(
-                    (got - expected).abs() <= 1e-15 * expected.max(1e-300),
+                    (got - expected).abs() <= 1e-6 * expected.max(1e-30),
                     "plane {plane} slot {slot}"
                 );
             }
@@ -974,7 +987,7 @@ mod tests {
 
     #[test]
     fn lane_sum_matches_a_plain_sum() {
-        let w: Vec<f64> = (0..23).map(|i| i as f64 * 0.5).collect();
-        assert_eq!(sum(&w), w.iter().sum::<f64>());
+        let w: Vec<Weight> = (0..23).map(|i| i as Weight * 0.5).collect();
+        assert_eq!(sum(&w), w.iter().sum::<Weight>());
     }
 }

@@ -122,11 +122,11 @@ pub(super) fn run(sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> R
             }
         }
         let iteration_best_cost = iteration_best.as_ref().map(|b| b.cost);
-        if let Some(candidate) = iteration_best {
-            if best.as_ref().is_none_or(|b| candidate.cost < b.cost) {
-                best = Some(candidate);
-                best_iteration = Some(it);
-            }
+        if let Some(candidate) = iteration_best
+            && best.as_ref().is_none_or(|b| candidate.cost < b.cost)
+        {
+            best = Some(candidate);
+            best_iteration = Some(it);
         }
         if let Some(b) = &best {
             for plane in 1..segments {

@@ -221,10 +221,10 @@ impl ColonyParams {
         if self.critical_t == 0 {
             return Err(bad("critical_t", self.critical_t, "must be at least 1"));
         }
-        if let Some(tau0) = self.tau0 {
-            if !(tau0 > 0.0 && tau0.is_finite()) {
-                return Err(bad("tau0", tau0, "must be a finite number > 0"));
-            }
+        if let Some(tau0) = self.tau0
+            && !(tau0 > 0.0 && tau0.is_finite())
+        {
+            return Err(bad("tau0", tau0, "must be a finite number > 0"));
         }
         if !(0.0..1.0).contains(&self.backward_share) {
             return Err(bad(
