@@ -570,13 +570,14 @@ pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
     (lo - pad * span, hi + pad * span)
 }
 
-/// Tick label formatting: as few decimals as the span needs.
+/// Tick label formatting: as few decimals as ticks a tenth of `span` apart need.
 pub(crate) fn tick_format(span: f64) -> impl Fn(&f64) -> String {
-    let decimals = if span >= 20.0 {
+    let step = span / 10.0;
+    let decimals = if step >= 1.0 {
         0
-    } else if span >= 2.0 {
+    } else if step >= 0.1 {
         1
-    } else if span >= 0.2 {
+    } else if step >= 0.01 {
         2
     } else {
         3

@@ -101,7 +101,7 @@ pub(super) fn short(value: f64, unit: &str) -> String {
 
 impl Figure for Convergence {
     fn size(&self) -> (u32, u32) {
-        (1500, 820)
+        (1640, 820)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
@@ -140,10 +140,10 @@ impl Figure for Convergence {
             .margin_right(10)
             .margin_bottom(10)
             .x_label_area_size(70)
-            .y_label_area_size(110);
+            .y_label_area_size(95);
         let gap = self.optimum.filter(|o| *o > 0.0);
         if gap.is_some() {
-            builder.right_y_label_area_size(100);
+            builder.right_y_label_area_size(85);
         }
         let (g_lo, g_hi) = match gap {
             Some(o) => ((y_lo / o - 1.0) * 100.0, (y_hi / o - 1.0) * 100.0),
