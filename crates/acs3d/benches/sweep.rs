@@ -31,37 +31,41 @@ fn main() {
     let t = Instant::now();
     let scenario = exp.scenarios[0].spec.build().expect("scenario");
     let build = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    for r in exp.runs() {
-        let v = &exp.variants[r.variant];
-        execute(
-            &scenario,
-            &v.algorithm,
-            &exp.cells[r.variant][r.cell],
-            r.seed,
-        )
-        .expect("run");
-    }
-    let engine = t.elapsed().as_secs_f64();
+    let engine_once = || {
+        let t = Instant::now();
+        for r in exp.runs() {
+            let v = &exp.variants[r.variant];
+            let cell = &exp.cells[r.variant][r.cell];
+            execute(&scenario, &v.algorithm, cell, r.seed).expect("run");
+        }
+        t.elapsed().as_secs_f64()
+    };
     let runs = exp.run_count();
 
-    let mut timed = |threads: usize| {
+    let timed = |threads: usize, resume: bool| {
         let opts = SweepOptions {
             experiment: exp_path.clone(),
             out: Some(dir.path().join(format!("out-{threads}"))),
             threads: Some(threads),
             shard: None,
-            resume: false,
+            resume,
             dry_run: false,
             quiet: true,
-            force: true,
+            force: !resume,
         };
         let t = Instant::now();
         sweep(&opts, &AtomicBool::new(false)).expect("sweep");
         t.elapsed().as_secs_f64()
     };
-    let one = timed(1);
-    let two = timed(2);
+    // Interleaved repetitions, best of each (the machine is shared).
+    let (mut engine, mut one, mut two) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    for _ in 0..2 {
+        engine = engine.min(engine_once());
+        one = one.min(timed(1, false));
+        two = two.min(timed(2, false));
+    }
+    // A resume of the complete folder: spec expansion, scenario build, journal scan, assembly.
+    let reassemble = timed(1, true) - build;
     let overhead = (one - build - engine) / one;
     println!("runs: {runs} (paper-spheres, basic + improved, 20 ants x 400 iterations)");
     println!(
@@ -77,5 +81,12 @@ fn main() {
         runs as f64 / two
     );
     println!("speed-up 2 vs 1 thread: {:.2}x", one / two);
-    println!("runner overhead (1 thread): {:.2} %", 100.0 * overhead);
+    println!(
+        "runner overhead (1 thread), sweep - build - engine: {:.2} % of the sweep",
+        100.0 * overhead
+    );
+    println!(
+        "expansion + journal scan + assembly of all tables: {reassemble:.3} s = {:.2} % of the 1-thread sweep",
+        100.0 * reassemble / one
+    );
 }

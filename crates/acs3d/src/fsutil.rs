@@ -40,14 +40,26 @@ impl AtomicFile {
     }
 
     /// Flushes, fsyncs and renames the file into place.
-    pub fn commit(mut self) -> Result<()> {
+    pub fn commit(self) -> Result<()> {
+        self.finish(true)
+    }
+
+    /// Flushes and renames without fsync: safe against a killed process (the rename is atomic and
+    /// the page cache survives), not against a power cut; used where a checksum detects damage.
+    pub fn commit_unsynced(self) -> Result<()> {
+        self.finish(false)
+    }
+
+    fn finish(mut self, sync: bool) -> Result<()> {
         if let Some(writer) = self.writer.take() {
             let file = writer
                 .into_inner()
                 .map_err(|e| e.into_error())
                 .with_context(|| format!("cannot write {}", self.temp.display()))?;
-            file.sync_all()
-                .with_context(|| format!("cannot sync {}", self.temp.display()))?;
+            if sync {
+                file.sync_all()
+                    .with_context(|| format!("cannot sync {}", self.temp.display()))?;
+            }
         }
         fs::rename(&self.temp, &self.target)
             .with_context(|| format!("cannot rename to {}", self.target.display()))?;
@@ -79,6 +91,14 @@ pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<()> {
     file.write_all(bytes)
         .with_context(|| format!("cannot write {}", target.display()))?;
     file.commit()
+}
+
+/// Writes `bytes` to `target` atomically without fsync (see [`AtomicFile::commit_unsynced`]).
+pub fn write_atomic_unsynced(target: &Path, bytes: &[u8]) -> Result<()> {
+    let mut file = AtomicFile::create(target)?;
+    file.write_all(bytes)
+        .with_context(|| format!("cannot write {}", target.display()))?;
+    file.commit_unsynced()
 }
 
 /// Fsyncs a folder so that renames inside it are durable (best effort).

@@ -1,5 +1,5 @@
 //! The per-run journal: each finished run is one file `DIR/.journal/run-<id>.csv`, written under a
-//! temporary name, fsynced and renamed, so a sweep killed at any moment loses only runs in flight.
+//! temporary name and renamed, so a sweep killed at any moment loses only runs in flight.
 //!
 //! An entry holds the run's rows of every table, in sections with counts, and ends with the
 //! SHA-256 of everything before it:
@@ -26,7 +26,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::fsutil::write_atomic;
+use crate::fsutil::{write_atomic, write_atomic_unsynced};
 use crate::scenario_file::hex;
 use crate::tables::RunRows;
 
@@ -152,9 +152,12 @@ pub fn decode(id: usize, text: &str) -> Result<RunRows> {
     })
 }
 
-/// Makes run `id` durable.
+/// Makes run `id` durable: written under a temporary name and renamed, so a killed process
+/// leaves either the whole entry or none. Entries are not fsynced one by one (an fsync per run
+/// costs far more than writing it; docs/performance.md): after a power cut an entry may be damaged, and its checksum then sends the
+/// run back to the queue on `--resume`. The folder is synced when the sweep ends.
 pub fn write_entry(dir: &Path, id: usize, rows: &RunRows) -> Result<()> {
-    write_atomic(&entry_path(dir, id), encode(id, rows).as_bytes())
+    write_atomic_unsynced(&entry_path(dir, id), encode(id, rows).as_bytes())
 }
 
 /// Reads run `id`'s entry: `Ok(None)` when absent, an error when it is damaged.
