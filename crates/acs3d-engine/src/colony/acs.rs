@@ -76,6 +76,8 @@ struct Colony<'a> {
     offset_lengths: Option<&'a [f64]>,
     /// η^β by grid offset for the β in force (`table_beta`).
     eta_table: Vec<Weight>,
+    /// ln of the offset lengths, so that a new β costs one exp per offset.
+    log_lengths: Vec<f64>,
     /// The same values laid out per source vertical index fk as [fk][Δi][tk], so that a window
     /// spanning whole rows reads η^β as one contiguous run (one flat loop per step).
     eta_by_source_k: Vec<Weight>,
@@ -126,6 +128,8 @@ impl<'a> Colony<'a> {
             node_tau: Vec::new(),
             edge_tau: Vec::new(),
             offset_lengths,
+            log_lengths: offset_lengths
+                .map_or_else(Vec::new, |lengths| lengths.iter().map(|l| l.ln()).collect()),
             eta_table: vec![0.0; offset_lengths.map_or(0, <[f64]>::len)],
             eta_by_source_k: vec![
                 0.0;
@@ -241,11 +245,20 @@ impl<'a> Colony<'a> {
         if let Some(lengths) = self.offset_lengths
             && beta != self.table_beta
         {
-            for (value, &length) in self.eta_table.iter_mut().zip(lengths) {
-                *value = if length > 0.0 {
+            let exact = beta == 1.0 || beta == 2.0;
+            for ((value, &length), &log_length) in self
+                .eta_table
+                .iter_mut()
+                .zip(lengths)
+                .zip(&self.log_lengths)
+            {
+                // (1/L)^β = exp(−β·ln L): one exp per offset while β follows the schedule.
+                *value = if length <= 0.0 {
+                    0.0
+                } else if exact {
                     pow(1.0 / length, beta) as Weight
                 } else {
-                    0.0
+                    (-beta * log_length).exp() as Weight
                 };
             }
             let (ni, nk) = self.sc.grid();
@@ -480,17 +493,26 @@ impl<'a> Colony<'a> {
             let eta_start = (fk * (2 * ni - 1) + (window.i0 as usize + ni - 1 - fi)) * nk;
             let eta = &self.eta_by_source_k[eta_start..eta_start + len];
             let out = &mut self.weights[..len];
-            for c in 0..len {
-                out[c] = tau[c] * eta[c];
-            }
-            // τ is 0 on inactive nodes; what is left to forbid are the blocked segments.
+            // τ is 0 on inactive nodes; what is left to forbid are the blocked segments: a few
+            // are zeroed one by one, many are cheaper to mask in the same pass.
             let exceptions = if forward {
                 sc.forward_exceptions(a, from)
             } else {
                 sc.backward_exceptions(a, from)
             };
-            for &to in exceptions {
-                out[to as usize - base] = 0.0;
+            if exceptions.len() * EXCEPTIONS_PER_MASK > len {
+                let mask = &mask[base..base + len];
+                for c in 0..len {
+                    let w = tau[c] * eta[c];
+                    out[c] = if mask[c] != 0 { w } else { 0.0 };
+                }
+            } else {
+                for c in 0..len {
+                    out[c] = tau[c] * eta[c];
+                }
+                for &to in exceptions {
+                    out[to as usize - base] = 0.0;
+                }
             }
             if track_max {
                 for (block, chunk) in out.chunks(MAX_BLOCK).enumerate() {
@@ -729,6 +751,9 @@ fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
     }
     cost
 }
+
+/// Above one exception per this many candidates, the weighing loop masks instead of zeroing.
+const EXCEPTIONS_PER_MASK: usize = 16;
 
 /// Block length over which exploitation keeps a running maximum before the final scan.
 const MAX_BLOCK: usize = 32;
