@@ -1,0 +1,32 @@
+//! CPU time of runs of one variant (from /proc/self/schedstat, so other load on the machine
+//! does not count), and ns per candidate weighed. A quick check beside the criterion benchmark.
+//!
+//! `cargo run --release -p acs3d-engine --example cpu_time -- paper-seabed improved 10`
+use acs3d_engine::{Algorithm, ColonyParams, builtin, run};
+
+fn cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
+        .unwrap_or(0)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let scenario = builtin(args.get(1).map_or("paper-seabed", String::as_str))?.build()?;
+    let algorithm = Algorithm::preset(args.get(2).map_or("improved", String::as_str))?;
+    let runs: u64 = args.get(3).map_or(Ok(5), |s| s.parse())?;
+    let start = cpu_ns();
+    let mut candidates = 0;
+    for seed in 0..runs {
+        candidates +=
+            run(&scenario, &algorithm, &ColonyParams::default(), seed)?.candidates_weighed;
+    }
+    let spent = (cpu_ns() - start) as f64;
+    println!(
+        "{:.1} ms CPU per run, {:.2} ns per candidate",
+        spent / runs as f64 / 1e6,
+        spent / candidates as f64
+    );
+    Ok(())
+}
