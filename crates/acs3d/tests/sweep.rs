@@ -364,3 +364,27 @@ fn ctrl_c_stops_scheduling_and_says_how_to_resume() {
     assert!(err.contains("--resume"), "{err}");
     assert!(!t.path().join("o/runs.csv").exists());
 }
+
+#[test]
+fn a_scenario_without_a_path_gives_no_path_rows_not_an_abort() {
+    let t = tempfile::tempdir().unwrap();
+    write(
+        t.path(),
+        "block.toml",
+        "kind = \"spheres\"\nname = \"blocked\"\nlength = 40.0\nsegments = 20\nspheres = [{ centre = [0.0, 20.0, 0.0], radius = 14.5 }]\n",
+    );
+    write(
+        t.path(),
+        "e.toml",
+        "name = \"np\"\nscenarios = [\"block.toml\", \"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 2\n[params]\nants = 3\niterations = 3\n",
+    );
+    sweep(t.path(), "e.toml", "o", &[]);
+    let runs = std::fs::read_to_string(t.path().join("o/runs.csv")).unwrap();
+    let status: Vec<&str> = runs
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap())
+        .collect();
+    assert_eq!(status, ["no_path", "no_path", "ok", "ok"]);
+    assert!(runs.lines().nth(1).unwrap().ends_with(",,,,,,no_path"));
+}
