@@ -72,7 +72,7 @@ pub struct RunArgs {
     pub ants: Option<usize>,
     #[arg(long)]
     pub iterations: Option<usize>,
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 1)]
     pub seed: u64,
     #[arg(long, allow_negative_numbers = true)]
     pub q0: Option<f64>,

@@ -133,6 +133,8 @@ struct CustomVariant {
     global: Option<GlobalRule>,
     ends: Option<Ends>,
     meet: Option<MeetRule>,
+    /// Run this variant only on these scenarios (names or sources as listed in `scenarios`).
+    scenarios: Option<Vec<String>>,
 }
 
 impl<'de> Deserialize<'de> for VariantEntry {
@@ -160,6 +162,8 @@ impl<'de> Deserialize<'de> for VariantEntry {
 pub struct Variant {
     pub name: String,
     pub algorithm: Algorithm,
+    /// The scenarios (indices into `Experiment::scenarios`) it runs on; `None`: every one.
+    pub only: Option<Vec<usize>>,
 }
 
 /// A scenario of the experiment: how it was named in the file and its spec.
@@ -251,7 +255,7 @@ impl Experiment {
         let mut variants = Vec::new();
         let mut vnames = BTreeSet::new();
         for entry in file.variants {
-            let variant = resolve_variant(entry)?;
+            let variant = resolve_variant(entry, &scenarios)?;
             if !vnames.insert(variant.name.clone()) {
                 return Err(input(format!("variant {} is listed twice", variant.name)));
             }
@@ -335,16 +339,31 @@ impl Experiment {
         })
     }
 
+    /// Whether variant `v` runs on scenario `s` (a variant may name the scenarios it runs on).
+    pub fn applies(&self, s: usize, v: usize) -> bool {
+        self.variants[v]
+            .only
+            .as_ref()
+            .is_none_or(|only| only.contains(&s))
+    }
+
+    /// Number of scenarios variant `v` runs on.
+    pub fn scenario_count(&self, v: usize) -> usize {
+        (0..self.scenarios.len())
+            .filter(|&s| self.applies(s, v))
+            .count()
+    }
+
     /// Number of runs.
     pub fn run_count(&self) -> usize {
-        let per_scenario: usize =
-            self.cells.iter().map(Vec::len).sum::<usize>() * self.seed_indices.len();
-        per_scenario * self.scenarios.len()
+        self.cell_count() * self.seed_indices.len()
     }
 
     /// Number of cells over scenarios × variants.
     pub fn cell_count(&self) -> usize {
-        self.cells.iter().map(Vec::len).sum::<usize>() * self.scenarios.len()
+        (0..self.variants.len())
+            .map(|v| self.cells[v].len() * self.scenario_count(v))
+            .sum()
     }
 
     /// Every run in canonical order: scenario, variant, cell, seed.
@@ -353,11 +372,13 @@ impl Experiment {
         let master = self.master_seed;
         (0..self.scenarios.len())
             .flat_map(move |s| {
-                (0..self.variants.len()).flat_map(move |v| {
-                    (0..self.cells[v].len()).flat_map(move |c| {
-                        seeds.iter().map(move |&seed_index| (s, v, c, seed_index))
+                (0..self.variants.len())
+                    .filter(move |&v| self.applies(s, v))
+                    .flat_map(move |v| {
+                        (0..self.cells[v].len()).flat_map(move |c| {
+                            seeds.iter().map(move |&seed_index| (s, v, c, seed_index))
+                        })
                     })
-                })
             })
             .enumerate()
             .map(move |(id, (scenario, variant, cell, seed_index))| RunSpec {
@@ -389,6 +410,14 @@ impl Experiment {
         for v in &self.variants {
             let _ = writeln!(s, "\n[[variant]]");
             let _ = writeln!(s, "name = {}", quote(&v.name));
+            if let Some(only) = &v.only {
+                let names = only
+                    .iter()
+                    .map(|&i| quote(self.scenarios[i].spec.name()))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                let _ = writeln!(s, "scenarios = [{names}]");
+            }
             match v.algorithm {
                 Algorithm::Book => {
                     let _ = writeln!(s, "program = \"book\"");
@@ -499,24 +528,72 @@ fn join_f(values: &[f64]) -> String {
         .join(", ")
 }
 
-fn resolve_variant(entry: VariantEntry) -> Result<Variant> {
+/// Resolves a variant's `scenarios` list (names or sources) to indices into `scenarios`.
+fn resolve_only(
+    variant: &str,
+    only: Option<Vec<String>>,
+    scenarios: &[ScenarioEntry],
+) -> Result<Option<Vec<usize>>> {
+    let Some(list) = only else {
+        return Ok(None);
+    };
+    if list.is_empty() {
+        return Err(input(format!(
+            "variant {variant}: scenarios = []: name at least one scenario, or leave the key out"
+        )));
+    }
+    let mut indices = BTreeSet::new();
+    for name in &list {
+        let index = scenarios
+            .iter()
+            .position(|s| s.spec.name() == name || &s.source == name)
+            .ok_or_else(|| {
+                input(format!(
+                    "variant {variant}: scenarios: '{name}' is not one of the experiment's scenarios"
+                ))
+            })?;
+        indices.insert(index);
+    }
+    Ok(Some(indices.into_iter().collect()))
+}
+
+fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<Variant> {
     match entry {
         VariantEntry::Preset(name) => {
             let algorithm = Algorithm::preset(&name).map_err(|e| input(e.to_string()))?;
-            Ok(Variant { name, algorithm })
+            Ok(Variant {
+                name,
+                algorithm,
+                only: None,
+            })
         }
         VariantEntry::Custom(c) => {
             check_name("variant name", &c.name)?;
+            let only = resolve_only(&c.name, c.scenarios.clone(), scenarios)?;
             let base = match &c.base {
                 Some(b) => match Algorithm::preset(b)
                     .map_err(|e| input(format!("variant {}: base: {e}", c.name)))?
                 {
                     Algorithm::Acs(sw) => Some(sw),
                     Algorithm::Book => {
-                        return Err(input(format!(
-                            "variant {}: base = \"book\" has no switches to change",
-                            c.name
-                        )));
+                        let switches = [
+                            c.store.is_some(),
+                            c.beta.is_some(),
+                            c.global.is_some(),
+                            c.ends.is_some(),
+                            c.meet.is_some(),
+                        ];
+                        if switches.contains(&true) {
+                            return Err(input(format!(
+                                "variant {}: base = \"book\" has no switches to change",
+                                c.name
+                            )));
+                        }
+                        return Ok(Variant {
+                            name: c.name,
+                            algorithm: Algorithm::Book,
+                            only,
+                        });
                     }
                 },
                 None => None,
@@ -556,6 +633,7 @@ fn resolve_variant(entry: VariantEntry) -> Result<Variant> {
                     ends,
                     meet,
                 }),
+                only,
             })
         }
     }

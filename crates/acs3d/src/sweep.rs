@@ -94,10 +94,12 @@ fn build_scenarios(exp: &Experiment) -> Result<Vec<Scenario>> {
         })
         .collect();
     let scenarios = built.into_iter().collect::<Result<Vec<_>>>()?;
-    for scenario in &scenarios {
-        for v in &exp.variants {
-            acs3d_engine::colony::check_supported(scenario, &v.algorithm)
-                .map_err(|e| input(e.to_string()))?;
+    for (s, scenario) in scenarios.iter().enumerate() {
+        for (v, variant) in exp.variants.iter().enumerate() {
+            if exp.applies(s, v) {
+                acs3d_engine::colony::check_supported(scenario, &variant.algorithm)
+                    .map_err(|e| input(e.to_string()))?;
+            }
         }
     }
     Ok(scenarios)
@@ -201,12 +203,12 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
             exp.variants.len(),
             exp.seed_indices.len()
         );
-        for (v, cells) in exp.variants.iter().zip(&exp.cells) {
+        for (index, (v, cells)) in exp.variants.iter().zip(&exp.cells).enumerate() {
             println!(
                 "  {}: {} cells per scenario, {} runs",
                 v.name,
                 cells.len(),
-                cells.len() * exp.seed_indices.len() * exp.scenarios.len()
+                cells.len() * exp.seed_indices.len() * exp.scenario_count(index)
             );
         }
         if opts.shard.is_some() {

@@ -234,9 +234,46 @@ fn dry_run_counts_and_writes_nothing() {
 }
 
 #[test]
+fn a_variant_can_name_the_scenarios_it_runs_on() {
+    let t = tempfile::tempdir().unwrap();
+    let exp = r#"
+name = "only"
+scenarios = ["book-case", "paper-spheres"]
+variants = ["basic", { name = "book", base = "book", scenarios = ["book-case"] }]
+seeds = 2
+[params]
+ants = 3
+iterations = 5
+"#;
+    write(t.path(), "only.toml", exp);
+    sweep(t.path(), "only.toml", "out", &[]);
+    let runs = std::fs::read_to_string(t.path().join("out/runs.csv")).unwrap();
+    let pairs: Vec<(String, String)> = runs
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[1].to_string(), f[2].to_string())
+        })
+        .collect();
+    let count = |s: &str, v: &str| pairs.iter().filter(|(a, b)| a == s && b == v).count();
+    assert_eq!(count("book-case", "basic"), 2);
+    assert_eq!(count("book-case", "book"), 2);
+    assert_eq!(count("paper-spheres", "basic"), 2);
+    assert_eq!(count("paper-spheres", "book"), 0, "book runs only where it is named");
+    let resolved = std::fs::read_to_string(t.path().join("out/experiment.toml")).unwrap();
+    assert!(resolved.contains("scenarios = [\"book-case\"]"), "{resolved}");
+}
+
+#[test]
 fn bad_experiment_files_are_refused_on_one_line_and_write_nothing() {
     let t = tempfile::tempdir().unwrap();
     let cases: &[(&str, &str, &str)] = &[
+        (
+            "variant on an unknown scenario",
+            "name = \"x\"\nscenarios = [\"paper-spheres\"]\nvariants = [{ name = \"b\", base = \"basic\", scenarios = [\"atlantis\"] }]\nseeds = 2\n",
+            "'atlantis' is not one of the experiment's scenarios",
+        ),
         (
             "unknown key",
             "name = \"x\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 2\ncolour = 3\n",
