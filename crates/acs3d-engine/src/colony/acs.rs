@@ -84,7 +84,12 @@ struct Colony<'a> {
     table_beta: f64,
     weights: Vec<Weight>,
     scratch_tau: Vec<Weight>,
-    scratch_eta: Vec<Weight>,
+    /// η^β per source window when it is not a function of the offset (goal heuristic, book
+    /// fitness): rows laid out in window order, `eta_row_start` by (direction, plane, source),
+    /// `eta_row_beta` the β each row holds (NaN: never computed).
+    eta_rows: Vec<Weight>,
+    eta_row_start: Vec<usize>,
+    eta_row_beta: Vec<f64>,
     ants: Vec<Ant>,
     prefix: Vec<Through>,
     suffix: Vec<Through>,
@@ -141,7 +146,9 @@ impl<'a> Colony<'a> {
             table_beta: f64::NAN,
             weights: vec![0.0; slots],
             scratch_tau: vec![0.0; sc.grid().1],
-            scratch_eta: vec![0.0; sc.grid().1],
+            eta_rows: Vec::new(),
+            eta_row_start: Vec::new(),
+            eta_row_beta: Vec::new(),
             ants,
             prefix: if two_ended {
                 vec![NOBODY; planes * slots]
@@ -157,6 +164,26 @@ impl<'a> Colony<'a> {
             join: None,
             candidates: 0,
         };
+        if colony.offset_lengths.is_none() {
+            let mut starts = Vec::with_capacity(2 * segments * slots + 1);
+            let mut total = 0;
+            for forward in [true, false] {
+                for a in 0..segments {
+                    for from in 0..slots {
+                        starts.push(total);
+                        total += if forward {
+                            sc.forward_window(a, from).area()
+                        } else {
+                            sc.backward_window(a, from).area()
+                        };
+                    }
+                }
+            }
+            starts.push(total);
+            colony.eta_rows = vec![0.0; total];
+            colony.eta_row_start = starts;
+            colony.eta_row_beta = vec![f64::NAN; 2 * segments * slots];
+        }
         colony.tau0 = p.tau0.unwrap_or_else(|| colony.greedy_tau0());
         // τ0 where a move is possible and 0 elsewhere: inactive nodes and forbidden edges then
         // weigh 0 without a mask, and no update ever makes them positive.
@@ -528,6 +555,11 @@ impl<'a> Colony<'a> {
             }
             return (len, best);
         }
+        let cached = if self.offset_lengths.is_none() {
+            Some(self.cached_eta_row(forward, a, from, window, mask, beta))
+        } else {
+            None
+        };
         let mut position = 0;
         for i in window.i0 as usize..window.i1 as usize {
             let row_start = i * nk + window.k0 as usize;
@@ -553,15 +585,8 @@ impl<'a> Colony<'a> {
                     &self.eta_table[start..start + width]
                 }
                 None => {
-                    for (c, &allowed) in mask_row.iter().enumerate() {
-                        let value = if allowed == 0 {
-                            0.0
-                        } else {
-                            pow(self.eta(forward, a, from, row_start + c), beta) as Weight
-                        };
-                        self.scratch_eta[c] = value;
-                    }
-                    &self.scratch_eta[..width]
+                    let start = cached.unwrap_or(0) + position;
+                    &self.eta_rows[start..start + width]
                 }
             };
             let out = &mut self.weights[position..position + width];
@@ -578,6 +603,40 @@ impl<'a> Colony<'a> {
             position += width;
         }
         (position, best)
+    }
+
+    /// Where η^β of `from`'s window starts in `eta_rows`, (re)computed when β has changed since
+    /// it was last used: the general heuristic then costs one `powf` per candidate per β, not per
+    /// move. Values are those the transition rule would compute, so results do not change.
+    fn cached_eta_row(
+        &mut self,
+        forward: bool,
+        a: usize,
+        from: usize,
+        window: Window,
+        mask: &[u8],
+        beta: f64,
+    ) -> usize {
+        let source = (usize::from(!forward) * self.segments + a) * self.slots + from;
+        let start = self.eta_row_start[source];
+        if self.eta_row_beta[source] != beta {
+            let nk = self.sc.grid().1;
+            let mut position = start;
+            for i in window.i0 as usize..window.i1 as usize {
+                for k in window.k0 as usize..window.k1 as usize {
+                    let to = i * nk + k;
+                    let value = if mask[to] == 0 {
+                        0.0
+                    } else {
+                        pow(self.eta(forward, a, from, to), beta) as Weight
+                    };
+                    self.eta_rows[position] = value;
+                    position += 1;
+                }
+            }
+            self.eta_row_beta[source] = beta;
+        }
+        start
     }
 
     /// Eq. (3.9), applied each time an ant selects a node: τ ← (1 − μ)·τ + μ·τ0, on the node or
