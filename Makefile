@@ -6,12 +6,13 @@
 #   make bench      criterion benchmarks (engine and runner)
 #   make lint       rustfmt check + clippy -D warnings
 #   make paper      the paper's experiment, comparison and figures -> results/paper/
+#   make ablation   the ablation of the paper's four changes -> results/ablation/
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
 
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: sweep sweep-full run test bench lint paper
+.PHONY: sweep sweep-full run test bench lint paper ablation
 
 sweep:
 	$(ACS3D) sweep experiments/sweep.toml
@@ -32,10 +33,15 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 
-# Filled in by the compare/plot owners; the sweep step is the runner's.
+# The committed results/paper/ and results/ablation/ are what these regenerate (timings aside;
+# convergence.csv and the journal are not committed, see .gitignore). --force replaces them.
 paper:
-	$(ACS3D) sweep experiments/paper.toml --out results/paper
+	$(ACS3D) sweep experiments/paper.toml --out results/paper --force
 	$(ACS3D) compare results/paper
 	$(ACS3D) plot results/paper
+
+ablation:
+	$(ACS3D) sweep experiments/ablation.toml --out results/ablation --force
+	$(ACS3D) compare results/ablation
 
 include scripts/slurm/slurm.mk

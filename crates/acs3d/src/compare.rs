@@ -6,9 +6,9 @@
 //!
 //! # Matching cells
 //! A variant's run group (scenario, variant, cell) is compared with each baseline run group of the
-//! same scenario whose parameters agree on every column of [`MATCH_COLUMNS`] for which the
-//! **baseline** has a value: a baseline with an empty `critical_t` matches variant cells with any
-//! `critical_t`. Values are compared as numbers when both parse as numbers, else as strings. One
+//! same scenario whose parameters agree on every column of [`MATCH_COLUMNS`] for which **both**
+//! have a value: a baseline with an empty `critical_t` matches variant cells with any
+//! `critical_t`, and the book program (no ACS parameters) matches on ants and iterations. Values are compared as numbers when both parse as numbers, else as strings. One
 //! exception: a variant with a β schedule (non-empty `critical_t`) whose cell has no `beta=` key
 //! reports the schedule's final β in `beta`, which is not a setting, so `beta` is not compared for
 //! it. `global_rule` is not compared (it is part of what makes a variant). When a variant cell
@@ -699,7 +699,9 @@ fn parameters_match_with(vp: &[String], variant_cell: &str, bp: &[String]) -> bo
     let critical_t = MATCH_COLUMNS.iter().position(|c| *c == "critical_t");
     let scheduled = critical_t.is_some_and(|i| !vp[i].is_empty());
     MATCH_COLUMNS.iter().enumerate().all(|(i, name)| {
-        if bp[i].is_empty() {
+        // A parameter that does not apply to one side (t for a constant β, the ACS parameters
+        // for the book program) is not compared.
+        if bp[i].is_empty() || vp[i].is_empty() {
             return true;
         }
         if *name == "beta" && scheduled && !cell_has_key(variant_cell, "beta") {

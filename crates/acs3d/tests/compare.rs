@@ -487,3 +487,41 @@ fn results_are_deterministic_and_metrics_parse() {
     assert!("nope".parse::<Metric>().is_err());
     assert_eq!(Metric::Auc.to_string(), "auc");
 }
+
+#[test]
+fn the_book_program_without_acs_parameters_matches_basic_on_ants_and_iterations() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut r = String::from(
+        "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,\
+         global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status\n",
+    );
+    let mut c = String::from(
+        "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best\n",
+    );
+    for s in 0..8 {
+        let (id_basic, id_book) = (2 * s, 2 * s + 1);
+        let (b, k) = (100.0 + s as f64 * 0.01, 120.0 + s as f64);
+        writeln!(r, "{id_basic},bc,basic,default,20,2,0.9,0.1,0.1,2,,segment,best-tour,{s},{s},{b},1,100,{},0,ok", (b - 100.0) / 100.0).unwrap();
+        writeln!(
+            r,
+            "{id_book},bc,book,default,20,2,,,,,,,,{s},{s},{k},1,100,{},0,ok",
+            (k - 100.0) / 100.0
+        )
+        .unwrap();
+        for t in 0..2 {
+            writeln!(c, "{id_basic},{t},{b},{b},{b},20,2,0").unwrap();
+            writeln!(c, "{id_book},{t},{k},{k},{k},20,1,0").unwrap();
+        }
+    }
+    std::fs::write(dir.path().join("runs.csv"), r).unwrap();
+    std::fs::write(dir.path().join("convergence.csv"), c).unwrap();
+    let report = compare(dir.path(), &CompareOptions::default()).unwrap();
+    assert!(report.unmatched.is_empty(), "{:?}", report.unmatched);
+    let fin = report
+        .rows
+        .iter()
+        .find(|row| row.metric == Metric::Final)
+        .unwrap();
+    assert_eq!(fin.variant, "book");
+    assert_eq!(fin.verdict, Verdict::Worse);
+}

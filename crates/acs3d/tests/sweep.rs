@@ -260,9 +260,16 @@ iterations = 5
     assert_eq!(count("book-case", "basic"), 2);
     assert_eq!(count("book-case", "book"), 2);
     assert_eq!(count("paper-spheres", "basic"), 2);
-    assert_eq!(count("paper-spheres", "book"), 0, "book runs only where it is named");
+    assert_eq!(
+        count("paper-spheres", "book"),
+        0,
+        "book runs only where it is named"
+    );
     let resolved = std::fs::read_to_string(t.path().join("out/experiment.toml")).unwrap();
-    assert!(resolved.contains("scenarios = [\"book-case\"]"), "{resolved}");
+    assert!(
+        resolved.contains("scenarios = [\"book-case\"]"),
+        "{resolved}"
+    );
 }
 
 #[test]
