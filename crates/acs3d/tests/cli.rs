@@ -2,7 +2,62 @@
 
 mod common;
 
+use assert_cmd::Command;
 use common::*;
+use predicates::prelude::*;
+
+#[test]
+fn every_command_has_help_and_a_bad_command_is_refused() {
+    for command in [
+        "scenarios",
+        "optimum",
+        "run",
+        "sweep",
+        "merge",
+        "compare",
+        "plot",
+    ] {
+        Command::cargo_bin("acs3d")
+            .unwrap()
+            .args([command, "--help"])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains("Usage: acs3d"));
+    }
+    Command::cargo_bin("acs3d")
+        .unwrap()
+        .arg("fly")
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("unrecognized subcommand"));
+}
+
+#[test]
+fn the_book_program_runs_on_its_own_case_and_is_refused_elsewhere() {
+    Command::cargo_bin("acs3d")
+        .unwrap()
+        .args([
+            "run",
+            "--scenario",
+            "book-case",
+            "--variant",
+            "book",
+            "--iterations",
+            "5",
+            "--json",
+        ])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("\"variant\":\"book\""));
+    Command::cargo_bin("acs3d")
+        .unwrap()
+        .args(["run", "--scenario", "paper-spheres", "--variant", "book"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "variant book cannot run on scenario paper-spheres",
+        ));
+}
 
 #[test]
 fn scenarios_lists_one_line_each() {
