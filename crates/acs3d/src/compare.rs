@@ -53,17 +53,8 @@ use acs3d_stats::{
 use anyhow::{Context, Result, anyhow, bail};
 
 /// The parameter columns of `runs.csv` that a variant cell must share with its baseline cell
-/// (those for which the baseline has a value).
-pub const MATCH_COLUMNS: [&str; 8] = [
-    "ants",
-    "iterations",
-    "q0",
-    "rho",
-    "mu",
-    "beta",
-    "critical_t",
-    "heuristic",
-];
+/// (those for which both have a value): the sweep's grid axes.
+pub const MATCH_COLUMNS: [&str; 8] = crate::experiment::AXES;
 
 /// Default seed of the bootstrap intervals.
 pub const DEFAULT_BOOTSTRAP_SEED: u64 = 0x5EED_AC53_D000_0001;
