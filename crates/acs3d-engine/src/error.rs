@@ -38,7 +38,7 @@ pub enum TerrainError {
         value: f64,
     },
     #[error(
-        "ESRI ASCII grid: {found} values after the header, expected nrows × ncols = {expected}"
+        "terrain grid: {found} values, expected rows × columns = {expected} (ESRI ASCII: nrows × ncols)"
     )]
     AscCount { expected: usize, found: usize },
 }

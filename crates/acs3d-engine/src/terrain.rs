@@ -23,11 +23,19 @@ impl Terrain {
         if rows == 0 || cols == 0 || elevations.is_empty() {
             return Err(TerrainError::Empty);
         }
-        assert_eq!(
-            elevations.len(),
-            rows * cols,
-            "caller passes rows × cols values"
-        );
+        if elevations.len() != rows * cols {
+            return Err(TerrainError::AscCount {
+                expected: rows * cols,
+                found: elevations.len(),
+            });
+        }
+        if let Some(position) = elevations.iter().position(|e| !e.is_finite()) {
+            return Err(TerrainError::NotFinite {
+                line: position / cols + 1,
+                column: position % cols + 1,
+                text: elevations[position].to_string(),
+            });
+        }
         let min = elevations.iter().copied().fold(f64::INFINITY, f64::min);
         let heights = elevations.into_iter().map(|e| e - min).collect();
         Ok(Self {
