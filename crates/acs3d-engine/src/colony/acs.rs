@@ -815,15 +815,15 @@ fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
 const EXCEPTIONS_PER_MASK: usize = 16;
 
 /// Block length over which exploitation keeps a running maximum before the final scan.
-const MAX_BLOCK: usize = 32;
+const MAX_BLOCK: usize = 64;
 
-/// The largest weight (0 for none), in four lanes so that the loop vectorises.
+/// The largest weight (0 for none), in eight lanes so that the loop vectorises.
 #[inline]
 fn max_of(weights: &[Weight]) -> Weight {
-    let mut lanes: [Weight; 4] = [0.0; 4];
-    let mut chunks = weights.chunks_exact(4);
+    let mut lanes: [Weight; 8] = [0.0; 8];
+    let mut chunks = weights.chunks_exact(8);
     for chunk in &mut chunks {
-        for lane in 0..4 {
+        for lane in 0..8 {
             lanes[lane] = if chunk[lane] > lanes[lane] {
                 chunk[lane]
             } else {
@@ -831,7 +831,7 @@ fn max_of(weights: &[Weight]) -> Weight {
             };
         }
     }
-    let mut max = lanes[0].max(lanes[1]).max(lanes[2].max(lanes[3]));
+    let mut max = lanes.iter().copied().fold(0.0, Weight::max);
     for &w in chunks.remainder() {
         max = if w > max { w } else { max };
     }
