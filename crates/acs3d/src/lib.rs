@@ -1,3 +1,5 @@
+//! The acs3d runner as a library: experiment files, sweeps and their tables, comparison, figures.
+
 pub mod app;
 pub mod assemble;
 pub mod cli;
