@@ -120,6 +120,15 @@ fn clear(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Whether `dir` holds the `experiment.toml` of the experiment with this spec hash (tables kept
+/// without their journal, e.g. committed results).
+fn published_tables_of(dir: &Path, spec_hash: &str) -> bool {
+    std::fs::read_to_string(dir.join("experiment.toml")).is_ok_and(|text| {
+        text.lines()
+            .any(|line| line.trim() == format!("spec_hash = \"{spec_hash}\""))
+    })
+}
+
 /// Checks whether `dir` may be written by this sweep, clearing it for `--force`.
 fn prepare_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<()> {
     if !dir.exists() {
@@ -164,6 +173,11 @@ fn prepare_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<()> {
             let empty = std::fs::read_dir(dir)
                 .map(|mut d| d.next().is_none())
                 .unwrap_or(false);
+            if published_tables_of(dir, &meta.spec_hash) {
+                // Tables of this very experiment without their journal (as committed under
+                // results/): the sweep runs again and rewrites them, byte for byte.
+                return Ok(());
+            }
             if empty || opts.force {
                 if opts.force {
                     clear(dir)?;

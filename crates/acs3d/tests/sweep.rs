@@ -432,3 +432,29 @@ fn a_scenario_without_a_path_gives_no_path_rows_not_an_abort() {
     assert_eq!(status, ["no_path", "no_path", "ok", "ok"]);
     assert!(runs.lines().nth(1).unwrap().ends_with(",,,,,,no_path"));
 }
+
+#[test]
+fn published_tables_of_the_same_experiment_are_rerun_in_place() {
+    // results/ commits the tables without the journal: `make sweep` / `make paper` on a fresh
+    // clone must run again into that folder, and write the same bytes.
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep(t.path(), "tiny.toml", "reference", &[]);
+    sweep(t.path(), "tiny.toml", "published", &[]);
+    let published = t.path().join("published");
+    std::fs::remove_dir_all(published.join(".journal")).unwrap();
+    std::fs::remove_file(published.join("convergence.csv")).unwrap();
+    sweep(t.path(), "tiny.toml", "published", &[]);
+    assert_same_tables(&t.path().join("reference"), &published);
+    // The tables of another experiment are still refused.
+    write(
+        t.path(),
+        "other.toml",
+        &TINY.replace("seeds = 3", "seeds = 2"),
+    );
+    let o = acs3d(
+        t.path(),
+        &["sweep", "other.toml", "--out", "published", "--quiet"],
+    );
+    assert_bad_input(&o, "published");
+}
