@@ -20,13 +20,8 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}"; }
 die() { echo "resubmit-failed.sh: $*" >&2; exit 2; }
 
-experiment_name() {
-    awk '
-        /^[[:space:]]*\[/ { exit }
-        match($0, /^[[:space:]]*name[[:space:]]*=[[:space:]]*"[^"]*"/) {
-            s = substr($0, RSTART, RLENGTH); sub(/^[^"]*"/, "", s); sub(/"$/, "", s); print s; exit
-        }' "$1"
-}
+# shellcheck source=scripts/slurm/lib.sh
+. "$here/lib.sh"
 
 force=0
 dry_run=0

@@ -25,13 +25,8 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}"; }
 die() { echo "submit.sh: $*" >&2; exit 2; }
 
-experiment_name() {
-    awk '
-        /^[[:space:]]*\[/ { exit }
-        match($0, /^[[:space:]]*name[[:space:]]*=[[:space:]]*"[^"]*"/) {
-            s = substr($0, RSTART, RLENGTH); sub(/^[^"]*"/, "", s); sub(/"$/, "", s); print s; exit
-        }' "$1"
-}
+# shellcheck source=scripts/slurm/lib.sh
+. "$here/lib.sh"
 abspath() { if [[ $1 = /* ]]; then printf '%s\n' "$1"; else printf '%s\n' "$PWD/$1"; fi; }
 
 indices=
