@@ -1,6 +1,6 @@
 # acs3d: the main commands. `make sweep` is the README's main command.
 #
-#   make sweep      the q0 × ρ × μ × t sweep of experiments/sweep.toml -> results/sweep/
+#   make sweep      the q0 × ρ × μ × t sweep of experiments/sweep.toml and its comparison -> results/sweep/
 #   make run        one paper run (improved ACS on paper-seabed)
 #   make test       every test of the workspace (the engine is optimised even in test builds)
 #   make bench      criterion benchmarks (engine and runner)
@@ -16,6 +16,7 @@ ACS3D := $(CARGO) run --release -q -p acs3d --
 
 sweep:
 	$(ACS3D) sweep experiments/sweep.toml
+	$(ACS3D) compare results/sweep
 
 sweep-full:
 	$(ACS3D) sweep experiments/sweep-full.toml
