@@ -1,6 +1,7 @@
 # acs3d: the main commands. `make sweep` is the README's main command.
 #
 #   make sweep      the q0 × ρ × μ × t sweep of experiments/sweep.toml and its comparison -> results/sweep/
+#                   (--resume: an interrupted sweep continues, a finished one is only re-assembled)
 #   make run        one paper run (improved ACS on paper-seabed)
 #   make test       every test of the workspace (the engine is optimised even in test builds)
 #   make bench      criterion benchmarks (engine and runner)
@@ -15,7 +16,7 @@ ACS3D := $(CARGO) run --release -q -p acs3d --
 .PHONY: sweep sweep-full run test bench lint paper ablation
 
 sweep:
-	$(ACS3D) sweep experiments/sweep.toml
+	$(ACS3D) sweep experiments/sweep.toml --resume
 	$(ACS3D) compare results/sweep
 
 sweep-full:
