@@ -510,7 +510,7 @@ impl<'a> Colony<'a> {
         let mut best: (Weight, usize, usize) = (0.0, 0, 0);
         let strided_tau = self.sw.store == PheromoneStore::Edge && !forward;
         if width == nk && self.offset_lengths.is_some() && !strided_tau {
-            // Fast path: mask, τ and η^β are each one contiguous run over the window.
+            // Fast path: τ and η^β (and the mask, when used) are each one contiguous run.
             let base = window.i0 as usize * nk;
             let len = (window.i1 - window.i0) as usize * nk;
             let tau = match self.sw.store {
