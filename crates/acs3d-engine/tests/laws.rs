@@ -234,3 +234,72 @@ fn a_scenario_without_a_feasible_path_is_reported_not_panicked() {
     .unwrap_err();
     assert!(matches!(err, EngineError::NoFeasiblePath { .. }), "{err}");
 }
+
+/// A tiny seabed: a random 5 × 4 terrain (travel × lateral), levels 1 … 5 of 200 m.
+fn tiny_seabed(
+    heights: Vec<f64>,
+    book_rules: bool,
+    step_limit: Option<usize>,
+) -> Result<Scenario, EngineError> {
+    use acs3d_engine::model::Objective;
+    use acs3d_engine::terrain::Terrain;
+    use acs3d_engine::{SeabedSpec, TableOrientation};
+    let terrain = Terrain::from_elevations(5, 4, heights)?;
+    let spec = SeabedSpec {
+        name: "tiny-seabed".into(),
+        terrain,
+        orientation: TableOrientation::RowIsTravel,
+        cell_km: 1.0,
+        level_m: 200.0,
+        lateral_range: (1, 4),
+        level_range: (1, 5),
+        start: (1, 2, 4),
+        goal: (5, 3, 4),
+        clearance_m: 0.0,
+        step_limit,
+        objective: if book_rules {
+            Objective::BookFitness
+        } else {
+            Objective::Length
+        },
+        segment_test: !book_rules,
+        final_jump_unchecked: book_rules,
+    };
+    ScenarioSpec::Seabed(spec).build()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, .. ProptestConfig::default() })]
+
+    #[test]
+    fn seabed_laws_optimum_is_exact_and_colonies_stay_feasible(
+        heights in prop::collection::vec(0.0..900.0f64, 20),
+        book_rules in any::<bool>(),
+        limit in prop::option::of(1usize..3),
+        algorithm in any_switches(),
+        seed in any::<u64>(),
+    ) {
+        let sc = match tiny_seabed(heights, book_rules, limit) {
+            Ok(sc) => sc,
+            Err(EngineError::InvalidScenario { .. }) => return Ok(()),
+            Err(e) => panic!("{e}"),
+        };
+        let brute = brute_force(&sc);
+        prop_assert_eq!(brute.is_some(), sc.optimum().is_some());
+        let Some(optimum) = sc.optimum().map(|p| p.cost) else { return Ok(()) };
+        let b = brute.unwrap();
+        prop_assert!((b - optimum).abs() <= 1e-12 * b.max(1.0), "brute {} vs dp {}", b, optimum);
+        let params = ColonyParams { ants: 6, iterations: 10, critical_t: 4, ..ColonyParams::default() };
+        for alg in [algorithm, Algorithm::preset("book").unwrap()] {
+            if alg == Algorithm::Book && !book_rules {
+                prop_assert!(run(&sc, &alg, &params, seed).is_err(), "book needs the book's rules");
+                continue;
+            }
+            let record = run(&sc, &alg, &params, seed).unwrap();
+            if let Some(best) = &record.best {
+                prop_assert_eq!(sc.path_cost(&best.slots), Some(best.cost));
+                prop_assert!(best.cost >= optimum - 1e-12);
+            }
+        }
+    }
+}
