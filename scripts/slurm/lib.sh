@@ -11,3 +11,12 @@ experiment_name() {
             s = substr($0, RSTART, RLENGTH); sub(/^[^"]*"/, "", s); sub(/"$/, "", s); print s; exit
         }' "$1"
 }
+
+# The name of an existing experiment file, or a call to the caller's die().
+checked_experiment_name() {
+    [[ -f $1 ]] || die "experiment file not found: $1"
+    local found
+    found=$(experiment_name "$1")
+    [[ -n $found ]] || die "no top-level name = \"...\" in $1"
+    printf '%s\n' "$found"
+}

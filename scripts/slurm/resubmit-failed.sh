@@ -39,9 +39,7 @@ while (($#)); do
 done
 ((${#positional[@]} >= 1 && ${#positional[@]} <= 2)) || { usage >&2; exit 2; }
 experiment=${positional[0]}
-[[ -f $experiment ]] || die "experiment file not found: $experiment"
-name=$(experiment_name "$experiment")
-[[ -n $name ]] || die "no top-level name = \"...\" in $experiment"
+name=$(checked_experiment_name "$experiment") || exit 2
 shard_root=${ACS3D_SHARD_ROOT:-shards/$name}
 shard_root=${shard_root%/}
 results=${ACS3D_RESULTS:-results/$name}

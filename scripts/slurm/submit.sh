@@ -48,12 +48,9 @@ done
 
 experiment=${positional[0]}
 n=${positional[1]:-${ACS3D_SHARDS:-8}}
-[[ -f $experiment ]] || die "experiment file not found: $experiment"
+name=$(checked_experiment_name "$experiment") || exit 2
 [[ $n =~ ^[1-9][0-9]*$ ]] || die "N must be a positive integer, got '$n'"
 command -v sbatch >/dev/null || die "sbatch not found (is this a Slurm login node?)"
-
-name=$(experiment_name "$experiment")
-[[ -n $name ]] || die "no top-level name = \"...\" in $experiment"
 
 if [[ -n ${ACS3D_BIN:-} ]]; then
     bin=$ACS3D_BIN

@@ -248,14 +248,10 @@ fn tiny_seabed(
     let spec = SeabedSpec {
         name: "tiny-seabed".into(),
         terrain,
-        orientation: TableOrientation::RowIsTravel,
-        cell_km: 1.0,
-        level_m: 200.0,
         lateral_range: (1, 4),
         level_range: (1, 5),
         start: (1, 2, 4),
         goal: (5, 3, 4),
-        clearance_m: 0.0,
         step_limit,
         objective: if book_rules {
             Objective::BookFitness
@@ -264,6 +260,7 @@ fn tiny_seabed(
         },
         segment_test: !book_rules,
         final_jump_unchecked: book_rules,
+        ..SeabedSpec::paper(TableOrientation::RowIsTravel)
     };
     ScenarioSpec::Seabed(spec).build()
 }
