@@ -43,6 +43,16 @@ pub enum StatsError {
     /// A bootstrap with zero resamples.
     #[error("a bootstrap needs at least one resample")]
     NoResamples,
+    /// A row of a matrix (or the second of two paired samples) whose length differs from the first.
+    #[error("row {row} has {got} values, the first has {expected}")]
+    Ragged {
+        /// Index of the offending row.
+        row: usize,
+        /// Length of the first row.
+        expected: usize,
+        /// Length of the offending row.
+        got: usize,
+    },
     /// The exact Mann-Whitney distribution was requested for samples too large to tabulate.
     #[error(
         "the exact Mann-Whitney U distribution for n1 = {n1}, n2 = {n2} is too large to compute"
