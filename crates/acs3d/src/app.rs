@@ -117,6 +117,20 @@ fn dispatch(command: Command) -> Result<ExitCode> {
             );
         }
         Command::Compare(a) => return compare(&a),
+        Command::Tune(a) => {
+            let opts = crate::tune::TuneOptions {
+                file: a.file,
+                out: a.out,
+                threads: a.threads,
+                resume: a.resume,
+                quiet: a.quiet,
+                force: a.force,
+            };
+            let dir = crate::tune::tune(&opts, &interrupt_flag())?;
+            if !opts.quiet {
+                eprintln!("acs3d: tuning written to {}", dir.display());
+            }
+        }
         Command::Plot(a) => {
             let written = crate::plot::plot(&a.dir, &|name: &str| resolve_for_plot(&a.dir, name))?;
             for f in written {

@@ -33,6 +33,29 @@ pub enum Command {
     Compare(CompareArgs),
     /// Draw the figures of a sweep folder into DIR/figures/.
     Plot(PlotArgs),
+    /// Tune each variant's parameters by iterated racing (irace's scheme) on training seeds.
+    Tune(TuneArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct TuneArgs {
+    /// The tuning file (TOML).
+    pub file: PathBuf,
+    /// Output folder (default results/<name>/).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores); the results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Continue a killed tuning from its journal.
+    #[arg(long)]
+    pub resume: bool,
+    /// No summary lines.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Replace a folder that holds another tuning (or start this one over).
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Debug, Clone, Args)]

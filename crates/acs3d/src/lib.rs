@@ -14,3 +14,4 @@ pub mod progress;
 pub mod scenario_file;
 pub mod sweep;
 pub mod tables;
+pub mod tune;

@@ -1,0 +1,258 @@
+//! `acs3d tune`: iterated racing of each variant's parameters on training instances, every
+//! evaluation journalled as a sweep run, with the tables and the elites' experiment file.
+
+pub mod output;
+pub mod race;
+pub mod space;
+pub mod spec;
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use acs3d_engine::{Algorithm, Scenario};
+use anyhow::{Context, Result, anyhow};
+use sha2::{Digest, Sha256};
+
+use crate::error::{Interrupted, input};
+use crate::experiment::{Cell, run_seed};
+use crate::journal::{self, Meta};
+use crate::scenario_file::{self, hex};
+use crate::tables::{RunLabel, execute, run_rows};
+use race::{Configuration, Job, Outcome, Settings};
+use spec::TuneSpec;
+
+/// Cost of a run that found no path (gaps are relative, so this is far above any real one).
+pub const NO_PATH_COST: f64 = 1e9;
+
+/// What `acs3d tune` was asked to do.
+#[derive(Debug, Clone)]
+pub struct TuneOptions {
+    pub file: PathBuf,
+    pub out: Option<PathBuf>,
+    pub threads: Option<usize>,
+    pub resume: bool,
+    pub quiet: bool,
+    pub force: bool,
+}
+
+/// Runs the tuning and writes its outputs; returns the output folder.
+pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<PathBuf> {
+    let spec = spec::load(&opts.file)?;
+    let text = std::fs::read(&opts.file).context("cannot read tuning file")?;
+    let spec_hash = hex(&Sha256::digest(&text));
+    let base = opts
+        .file
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    // Every scenario is built once per tune.
+    let mut scenarios: Vec<Scenario> = Vec::new();
+    for source in &spec.scenarios {
+        let loaded = scenario_file::load(source, &base)?;
+        let scenario = loaded
+            .spec
+            .build()
+            .map_err(|e| input(format!("scenario {source}: {e}")))?;
+        for (name, algorithm) in &spec.variants {
+            acs3d_engine::colony::check_supported(&scenario, algorithm)
+                .map_err(|e| input(format!("{}: variant {name}: {e}", opts.file.display())))?;
+        }
+        scenarios.push(scenario);
+    }
+    let dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&spec.name));
+    prepare_folder(&dir, &spec, &spec_hash, opts)?;
+    let threads = opts
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let mut outcomes = Vec::new();
+    for (v, (name, algorithm)) in spec.variants.iter().enumerate() {
+        let space = spec.space_for(algorithm);
+        let settings = Settings {
+            budget: spec.budget,
+            test: spec.test,
+            alpha: spec.alpha,
+        };
+        let seed = crate::experiment::splitmix64(spec.master_seed ^ (v as u64 + 1));
+        let context = EvalContext {
+            spec: &spec,
+            scenarios: &scenarios,
+            dir: &dir,
+            variant: name,
+            algorithm,
+            space: &space,
+            id_offset: v * spec.budget,
+            threads,
+            interrupt,
+        };
+        let outcome = race::tune_variant(&space, &settings, seed, &mut |jobs, configurations| {
+            context.evaluate(jobs, configurations)
+        })?;
+        if !opts.quiet {
+            eprintln!(
+                "acs3d: tuned {name}: {} runs, {} configurations, {} races",
+                outcome.jobs.len(),
+                outcome.configurations.len(),
+                outcome.traces.len()
+            );
+        }
+        outcomes.push((name.clone(), *algorithm, space, outcome));
+    }
+    output::write_all(&dir, &spec, &scenarios, &outcomes)?;
+    crate::fsutil::sync_dir(&journal::journal_dir(&dir));
+    crate::fsutil::sync_dir(&dir);
+    Ok(dir)
+}
+
+/// Checks the output folder against `--resume` / `--force` and writes the journal's meta.
+fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptions) -> Result<()> {
+    let meta = Meta {
+        spec_hash: spec_hash.to_string(),
+        experiment: spec.name.clone(),
+        shard: 1,
+        shards: 1,
+        total_runs: spec.budget * spec.variants.len(),
+    };
+    match journal::read_meta(dir)? {
+        Some(existing) if existing == meta && opts.resume => return Ok(()),
+        Some(_) if opts.force => {
+            std::fs::remove_dir_all(journal::journal_dir(dir))
+                .with_context(|| format!("cannot clear {}", dir.display()))?;
+        }
+        Some(existing) if existing == meta => {
+            return Err(input(format!(
+                "{} already holds this tuning: use --resume to continue or --force to start over",
+                dir.display()
+            )));
+        }
+        Some(existing) => {
+            return Err(input(format!(
+                "{} holds another tuning or experiment ({}): use --force to replace it",
+                dir.display(),
+                existing.experiment
+            )));
+        }
+        None if opts.resume => {
+            return Err(input(format!(
+                "--resume: {} holds no tuning journal",
+                dir.display()
+            )));
+        }
+        None => {}
+    }
+    std::fs::create_dir_all(journal::journal_dir(dir))
+        .with_context(|| format!("cannot create {}", dir.display()))?;
+    journal::write_meta(dir, &meta)
+}
+
+/// Everything an evaluation needs.
+struct EvalContext<'a> {
+    spec: &'a TuneSpec,
+    scenarios: &'a [Scenario],
+    dir: &'a Path,
+    variant: &'a str,
+    algorithm: &'a Algorithm,
+    space: &'a [space::Parameter],
+    id_offset: usize,
+    threads: usize,
+    interrupt: &'a AtomicBool,
+}
+
+/// Scenario index and seed index of training instance `t`.
+pub fn instance(spec: &TuneSpec, scenarios: usize, t: usize) -> (usize, u64) {
+    (t % scenarios, spec.training_seed + (t / scenarios) as u64)
+}
+
+impl EvalContext<'_> {
+    /// Runs (or reads back from the journal) a batch of evaluations, on `threads` threads; the
+    /// costs depend only on the jobs, never on the thread count.
+    fn evaluate(&self, jobs: &[Job], configurations: &[Configuration]) -> Result<Vec<f64>> {
+        if self.interrupt.load(Ordering::SeqCst) {
+            return Err(Interrupted(
+                "tune interrupted: finished runs are in the journal, continue with --resume".into(),
+            )
+            .into());
+        }
+        let results: Mutex<Vec<Option<Result<f64>>>> =
+            Mutex::new((0..jobs.len()).map(|_| None).collect());
+        let next = AtomicUsize::new(0);
+        std::thread::scope(|scope| {
+            for _ in 0..self.threads.min(jobs.len()).max(1) {
+                scope.spawn(|| {
+                    loop {
+                        let i = next.fetch_add(1, Ordering::SeqCst);
+                        if i >= jobs.len() {
+                            break;
+                        }
+                        let r = self.one(&jobs[i], &configurations[jobs[i].configuration]);
+                        if let Ok(mut slots) = results.lock() {
+                            slots[i] = Some(r);
+                        }
+                    }
+                });
+            }
+        });
+        results
+            .into_inner()
+            .map_err(|_| anyhow!("an evaluation thread panicked"))?
+            .into_iter()
+            .map(|r| r.unwrap_or_else(|| Err(anyhow!("an evaluation did not finish"))))
+            .collect()
+    }
+
+    /// One evaluation: the journal entry if there is a sound one, else the run, journalled.
+    fn one(&self, job: &Job, configuration: &Configuration) -> Result<f64> {
+        let id = self.id_offset + job.id;
+        let (s, seed_index) = instance(self.spec, self.scenarios.len(), job.instance);
+        let scenario = &self.scenarios[s];
+        let seed = run_seed(self.spec.master_seed, seed_index);
+        if let Ok(Some(rows)) = journal::read_entry(self.dir, id) {
+            let expected_key = output::configuration_key(self.variant, configuration.id);
+            let fields: Vec<&str> = rows.runs.split(',').collect();
+            if fields.get(3) == Some(&expected_key.as_str())
+                && fields.get(14) == Some(&seed.to_string().as_str())
+            {
+                return Ok(cost_of(&rows.runs));
+            }
+        }
+        let mut params = self.spec.fixed.clone();
+        space::apply(&mut params, self.space, &configuration.values);
+        let cell = Cell {
+            key: output::configuration_key(self.variant, configuration.id),
+            params,
+        };
+        let record = execute(scenario, self.algorithm, &cell, seed)
+            .map_err(|e| input(format!("variant {}: {e}", self.variant)))?;
+        let label = RunLabel {
+            run_id: id,
+            scenario: scenario.name(),
+            variant: self.variant,
+            algorithm: self.algorithm,
+            cell: &cell,
+            seed_index,
+            seed,
+        };
+        let mut rows = run_rows(&label, scenario, record.as_ref(), 0.0);
+        // Racing needs only the run's row: convergence and paths are not journalled.
+        rows.convergence.clear();
+        rows.paths.clear();
+        journal::write_entry(self.dir, id, &rows)?;
+        Ok(cost_of(&rows.runs))
+    }
+}
+
+/// The cost of a run from its `runs.csv` row: the relative gap to the optimum (column `gap`).
+fn cost_of(runs_row: &str) -> f64 {
+    runs_row
+        .split(',')
+        .nth(18)
+        .and_then(|g| g.parse::<f64>().ok())
+        .unwrap_or(NO_PATH_COST)
+}
+
+/// What the tuning produced for each variant, for the writers.
+pub type VariantOutcome = (String, Algorithm, Vec<space::Parameter>, Outcome);

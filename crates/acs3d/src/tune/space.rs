@@ -1,0 +1,341 @@
+//! The tuned parameter space: real, integer and categorical parameters, irace's sampling models,
+//! and the one adapter that maps parameter names onto `ColonyParams`.
+//!
+//! Sampling follows irace (López-Ibáñez et al., 2016, §3.2): the first iteration samples
+//! uniformly (log-uniformly for log-scale ranges); later ones pick a parent elite and sample each
+//! numeric parameter from a normal truncated to the range, centred on the parent's value, with a
+//! standard deviation that starts at half the range and shrinks by `(1/N)^(1/d)` per iteration
+//! (`N` new configurations, `d` parameters); a categorical parameter takes a value from the
+//! parent's probability vector, biased towards the parent's value a little more each iteration.
+
+use acs3d_engine::colony::Heuristic;
+use acs3d_engine::{Algorithm, ColonyParams};
+use rand_core::Rng;
+
+/// What values a parameter takes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Domain {
+    /// A real in `[min, max]`; sampled on a log scale when `log`.
+    Real { min: f64, max: f64, log: bool },
+    /// An integer in `[min, max]`; sampled on a log scale when `log`.
+    Integer { min: i64, max: i64, log: bool },
+    /// One of the listed values.
+    Categorical(Vec<String>),
+}
+
+/// One tuned parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    pub domain: Domain,
+}
+
+/// A parameter's value in a configuration: numeric (integers held exactly as f64) or an index
+/// into the categorical values.
+pub type Value = f64;
+
+/// The names the tuner knows, the kind each must have, and whether a variant uses it.
+/// This is the single place that knows `ColonyParams`' fields (until the engine's parameter
+/// registry replaces it).
+pub fn known(name: &str) -> Option<&'static str> {
+    match name {
+        "q0" | "rho" | "mu" | "beta" => Some("real"),
+        "critical_t" => Some("integer"),
+        "heuristic" => Some("categorical"),
+        _ => None,
+    }
+}
+
+/// Whether `algorithm` uses parameter `name`.
+pub fn used_by(algorithm: &Algorithm, name: &str) -> bool {
+    match name {
+        "critical_t" => algorithm.uses_critical_t(),
+        _ => algorithm.uses_acs_parameters(),
+    }
+}
+
+/// The bounds the engine accepts for a numeric parameter (`ColonyParams::validate`), as
+/// (min, max, whether the minimum itself is excluded).
+pub fn engine_bounds(name: &str) -> (f64, f64, bool) {
+    match name {
+        "q0" => (0.0, 1.0, false),
+        "rho" | "mu" => (0.0, 1.0, true),
+        "beta" => (0.0, f64::INFINITY, false),
+        "critical_t" => (1.0, f64::INFINITY, false),
+        _ => (f64::NEG_INFINITY, f64::INFINITY, false),
+    }
+}
+
+/// The categorical values the engine accepts for `name`.
+pub fn engine_values(name: &str) -> &'static [&'static str] {
+    match name {
+        "heuristic" => &["segment", "goal"],
+        _ => &[],
+    }
+}
+
+/// Writes a configuration's values into colony parameters.
+pub fn apply(params: &mut ColonyParams, space: &[Parameter], values: &[Value]) {
+    for (p, &v) in space.iter().zip(values) {
+        match (p.name.as_str(), &p.domain) {
+            ("q0", _) => params.q0 = v,
+            ("rho", _) => params.rho = v,
+            ("mu", _) => params.mu = v,
+            ("beta", _) => params.beta = v,
+            ("critical_t", _) => params.critical_t = v as usize,
+            ("heuristic", Domain::Categorical(names)) => {
+                params.heuristic = match names[v as usize].as_str() {
+                    "goal" => Heuristic::Goal,
+                    _ => Heuristic::Segment,
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// A value as text (reals with Rust's shortest round-trip form, categoricals by name).
+pub fn format_value(p: &Parameter, v: Value) -> String {
+    match &p.domain {
+        Domain::Real { .. } => format!("{v}"),
+        Domain::Integer { .. } => format!("{}", v as i64),
+        Domain::Categorical(names) => names[v as usize].clone(),
+    }
+}
+
+/// A value as a TOML value (categoricals quoted).
+pub fn toml_value(p: &Parameter, v: Value) -> String {
+    match &p.domain {
+        Domain::Real { .. } => {
+            let s = format!("{v}");
+            if s.contains(['.', 'e', 'E']) {
+                s
+            } else {
+                format!("{s}.0")
+            }
+        }
+        Domain::Integer { .. } => format!("{}", v as i64),
+        Domain::Categorical(names) => format!("\"{}\"", names[v as usize]),
+    }
+}
+
+/// A configuration's sampling model: a standard deviation per numeric parameter (in the sampled
+/// scale) and a probability vector per categorical one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub sd: Vec<f64>,
+    pub probabilities: Vec<Vec<f64>>,
+}
+
+/// The interval a numeric parameter is sampled in: log scale where asked; integers over
+/// `[min, max + 1)` and floored, so every integer has the same width.
+fn sampled_interval(domain: &Domain) -> (f64, f64, bool) {
+    match *domain {
+        Domain::Real { min, max, log } if log => (min.ln(), max.ln(), true),
+        Domain::Real { min, max, .. } => (min, max, false),
+        Domain::Integer { min, max, log } if log => {
+            ((min as f64).ln(), ((max + 1) as f64).ln(), true)
+        }
+        Domain::Integer { min, max, .. } => (min as f64, (max + 1) as f64, false),
+        Domain::Categorical(_) => (0.0, 0.0, false),
+    }
+}
+
+/// The value in the parameter's own scale for a sampled coordinate.
+fn from_sampled(domain: &Domain, s: f64) -> f64 {
+    let (_, _, log) = sampled_interval(domain);
+    let x = if log { s.exp() } else { s };
+    match *domain {
+        Domain::Integer { min, max, .. } => (x.floor() as i64).clamp(min, max) as f64,
+        Domain::Real { min, max, .. } => x.clamp(min, max),
+        Domain::Categorical(_) => x,
+    }
+}
+
+/// The sampled coordinate of a value (integers at the centre of their unit cell).
+fn to_sampled(domain: &Domain, v: f64) -> f64 {
+    let (_, _, log) = sampled_interval(domain);
+    let x = match domain {
+        Domain::Integer { .. } => v + 0.5,
+        _ => v,
+    };
+    if log { x.ln() } else { x }
+}
+
+/// A uniform number in [0, 1) from 53 random bits.
+pub fn unit(rng: &mut impl Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// A standard normal deviate (Box-Muller; one of the pair is discarded so each call consumes a
+/// fixed number of draws).
+fn standard_normal(rng: &mut impl Rng) -> f64 {
+    let u1 = 1.0 - unit(rng);
+    let u2 = unit(rng);
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// The first iteration's model: half the sampled range as standard deviation, uniform
+/// categorical probabilities.
+pub fn initial_model(space: &[Parameter]) -> Model {
+    let mut sd = Vec::with_capacity(space.len());
+    let mut probabilities = Vec::with_capacity(space.len());
+    for p in space {
+        let (lo, hi, _) = sampled_interval(&p.domain);
+        sd.push((hi - lo) / 2.0);
+        probabilities.push(match &p.domain {
+            Domain::Categorical(v) => vec![1.0 / v.len() as f64; v.len()],
+            _ => Vec::new(),
+        });
+    }
+    Model { sd, probabilities }
+}
+
+/// Index drawn from a probability vector.
+fn draw_index(rng: &mut impl Rng, probabilities: &[f64]) -> usize {
+    let total: f64 = probabilities.iter().sum();
+    let mut u = unit(rng) * total;
+    for (i, p) in probabilities.iter().enumerate() {
+        if u < *p {
+            return i;
+        }
+        u -= p;
+    }
+    probabilities.len() - 1
+}
+
+/// A configuration sampled uniformly (log-uniformly on log ranges).
+pub fn sample_uniform(rng: &mut impl Rng, space: &[Parameter]) -> Vec<Value> {
+    space
+        .iter()
+        .map(|p| match &p.domain {
+            Domain::Categorical(v) => (rng.next_u64() % v.len() as u64) as f64,
+            d => {
+                let (lo, hi, _) = sampled_interval(d);
+                from_sampled(d, lo + unit(rng) * (hi - lo))
+            }
+        })
+        .collect()
+}
+
+/// A child of `parent`: truncated normals around the parent's numeric values with the parent
+/// model's deviations, categorical values from its probabilities.
+pub fn sample_child(
+    rng: &mut impl Rng,
+    space: &[Parameter],
+    parent: &[Value],
+    model: &Model,
+) -> Vec<Value> {
+    space
+        .iter()
+        .enumerate()
+        .map(|(i, p)| match &p.domain {
+            Domain::Categorical(_) => draw_index(rng, &model.probabilities[i]) as f64,
+            d => {
+                let (lo, hi, _) = sampled_interval(d);
+                let centre = to_sampled(d, parent[i]);
+                // Rejection sampling of the truncated normal; a bounded number of tries, then the
+                // parent's value (only reachable with a vanishing deviation).
+                let mut s = centre;
+                for _ in 0..64 {
+                    let candidate = centre + model.sd[i] * standard_normal(rng);
+                    if (lo..hi).contains(&candidate) {
+                        s = candidate;
+                        break;
+                    }
+                }
+                from_sampled(d, s)
+            }
+        })
+        .collect()
+}
+
+/// The model a child inherits at iteration `iteration` (1-based) of `iterations`: deviations
+/// shrunk by `(1/new_configurations)^(1/d)`; each categorical vector scaled by
+/// `1 - (iteration-1)/iterations` with that mass moved to the parent's value.
+pub fn child_model(
+    parent_model: &Model,
+    parent: &[Value],
+    space: &[Parameter],
+    iteration: usize,
+    iterations: usize,
+    new_configurations: usize,
+) -> Model {
+    let d = space.len().max(1) as f64;
+    let shrink = (1.0 / new_configurations.max(1) as f64).powf(1.0 / d);
+    let bias = ((iteration.saturating_sub(1)) as f64 / iterations.max(1) as f64).min(1.0);
+    let sd = parent_model.sd.iter().map(|s| s * shrink).collect();
+    let probabilities = parent_model
+        .probabilities
+        .iter()
+        .enumerate()
+        .map(|(i, probs)| {
+            if probs.is_empty() {
+                return Vec::new();
+            }
+            let mut out: Vec<f64> = probs.iter().map(|p| p * (1.0 - bias)).collect();
+            out[parent[i] as usize] += bias;
+            out
+        })
+        .collect();
+    Model { sd, probabilities }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+    use rand_xoshiro::rand_core::SeedableRng;
+
+    fn space() -> Vec<Parameter> {
+        vec![
+            Parameter {
+                name: "rho".into(),
+                domain: Domain::Real {
+                    min: 0.01,
+                    max: 1.0,
+                    log: true,
+                },
+            },
+            Parameter {
+                name: "critical_t".into(),
+                domain: Domain::Integer {
+                    min: 1,
+                    max: 400,
+                    log: false,
+                },
+            },
+            Parameter {
+                name: "heuristic".into(),
+                domain: Domain::Categorical(vec!["segment".into(), "goal".into()]),
+            },
+        ]
+    }
+
+    #[test]
+    fn samples_stay_inside_their_ranges() {
+        let s = space();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        let m = initial_model(&s);
+        for _ in 0..2000 {
+            let v = sample_uniform(&mut rng, &s);
+            let c = sample_child(&mut rng, &s, &v, &m);
+            for x in [&v, &c] {
+                assert!((0.01..=1.0).contains(&x[0]));
+                assert!((1.0..=400.0).contains(&x[1]) && x[1].fract() == 0.0);
+                assert!(x[2] == 0.0 || x[2] == 1.0);
+            }
+        }
+    }
+
+    #[test]
+    fn child_model_shrinks_sd_by_inverse_n_to_the_one_over_d_and_biases_parent_value() {
+        let s = space();
+        let m = initial_model(&s);
+        let child = child_model(&m, &[0.1, 10.0, 1.0], &s, 3, 4, 8);
+        let shrink = (1.0f64 / 8.0).powf(1.0 / 3.0);
+        assert!((child.sd[1] - m.sd[1] * shrink).abs() < 1e-12);
+        // bias (3-1)/4 = 0.5: [0.5·0.5, 0.5·0.5 + 0.5].
+        assert_eq!(child.probabilities[2], vec![0.25, 0.75]);
+    }
+}
