@@ -1,0 +1,200 @@
+//! `acs3d tune`: bad tuning files fail on one line naming file, line and field, writing nothing;
+//! a tuning is independent of the thread count and resumes to byte-identical outputs.
+
+mod common;
+
+use std::path::Path;
+
+use common::{acs3d, assert_bad_input};
+
+const TINY_TUNE: &str = r#"name = "tiny-tune"
+variants = ["basic", "improved"]
+scenarios = ["paper-spheres"]
+budget = 90
+master_seed = 3
+training_seed = 1000
+test_seeds = [5000, 5001, 5002]
+
+[fixed]
+ants = 3
+iterations = 10
+
+[parameters]
+q0 = { min = 0.0, max = 1.0 }
+heuristic = ["segment", "goal"]
+"#;
+
+fn write(dir: &Path, text: &str) {
+    std::fs::write(dir.join("t.toml"), text).unwrap();
+}
+
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    for entry in walk(dir) {
+        let rel = entry
+            .strip_prefix(dir)
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        out.push((rel, std::fs::read(&entry).unwrap()));
+    }
+    out.sort();
+    out
+}
+
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            v.extend(walk(&p));
+        } else {
+            v.push(p);
+        }
+    }
+    v
+}
+
+#[test]
+fn bad_tuning_files_fail_on_one_line_with_file_line_and_field_and_write_nothing() {
+    let cases: [(&str, &str, &str); 6] = [
+        (
+            "q0 = { min = 0.0, max = 1.0 }",
+            "q0 = { min = 0.8, max = 0.2 }",
+            "t.toml:14:6: parameters.q0: inverted range",
+        ),
+        (
+            "q0 = { min = 0.0, max = 1.0 }",
+            "q0 = { min = 0.5, max = 0.5 }",
+            "parameters.q0: empty range",
+        ),
+        (
+            "q0 = { min = 0.0, max = 1.0 }",
+            "q0 = { min = 0.0, max = 1.0, log = true }",
+            "parameters.q0: a log range must be > 0",
+        ),
+        (
+            "budget = 90",
+            "budget = 20",
+            "t.toml:4:10: budget: 20 runs cannot pay for one race",
+        ),
+        (
+            "test_seeds = [5000, 5001, 5002]",
+            "test_seeds = [5000, 1010]",
+            "t.toml:7:14: test_seeds: seed index 1010 is a training seed",
+        ),
+        (
+            "budget = 90",
+            "budget = 90\nbudgett = 3",
+            "t.toml:5:1: unknown field `budgett`",
+        ),
+    ];
+    for (from, to, needle) in cases {
+        let tmp = tempfile::tempdir().unwrap();
+        write(tmp.path(), &TINY_TUNE.replace(from, to));
+        let out = acs3d(tmp.path(), &["tune", "t.toml", "--out", "out", "--quiet"]);
+        assert_bad_input(&out, needle);
+        assert!(
+            !tmp.path().join("out").exists(),
+            "{needle}: nothing written"
+        );
+    }
+    // basic has no β schedule, so it does not use the critical moment t.
+    let tmp = tempfile::tempdir().unwrap();
+    let text = TINY_TUNE
+        .replace(r#"["basic", "improved"]"#, r#"["basic"]"#)
+        .replace(
+            "heuristic = [",
+            "critical_t = { min = 1, max = 9, integer = true }\nheuristic = [",
+        );
+    write(tmp.path(), &text);
+    let out = acs3d(tmp.path(), &["tune", "t.toml", "--out", "out", "--quiet"]);
+    assert_bad_input(
+        &out,
+        "t.toml:15:14: parameters.critical_t: no variant listed uses",
+    );
+    assert!(!tmp.path().join("out").exists());
+}
+
+#[test]
+fn tuning_is_independent_of_threads_and_resumes_byte_identical() {
+    let tmp = tempfile::tempdir().unwrap();
+    write(tmp.path(), TINY_TUNE);
+    let run = |out: &str, threads: &str, extra: &[&str]| {
+        let mut args = vec![
+            "tune",
+            "t.toml",
+            "--out",
+            out,
+            "--threads",
+            threads,
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        let o = acs3d(tmp.path(), &args);
+        assert!(o.status.success(), "{}", common::stderr(&o));
+    };
+    run("one", "1", &[]);
+    run("two", "2", &[]);
+    let one = files(&tmp.path().join("one"));
+    assert_eq!(one, files(&tmp.path().join("two")));
+    let evaluations = String::from_utf8(
+        one.iter()
+            .find(|f| f.0 == "evaluations.csv")
+            .unwrap()
+            .1
+            .clone(),
+    )
+    .unwrap();
+    let basic_runs = evaluations
+        .lines()
+        .filter(|l| l.starts_with("basic,"))
+        .count();
+    assert!(
+        basic_runs <= 90 && basic_runs > 45,
+        "budget 90, {basic_runs} runs"
+    );
+    assert!(one.iter().any(|f| f.0 == "elite-improved.toml"));
+    // A killed tuning: outputs not yet written and part of the journal missing.
+    let two = tmp.path().join("two");
+    for f in [
+        "evaluations.csv",
+        "configurations.csv",
+        "race.csv",
+        "elite-basic.toml",
+        "elite-improved.toml",
+    ] {
+        std::fs::remove_file(two.join(f)).unwrap();
+    }
+    for e in walk(&two.join(".journal")) {
+        let name = e.file_name().unwrap().to_string_lossy().into_owned();
+        if name.starts_with("run-")
+            && name
+                .trim_start_matches("run-")
+                .trim_end_matches(".csv")
+                .parse::<usize>()
+                .unwrap()
+                % 3
+                == 0
+        {
+            std::fs::remove_file(&e).unwrap();
+        }
+    }
+    let refused = acs3d(tmp.path(), &["tune", "t.toml", "--out", "two", "--quiet"]);
+    assert_bad_input(&refused, "--resume");
+    run("two", "2", &["--resume"]);
+    assert_eq!(one, files(&two));
+}
+
+#[test]
+fn elite_file_is_an_experiment_sweep_accepts() {
+    let tmp = tempfile::tempdir().unwrap();
+    write(tmp.path(), TINY_TUNE);
+    let o = acs3d(tmp.path(), &["tune", "t.toml", "--out", "out", "--quiet"]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let dry = acs3d(
+        tmp.path(),
+        &["sweep", "out/elite-improved.toml", "--dry-run"],
+    );
+    assert!(dry.status.success(), "{}", common::stderr(&dry));
+}
