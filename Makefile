@@ -8,12 +8,13 @@
 #   make lint       rustfmt check + clippy -D warnings
 #   make paper      the paper's experiment, comparison and figures -> results/paper/
 #   make ablation   the ablation of the paper's four changes -> results/ablation/
+#   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
 
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: sweep sweep-full run test bench lint paper ablation
+.PHONY: sweep sweep-full run test bench lint paper ablation tuned
 
 sweep:
 	$(ACS3D) sweep experiments/sweep.toml --resume
@@ -45,5 +46,11 @@ paper:
 ablation:
 	$(ACS3D) sweep experiments/ablation.toml --out results/ablation --force
 	$(ACS3D) compare results/ablation
+
+# Fair comparison (docs/tuning.md): each variant tuned by iterated racing with the same budget on
+# training seeds, then its elite run on test seeds fixed in experiments/tune.toml. A finished
+# tuning in results/tune/ is continued from its journal, so this only re-runs the test.
+tuned:
+	$(ACS3D) tune experiments/tune.toml --out results/tune --test
 
 include scripts/slurm/slurm.mk

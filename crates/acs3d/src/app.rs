@@ -118,6 +118,11 @@ fn dispatch(command: Command) -> Result<ExitCode> {
         }
         Command::Compare(a) => return compare(&a),
         Command::Tune(a) => {
+            if let Some(variant) = &a.irace_parameters {
+                let text = crate::tune::irace::parameters_file(&a.file, variant)?;
+                stdout.lock().write_all(text.as_bytes())?;
+                return Ok(ExitCode::SUCCESS);
+            }
             let opts = crate::tune::TuneOptions {
                 file: a.file,
                 out: a.out,
@@ -125,10 +130,25 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 resume: a.resume,
                 quiet: a.quiet,
                 force: a.force,
+                test: a.test,
             };
-            let dir = crate::tune::tune(&opts, &interrupt_flag())?;
+            let report = crate::tune::tune(&opts, &interrupt_flag())?;
             if !opts.quiet {
-                eprintln!("acs3d: tuning written to {}", dir.display());
+                eprintln!("acs3d: tuning written to {}", report.dir.display());
+            }
+            if let Some(rows) = &report.test {
+                let failing: Vec<String> = rows
+                    .iter()
+                    .filter(|r| !r.improves(report.alpha))
+                    .map(|r| format!("{} on {}", r.variant, r.scenario))
+                    .collect();
+                if a.require_improvement && !failing.is_empty() {
+                    eprintln!(
+                        "acs3d: tuned variants do not beat the baseline: {}",
+                        failing.join(", ")
+                    );
+                    return Ok(ExitCode::from(1));
+                }
             }
         }
         Command::Plot(a) => {

@@ -56,6 +56,17 @@ pub struct TuneArgs {
     /// Replace a folder that holds another tuning (or start this one over).
     #[arg(long)]
     pub force: bool,
+    /// Then run the elites on the test seeds and compare them (test.csv, test.md); continues a
+    /// tuning already in the folder.
+    #[arg(long)]
+    pub test: bool,
+    /// With --test: exit with status 1 unless every tuned variant beats the first one listed on
+    /// every scenario (Holm-adjusted one-sided p < 1 - confidence, A12 ≥ 0.71).
+    #[arg(long, requires = "test")]
+    pub require_improvement: bool,
+    /// Print irace's parameters.txt for VARIANT (the file's space, the part VARIANT uses) and exit.
+    #[arg(long, value_name = "VARIANT")]
+    pub irace_parameters: Option<String>,
 }
 
 #[derive(Debug, Clone, Args)]

@@ -1,10 +1,12 @@
 //! `acs3d tune`: iterated racing of each variant's parameters on training instances, every
 //! evaluation journalled as a sweep run, with the tables and the elites' experiment file.
 
+pub mod irace;
 pub mod output;
 pub mod race;
 pub mod space;
 pub mod spec;
+pub mod test;
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -34,10 +36,20 @@ pub struct TuneOptions {
     pub resume: bool,
     pub quiet: bool,
     pub force: bool,
+    /// After tuning (or resuming a finished tuning), run the elites on the test seeds.
+    pub test: bool,
+}
+
+/// What a tuning wrote.
+pub struct TuneReport {
+    pub dir: PathBuf,
+    /// The test comparison, with `--test`.
+    pub test: Option<Vec<test::TestRow>>,
+    pub alpha: f64,
 }
 
 /// Runs the tuning and writes its outputs; returns the output folder.
-pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<PathBuf> {
+pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     let spec = spec::load(&opts.file)?;
     let text = std::fs::read(&opts.file).context("cannot read tuning file")?;
     let spec_hash = hex(&Sha256::digest(&text));
@@ -104,8 +116,52 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<PathBuf> {
     }
     output::write_all(&dir, &spec, &scenarios, &outcomes)?;
     crate::fsutil::sync_dir(&journal::journal_dir(&dir));
+    let test = if opts.test {
+        Some(test::test_elites(
+            &dir, &spec, &scenarios, &outcomes, threads,
+        )?)
+    } else {
+        None
+    };
     crate::fsutil::sync_dir(&dir);
-    Ok(dir)
+    Ok(TuneReport {
+        dir,
+        test,
+        alpha: spec.alpha,
+    })
+}
+
+/// `f` over `items` on `threads` threads, results in item order (so independent of `threads`).
+pub fn parallel_map<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: impl Fn(&T) -> Result<R> + Sync,
+) -> Result<Vec<R>> {
+    let results: Mutex<Vec<Option<Result<R>>>> =
+        Mutex::new((0..items.len()).map(|_| None).collect());
+    let next = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(items.len()).max(1) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    if i >= items.len() {
+                        break;
+                    }
+                    let r = f(&items[i]);
+                    if let Ok(mut slots) = results.lock() {
+                        slots[i] = Some(r);
+                    }
+                }
+            });
+        }
+    });
+    results
+        .into_inner()
+        .map_err(|_| anyhow!("a worker thread panicked"))?
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(anyhow!("a job did not finish"))))
+        .collect()
 }
 
 /// Checks the output folder against `--resume` / `--force` and writes the journal's meta.
@@ -118,7 +174,7 @@ fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptio
         total_runs: spec.budget * spec.variants.len(),
     };
     match journal::read_meta(dir)? {
-        Some(existing) if existing == meta && opts.resume => return Ok(()),
+        Some(existing) if existing == meta && (opts.resume || opts.test) => return Ok(()),
         Some(_) if opts.force => {
             std::fs::remove_dir_all(journal::journal_dir(dir))
                 .with_context(|| format!("cannot clear {}", dir.display()))?;
@@ -177,31 +233,9 @@ impl EvalContext<'_> {
             )
             .into());
         }
-        let results: Mutex<Vec<Option<Result<f64>>>> =
-            Mutex::new((0..jobs.len()).map(|_| None).collect());
-        let next = AtomicUsize::new(0);
-        std::thread::scope(|scope| {
-            for _ in 0..self.threads.min(jobs.len()).max(1) {
-                scope.spawn(|| {
-                    loop {
-                        let i = next.fetch_add(1, Ordering::SeqCst);
-                        if i >= jobs.len() {
-                            break;
-                        }
-                        let r = self.one(&jobs[i], &configurations[jobs[i].configuration]);
-                        if let Ok(mut slots) = results.lock() {
-                            slots[i] = Some(r);
-                        }
-                    }
-                });
-            }
-        });
-        results
-            .into_inner()
-            .map_err(|_| anyhow!("an evaluation thread panicked"))?
-            .into_iter()
-            .map(|r| r.unwrap_or_else(|| Err(anyhow!("an evaluation did not finish"))))
-            .collect()
+        parallel_map(jobs, self.threads, |job| {
+            self.one(job, &configurations[job.configuration])
+        })
     }
 
     /// One evaluation: the journal entry if there is a sound one, else the run, journalled.
