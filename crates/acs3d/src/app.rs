@@ -3,8 +3,8 @@
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use acs3d_engine::colony::Heuristic;
@@ -13,12 +13,16 @@ use anyhow::{Context, Result};
 use clap::Parser;
 
 use crate::cli::{Cli, Command, CompareArgs, HeuristicArg, OptimumArgs, RunArgs, ScenarioArgs};
-use crate::error::{exit_status, input, one_line, report};
+use crate::error::{NotImproved, exit_status, input, is_broken_pipe, one_line, report, status};
 use crate::experiment::Cell;
 use crate::export::{OptimumReport, RunReport, exporter};
 use crate::fsutil::write_atomic;
+use crate::lock::FolderLock;
+use crate::merge::merge;
+use crate::progress::plural;
 use crate::scenario_file::{self, LoadedScenario};
-use crate::sweep::{SweepOptions, merge, sweep};
+use crate::signals::interrupt_flag;
+use crate::sweep::{SweepOptions, sweep};
 use crate::tables::{CONVERGENCE_HEADER, PATHS_HEADER, RunLabel, execute, nodes, run_rows};
 
 /// The binary's entry point: parse, dispatch, report errors on one line.
@@ -36,9 +40,9 @@ pub fn main() -> ExitCode {
                 let _ = e.print();
                 return ExitCode::from(
                     if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                        2
+                        status::BAD_INPUT
                     } else {
-                        0
+                        status::SUCCESS
                     },
                 );
             }
@@ -48,35 +52,18 @@ pub fn main() -> ExitCode {
                 .find(|l| !l.trim().is_empty())
                 .unwrap_or("invalid arguments");
             eprintln!("acs3d: {}", first.trim_start_matches("error: "));
-            return ExitCode::from(2);
+            return ExitCode::from(status::BAD_INPUT);
         }
     };
     match dispatch(cli.command) {
         Ok(code) => code,
+        // The reader of stdout has all it wanted (`acs3d optimum … | head -3`).
+        Err(err) if is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("acs3d: error: {}", report(&err));
             ExitCode::from(exit_status(&err))
         }
     }
-}
-
-fn interrupt_flag() -> Arc<AtomicBool> {
-    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
-    FLAG.get_or_init(|| {
-        let flag = Arc::new(AtomicBool::new(false));
-        let f = Arc::clone(&flag);
-        let _ = ctrlc::set_handler(move || {
-            if f.swap(true, Ordering::SeqCst) {
-                eprintln!("acs3d: second interrupt, exiting now (finished runs are saved)");
-                std::process::exit(130);
-            }
-            eprintln!(
-                "acs3d: interrupt: letting the runs in flight finish (Ctrl-C again to quit now)"
-            );
-        });
-        flag
-    })
-    .clone()
 }
 
 fn dispatch(command: Command) -> Result<ExitCode> {
@@ -111,24 +98,45 @@ fn dispatch(command: Command) -> Result<ExitCode> {
         Command::Merge(a) => {
             let n = merge(&a.out, &a.shards, a.force)?;
             eprintln!(
-                "merged {} shard folders: {n} runs -> {}",
-                a.shards.len(),
+                "merged {}: {} -> {}",
+                plural(a.shards.len(), "shard folder"),
+                plural(n, "run"),
                 a.out.display()
             );
         }
         Command::Compare(a) => return compare(&a),
         Command::Plot(a) => {
+            require_folder(&a.dir)?;
             let written = crate::plot::plot(&a.dir, &|name: &str| resolve_for_plot(&a.dir, name))?;
+            let mut out = stdout.lock();
             for f in written {
-                println!("{}", f.display());
+                writeln!(out, "{}", f.display())?;
             }
         }
     }
     Ok(ExitCode::SUCCESS)
 }
 
+/// A folder named on the command line must exist (bad input, exit status 2, if not).
+fn require_folder(dir: &Path) -> Result<()> {
+    if dir.is_dir() {
+        Ok(())
+    } else if dir.exists() {
+        Err(input(format!("{}: not a folder", dir.display())))
+    } else {
+        Err(input(format!("{}: no such folder", dir.display())))
+    }
+}
+
 fn compare(a: &CompareArgs) -> Result<ExitCode> {
     use crate::compare::{CompareOptions, Metric};
+    require_folder(&a.dir)?;
+    if !(a.alpha > 0.0 && a.alpha < 1.0) {
+        return Err(input(format!(
+            "--alpha {}: must be strictly between 0 and 1",
+            a.alpha
+        )));
+    }
     let metrics = a
         .metrics
         .iter()
@@ -148,13 +156,15 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
         require_improvement: a.require_improvement,
         ..CompareOptions::default()
     };
-    let report = crate::compare::compare(&a.dir, &options)?;
-    print!("{}", report.markdown);
+    let report = {
+        let _lock = FolderLock::acquire(&a.dir)?;
+        crate::compare::compare(&a.dir, &options)?
+    };
+    write!(std::io::stdout().lock(), "{}", report.markdown)?;
     if let Err(e) = report.enforce() {
-        eprintln!("acs3d: {}", one_line(&e.to_string()));
-        return Ok(ExitCode::from(1));
+        return Err(NotImproved(one_line(&e.to_string())).into());
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(ExitCode::from(status::SUCCESS))
 }
 
 /// A scenario named in a sweep's tables: a built-in, or a `[[scenario]]` of its experiment.toml.

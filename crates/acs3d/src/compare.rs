@@ -374,11 +374,11 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     }
     let groups = group_runs(&runs);
     if !groups.iter().any(|g| g.variant == options.baseline) {
-        bail!(
+        return Err(crate::error::input(format!(
             "{}: no run of the baseline variant `{}`",
             dir.join("runs.csv").display(),
             options.baseline
-        );
+        )));
     }
 
     let mut rows = Vec::new();

@@ -1,4 +1,5 @@
-//! Errors a user can fix (exit status 2), interruption, and one-line reporting at the CLI edge.
+//! Errors a user can fix, interruption, a failed improvement check, and one-line reporting at the
+//! CLI edge. The exit statuses of the binary are defined here, and only here ([`status`]).
 
 use std::path::Path;
 
@@ -7,10 +8,30 @@ use std::path::Path;
 #[error("{0}")]
 pub struct InputError(pub String);
 
-/// The sweep was stopped by Ctrl-C after the runs in flight finished (exit status 130).
+/// The sweep was stopped by Ctrl-C or SIGTERM after the runs in flight finished (exit 130).
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct Interrupted(pub String);
+
+/// `compare --require-improvement` found a cell where a variant does not beat the baseline
+/// (exit status 3): a result, not a mistake in the input.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct NotImproved(pub String);
+
+/// The exit statuses of `acs3d` (README "Exit status").
+pub mod status {
+    /// Done.
+    pub const SUCCESS: u8 = 0;
+    /// A failure that is not the input's fault (I/O error, a bug).
+    pub const FAILURE: u8 = 1;
+    /// Bad input: a file, flag or value the user gave, or a folder another process holds.
+    pub const BAD_INPUT: u8 = 2;
+    /// `compare --require-improvement`: some variant is not better than the baseline.
+    pub const NOT_IMPROVED: u8 = 3;
+    /// Stopped by Ctrl-C, SIGTERM or SIGHUP; finished runs are saved, `--resume` continues.
+    pub const INTERRUPTED: u8 = 130;
+}
 
 /// An [`InputError`] as an `anyhow::Error`.
 pub fn input(message: impl Into<String>) -> anyhow::Error {
@@ -48,15 +69,26 @@ pub fn one_line(message: &str) -> String {
         .join(" ")
 }
 
-/// The exit status for an error: 2 for bad input, 130 for an interruption, 1 otherwise.
+/// The exit status for an error (see [`status`]).
 pub fn exit_status(err: &anyhow::Error) -> u8 {
     if err.chain().any(|e| e.is::<InputError>()) {
-        2
+        status::BAD_INPUT
+    } else if err.chain().any(|e| e.is::<NotImproved>()) {
+        status::NOT_IMPROVED
     } else if err.chain().any(|e| e.is::<Interrupted>()) {
-        130
+        status::INTERRUPTED
     } else {
-        1
+        status::FAILURE
     }
+}
+
+/// Whether the error is a write to a closed pipe (`acs3d optimum … | head -3`): the reader has
+/// all it wanted, so the binary exits quietly.
+pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| {
+        e.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }
 
 /// The error with its causes, on one line.
@@ -81,5 +113,30 @@ mod tests {
         let err = input("bad").context("while loading");
         assert_eq!(exit_status(&err), 2);
         assert_eq!(exit_status(&anyhow::anyhow!("io")), 1);
+    }
+
+    #[test]
+    fn each_kind_of_error_has_its_own_status() {
+        let not_improved: anyhow::Error = NotImproved("x".into()).into();
+        let interrupted: anyhow::Error = Interrupted("x".into()).into();
+        assert_eq!(exit_status(&not_improved), status::NOT_IMPROVED);
+        assert_eq!(exit_status(&interrupted), status::INTERRUPTED);
+        let statuses = [
+            status::SUCCESS,
+            status::FAILURE,
+            status::BAD_INPUT,
+            status::NOT_IMPROVED,
+            status::INTERRUPTED,
+        ];
+        let distinct: std::collections::BTreeSet<u8> = statuses.into_iter().collect();
+        assert_eq!(distinct.len(), statuses.len());
+    }
+
+    #[test]
+    fn broken_pipe_is_recognised_through_context() {
+        let pipe = std::io::Error::from(std::io::ErrorKind::BrokenPipe);
+        let err = anyhow::Error::from(pipe).context("writing the path");
+        assert!(is_broken_pipe(&err));
+        assert!(!is_broken_pipe(&anyhow::anyhow!("other")));
     }
 }

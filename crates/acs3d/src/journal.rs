@@ -1,11 +1,12 @@
 //! The per-run journal: each finished run is one file `DIR/.journal/run-<id>.csv`, written under a
 //! temporary name and renamed, so a sweep killed at any moment loses only runs in flight.
 //!
-//! An entry holds the run's rows of every table, in sections with counts, and ends with the
-//! SHA-256 of everything before it:
+//! An entry holds the run's id and its experiment's `spec_hash`, then the run's rows of every
+//! table in sections with counts, and ends with the SHA-256 of everything before it, so an entry
+//! copied from another experiment or renamed to another run is detected and redone:
 //!
 //! ```text
-//! acs3d-journal 1 run 17
+//! acs3d-journal 2 run 17 spec <spec_hash>
 //! runs 1
 //! <runs.csv row>
 //! convergence 400
@@ -88,10 +89,13 @@ pub fn write_meta(dir: &Path, meta: &Meta) -> Result<()> {
     write_atomic(&journal_dir(dir).join(META_FILE), text.as_bytes())
 }
 
-/// The bytes of a journal entry.
-pub fn encode(id: usize, rows: &RunRows) -> String {
+/// The format version written in the first line of every entry.
+pub const FORMAT: u32 = 2;
+
+/// The bytes of run `id`'s journal entry, for the experiment with this spec hash.
+pub fn encode(id: usize, spec_hash: &str, rows: &RunRows) -> String {
     let mut s = String::with_capacity(64 * (rows.convergence.len() + rows.paths.len() + 4));
-    let _ = writeln!(s, "acs3d-journal 1 run {id}");
+    let _ = writeln!(s, "acs3d-journal {FORMAT} run {id} spec {spec_hash}");
     let _ = writeln!(s, "runs 1\n{}", rows.runs);
     let _ = writeln!(s, "convergence {}", rows.convergence.len());
     for line in &rows.convergence {
@@ -109,8 +113,13 @@ pub fn encode(id: usize, rows: &RunRows) -> String {
     s
 }
 
-/// Parses and checks a journal entry.
-pub fn decode(id: usize, text: &str) -> Result<RunRows> {
+fn short(hash: &str) -> &str {
+    hash.get(..12).unwrap_or(hash)
+}
+
+/// Parses and checks a journal entry: its checksum, then that it is run `id` of the experiment
+/// with `spec_hash`.
+pub fn decode(id: usize, spec_hash: &str, text: &str) -> Result<RunRows> {
     let body_end = text
         .rfind("sha256 ")
         .ok_or_else(|| anyhow!("no checksum line"))?;
@@ -120,8 +129,25 @@ pub fn decode(id: usize, text: &str) -> Result<RunRows> {
         bail!("checksum mismatch");
     }
     let mut lines = body.lines();
-    if lines.next() != Some(&format!("acs3d-journal 1 run {id}")[..]) {
-        bail!("not the journal of run {id}");
+    let head = lines.next().unwrap_or_default();
+    let fields: Vec<&str> = head.split(' ').collect();
+    match fields[..] {
+        ["acs3d-journal", version, "run", run, "spec", spec] if version == FORMAT.to_string() => {
+            if run != id.to_string() {
+                bail!("holds run {run}, not run {id}");
+            }
+            if spec != spec_hash {
+                bail!(
+                    "belongs to another experiment (spec_hash {}, this one {})",
+                    short(spec),
+                    short(spec_hash)
+                );
+            }
+        }
+        ["acs3d-journal", version, ..] => {
+            bail!("journal format {version}, this acs3d writes format {FORMAT}")
+        }
+        _ => bail!("not an acs3d journal entry"),
     }
     let mut section = |name: &str| -> Result<Vec<String>> {
         let head = lines
@@ -141,6 +167,13 @@ pub fn decode(id: usize, text: &str) -> Result<RunRows> {
             .collect()
     };
     let mut runs = section("runs")?;
+    if runs
+        .first()
+        .and_then(|r| r.split(',').next())
+        .is_none_or(|r| r != id.to_string())
+    {
+        bail!("its runs row is not run {id}");
+    }
     let convergence = section("convergence")?;
     let paths = section("paths")?;
     let mut timing = section("timings")?;
@@ -156,34 +189,42 @@ pub fn decode(id: usize, text: &str) -> Result<RunRows> {
 /// leaves either the whole entry or none. Entries are not fsynced one by one (an fsync per run
 /// costs far more than writing it; docs/performance.md): after a power cut an entry may be damaged, and its checksum then sends the
 /// run back to the queue on `--resume`. The folder is synced when the sweep ends.
-pub fn write_entry(dir: &Path, id: usize, rows: &RunRows) -> Result<()> {
-    write_atomic_unsynced(&entry_path(dir, id), encode(id, rows).as_bytes())
+pub fn write_entry(dir: &Path, id: usize, spec_hash: &str, rows: &RunRows) -> Result<()> {
+    write_atomic_unsynced(&entry_path(dir, id), encode(id, spec_hash, rows).as_bytes())
 }
 
-/// Reads run `id`'s entry: `Ok(None)` when absent, an error when it is damaged.
-pub fn read_entry(dir: &Path, id: usize) -> Result<Option<RunRows>> {
+/// Reads run `id`'s entry: `Ok(None)` when absent, an error when it is damaged or belongs to
+/// another run or experiment.
+pub fn read_entry(dir: &Path, id: usize, spec_hash: &str) -> Result<Option<RunRows>> {
     let path = entry_path(dir, id);
     let text = match std::fs::read_to_string(&path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
     };
-    decode(id, &text)
+    decode(id, spec_hash, &text)
         .map(Some)
-        .with_context(|| format!("damaged journal entry {}", path.display()))
+        .map_err(|e| anyhow!("journal entry {}: {e}", path.display()))
 }
 
-/// Whether run `id` has a valid entry (a damaged one counts as not done).
-pub fn is_done(dir: &Path, id: usize) -> bool {
-    matches!(read_entry(dir, id), Ok(Some(_)))
+/// Whether `name` is a temporary file left by [`crate::fsutil::AtomicFile`] (`.NAME.tmp-PID`).
+pub fn is_temp_name(name: &str) -> bool {
+    name.starts_with('.')
+        && name
+            .rsplit_once(".tmp-")
+            .is_some_and(|(_, pid)| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
 }
 
-/// Removes leftovers of writes interrupted by a kill.
+/// Removes leftovers of writes interrupted by a kill: in the journal and, from an interrupted
+/// table assembly, in the folder itself. Called only while the folder is locked, so no live
+/// process is writing them.
 pub fn remove_temp_files(dir: &Path) {
-    if let Ok(entries) = std::fs::read_dir(journal_dir(dir)) {
-        for e in entries.flatten() {
-            if e.file_name().to_string_lossy().contains(".tmp-") {
-                let _ = std::fs::remove_file(e.path());
+    for folder in [journal_dir(dir), dir.to_path_buf()] {
+        if let Ok(entries) = std::fs::read_dir(folder) {
+            for e in entries.flatten() {
+                if is_temp_name(&e.file_name().to_string_lossy()) && e.path().is_file() {
+                    let _ = std::fs::remove_file(e.path());
+                }
             }
         }
     }
@@ -201,12 +242,43 @@ mod tests {
             paths: vec![],
             timing: "3,0.25".into(),
         };
-        let text = encode(3, &rows);
-        assert_eq!(decode(3, &text).unwrap(), rows);
-        assert!(decode(4, &text).is_err());
+        let text = encode(3, "abc", &rows);
+        assert_eq!(decode(3, "abc", &text).unwrap(), rows);
+        assert!(decode(4, "abc", &text).is_err());
         let damaged = text.replace("1.25", "1.24");
-        assert!(decode(3, &damaged).is_err());
-        assert!(decode(3, &text[..text.len() / 2]).is_err());
+        assert!(decode(3, "abc", &damaged).is_err());
+        assert!(decode(3, "abc", &text[..text.len() / 2]).is_err());
+    }
+
+    #[test]
+    fn an_entry_of_another_experiment_or_run_is_refused_even_with_a_valid_checksum() {
+        let rows = RunRows {
+            runs: "3,a,b,default".into(),
+            convergence: vec![],
+            paths: vec![],
+            timing: "3,0.25".into(),
+        };
+        let text = encode(3, "abc", &rows);
+        let err = decode(3, "def", &text).unwrap_err().to_string();
+        assert!(err.contains("another experiment"), "{err}");
+        // renamed to another run: the header names run 3 and the checksum still matches
+        let err = decode(5, "abc", &text).unwrap_err().to_string();
+        assert!(err.contains("holds run 3"), "{err}");
+        // a runs row of another run inside a consistent header and checksum
+        let foreign = RunRows {
+            runs: "9,a,b,default".into(),
+            ..rows.clone()
+        };
+        assert!(decode(3, "abc", &encode(3, "abc", &foreign)).is_err());
+    }
+
+    #[test]
+    fn temp_names_are_those_of_atomic_writes() {
+        assert!(is_temp_name(".convergence.csv.tmp-1234"));
+        assert!(is_temp_name(".run-3.csv.tmp-7"));
+        assert!(!is_temp_name("convergence.csv"));
+        assert!(!is_temp_name(".convergence.csv.tmp-"));
+        assert!(!is_temp_name(".notes.tmp-draft"));
     }
 
     #[test]

@@ -10,6 +10,24 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 /// Seconds between two plain progress lines.
 const PLAIN_EVERY: Duration = Duration::from_secs(5);
 
+/// `count` and the noun, plural unless the count is 1: "1 cell", "3 cells".
+pub fn plural(count: usize, noun: &str) -> String {
+    if count == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{count} {noun}s")
+    }
+}
+
+/// A run rate as progress shows it: one decimal, or two below 1 run/s.
+pub fn rate_text(per_second: f64) -> String {
+    if per_second < 1.0 {
+        format!("{per_second:.2} runs/s")
+    } else {
+        format!("{per_second:.1} runs/s")
+    }
+}
+
 pub struct Progress {
     bar: Option<ProgressBar>,
     plain: bool,
@@ -26,10 +44,16 @@ impl Progress {
         let bar = (!quiet && terminal).then(|| {
             let bar =
                 ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
-            if let Ok(style) = ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} runs  {per_sec}  ETA {eta}  {msg}",
-            ) {
-                bar.set_style(style);
+            if let Ok(style) =
+                ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {rate}  ETA {eta}  {msg}")
+            {
+                // indicatif's own {per_sec} prints four decimals ("10.2994/s").
+                bar.set_style(style.with_key(
+                    "rate",
+                    |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                        let _ = write!(w, "{}", rate_text(state.per_sec()));
+                    },
+                ));
             }
             bar
         });
@@ -58,8 +82,9 @@ impl Progress {
                 let rate = done as f64 / secs.max(1e-9);
                 let eta = (self.total - done) as f64 / rate.max(1e-9);
                 eprintln!(
-                    "{done}/{} runs, {rate:.1} runs/s, ETA {eta:.0} s",
-                    self.total
+                    "{done}/{} runs, {}, ETA {eta:.0} s",
+                    self.total,
+                    rate_text(rate)
                 );
             }
         }
@@ -77,5 +102,23 @@ impl Progress {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_agree_with_their_noun() {
+        assert_eq!(plural(1, "cell"), "1 cell");
+        assert_eq!(plural(0, "cell"), "0 cells");
+        assert_eq!(plural(3, "shard folder"), "3 shard folders");
+    }
+
+    #[test]
+    fn rates_have_one_decimal_not_four() {
+        assert_eq!(rate_text(10.2994), "10.3 runs/s");
+        assert_eq!(rate_text(0.25), "0.25 runs/s");
     }
 }

@@ -1,7 +1,9 @@
-//! `acs3d sweep` and `acs3d merge`: runs fanned out with rayon, each made durable in the journal
-//! as it finishes, final tables assembled in run-id order (see [`crate::journal`]).
+//! `acs3d sweep`: runs fanned out with rayon, each made durable in the journal as it finishes,
+//! final tables assembled in run-id order (see [`crate::journal`]), the folder locked throughout
+//! (see [`crate::lock`]). `acs3d merge` is in [`crate::merge`].
 
 use std::fmt;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -16,7 +18,8 @@ use crate::error::{Interrupted, input};
 use crate::experiment::{Experiment, RunSpec};
 use crate::fsutil::{sync_dir, write_atomic};
 use crate::journal::{self, Meta};
-use crate::progress::Progress;
+use crate::lock::{FolderLock, is_lock_file};
+use crate::progress::{Progress, plural};
 use crate::tables::{RunLabel, execute, run_rows};
 
 /// Shard K of N, 1-based: run r belongs to shard (r mod N) + 1.
@@ -105,8 +108,35 @@ fn build_scenarios(exp: &Experiment) -> Result<Vec<Scenario>> {
     Ok(scenarios)
 }
 
-/// Removes what a sweep wrote into `dir` (journal and tables), for `--force`.
-fn clear(dir: &Path) -> Result<()> {
+/// Longest experiment name: it becomes a folder name (at most 255 bytes on common file systems),
+/// and a short one keeps the paths of the tables readable.
+pub const MAX_NAME_LEN: usize = 100;
+
+/// Checks that an experiment name can be the folder `results/<name>/`.
+pub fn check_folder_name(name: &str) -> Result<()> {
+    if name == "." || name == ".." {
+        return Err(input(format!(
+            "experiment name '{name}' cannot be a folder name: choose another name"
+        )));
+    }
+    let length = name.chars().count();
+    if length > MAX_NAME_LEN {
+        return Err(input(format!(
+            "experiment name is {length} characters long: at most {MAX_NAME_LEN}"
+        )));
+    }
+    Ok(())
+}
+
+/// Whether `dir` holds nothing but a lock file.
+pub fn is_empty_folder(dir: &Path) -> bool {
+    std::fs::read_dir(dir)
+        .is_ok_and(|mut d| d.all(|e| e.is_ok_and(|e| is_lock_file(&e.file_name()))))
+}
+
+/// Removes what a sweep wrote into `dir` (journal, tables, temporary files), for `--force`.
+pub fn clear(dir: &Path) -> Result<()> {
+    journal::remove_temp_files(dir);
     let j = journal::journal_dir(dir);
     if j.exists() {
         std::fs::remove_dir_all(&j).with_context(|| format!("cannot remove {}", j.display()))?;
@@ -129,19 +159,32 @@ fn published_tables_of(dir: &Path, spec_hash: &str) -> bool {
     })
 }
 
-/// Checks whether `dir` may be written by this sweep, clearing it for `--force`.
-fn prepare_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<()> {
+/// What to do with the output folder before running.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FolderPlan {
+    /// Write into it as it is (new, empty, resumed, or published tables of this experiment).
+    Use,
+    /// Clear it first (`--force`).
+    Clear,
+}
+
+/// Checks whether `dir` may be written by this sweep (nothing is changed: `--dry-run` makes
+/// the same check).
+fn check_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<FolderPlan> {
     if !dir.exists() {
-        return Ok(());
+        return Ok(FolderPlan::Use);
+    }
+    if !dir.is_dir() {
+        return Err(input(format!("--out {}: not a folder", dir.display())));
     }
     let show = dir.display();
     match journal::read_meta(dir) {
         Ok(Some(old)) if old == *meta => {
             if opts.resume {
-                return Ok(());
+                return Ok(FolderPlan::Use);
             }
             if opts.force {
-                return clear(dir);
+                return Ok(FolderPlan::Clear);
             }
             let done = meta
                 .run_ids()
@@ -154,7 +197,7 @@ fn prepare_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<()> {
         }
         Ok(Some(old)) => {
             if opts.force {
-                return clear(dir);
+                return Ok(FolderPlan::Clear);
             }
             let what = if old.spec_hash != meta.spec_hash {
                 format!(
@@ -170,19 +213,19 @@ fn prepare_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<()> {
             )))
         }
         Ok(None) | Err(_) => {
-            let empty = std::fs::read_dir(dir)
-                .map(|mut d| d.next().is_none())
-                .unwrap_or(false);
             if published_tables_of(dir, &meta.spec_hash) {
                 // Tables of this very experiment without their journal (as committed under
                 // results/): the sweep runs again and rewrites them, byte for byte.
-                return Ok(());
+                return Ok(if opts.force {
+                    FolderPlan::Clear
+                } else {
+                    FolderPlan::Use
+                });
             }
-            if empty || opts.force {
-                if opts.force {
-                    clear(dir)?;
-                }
-                Ok(())
+            if opts.force {
+                Ok(FolderPlan::Clear)
+            } else if is_empty_folder(dir) {
+                Ok(FolderPlan::Use)
             } else {
                 Err(input(format!(
                     "{show} exists and is not an acs3d sweep folder: choose another --out or add --force"
@@ -192,9 +235,61 @@ fn prepare_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<()> {
     }
 }
 
-/// Runs a sweep. `interrupt` stops the scheduling of new runs (Ctrl-C).
+/// The command that continues this sweep.
+fn resume_command(opts: &SweepOptions, out: &Path) -> String {
+    let mut again = format!(
+        "acs3d sweep {} --out {} --resume",
+        opts.experiment.display(),
+        out.display()
+    );
+    if let Some(s) = opts.shard {
+        again.push_str(&format!(" --shard {s}"));
+    }
+    again
+}
+
+/// Prints what `--dry-run` found (every check of a real run has passed by then).
+fn print_plan(exp: &Experiment, meta: &Meta, shard: Option<Shard>, out: &Path) -> Result<()> {
+    let mut w = std::io::stdout().lock();
+    writeln!(
+        w,
+        "{}: {} in {} ({}, {}, {})",
+        exp.name,
+        plural(exp.run_count(), "run"),
+        plural(exp.cell_count(), "cell"),
+        plural(exp.scenarios.len(), "scenario"),
+        plural(exp.variants.len(), "variant"),
+        plural(exp.seed_indices.len(), "seed")
+    )?;
+    for (index, (v, cells)) in exp.variants.iter().zip(&exp.cells).enumerate() {
+        let runs = cells.len() * exp.seed_indices.len() * exp.scenario_count(index);
+        writeln!(
+            w,
+            "  {}: {} per scenario, {}",
+            v.name,
+            plural(cells.len(), "cell"),
+            plural(runs, "run")
+        )?;
+    }
+    match shard {
+        Some(s) => writeln!(
+            w,
+            "  shard {s}: {} -> {}",
+            plural(meta.run_ids().count(), "run"),
+            out.display()
+        )?,
+        None => writeln!(w, "  -> {}", out.display())?,
+    }
+    Ok(())
+}
+
+/// At most this many journal entries are named one by one when they are redone.
+const WARN_ENTRIES: usize = 10;
+
+/// Runs a sweep. `interrupt` stops the scheduling of new runs (Ctrl-C, SIGTERM).
 pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome> {
     let exp = Experiment::load(&opts.experiment)?;
+    check_folder_name(&exp.name)?;
     let shard = opts.shard.unwrap_or(Shard::WHOLE);
     let meta = Meta {
         spec_hash: exp.spec_hash(),
@@ -207,41 +302,6 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         .out
         .clone()
         .unwrap_or_else(|| default_out(&exp.name, opts.shard));
-    if opts.dry_run {
-        println!(
-            "{}: {} runs in {} cells ({} scenarios, {} variants, {} seeds)",
-            exp.name,
-            exp.run_count(),
-            exp.cell_count(),
-            exp.scenarios.len(),
-            exp.variants.len(),
-            exp.seed_indices.len()
-        );
-        for (index, (v, cells)) in exp.variants.iter().zip(&exp.cells).enumerate() {
-            println!(
-                "  {}: {} cells per scenario, {} runs",
-                v.name,
-                cells.len(),
-                cells.len() * exp.seed_indices.len() * exp.scenario_count(index)
-            );
-        }
-        if opts.shard.is_some() {
-            println!(
-                "  shard {shard}: {} runs -> {}",
-                meta.run_ids().count(),
-                out.display()
-            );
-        } else {
-            println!("  -> {}", out.display());
-        }
-        return Ok(SweepOutcome {
-            out,
-            runs: meta.run_ids().count(),
-            ran: 0,
-            skipped: 0,
-            seconds: 0.0,
-        });
-    }
     let threads = opts
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -253,22 +313,58 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         .build()
         .context("cannot start the thread pool")?;
     let scenarios = pool.install(|| build_scenarios(&exp))?;
-    prepare_folder(&out, &meta, opts)?;
+    check_folder(&out, &meta, opts)?;
+    if opts.dry_run {
+        print_plan(&exp, &meta, opts.shard, &out)?;
+        return Ok(SweepOutcome {
+            out,
+            runs: meta.run_ids().count(),
+            ran: 0,
+            skipped: 0,
+            seconds: 0.0,
+        });
+    }
 
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let _lock = FolderLock::acquire(&out)?;
+    // Checked (again) under the lock: another process may have written the folder meanwhile.
+    if check_folder(&out, &meta, opts)? == FolderPlan::Clear {
+        clear(&out)?;
+    }
     std::fs::create_dir_all(journal::journal_dir(&out))
         .with_context(|| format!("cannot create {}", out.display()))?;
     journal::remove_temp_files(&out);
     journal::write_meta(&out, &meta)?;
     write_atomic(&out.join("experiment.toml"), exp.resolved_toml().as_bytes())?;
     sync_dir(&out);
+    let again = resume_command(opts, &out);
+    crate::signals::set_resume_command(again.clone());
 
     let mut specs: Vec<RunSpec> = exp.runs().filter(|r| meta.owns(r.id)).collect();
     let total = specs.len();
-    specs.retain(|r| !journal::is_done(&out, r.id));
+    let mut redone = 0;
+    specs.retain(|r| match journal::read_entry(&out, r.id, &meta.spec_hash) {
+        Ok(Some(_)) => false,
+        Ok(None) => true,
+        Err(e) => {
+            redone += 1;
+            if !opts.quiet && redone <= WARN_ENTRIES {
+                eprintln!("acs3d: warning: {e}: running it again");
+            }
+            true
+        }
+    });
+    if !opts.quiet && redone > WARN_ENTRIES {
+        eprintln!(
+            "acs3d: warning: {} journal entries in all are damaged or not of this experiment: running them again",
+            redone
+        );
+    }
     let skipped = total - specs.len();
     if !opts.quiet && skipped > 0 {
         eprintln!(
-            "resuming: {skipped} of {total} runs already done in {}",
+            "resuming: {skipped} of {} already done in {}",
+            plural(total, "run"),
             out.display()
         );
     }
@@ -296,7 +392,7 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
                 seed: spec.seed,
             };
             let rows = run_rows(&label, scenario, record.as_ref(), wall);
-            journal::write_entry(&out, spec.id, &rows)?;
+            journal::write_entry(&out, spec.id, &meta.spec_hash, &rows)?;
             progress.inc();
             Ok(())
         })
@@ -306,14 +402,6 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     result?;
     let ran = progress.done();
     if interrupt.load(Ordering::SeqCst) && ran < specs.len() {
-        let mut again = format!(
-            "acs3d sweep {} --out {} --resume",
-            opts.experiment.display(),
-            out.display()
-        );
-        if let Some(s) = opts.shard {
-            again.push_str(&format!(" --shard {s}"));
-        }
         return Err(Interrupted(format!(
             "interrupted: {} of {total} runs done and saved in {}; resume with: {again}",
             skipped + ran,
@@ -322,15 +410,25 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         .into());
     }
     let assembled = assemble(&out, meta.run_ids(), |id| {
-        journal::read_entry(&out, id)?
+        journal::read_entry(&out, id, &meta.spec_hash)?
             .ok_or_else(|| anyhow!("run {id} is missing from the journal"))
     })?;
     let seconds = start.elapsed().as_secs_f64();
     if !opts.quiet {
+        // A rate only when runs ran now: a resumed finished sweep only re-assembles.
+        let rate = if ran > 0 {
+            format!(
+                ", {:.1} runs/s on {}",
+                ran as f64 / seconds.max(1e-9),
+                plural(threads, "thread")
+            )
+        } else {
+            String::new()
+        };
         eprintln!(
-            "{}: {assembled} runs ({ran} run now, {skipped} resumed) in {seconds:.1} s, {:.1} runs/s on {threads} threads -> {}",
+            "{}: {} ({ran} run now, {skipped} resumed) in {seconds:.1} s{rate} -> {}",
             exp.name,
-            ran as f64 / seconds.max(1e-9),
+            plural(assembled, "run"),
             out.display()
         );
     }
@@ -341,117 +439,4 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         skipped,
         seconds,
     })
-}
-
-/// `acs3d merge`: checks the shards belong to one experiment, none missing or duplicated, and
-/// writes the tables an unsharded sweep writes.
-pub fn merge(out: &Path, shard_dirs: &[PathBuf], force: bool) -> Result<usize> {
-    if shard_dirs.is_empty() {
-        return Err(input("merge: give the shard folders"));
-    }
-    let mut metas: Vec<(Meta, &PathBuf)> = Vec::new();
-    for dir in shard_dirs {
-        let meta = journal::read_meta(dir)
-            .map_err(|e| input(format!("{}: {e}", dir.display())))?
-            .ok_or_else(|| {
-                input(format!(
-                    "{} is not an acs3d sweep folder (no {}/{})",
-                    dir.display(),
-                    journal::JOURNAL_DIR,
-                    journal::META_FILE
-                ))
-            })?;
-        metas.push((meta, dir));
-    }
-    let (first, first_dir) = metas[0].clone();
-    for (m, dir) in &metas[1..] {
-        if m.spec_hash != first.spec_hash {
-            return Err(input(format!(
-                "{} and {} hold different experiments ({} and {}): spec_hash differs",
-                first_dir.display(),
-                dir.display(),
-                first.experiment,
-                m.experiment
-            )));
-        }
-        if m.shards != first.shards {
-            return Err(input(format!(
-                "{} is a shard of {} but {} of {}: shards of one merge must share N",
-                first_dir.display(),
-                first.shards,
-                dir.display(),
-                m.shards
-            )));
-        }
-    }
-    let n = first.shards;
-    let mut by_shard: Vec<Option<&PathBuf>> = vec![None; n];
-    for (m, dir) in &metas {
-        if let Some(prev) = by_shard[m.shard - 1] {
-            return Err(input(format!(
-                "shard {}/{n} is given twice: {} and {}",
-                m.shard,
-                prev.display(),
-                dir.display()
-            )));
-        }
-        by_shard[m.shard - 1] = Some(dir);
-    }
-    let missing: Vec<String> = (1..=n)
-        .filter(|k| by_shard[k - 1].is_none())
-        .map(|k| k.to_string())
-        .collect();
-    if !missing.is_empty() {
-        return Err(input(format!(
-            "missing shards of {n}: {}",
-            missing.join(", ")
-        )));
-    }
-    let dirs: Vec<&PathBuf> = by_shard.into_iter().flatten().collect();
-    for id in 0..first.total_runs {
-        let dir = dirs[id % n];
-        if !journal::entry_path(dir, id).exists() {
-            return Err(input(format!(
-                "shard {}/{n} ({}) has not finished run {id}: resume it first",
-                id % n + 1,
-                dir.display()
-            )));
-        }
-    }
-    let spec = std::fs::read(first_dir.join("experiment.toml"))
-        .with_context(|| format!("cannot read {}/experiment.toml", first_dir.display()))?;
-    if out.exists() {
-        match journal::read_meta(out) {
-            Ok(Some(_)) if !force => {
-                return Err(input(format!(
-                    "{} is a sweep folder: merge into a new folder or add --force",
-                    out.display()
-                )));
-            }
-            _ => {}
-        }
-        if !force
-            && let Ok(existing) = std::fs::read(out.join("experiment.toml"))
-            && existing != spec
-        {
-            return Err(input(format!(
-                "{} holds a different experiment: choose another --out or add --force",
-                out.display()
-            )));
-        }
-    }
-    let created = !out.exists();
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let result = (|| {
-        write_atomic(&out.join("experiment.toml"), &spec)?;
-        assemble(out, 0..first.total_runs, |id| {
-            let dir = dirs[id % n];
-            journal::read_entry(dir, id)?
-                .ok_or_else(|| anyhow!("{}: run {id} is missing", dir.display()))
-        })
-    })();
-    if result.is_err() && created {
-        let _ = std::fs::remove_dir_all(out);
-    }
-    result
 }

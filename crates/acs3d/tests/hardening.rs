@@ -1,0 +1,478 @@
+//! Fault tests of the runner (issue 11): the folder lock, journal entries tied to their
+//! experiment, a merge that trusts nothing, SIGTERM, leftover temporary files, exit statuses,
+//! `--dry-run` checks, a closed stdout, and the wording of counts.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Child, Stdio};
+use std::time::{Duration, Instant};
+
+use acs3d::lock::{FolderLock, LOCK_FILE};
+use common::*;
+
+fn sweep_ok(cwd: &Path, exp: &str, out: &str, extra: &[&str]) -> String {
+    let mut args = vec!["sweep", exp, "--out", out];
+    args.extend_from_slice(extra);
+    let o = acs3d(cwd, &args);
+    assert!(o.status.success(), "sweep {extra:?} failed: {}", stderr(&o));
+    stderr(&o)
+}
+
+/// A sweep long enough to be interrupted: 400 runs on one thread.
+const LONG: &str = "name = \"long\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 400\n[params]\nants = 10\niterations = 60\n";
+
+fn entries(journal: &Path) -> usize {
+    std::fs::read_dir(journal)
+        .map(|d| {
+            d.flatten()
+                .filter(|e| e.file_name().to_string_lossy().starts_with("run-"))
+                .count()
+        })
+        .unwrap_or(0)
+}
+
+/// Starts the long sweep into `cwd/out` and waits until it has finished a few runs.
+fn start_long_sweep(cwd: &Path, out: &str, envs: &[(&str, &str)]) -> Child {
+    write(cwd, "long.toml", LONG);
+    let child = bin()
+        .current_dir(cwd)
+        .args([
+            "sweep",
+            "long.toml",
+            "--out",
+            out,
+            "--threads",
+            "1",
+            "--quiet",
+        ])
+        .envs(envs.iter().copied())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let journal = cwd.join(out).join(".journal");
+    let start = Instant::now();
+    while entries(&journal) < 3 {
+        assert!(start.elapsed() < Duration::from_secs(120), "no progress");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child
+}
+
+fn signal(child: &Child, name: &str) {
+    let status = std::process::Command::new("kill")
+        .args([&format!("-{name}"), &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap().flatten() {
+        let target = to.join(e.file_name());
+        if e.path().is_dir() {
+            copy_dir(&e.path(), &target);
+        } else {
+            std::fs::copy(e.path(), target).unwrap();
+        }
+    }
+}
+
+fn edit(path: &Path, from: &str, to: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.contains(from), "{} has no {from:?}", path.display());
+    std::fs::write(path, text.replacen(from, to, 1)).unwrap();
+}
+
+#[test]
+fn a_locked_folder_is_refused_by_sweep_merge_and_compare_with_the_holders_pid() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "done", &["--quiet"]);
+    sweep_ok(t.path(), "tiny.toml", "s1", &["--quiet", "--shard", "1/1"]);
+    let pid = format!("pid {}", std::process::id());
+    let lock = FolderLock::acquire(&t.path().join("done")).unwrap();
+    let o = acs3d(
+        t.path(),
+        &["sweep", "tiny.toml", "--out", "done", "--force"],
+    );
+    assert_bad_input(&o, &pid);
+    let o = acs3d(t.path(), &["compare", "done"]);
+    assert_bad_input(&o, &pid);
+    let o = acs3d(t.path(), &["merge", "--out", "done", "--force", "s1"]);
+    assert_bad_input(&o, &pid);
+    drop(lock);
+    sweep_ok(t.path(), "tiny.toml", "done", &["--quiet", "--force"]);
+    assert!(!t.path().join("done").join(LOCK_FILE).exists());
+}
+
+#[test]
+fn a_second_sweep_into_a_running_folder_is_refused_and_a_killed_one_does_not_block() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    let mut child = start_long_sweep(t.path(), "o", &[]);
+    let o = acs3d(t.path(), &["sweep", "tiny.toml", "--out", "o", "--force"]);
+    assert_bad_input(&o, &format!("pid {}", child.id()));
+    child.kill().unwrap(); // SIGKILL: no chance to release anything
+    child.wait().unwrap();
+    assert!(t.path().join("o").join(LOCK_FILE).exists());
+    sweep_ok(t.path(), "tiny.toml", "o", &["--quiet", "--force"]);
+    let runs = std::fs::read_to_string(t.path().join("o/runs.csv")).unwrap();
+    assert_eq!(runs.lines().count(), 1 + 60);
+}
+
+#[test]
+fn a_journal_entry_of_another_experiment_is_redone_with_a_warning() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    write(
+        t.path(),
+        "other.toml",
+        &TINY.replace("master_seed = 7", "master_seed = 2"),
+    );
+    sweep_ok(t.path(), "tiny.toml", "reference", &["--quiet"]);
+    sweep_ok(t.path(), "tiny.toml", "a", &["--quiet"]);
+    sweep_ok(t.path(), "other.toml", "b", &["--quiet"]);
+    for id in [5, 20] {
+        let name = format!(".journal/run-{id}.csv");
+        std::fs::copy(
+            t.path().join("b").join(&name),
+            t.path().join("a").join(&name),
+        )
+        .unwrap();
+    }
+    // and one entry renamed to another run of the same experiment
+    std::fs::copy(
+        t.path().join("a/.journal/run-3.csv"),
+        t.path().join("a/.journal/run-4.csv"),
+    )
+    .unwrap();
+    let err = sweep_ok(t.path(), "tiny.toml", "a", &["--resume"]);
+    for needle in ["run-5.csv", "run-20.csv", "another experiment", "run-4.csv"] {
+        assert!(err.contains(needle), "no warning about {needle}: {err}");
+    }
+    assert!(err.contains("warning"), "{err}");
+    assert_same_tables(&t.path().join("reference"), &t.path().join("a"));
+}
+
+/// Three shards of TINY, each in its own folder `s1`, `s2`, `s3`.
+fn shards(cwd: &Path) {
+    write(cwd, "tiny.toml", TINY);
+    for k in 1..=3 {
+        sweep_ok(
+            cwd,
+            "tiny.toml",
+            &format!("s{k}"),
+            &["--quiet", "--shard", &format!("{k}/3")],
+        );
+    }
+}
+
+#[test]
+fn merge_refuses_edited_meta_and_specs_without_panic_or_output() {
+    let t = tempfile::tempdir().unwrap();
+    shards(t.path());
+    let cases: [(&str, &str, &str, &str); 5] = [
+        (
+            ".journal/meta.toml",
+            "shard = 1",
+            "shard = 0",
+            "shard 0 of 3",
+        ),
+        (
+            ".journal/meta.toml",
+            "shard = 1",
+            "shard = 7",
+            "shard 7 of 3",
+        ),
+        (
+            ".journal/meta.toml",
+            "total_runs = 60",
+            "total_runs = 10",
+            "total_runs = 10",
+        ),
+        (
+            ".journal/meta.toml",
+            "experiment = \"tiny\"",
+            "experiment = \"x\"",
+            "experiment = \"x\"",
+        ),
+        (
+            "experiment.toml",
+            "master_seed = 7",
+            "master_seed = 8",
+            "edited",
+        ),
+    ];
+    for (file, from, to, needle) in cases {
+        let bad = t.path().join("bad1");
+        let _ = std::fs::remove_dir_all(&bad);
+        copy_dir(&t.path().join("s1"), &bad);
+        edit(&bad.join(file), from, to);
+        let o = acs3d(t.path(), &["merge", "--out", "m", "bad1", "s2", "s3"]);
+        assert_bad_input(&o, needle);
+        assert!(!t.path().join("m").exists(), "merge wrote m for {to}");
+    }
+}
+
+#[test]
+fn merge_checks_every_entry_before_writing() {
+    let t = tempfile::tempdir().unwrap();
+    shards(t.path());
+    // a damaged entry of shard 2 (run 1): exit 2, nothing written
+    edit(
+        &t.path().join("s2/.journal/run-1.csv"),
+        "paper-spheres",
+        "paper-spherez",
+    );
+    let o = acs3d(t.path(), &["merge", "--out", "m", "s1", "s2", "s3"]);
+    assert_bad_input(&o, "run-1.csv");
+    assert!(!t.path().join("m").exists());
+    // an entry of another experiment in shard 3 (run 2)
+    write(
+        t.path(),
+        "other.toml",
+        &TINY.replace("master_seed = 7", "master_seed = 2"),
+    );
+    sweep_ok(t.path(), "other.toml", "o3", &["--quiet", "--shard", "3/3"]);
+    sweep_ok(
+        t.path(),
+        "tiny.toml",
+        "s2",
+        &["--quiet", "--shard", "2/3", "--force"],
+    );
+    std::fs::copy(
+        t.path().join("o3/.journal/run-2.csv"),
+        t.path().join("s3/.journal/run-2.csv"),
+    )
+    .unwrap();
+    let o = acs3d(t.path(), &["merge", "--out", "m", "s1", "s2", "s3"]);
+    assert_bad_input(&o, "another experiment");
+    assert!(!t.path().join("m").exists());
+}
+
+#[test]
+fn merge_refuses_a_folder_that_is_not_acs3d_output_unless_forced() {
+    let t = tempfile::tempdir().unwrap();
+    shards(t.path());
+    std::fs::create_dir(t.path().join("mine")).unwrap();
+    write(&t.path().join("mine"), "notes.txt", "my notes\n");
+    let o = acs3d(t.path(), &["merge", "--out", "mine", "s1", "s2", "s3"]);
+    assert_bad_input(&o, "not an acs3d folder");
+    assert_eq!(file_count(&t.path().join("mine")), 1);
+    let o = acs3d(t.path(), &["merge", "--out", "s1", "s1", "s2", "s3"]);
+    assert_bad_input(&o, "one of the shard folders");
+    let o = acs3d(
+        t.path(),
+        &["merge", "--out", "mine", "--force", "s1", "s2", "s3"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("mine/runs.csv").exists());
+    assert!(t.path().join("mine/notes.txt").exists());
+    // merging again into its own output is fine
+    let o = acs3d(t.path(), &["merge", "--out", "mine", "s1", "s2", "s3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn sigterm_stops_scheduling_like_ctrl_c_and_says_how_to_resume() {
+    let t = tempfile::tempdir().unwrap();
+    let child = start_long_sweep(t.path(), "o", &[]);
+    signal(&child, "TERM");
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("--resume"), "{err}");
+    assert!(!t.path().join("o/runs.csv").exists());
+    let o = acs3d(
+        t.path(),
+        &["sweep", "long.toml", "--out", "o", "--resume", "--dry-run"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn runs_in_flight_get_a_bounded_time_after_sigterm() {
+    let t = tempfile::tempdir().unwrap();
+    // one run of many iterations: certainly still in flight when the grace of 0 s ends
+    let slow = "name = \"slow\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 2\n[params]\nants = 10\niterations = 200000\n";
+    write(t.path(), "slow.toml", slow);
+    let child = bin()
+        .current_dir(t.path())
+        .args([
+            "sweep",
+            "slow.toml",
+            "--out",
+            "o",
+            "--threads",
+            "1",
+            "--quiet",
+        ])
+        .env("ACS3D_STOP_GRACE", "0")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while !t.path().join("o/.journal/meta.toml").exists() {
+        assert!(start.elapsed() < Duration::from_secs(60), "no start");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    signal(&child, "TERM");
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("did not finish within 0 s"), "{err}");
+    assert!(
+        err.contains("resume with: acs3d sweep slow.toml --out o --resume"),
+        "{err}"
+    );
+}
+
+#[test]
+fn resume_and_force_remove_temporary_files_of_a_killed_assembly() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "o", &["--quiet"]);
+    let leftovers = [".convergence.csv.tmp-99999", ".runs.csv.tmp-99999"];
+    for flag in ["--resume", "--force"] {
+        for name in leftovers {
+            write(&t.path().join("o"), name, "partial");
+        }
+        write(&t.path().join("o"), "keep.tmp-note", "not ours");
+        sweep_ok(t.path(), "tiny.toml", "o", &["--quiet", flag]);
+        for name in leftovers {
+            assert!(
+                !t.path().join("o").join(name).exists(),
+                "{flag} left {name}"
+            );
+        }
+        assert!(t.path().join("o/keep.tmp-note").exists());
+    }
+}
+
+#[test]
+fn bad_input_exits_2_and_a_failed_improvement_check_exits_3() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "o", &["--quiet"]);
+    assert_bad_input(&acs3d(t.path(), &["compare", "nonexist"]), "nonexist");
+    assert_bad_input(
+        &acs3d(t.path(), &["compare", "o", "--baseline", "nope"]),
+        "nope",
+    );
+    assert_bad_input(
+        &acs3d(t.path(), &["compare", "o", "--alpha", "2"]),
+        "--alpha",
+    );
+    assert_bad_input(&acs3d(t.path(), &["plot", "nonexist"]), "nonexist");
+    // 3 seeds per cell cannot show a significant improvement
+    let o = acs3d(t.path(), &["compare", "o", "--require-improvement"]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--require-improvement failed"));
+    let o = acs3d(t.path(), &["compare", "o"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn dry_run_makes_the_checks_of_a_real_run() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    let o = acs3d(
+        t.path(),
+        &["sweep", "tiny.toml", "--dry-run", "--threads", "0"],
+    );
+    assert_bad_input(&o, "--threads 0");
+    write(
+        t.path(),
+        "other.toml",
+        &TINY.replace("master_seed = 7", "master_seed = 2"),
+    );
+    sweep_ok(t.path(), "other.toml", "o", &["--quiet"]);
+    let before = file_count(&t.path().join("o"));
+    let o = acs3d(t.path(), &["sweep", "tiny.toml", "--out", "o", "--dry-run"]);
+    assert_bad_input(&o, "a different experiment");
+    assert_eq!(file_count(&t.path().join("o")), before);
+    // a name too long for a folder is refused before anything is created
+    let long = "x".repeat(300);
+    write(
+        t.path(),
+        "long.toml",
+        &TINY.replace("name = \"tiny\"", &format!("name = \"{long}\"")),
+    );
+    for extra in [&[][..], &["--dry-run"][..]] {
+        let mut args = vec!["sweep", "long.toml"];
+        args.extend_from_slice(extra);
+        let o = acs3d(t.path(), &args);
+        assert_bad_input(&o, "300 characters");
+        assert!(!t.path().join("results").exists());
+    }
+    write(
+        t.path(),
+        "dots.toml",
+        &TINY.replace("name = \"tiny\"", "name = \"..\""),
+    );
+    assert_bad_input(&acs3d(t.path(), &["sweep", "dots.toml"]), "folder name");
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let t = tempfile::tempdir().unwrap();
+    for args in [
+        &["optimum", "--scenario", "paper-spheres"][..],
+        &["scenarios"][..],
+        &[
+            "run",
+            "--scenario",
+            "paper-spheres",
+            "--iterations",
+            "5",
+            "--json",
+        ][..],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader); // every write to stdout now fails with EPIPE
+        let o = bin()
+            .current_dir(t.path())
+            .args(args)
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+        assert!(
+            !err.contains("Broken pipe") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn counts_are_worded_in_the_singular_when_there_is_one() {
+    let t = tempfile::tempdir().unwrap();
+    let one = "name = \"one\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 2\n[params]\nants = 4\niterations = 5\n";
+    write(t.path(), "one.toml", one);
+    let o = acs3d(t.path(), &["sweep", "one.toml", "--dry-run"]);
+    let text = stdout(&o);
+    assert!(
+        text.contains("basic: 1 cell per scenario, 2 runs"),
+        "{text}"
+    );
+    assert!(
+        text.contains("in 1 cell (1 scenario, 1 variant, 2 seeds)"),
+        "{text}"
+    );
+    sweep_ok(t.path(), "one.toml", "o", &[]);
+    // a finished sweep resumed only re-assembles: no rate of runs that did not run
+    let err = sweep_ok(t.path(), "one.toml", "o", &["--resume"]);
+    assert!(!err.contains("runs/s"), "{err}");
+    let o = acs3d(t.path(), &["merge", "--out", "m", "o"]);
+    assert!(
+        stderr(&o).contains("merged 1 shard folder: 2 runs"),
+        "{}",
+        stderr(&o)
+    );
+}
