@@ -1,5 +1,7 @@
 # acs3d: the main commands. `make sweep` is the README's main command.
 #
+#   make build      the release binary target/release/acs3d (cargo's progress shown; every target
+#                   below builds it first)
 #   make sweep      the q0 × ρ × μ × t sweep of experiments/sweep.toml and its comparison -> results/sweep/
 #                   (--resume: an interrupted sweep continues, a finished one is only re-assembled)
 #   make run        one paper run (improved ACS on paper-seabed)
@@ -13,16 +15,23 @@
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: sweep sweep-full run test bench lint paper ablation
+.PHONY: build sweep sweep-full run test bench lint paper ablation
 
-sweep:
+# Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
+build:
+	@echo "make: building target/release/acs3d (the first build takes a few minutes; later ones seconds)"
+	$(CARGO) build --release -p acs3d
+
+sweep: build
+	@echo "make: sweep experiments/sweep.toml -> results/sweep/ (resumes an interrupted sweep)"
 	$(ACS3D) sweep experiments/sweep.toml --resume
+	@echo "make: compare results/sweep (improved vs basic, every cell)"
 	$(ACS3D) compare results/sweep
 
-sweep-full:
+sweep-full: build
 	$(ACS3D) sweep experiments/sweep-full.toml
 
-run:
+run: build
 	$(ACS3D) run --scenario paper-seabed --variant improved
 
 test:
@@ -37,12 +46,12 @@ lint:
 
 # The committed results/paper/ and results/ablation/ are what these regenerate (timings aside;
 # convergence.csv and the journal are not committed, see .gitignore). --force replaces them.
-paper:
+paper: build
 	$(ACS3D) sweep experiments/paper.toml --out results/paper --force
 	$(ACS3D) compare results/paper
 	$(ACS3D) plot results/paper
 
-ablation:
+ablation: build
 	$(ACS3D) sweep experiments/ablation.toml --out results/ablation --force
 	$(ACS3D) compare results/ablation
 
