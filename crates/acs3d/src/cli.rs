@@ -60,7 +60,7 @@ pub struct TuneArgs {
     /// tuning already in the folder.
     #[arg(long)]
     pub test: bool,
-    /// With --test: exit with status 1 unless every tuned variant beats the first one listed on
+    /// With --test: exit with status 3 unless every tuned variant beats the first one listed on
     /// every scenario (Holm-adjusted one-sided p < 1 - confidence, A12 ≥ 0.71).
     #[arg(long, requires = "test")]
     pub require_improvement: bool,

@@ -77,6 +77,8 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&spec.name));
     prepare_folder(&dir, &spec, &spec_hash, opts)?;
+    // Held until the outputs are written: a second tune (or sweep) of the folder is refused.
+    let _lock = crate::lock::FolderLock::acquire(&dir)?;
     let threads = opts
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
@@ -92,6 +94,7 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         let seed = crate::experiment::splitmix64(spec.master_seed ^ (v as u64 + 1));
         let context = EvalContext {
             spec: &spec,
+            spec_hash: &spec_hash,
             scenarios: &scenarios,
             dir: &dir,
             variant: name,
@@ -208,6 +211,7 @@ fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptio
 /// Everything an evaluation needs.
 struct EvalContext<'a> {
     spec: &'a TuneSpec,
+    spec_hash: &'a str,
     scenarios: &'a [Scenario],
     dir: &'a Path,
     variant: &'a str,
@@ -244,7 +248,7 @@ impl EvalContext<'_> {
         let (s, seed_index) = instance(self.spec, self.scenarios.len(), job.instance);
         let scenario = &self.scenarios[s];
         let seed = run_seed(self.spec.master_seed, seed_index);
-        if let Ok(Some(rows)) = journal::read_entry(self.dir, id) {
+        if let Ok(Some(rows)) = journal::read_entry(self.dir, id, self.spec_hash) {
             let expected_key = output::configuration_key(self.variant, configuration.id);
             let fields: Vec<&str> = rows.runs.split(',').collect();
             if fields.get(3) == Some(&expected_key.as_str())
@@ -274,7 +278,7 @@ impl EvalContext<'_> {
         // Racing needs only the run's row: convergence and paths are not journalled.
         rows.convergence.clear();
         rows.paths.clear();
-        journal::write_entry(self.dir, id, &rows)?;
+        journal::write_entry(self.dir, id, self.spec_hash, &rows)?;
         Ok(cost_of(&rows.runs))
     }
 }
