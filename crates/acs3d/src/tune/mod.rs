@@ -1,6 +1,7 @@
 //! `acs3d tune`: iterated racing of each variant's parameters on training instances, every
 //! evaluation journalled as a sweep run, with the tables and the elites' experiment file.
 
+pub mod figures;
 pub mod irace;
 pub mod output;
 pub mod race;
@@ -118,6 +119,7 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         outcomes.push((name.clone(), *algorithm, space, outcome));
     }
     output::write_all(&dir, &spec, &scenarios, &outcomes)?;
+    figures::write(&dir, &outcomes)?;
     crate::fsutil::sync_dir(&journal::journal_dir(&dir));
     let test = if opts.test {
         Some(test::test_elites(
