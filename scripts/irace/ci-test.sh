@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # CI test of the irace bridge: installs Debian's r-cran-irace if missing, runs irace with its
-# smallest budget against the release binary (small colonies, so it takes seconds), and checks that irace
+# smallest budget against the release binary (small colonies), and checks that irace
 # finishes and that its best configuration is accepted by `acs3d run`. irace needs at least 180
 # evaluations for the six parameters; with 5 ants × 40 iterations that is about a minute.
 #   ACS3D_BIN=target/release/acs3d bash scripts/irace/ci-test.sh

@@ -57,7 +57,12 @@ fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn bad_tuning_files_fail_on_one_line_with_file_line_and_field_and_write_nothing() {
-    let cases: [(&str, &str, &str); 6] = [
+    let cases: [(&str, &str, &str); 7] = [
+        (
+            "q0 = { min = 0.0, max = 1.0 }",
+            "q0 = { min = 0.0, max = 1.0, lg = true }",
+            "t.toml:14:6: parameters.q0: unknown key `lg`",
+        ),
         (
             "q0 = { min = 0.0, max = 1.0 }",
             "q0 = { min = 0.8, max = 0.2 }",

@@ -31,7 +31,7 @@ struct TuneFile {
     confidence: Option<Spanned<f64>>,
     #[serde(default)]
     fixed: Fixed,
-    parameters: BTreeMap<String, Spanned<RawParameter>>,
+    parameters: BTreeMap<String, Spanned<toml::Value>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -41,21 +41,17 @@ struct Fixed {
     iterations: Option<usize>,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug)]
 enum RawParameter {
     Values(Vec<String>),
     Range(RawRange),
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug)]
 struct RawRange {
     min: f64,
     max: f64,
-    #[serde(default)]
     log: bool,
-    #[serde(default)]
     integer: bool,
 }
 
@@ -85,6 +81,56 @@ impl TuneSpec {
             .filter(|p| space::used_by(algorithm, &p.name))
             .cloned()
             .collect()
+    }
+}
+
+/// A parameter entry: a list of strings (categorical) or a table `{ min, max, log, integer }`;
+/// the message names what is wrong.
+fn raw_parameter(value: &toml::Value) -> std::result::Result<RawParameter, String> {
+    match value {
+        toml::Value::Array(items) => items
+            .iter()
+            .map(|v| {
+                v.as_str()
+                    .map(str::to_string)
+                    .ok_or_else(|| format!("categorical values must be strings, found {v}"))
+            })
+            .collect::<std::result::Result<Vec<_>, _>>()
+            .map(RawParameter::Values),
+        toml::Value::Table(table) => {
+            if let Some(key) = table
+                .keys()
+                .find(|k| !["min", "max", "log", "integer"].contains(&k.as_str()))
+            {
+                return Err(format!(
+                    "unknown key `{key}`, expected min, max, log or integer"
+                ));
+            }
+            let number = |key: &str| -> std::result::Result<f64, String> {
+                match table.get(key) {
+                    Some(toml::Value::Float(x)) => Ok(*x),
+                    Some(toml::Value::Integer(i)) => Ok(*i as f64),
+                    Some(other) => Err(format!("`{key}` must be a number, found {other}")),
+                    None => Err(format!("`{key}` is missing")),
+                }
+            };
+            let flag = |key: &str| -> std::result::Result<bool, String> {
+                match table.get(key) {
+                    None => Ok(false),
+                    Some(toml::Value::Boolean(b)) => Ok(*b),
+                    Some(other) => Err(format!("`{key}` must be true or false, found {other}")),
+                }
+            };
+            Ok(RawParameter::Range(RawRange {
+                min: number("min")?,
+                max: number("max")?,
+                log: flag("log")?,
+                integer: flag("integer")?,
+            }))
+        }
+        other => Err(format!(
+            "give {{ min = …, max = … }} or a list of values, found {other}"
+        )),
     }
 }
 
@@ -132,7 +178,8 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
                 "no variant listed uses this parameter".into(),
             ));
         }
-        let domain = match (raw.get_ref(), kind) {
+        let parsed = raw_parameter(raw.get_ref()).map_err(|m| at(span.clone(), &field, m))?;
+        let domain = match (&parsed, kind) {
             (RawParameter::Values(values), "categorical") => {
                 let allowed = space::engine_values(name);
                 if values.is_empty() {
