@@ -1,4 +1,7 @@
-//! Seabed terrain tables: parsing a CSV matrix or an ESRI ASCII grid, and bilinear heights.
+//! Seabed terrain tables: parsing a CSV matrix or an ESRI ASCII grid (plain or georeferenced),
+//! and bilinear heights.
+//!
+//! Over 500 lines because both grid readers share one header parser and its tests live here.
 
 use crate::error::TerrainError;
 
@@ -153,15 +156,105 @@ pub fn parse_csv_matrix(text: &str) -> Result<Terrain, TerrainError> {
     Terrain::from_elevations(rows, cols, values)
 }
 
-/// Parses an ESRI ASCII grid (`.asc`): header keys `ncols`, `nrows`, `xllcorner`|`xllcenter`,
-/// `yllcorner`|`yllcenter`, `cellsize`, optional `NODATA_value` (any case, any order), then
-/// `nrows × ncols` values, first row northernmost. NODATA cells are refused, naming the cell.
-pub fn parse_esri_ascii(text: &str) -> Result<Terrain, TerrainError> {
+/// Where an ESRI ASCII grid lies in its own map units (metres or degrees, as the file implies).
+///
+/// `west` and `south` are the centre of the south-west cell (a `xllcorner`/`yllcorner` header is
+/// moved half a cell inwards); `dx` and `dy` are the east and north spacings of cell centres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridPlacement {
+    pub west: f64,
+    pub south: f64,
+    pub dx: f64,
+    pub dy: f64,
+}
+
+/// A georeferenced ESRI ASCII grid: values as the file gives them (elevations in metres) with
+/// NODATA cells kept as "no data", and where the cells lie.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeoGrid {
+    rows: usize,
+    cols: usize,
+    /// Row-major, first row northernmost (file order); NaN marks NODATA.
+    values: Vec<f64>,
+    pub placement: GridPlacement,
+}
+
+impl GeoGrid {
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// The value of file row `r` (0 = northernmost), column `c` (0 = westernmost); `None` for NODATA.
+    pub fn value(&self, r: usize, c: usize) -> Option<f64> {
+        let v = self.values[r * self.cols + c];
+        (!v.is_nan()).then_some(v)
+    }
+
+    /// Builds a grid from file-order values (`None` = NODATA), checking the sizes and spacings.
+    pub fn new(
+        rows: usize,
+        cols: usize,
+        values: Vec<Option<f64>>,
+        placement: GridPlacement,
+    ) -> Result<Self, TerrainError> {
+        if rows == 0 || cols == 0 {
+            return Err(TerrainError::Empty);
+        }
+        if values.len() != rows * cols {
+            return Err(TerrainError::AscCount {
+                expected: rows * cols,
+                found: values.len(),
+            });
+        }
+        for (name, value) in [("dx", placement.dx), ("dy", placement.dy)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(TerrainError::AscHeader {
+                    line: 1,
+                    message: format!("{name} '{value}' must be a positive number"),
+                });
+            }
+        }
+        if let Some(position) = values.iter().position(|v| v.is_some_and(|v| !v.is_finite())) {
+            return Err(TerrainError::NotFinite {
+                line: position / cols + 1,
+                column: position % cols + 1,
+                text: format!("{:?}", values[position]),
+            });
+        }
+        let values = values.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+        Ok(Self {
+            rows,
+            cols,
+            values,
+            placement,
+        })
+    }
+}
+
+/// The header and values of an ESRI ASCII grid, as read.
+struct AscFile {
+    nrows: usize,
+    ncols: usize,
+    placement: GridPlacement,
+    has_cellsize: bool,
+    /// File order; NODATA cells are `None`.
+    values: Vec<Option<f64>>,
+}
+
+/// Reads an ESRI ASCII grid. With `refuse_nodata` the first NODATA cell is an error (today's
+/// seabeds have no use for holes); otherwise such cells come back as `None`.
+fn read_asc(text: &str, refuse_nodata: bool) -> Result<AscFile, TerrainError> {
     let mut ncols = None;
     let mut nrows = None;
-    let mut xll = false;
-    let mut yll = false;
-    let mut cellsize = false;
+    let mut xll: Option<(f64, bool)> = None;
+    let mut yll: Option<(f64, bool)> = None;
+    let mut cellsize = None;
+    let mut dx = None;
+    let mut dy = None;
     let mut nodata = None;
     let mut lines = text.lines().enumerate().peekable();
     let mut data_start_line = 0;
@@ -212,26 +305,25 @@ pub fn parse_esri_ascii(text: &str) -> Result<Terrain, TerrainError> {
                     message: format!("{what} '{value_text}' is not a positive whole number"),
                 })
         };
-        match key.to_ascii_lowercase().as_str() {
+        let spacing = |what: &str| -> Result<f64, TerrainError> {
+            let value = number(what)?;
+            if value <= 0.0 {
+                return Err(TerrainError::AscHeader {
+                    line,
+                    message: format!("{what} '{value_text}' must be positive"),
+                });
+            }
+            Ok(value)
+        };
+        let lower = key.to_ascii_lowercase();
+        match lower.as_str() {
             "ncols" => ncols = Some(count("ncols")?),
             "nrows" => nrows = Some(count("nrows")?),
-            "xllcorner" | "xllcenter" => {
-                number(key)?;
-                xll = true;
-            }
-            "yllcorner" | "yllcenter" => {
-                number(key)?;
-                yll = true;
-            }
-            "cellsize" => {
-                if number("cellsize")? <= 0.0 {
-                    return Err(TerrainError::AscHeader {
-                        line,
-                        message: format!("cellsize '{value_text}' must be positive"),
-                    });
-                }
-                cellsize = true;
-            }
+            "xllcorner" | "xllcenter" => xll = Some((number(key)?, lower == "xllcenter")),
+            "yllcorner" | "yllcenter" => yll = Some((number(key)?, lower == "yllcenter")),
+            "cellsize" => cellsize = Some(spacing("cellsize")?),
+            "dx" => dx = Some(spacing("dx")?),
+            "dy" => dy = Some(spacing("dy")?),
             "nodata_value" => nodata = Some(number("NODATA_value")?),
             other => {
                 return Err(TerrainError::AscHeader {
@@ -242,26 +334,34 @@ pub fn parse_esri_ascii(text: &str) -> Result<Terrain, TerrainError> {
         }
         lines.next();
     }
+    let header_line = data_start_line.max(1);
     let missing = |key: &str| TerrainError::AscHeader {
-        line: data_start_line.max(1),
+        line: header_line,
         message: format!("missing header key '{key}'"),
     };
     let ncols = ncols.ok_or_else(|| missing("ncols"))?;
     let nrows = nrows.ok_or_else(|| missing("nrows"))?;
-    if !xll {
-        return Err(missing("xllcorner"));
-    }
-    if !yll {
-        return Err(missing("yllcorner"));
-    }
-    if !cellsize {
-        return Err(missing("cellsize"));
-    }
+    let (x, x_is_centre) = xll.ok_or_else(|| missing("xllcorner"))?;
+    let (y, y_is_centre) = yll.ok_or_else(|| missing("yllcorner"))?;
+    let (dx, dy) = match (cellsize, dx, dy) {
+        (Some(size), None, None) => (size, size),
+        (None, Some(dx), Some(dy)) => (dx, dy),
+        (None, None, None) => return Err(missing("cellsize")),
+        (None, Some(_), None) => return Err(missing("dy")),
+        (None, None, Some(_)) => return Err(missing("dx")),
+        (Some(_), _, _) => {
+            return Err(TerrainError::AscHeader {
+                line: header_line,
+                message: "give either cellsize or dx and dy, not both".into(),
+            });
+        }
+    };
     let mut values = Vec::with_capacity(nrows * ncols);
     for (index, raw) in lines {
         for (c, field) in raw.split_whitespace().enumerate() {
             let value = parse_value(field, index + 1, c + 1)?;
-            if values.len() < nrows * ncols && nodata == Some(value) {
+            let is_nodata = values.len() < nrows * ncols && nodata == Some(value);
+            if is_nodata && refuse_nodata {
                 let cell = values.len();
                 return Err(TerrainError::NoData {
                     row: cell / ncols + 1,
@@ -269,7 +369,7 @@ pub fn parse_esri_ascii(text: &str) -> Result<Terrain, TerrainError> {
                     value,
                 });
             }
-            values.push(value);
+            values.push((!is_nodata).then_some(value));
         }
     }
     if values.len() != nrows * ncols {
@@ -278,11 +378,51 @@ pub fn parse_esri_ascii(text: &str) -> Result<Terrain, TerrainError> {
             found: values.len(),
         });
     }
-    Terrain::from_elevations(nrows, ncols, values)
+    let placement = GridPlacement {
+        west: if x_is_centre { x } else { x + 0.5 * dx },
+        south: if y_is_centre { y } else { y + 0.5 * dy },
+        dx,
+        dy,
+    };
+    Ok(AscFile {
+        nrows,
+        ncols,
+        placement,
+        has_cellsize: cellsize.is_some(),
+        values,
+    })
+}
+
+/// Parses an ESRI ASCII grid (`.asc`) as today's seabeds read it: header keys `ncols`, `nrows`,
+/// `xllcorner`|`xllcenter`, `yllcorner`|`yllcenter`, `cellsize`, optional `NODATA_value` (any
+/// case, any order), then `nrows × ncols` values, first row northernmost. The placement is not
+/// used here (the scenario gives the cell size); NODATA cells are refused, naming the cell.
+pub fn parse_esri_ascii(text: &str) -> Result<Terrain, TerrainError> {
+    let file = read_asc(text, true)?;
+    if !file.has_cellsize {
+        return Err(TerrainError::AscHeader {
+            line: 1,
+            message: "missing header key 'cellsize' (dx and dy need a sea-level scenario)".into(),
+        });
+    }
+    let values = file.values.into_iter().flatten().collect();
+    Terrain::from_elevations(file.nrows, file.ncols, values)
+}
+
+/// Parses an ESRI ASCII grid with its placement, for sea-level seabeds: as [`parse_esri_ascii`],
+/// but `cellsize` may be replaced by separate `dx` and `dy`, corner or centre references are
+/// honoured, and NODATA cells are kept as "no data" instead of refused.
+pub fn parse_esri_ascii_georeferenced(text: &str) -> Result<GeoGrid, TerrainError> {
+    let file = read_asc(text, false)?;
+    GeoGrid::new(file.nrows, file.ncols, file.values, file.placement)
 }
 
 /// The book's seabed table shipped with the engine (`data/book-heightdata.csv`, see its README).
 pub const BOOK_HEIGHTDATA_CSV: &str = include_str!("../data/book-heightdata.csv");
+
+/// The Salish Sea crop of matplotlib's `topobathy.npz` (`data/salish-sea.asc`, see its README):
+/// elevations in metres on a geographic grid, for sea-level seabeds.
+pub const SALISH_SEA_ASC: &str = include_str!("../data/salish-sea.asc");
 
 /// The book's seabed table, parsed.
 pub fn book_terrain() -> Terrain {
@@ -402,5 +542,74 @@ mod tests {
             parse_esri_ascii(&unknown),
             Err(TerrainError::AscHeader { line: 3, .. })
         ));
+    }
+
+    #[test]
+    fn georeferenced_grid_keeps_nodata_and_moves_corners_to_cell_centres() {
+        let text = ASC.replace("-50", "-9999");
+        let grid = parse_esri_ascii_georeferenced(&text).unwrap();
+        assert_eq!((grid.rows(), grid.cols()), (2, 3));
+        assert_eq!(grid.value(1, 1), None);
+        assert_eq!(grid.value(0, 0), Some(-10.0));
+        assert_eq!(grid.value(1, 2), Some(-60.0));
+        // xllcorner 0 with cellsize 1000: the south-west cell centre is at (500, 500).
+        assert_eq!(
+            grid.placement,
+            GridPlacement {
+                west: 500.0,
+                south: 500.0,
+                dx: 1000.0,
+                dy: 1000.0
+            }
+        );
+    }
+
+    #[test]
+    fn georeferenced_grid_takes_centres_as_given_and_separate_dx_dy() {
+        let text = "ncols 2\nnrows 2\nxllcenter -124.5\nyllcenter 48.25\ndx 0.05\ndy 0.02\n-1 -2\n-3 4\n";
+        let grid = parse_esri_ascii_georeferenced(text).unwrap();
+        assert_eq!(
+            grid.placement,
+            GridPlacement {
+                west: -124.5,
+                south: 48.25,
+                dx: 0.05,
+                dy: 0.02
+            }
+        );
+        // Without NODATA_value nothing is "no data"; the plain reader refuses dx/dy grids.
+        assert_eq!(grid.value(1, 1), Some(4.0));
+        assert!(matches!(
+            parse_esri_ascii(text),
+            Err(TerrainError::AscHeader { message, .. }) if message.contains("cellsize")
+        ));
+    }
+
+    #[test]
+    fn georeferenced_grid_header_errors_name_the_key() {
+        let message = |text: &str| match parse_esri_ascii_georeferenced(text) {
+            Err(TerrainError::AscHeader { message, .. }) => message,
+            other => panic!("expected a header error, got {other:?}"),
+        };
+        let both = ASC.replace("cellsize 1000", "cellsize 1000\ndx 5\ndy 5");
+        assert!(message(&both).contains("either cellsize or dx and dy"));
+        let only_dx = ASC.replace("cellsize 1000", "dx 5");
+        assert!(message(&only_dx).contains("'dy'"));
+        let negative = ASC.replace("cellsize 1000", "dx -5\ndy 5");
+        assert!(message(&negative).contains("dx '-5' must be positive"));
+    }
+
+    #[test]
+    fn the_shipped_salish_sea_grid_parses_with_its_documented_size() {
+        let grid = parse_esri_ascii_georeferenced(SALISH_SEA_ASC).unwrap();
+        assert_eq!((grid.rows(), grid.cols()), (48, 70));
+        let values: Vec<f64> = (0..48)
+            .flat_map(|r| (0..70).map(move |c| (r, c)))
+            .filter_map(|(r, c)| grid.value(r, c))
+            .collect();
+        assert_eq!(values.len(), 48 * 70);
+        assert_eq!(values.iter().filter(|&&v| v < 0.0).count(), 1817);
+        assert!((grid.placement.dx - 0.033333378).abs() < 1e-12);
+        assert!((grid.placement.dy - 0.022071108).abs() < 1e-12);
     }
 }
