@@ -48,6 +48,8 @@ pub enum TerrainError {
 pub enum EngineError {
     #[error("{0}")]
     Terrain(#[from] TerrainError),
+    #[error("{0}")]
+    Sea(#[from] crate::sea::SeaError),
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {
         name: &'static str,

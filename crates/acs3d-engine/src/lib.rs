@@ -20,6 +20,7 @@ pub mod geometry;
 pub mod model;
 pub mod optimum;
 pub mod scenario;
+pub mod sea;
 pub mod terrain;
 
 pub use colony::{Algorithm, ColonyParams, Heuristic, IterationRecord, RunRecord, run};

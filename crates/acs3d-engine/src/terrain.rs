@@ -218,7 +218,10 @@ impl GeoGrid {
                 });
             }
         }
-        if let Some(position) = values.iter().position(|v| v.is_some_and(|v| !v.is_finite())) {
+        if let Some(position) = values
+            .iter()
+            .position(|v| v.is_some_and(|v| !v.is_finite()))
+        {
             return Err(TerrainError::NotFinite {
                 line: position / cols + 1,
                 column: position % cols + 1,
@@ -566,7 +569,8 @@ mod tests {
 
     #[test]
     fn georeferenced_grid_takes_centres_as_given_and_separate_dx_dy() {
-        let text = "ncols 2\nnrows 2\nxllcenter -124.5\nyllcenter 48.25\ndx 0.05\ndy 0.02\n-1 -2\n-3 4\n";
+        let text =
+            "ncols 2\nnrows 2\nxllcenter -124.5\nyllcenter 48.25\ndx 0.05\ndy 0.02\n-1 -2\n-3 4\n";
         let grid = parse_esri_ascii_georeferenced(text).unwrap();
         assert_eq!(
             grid.placement,
