@@ -8,6 +8,7 @@ pub mod error;
 pub mod experiment;
 pub mod export;
 pub mod fsutil;
+pub mod geojson;
 pub mod journal;
 pub mod plot;
 pub mod progress;
