@@ -7,8 +7,10 @@
 mod frame;
 #[cfg(test)]
 mod tests;
+mod window;
 
 pub use frame::{FrameSpec, SeaFrame, SeaPoint};
+pub use window::{SeaGraph, Slot, VehicleLimits};
 
 use thiserror::Error;
 
@@ -56,6 +58,11 @@ pub enum SeaError {
         max: f64,
         deepest_m: f64,
         clearance_m: f64,
+    },
+    #[error("goal unreachable under {limit}: {message}")]
+    GoalUnreachable {
+        limit: &'static str,
+        message: String,
     },
     #[error(
         "point (east {east}, north {north}) lies {offset_m:.1} m sideways of the start→goal line, outside corridor_m {corridor_m}"

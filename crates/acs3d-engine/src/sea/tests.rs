@@ -260,8 +260,9 @@ fn start_on_land_is_refused() {
     assert!(e.to_string().contains("not below sea level"), "{e}");
 }
 
-/// The Salish Sea crop: from the Pacific west of the Strait of Juan de Fuca to the Strait of
-/// Georgia the straight line crosses Vancouver Island, so a route has to thread the straits.
+/// The Salish Sea crop: from the Pacific off Vancouver Island to the east end of the Strait of
+/// Juan de Fuca the straight line crosses the island's south coast, so a route has to thread
+/// the strait.
 #[test]
 fn salish_sea_straight_line_crosses_land_but_both_ends_are_at_sea() {
     let geo = parse_esri_ascii_georeferenced(SALISH_SEA_ASC).unwrap();
@@ -278,13 +279,13 @@ fn salish_sea_straight_line_crosses_land_but_both_ends_are_at_sea() {
         depth_m,
     };
     let spec = FrameSpec {
-        start: at(2.0, 14.0, 20.0),
-        goal: at(50.0, 45.0, 20.0),
+        start: at(2.0, 19.0, 20.0),
+        goal: at(62.0, 12.0, 20.0),
         depth_m: [5.0, 150.0],
         level_m: 5.0,
         plane_spacing_m: None,
         lateral_spacing_m: 2500.0,
-        corridor_m: 50_000.0,
+        corridor_m: 30_000.0,
         clearance_m: 2.0,
     };
     let frame = SeaFrame::new(&grid, &spec).unwrap();
