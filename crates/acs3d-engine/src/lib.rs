@@ -19,6 +19,7 @@ pub mod error;
 pub mod geometry;
 pub mod model;
 pub mod optimum;
+pub mod params;
 pub mod scenario;
 pub mod terrain;
 

@@ -7,12 +7,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
-use acs3d_engine::colony::Heuristic;
-use acs3d_engine::{Algorithm, BUILTIN, ColonyParams, Scenario};
+use acs3d_engine::{Algorithm, BUILTIN, Scenario};
 use anyhow::{Context, Result};
 use clap::Parser;
 
-use crate::cli::{Cli, Command, CompareArgs, HeuristicArg, OptimumArgs, RunArgs, ScenarioArgs};
+use crate::cli::{Cli, Command, CompareArgs, OptimumArgs, RunArgs, ScenarioArgs};
 use crate::error::{exit_status, input, one_line, report};
 use crate::experiment::Cell;
 use crate::export::{OptimumReport, RunReport, exporter};
@@ -225,31 +224,12 @@ fn optimum(args: &OptimumArgs) -> Result<()> {
     Ok(())
 }
 
-fn run_params(args: &RunArgs) -> Result<ColonyParams> {
-    let d = ColonyParams::default();
-    let params = ColonyParams {
-        ants: args.ants.unwrap_or(d.ants),
-        iterations: args.iterations.unwrap_or(d.iterations),
-        q0: args.q0.unwrap_or(d.q0),
-        rho: args.rho.unwrap_or(d.rho),
-        mu: args.mu.unwrap_or(d.mu),
-        beta: args.beta.unwrap_or(d.beta),
-        critical_t: args.critical_t.unwrap_or(d.critical_t),
-        tau0: args.tau0.or(d.tau0),
-        heuristic: match args.heuristic {
-            Some(HeuristicArg::Goal) => Heuristic::Goal,
-            Some(HeuristicArg::Segment) => Heuristic::Segment,
-            None => d.heuristic,
-        },
-        backward_share: d.backward_share,
-    };
-    params.validate().map_err(|e| input(e.to_string()))?;
-    Ok(params)
-}
-
 fn run(args: &RunArgs) -> Result<()> {
-    let params = run_params(args)?;
     let algorithm = Algorithm::preset(&args.variant).map_err(|e| input(e.to_string()))?;
+    let params = args
+        .params
+        .resolve(&algorithm, &args.variant)
+        .map_err(input)?;
     let loaded = load_scenario(&args.scenario)?;
     let scenario = build(&loaded)?;
     acs3d_engine::colony::check_supported(&scenario, &algorithm)

@@ -9,8 +9,8 @@ use anyhow::{Context, Result, anyhow};
 
 use crate::fsutil::{AtomicFile, sync_dir};
 use crate::tables::{
-    CONVERGENCE_BEST, CONVERGENCE_HEADER, PATHS_HEADER, RUNS_CELL, RUNS_HEADER, RUNS_OPTIMUM,
-    RUNS_SCENARIO, RUNS_VARIANT, RunRows, SUMMARY_HEADER, TIMINGS_HEADER, num,
+    CONVERGENCE_BEST, CONVERGENCE_HEADER, PATHS_HEADER, RunRows, SUMMARY_HEADER, TIMINGS_HEADER,
+    num, runs_column, runs_header,
 };
 
 /// The final table files of a sweep folder.
@@ -72,16 +72,17 @@ impl Group {
                 .copied()
                 .ok_or_else(|| anyhow!("short runs row '{}'", rows.runs))
         };
+        let column = |name: &str| runs_column(name).ok_or_else(|| anyhow!("no {name} column"));
         let key = (
-            field(RUNS_SCENARIO)?.to_string(),
-            field(RUNS_VARIANT)?.to_string(),
-            field(RUNS_CELL)?.to_string(),
+            field(column("scenario")?)?.to_string(),
+            field(column("variant")?)?.to_string(),
+            field(column("cell")?)?.to_string(),
         );
         if self.key.as_ref() != Some(&key) {
             self.flush(out)?;
             self.key = Some(key);
         }
-        let optimum: Option<f64> = field(RUNS_OPTIMUM)?.parse().ok();
+        let optimum: Option<f64> = field(column("optimum")?)?.parse().ok();
         if self.values.len() < rows.convergence.len() {
             self.values.resize_with(rows.convergence.len(), Vec::new);
         }
@@ -111,7 +112,7 @@ pub fn assemble(
     let [runs, convergence, summary, paths, timings] = &mut files[..] else {
         unreachable!("five tables");
     };
-    writeln!(runs, "{RUNS_HEADER}")?;
+    writeln!(runs, "{}", runs_header())?;
     writeln!(convergence, "{CONVERGENCE_HEADER}")?;
     writeln!(summary, "{SUMMARY_HEADER}")?;
     writeln!(paths, "{PATHS_HEADER}")?;

@@ -2,8 +2,9 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 
+use crate::registry::ParamArgs;
 use crate::sweep::Shard;
 
 #[derive(Debug, Parser)]
@@ -54,13 +55,6 @@ pub struct OptimumArgs {
     pub json: bool,
 }
 
-/// Which heuristic η the colony uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum HeuristicArg {
-    Segment,
-    Goal,
-}
-
 #[derive(Debug, Args)]
 pub struct RunArgs {
     #[command(flatten)]
@@ -68,28 +62,12 @@ pub struct RunArgs {
     /// basic, improved, improved-literal or book.
     #[arg(long, default_value = "improved")]
     pub variant: String,
-    #[arg(long)]
-    pub ants: Option<usize>,
-    #[arg(long)]
-    pub iterations: Option<usize>,
+    /// Seed of the run (a run is a function of scenario, parameters and seed).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    #[arg(long, allow_negative_numbers = true)]
-    pub q0: Option<f64>,
-    #[arg(long, allow_negative_numbers = true)]
-    pub rho: Option<f64>,
-    #[arg(long, allow_negative_numbers = true)]
-    pub mu: Option<f64>,
-    #[arg(long, allow_negative_numbers = true)]
-    pub beta: Option<f64>,
-    /// Critical moment t of the β schedule.
-    #[arg(long)]
-    pub critical_t: Option<usize>,
-    /// τ0; default 1 / (N · L_greedy).
-    #[arg(long, allow_negative_numbers = true)]
-    pub tau0: Option<f64>,
-    #[arg(long, value_enum)]
-    pub heuristic: Option<HeuristicArg>,
+    /// The colony parameters, one flag per entry of the parameter registry.
+    #[command(flatten)]
+    pub params: ParamArgs,
     /// Write DIR/convergence.csv and DIR/path.csv.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,

@@ -6,7 +6,7 @@
 //!
 //! # Matching cells
 //! A variant's run group (scenario, variant, cell) is compared with each baseline run group of the
-//! same scenario whose parameters agree on every column of [`MATCH_COLUMNS`] for which **both**
+//! same scenario whose parameters agree on every column of [`match_columns`] for which **both**
 //! have a value: a baseline with an empty `critical_t` matches variant cells with any
 //! `critical_t`, and the book program (no ACS parameters) matches on ants and iterations. Values are compared as numbers when both parse as numbers, else as strings. One
 //! exception: a variant with a β schedule (non-empty `critical_t`) whose cell has no `beta=` key
@@ -54,7 +54,9 @@ use anyhow::{Context, Result, anyhow, bail};
 
 /// The parameter columns of `runs.csv` that a variant cell must share with its baseline cell
 /// (those for which both have a value): the sweep's grid axes.
-pub const MATCH_COLUMNS: [&str; 8] = crate::experiment::AXES;
+pub fn match_columns() -> Vec<&'static str> {
+    crate::registry::axis_names()
+}
 
 /// Default seed of the bootstrap intervals.
 pub const DEFAULT_BOOTSTRAP_SEED: u64 = 0x5EED_AC53_D000_0001;
@@ -553,7 +555,7 @@ fn read_runs(path: &Path) -> Result<Vec<Run>> {
     let best = cols.require("best")?;
     let optimum = cols.require("optimum")?;
     let status = cols.require("status")?;
-    let params: Vec<Option<usize>> = MATCH_COLUMNS
+    let params: Vec<Option<usize>> = match_columns()
         .iter()
         .map(|c| cols.index.get(*c).copied())
         .collect();
@@ -687,9 +689,10 @@ fn cell_has_key(cell: &str, key: &str) -> bool {
 /// Whether a variant group (parameters `vp`, cell `variant_cell`) matches a baseline group
 /// (parameters `bp`), see the module docs.
 fn parameters_match_with(vp: &[String], variant_cell: &str, bp: &[String]) -> bool {
-    let critical_t = MATCH_COLUMNS.iter().position(|c| *c == "critical_t");
+    let columns = match_columns();
+    let critical_t = columns.iter().position(|c| *c == "critical_t");
     let scheduled = critical_t.is_some_and(|i| !vp[i].is_empty());
-    MATCH_COLUMNS.iter().enumerate().all(|(i, name)| {
+    columns.iter().enumerate().all(|(i, name)| {
         // A parameter that does not apply to one side (t for a constant β, the ACS parameters
         // for the book program) is not compared.
         if bp[i].is_empty() || vp[i].is_empty() {

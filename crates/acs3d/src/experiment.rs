@@ -18,17 +18,15 @@
 //! ```
 //!
 //! Canonical run order: scenario, variant, cell, seed (seeds innermost). Cells enumerate the axes
-//! that apply to the variant in the key order `ants;iterations;q0;rho;mu;beta;critical_t;heuristic`
-//! (first key outermost), values in the order written. Run r's seed is
+//! that apply to the variant in the registry's order (`acs3d_engine::params::PARAMS`: ants,
+//! iterations, q0, rho, mu, beta, critical_t, heuristic, …; first key outermost), values in the order written. Run r's seed is
 //! [`run_seed`]`(master_seed, seed_index)`, the same for every scenario, variant and cell.
 
 use std::collections::BTreeSet;
 use std::fmt::{self, Write as _};
 use std::path::Path;
 
-use acs3d_engine::colony::{
-    BetaMode, Ends, GlobalRule, Heuristic, MeetRule, PheromoneStore, Switches,
-};
+use acs3d_engine::colony::{BetaMode, Ends, GlobalRule, MeetRule, PheromoneStore, Switches};
 use acs3d_engine::{Algorithm, ColonyParams, ScenarioSpec};
 use anyhow::Result;
 use serde::de::{self, MapAccess, Visitor};
@@ -36,22 +34,19 @@ use serde::{Deserialize, Deserializer};
 use sha2::{Digest, Sha256};
 
 use crate::error::{input, toml_error};
+pub use crate::registry::GridAxes;
+use crate::registry::{FixedValues, toml_text};
 use crate::scenario_file::{self, check_name, hex};
 
 /// The master seed when the file gives none.
 pub const DEFAULT_MASTER_SEED: u64 = 1;
 
-/// The fixed key order of the grid axes (also the order of `cell` keys).
-pub const AXES: [&str; 8] = [
-    "ants",
-    "iterations",
-    "q0",
-    "rho",
-    "mu",
-    "beta",
-    "critical_t",
-    "heuristic",
-];
+/// The most seeds an experiment may give, as a count or as a list (one rule for both).
+pub const MAX_SEEDS: u64 = 1_000_000;
+/// The most grid cells (over scenarios × variants) and runs of one experiment: counted before
+/// anything is expanded, so that a huge grid is refused without a huge allocation.
+pub const MAX_CELLS: u64 = 1_000_000;
+pub const MAX_RUNS: u64 = 100_000_000;
 
 /// SplitMix64's finaliser: a bijective mix of 64 bits.
 pub fn splitmix64(x: u64) -> u64 {
@@ -75,7 +70,7 @@ struct ExperimentFile {
     seeds: Seeds,
     master_seed: Option<u64>,
     #[serde(default)]
-    params: FixedParams,
+    params: FixedValues,
     #[serde(default)]
     grid: GridAxes,
 }
@@ -85,35 +80,6 @@ struct ExperimentFile {
 enum Seeds {
     Count(u64),
     List(Vec<u64>),
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FixedParams {
-    ants: Option<usize>,
-    iterations: Option<usize>,
-    q0: Option<f64>,
-    rho: Option<f64>,
-    mu: Option<f64>,
-    beta: Option<f64>,
-    critical_t: Option<usize>,
-    heuristic: Option<Heuristic>,
-    tau0: Option<f64>,
-    backward_share: Option<f64>,
-}
-
-/// The grid axes; each present axis multiplies the runs of the variants it applies to.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GridAxes {
-    pub ants: Option<Vec<usize>>,
-    pub iterations: Option<Vec<usize>>,
-    pub q0: Option<Vec<f64>>,
-    pub rho: Option<Vec<f64>>,
-    pub mu: Option<Vec<f64>>,
-    pub beta: Option<Vec<f64>>,
-    pub critical_t: Option<Vec<usize>>,
-    pub heuristic: Option<Vec<Heuristic>>,
 }
 
 /// A variant entry: a preset name, or a table with switches (and an optional preset `base`).
@@ -261,11 +227,17 @@ impl Experiment {
             }
             variants.push(variant);
         }
+        let seed_count = match &file.seeds {
+            Seeds::Count(n) => *n,
+            Seeds::List(list) => list.len() as u64,
+        };
+        if seed_count > MAX_SEEDS {
+            return Err(input(format!(
+                "seeds: {seed_count} seeds, at most {MAX_SEEDS}"
+            )));
+        }
         let seed_indices = match file.seeds {
             Seeds::Count(0) => return Err(input("seeds = 0: need at least one seed")),
-            Seeds::Count(n) if n > 1_000_000 => {
-                return Err(input(format!("seeds = {n}: at most 1000000")));
-            }
             Seeds::Count(n) => (0..n).collect(),
             Seeds::List(list) => {
                 if list.is_empty() {
@@ -280,35 +252,16 @@ impl Experiment {
                 list
             }
         };
-        let d = ColonyParams::default();
-        let p = file.params;
-        let fixed = ColonyParams {
-            ants: p.ants.unwrap_or(d.ants),
-            iterations: p.iterations.unwrap_or(d.iterations),
-            q0: p.q0.unwrap_or(d.q0),
-            rho: p.rho.unwrap_or(d.rho),
-            mu: p.mu.unwrap_or(d.mu),
-            beta: p.beta.unwrap_or(d.beta),
-            critical_t: p.critical_t.unwrap_or(d.critical_t),
-            heuristic: p.heuristic.unwrap_or(d.heuristic),
-            tau0: p.tau0.or(d.tau0),
-            backward_share: p.backward_share.unwrap_or(d.backward_share),
-        };
+        let mut fixed = ColonyParams::default();
+        for (param, value) in &file.params.0 {
+            (param.set)(&mut fixed, *value);
+        }
         let g = &file.grid;
-        let both = [
-            ("ants", p.ants.is_some(), g.ants.is_some()),
-            ("iterations", p.iterations.is_some(), g.iterations.is_some()),
-            ("q0", p.q0.is_some(), g.q0.is_some()),
-            ("rho", p.rho.is_some(), g.rho.is_some()),
-            ("mu", p.mu.is_some(), g.mu.is_some()),
-            ("beta", p.beta.is_some(), g.beta.is_some()),
-            ("critical_t", p.critical_t.is_some(), g.critical_t.is_some()),
-            ("heuristic", p.heuristic.is_some(), g.heuristic.is_some()),
-        ];
-        for (key, in_params, in_grid) in both {
-            if in_params && in_grid {
+        for axis in &g.0 {
+            if file.params.contains(axis.param.name) {
                 return Err(input(format!(
-                    "{key} is both in [params] and in [grid]: give it in one of them"
+                    "{} is both in [params] and in [grid]: give it in one of them",
+                    axis.param.name
                 )));
             }
         }
@@ -316,6 +269,7 @@ impl Experiment {
         fixed
             .validate()
             .map_err(|e| input(format!("[params]: {e}")))?;
+        check_size(&variants, &scenarios, g, seed_count)?;
         let cells: Vec<Vec<Cell>> = variants
             .iter()
             .map(|v| expand_cells(&v.algorithm, &fixed, g))
@@ -432,52 +386,18 @@ impl Experiment {
                 }
             }
         }
-        let f = &self.fixed;
         let _ = writeln!(s, "\n[params]");
-        let _ = writeln!(s, "ants = {}", f.ants);
-        let _ = writeln!(s, "iterations = {}", f.iterations);
-        let _ = writeln!(s, "q0 = {}", float(f.q0));
-        let _ = writeln!(s, "rho = {}", float(f.rho));
-        let _ = writeln!(s, "mu = {}", float(f.mu));
-        let _ = writeln!(s, "beta = {}", float(f.beta));
-        let _ = writeln!(s, "critical_t = {}", f.critical_t);
-        let _ = writeln!(s, "heuristic = {}", quote(f.heuristic.name()));
-        if let Some(t) = f.tau0 {
-            let _ = writeln!(s, "tau0 = {}", float(t));
-        }
-        let _ = writeln!(s, "backward_share = {}", float(f.backward_share));
-        let _ = writeln!(s, "\n[grid]");
-        let g = &self.grid;
-        let line = |s: &mut String, key: &str, values: Option<String>| {
-            if let Some(v) = values {
-                let _ = writeln!(s, "{key} = [{v}]");
+        for param in acs3d_engine::params::PARAMS {
+            let value = (param.get)(&self.fixed);
+            if value != acs3d_engine::params::Value::Auto {
+                let _ = writeln!(s, "{} = {}", param.name, toml_text(value));
             }
-        };
-        line(&mut s, "ants", g.ants.as_ref().map(|v| join(v.iter())));
-        line(
-            &mut s,
-            "iterations",
-            g.iterations.as_ref().map(|v| join(v.iter())),
-        );
-        line(&mut s, "q0", g.q0.as_ref().map(|v| join_f(v)));
-        line(&mut s, "rho", g.rho.as_ref().map(|v| join_f(v)));
-        line(&mut s, "mu", g.mu.as_ref().map(|v| join_f(v)));
-        line(&mut s, "beta", g.beta.as_ref().map(|v| join_f(v)));
-        line(
-            &mut s,
-            "critical_t",
-            g.critical_t.as_ref().map(|v| join(v.iter())),
-        );
-        line(
-            &mut s,
-            "heuristic",
-            g.heuristic.as_ref().map(|v| {
-                v.iter()
-                    .map(|h| quote(h.name()))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            }),
-        );
+        }
+        let _ = writeln!(s, "\n[grid]");
+        for axis in &self.grid.0 {
+            let values: Vec<String> = axis.values.iter().map(|&v| toml_text(v)).collect();
+            let _ = writeln!(s, "{} = [{}]", axis.param.name, values.join(", "));
+        }
         s
     }
 
@@ -507,25 +427,8 @@ fn quote(s: &str) -> String {
     serde_json::to_string(s).unwrap_or_else(|_| format!("\"{s}\""))
 }
 
-fn float(x: f64) -> String {
-    let s = format!("{x}");
-    if s.contains(['.', 'e', 'E']) || !x.is_finite() {
-        s
-    } else {
-        format!("{s}.0")
-    }
-}
-
 fn join<T: fmt::Display>(values: impl Iterator<Item = T>) -> String {
     values.map(|v| v.to_string()).collect::<Vec<_>>().join(", ")
-}
-
-fn join_f(values: &[f64]) -> String {
-    values
-        .iter()
-        .map(|&v| float(v))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// Resolves a variant's `scenarios` list (names or sources) to indices into `scenarios`.
@@ -640,122 +543,62 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
 }
 
 fn check_axes(g: &GridAxes) -> Result<()> {
-    let lens = [
-        ("ants", g.ants.as_ref().map(Vec::len)),
-        ("iterations", g.iterations.as_ref().map(Vec::len)),
-        ("q0", g.q0.as_ref().map(Vec::len)),
-        ("rho", g.rho.as_ref().map(Vec::len)),
-        ("mu", g.mu.as_ref().map(Vec::len)),
-        ("beta", g.beta.as_ref().map(Vec::len)),
-        ("critical_t", g.critical_t.as_ref().map(Vec::len)),
-        ("heuristic", g.heuristic.as_ref().map(Vec::len)),
-    ];
-    for (key, len) in lens {
-        if len == Some(0) {
+    for axis in &g.0 {
+        let key = axis.param.name;
+        if axis.values.is_empty() {
             return Err(input(format!(
                 "[grid] {key} = []: a grid axis needs at least one value"
             )));
         }
-    }
-    let dup_f = |key: &str, v: &Option<Vec<f64>>| -> Result<()> {
-        if let Some(v) = v {
-            for (i, a) in v.iter().enumerate() {
-                if v[..i].iter().any(|b| b.to_bits() == a.to_bits()) {
-                    return Err(input(format!("[grid] {key}: value {a} is listed twice")));
-                }
-            }
-        }
-        Ok(())
-    };
-    dup_f("q0", &g.q0)?;
-    dup_f("rho", &g.rho)?;
-    dup_f("mu", &g.mu)?;
-    dup_f("beta", &g.beta)?;
-    let dup_u = |key: &str, v: &Option<Vec<usize>>| -> Result<()> {
-        if let Some(v) = v {
-            for (i, a) in v.iter().enumerate() {
-                if v[..i].contains(a) {
-                    return Err(input(format!("[grid] {key}: value {a} is listed twice")));
-                }
-            }
-        }
-        Ok(())
-    };
-    dup_u("ants", &g.ants)?;
-    dup_u("iterations", &g.iterations)?;
-    dup_u("critical_t", &g.critical_t)?;
-    if let Some(h) = &g.heuristic {
-        for (i, a) in h.iter().enumerate() {
-            if h[..i].contains(a) {
-                return Err(input(format!(
-                    "[grid] heuristic: value {} is listed twice",
-                    a.name()
-                )));
+        for (i, a) in axis.values.iter().enumerate() {
+            if axis.values[..i].iter().any(|b| b.same(*a)) {
+                return Err(input(format!("[grid] {key}: value {a} is listed twice")));
             }
         }
     }
     Ok(())
 }
 
-/// One axis value applied to the parameters, with its `key=value` text.
-type Setter = Box<dyn Fn(&mut ColonyParams)>;
-
-/// The cells of a variant: the product of the axes that apply to it.
-pub fn expand_cells(algorithm: &Algorithm, fixed: &ColonyParams, g: &GridAxes) -> Vec<Cell> {
-    let acs = algorithm.uses_acs_parameters();
-    let schedule = algorithm.uses_critical_t();
-    let mut axes: Vec<Vec<(String, Setter)>> = Vec::new();
-    fn axis<T: Copy + 'static>(
-        values: &Option<Vec<T>>,
-        applies: bool,
-        key: &'static str,
-        show: impl Fn(T) -> String,
-        set: fn(&mut ColonyParams, T),
-    ) -> Option<Vec<(String, Setter)>> {
-        let values = values.as_ref().filter(|_| applies)?;
-        Some(
-            values
-                .iter()
-                .map(|&v| {
-                    let setter: Setter = Box::new(move |p: &mut ColonyParams| set(p, v));
-                    (format!("{key}={}", show(v)), setter)
-                })
-                .collect(),
-        )
+/// Refuses an experiment with more cells or runs than [`MAX_CELLS`] / [`MAX_RUNS`], from the axis
+/// lengths alone.
+fn check_size(
+    variants: &[Variant],
+    scenarios: &[ScenarioEntry],
+    g: &GridAxes,
+    seeds: u64,
+) -> Result<()> {
+    let mut cells: u64 = 0;
+    for v in variants {
+        let per_scenario =
+            g.0.iter()
+                .filter(|a| a.param.applies.to(&v.algorithm))
+                .try_fold(1u64, |n, a| n.checked_mul(a.values.len() as u64));
+        let on = v.only.as_ref().map_or(scenarios.len(), Vec::len) as u64;
+        cells = per_scenario
+            .and_then(|n| n.checked_mul(on))
+            .and_then(|n| n.checked_add(cells))
+            .unwrap_or(u64::MAX);
     }
-    let f = |x: f64| format!("{x}");
-    axes.extend(axis(
-        &g.ants,
-        true,
-        "ants",
-        |v: usize| v.to_string(),
-        |p, v| p.ants = v,
-    ));
-    axes.extend(axis(
-        &g.iterations,
-        true,
-        "iterations",
-        |v: usize| v.to_string(),
-        |p, v| p.iterations = v,
-    ));
-    axes.extend(axis(&g.q0, acs, "q0", f, |p, v| p.q0 = v));
-    axes.extend(axis(&g.rho, acs, "rho", f, |p, v| p.rho = v));
-    axes.extend(axis(&g.mu, acs, "mu", f, |p, v| p.mu = v));
-    axes.extend(axis(&g.beta, acs, "beta", f, |p, v| p.beta = v));
-    axes.extend(axis(
-        &g.critical_t,
-        schedule,
-        "critical_t",
-        |v: usize| v.to_string(),
-        |p, v| p.critical_t = v,
-    ));
-    axes.extend(axis(
-        &g.heuristic,
-        acs,
-        "heuristic",
-        |v: Heuristic| v.name().to_string(),
-        |p, v| p.heuristic = v,
-    ));
+    if cells > MAX_CELLS {
+        return Err(input(format!(
+            "[grid]: {cells} cells over scenarios × variants, at most {MAX_CELLS}"
+        )));
+    }
+    let runs = cells.saturating_mul(seeds);
+    if runs > MAX_RUNS {
+        return Err(input(format!(
+            "{runs} runs ({cells} cells × {seeds} seeds), at most {MAX_RUNS}"
+        )));
+    }
+    Ok(())
+}
+
+/// The cells of a variant: the product of the axes that apply to it (first axis outermost).
+pub fn expand_cells(algorithm: &Algorithm, fixed: &ColonyParams, g: &GridAxes) -> Vec<Cell> {
+    let axes: Vec<_> =
+        g.0.iter()
+            .filter(|a| a.param.applies.to(algorithm))
+            .collect();
     if axes.is_empty() {
         return vec![Cell {
             key: "default".into(),
@@ -763,14 +606,14 @@ pub fn expand_cells(algorithm: &Algorithm, fixed: &ColonyParams, g: &GridAxes) -
         }];
     }
     let mut cells: Vec<(Vec<String>, ColonyParams)> = vec![(Vec::new(), fixed.clone())];
-    for axis in &axes {
-        let mut next = Vec::with_capacity(cells.len() * axis.len());
+    for axis in axes {
+        let mut next = Vec::with_capacity(cells.len() * axis.values.len());
         for (keys, params) in &cells {
-            for (text, set) in axis {
+            for &value in &axis.values {
                 let mut p = params.clone();
-                set(&mut p);
+                (axis.param.set)(&mut p, value);
                 let mut k = keys.clone();
-                k.push(text.clone());
+                k.push(format!("{}={value}", axis.param.name));
                 next.push((k, p));
             }
         }
@@ -798,11 +641,15 @@ mod tests {
 
     #[test]
     fn critical_t_does_not_multiply_constant_beta_variants() {
-        let g = GridAxes {
-            q0: Some(vec![0.5, 0.9]),
-            critical_t: Some(vec![50, 100, 200]),
-            ..GridAxes::default()
-        };
+        use acs3d_engine::params::Value;
+        let g = GridAxes::from_pairs(&[
+            ("q0", &[Value::Real(0.5), Value::Real(0.9)]),
+            (
+                "critical_t",
+                &[Value::Int(50), Value::Int(100), Value::Int(200)],
+            ),
+        ])
+        .unwrap();
         let basic = expand_cells(
             &Algorithm::preset("basic").unwrap(),
             &ColonyParams::default(),

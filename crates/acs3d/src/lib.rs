@@ -11,6 +11,7 @@ pub mod fsutil;
 pub mod journal;
 pub mod plot;
 pub mod progress;
+pub mod registry;
 pub mod scenario_file;
 pub mod sweep;
 pub mod tables;

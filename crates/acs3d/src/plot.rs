@@ -350,15 +350,8 @@ pub(crate) fn cell_title(cell: &str) -> String {
         .iter()
         .map(|p| match p.split_once('=') {
             Some((k, v)) => {
-                let k = match k {
-                    "rho" => "ρ",
-                    "mu" => "μ",
-                    "beta" => "β",
-                    "q0" => "q₀",
-                    "critical_t" => "T_c",
-                    other => other,
-                };
-                format!("{k} = {v}")
+                let symbol = acs3d_engine::params::param(k).map_or(k, |p| p.symbol);
+                format!("{symbol} = {v}")
             }
             None => (*p).to_string(),
         })

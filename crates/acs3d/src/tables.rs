@@ -7,18 +7,44 @@ use acs3d_engine::{Algorithm, EngineError, RunRecord, Scenario};
 
 use crate::experiment::Cell;
 
-pub const RUNS_HEADER: &str = "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status";
+/// The columns of `runs.csv` before the parameter columns (one per registry parameter, in
+/// [`crate::registry::axes`] order) and after them.
+const RUNS_LEAD: [&str; 4] = ["run_id", "scenario", "variant", "cell"];
+const RUNS_TAIL: [&str; 9] = [
+    "global_rule",
+    "seed_index",
+    "seed",
+    "best",
+    "best_iteration",
+    "optimum",
+    "gap",
+    "dead_ants",
+    "status",
+];
+
+/// Every column of `runs.csv`, in order.
+pub fn runs_columns() -> Vec<&'static str> {
+    let mut columns = RUNS_LEAD.to_vec();
+    columns.extend(crate::registry::axis_names());
+    columns.extend(RUNS_TAIL);
+    columns
+}
+
+/// The header line of `runs.csv`.
+pub fn runs_header() -> String {
+    runs_columns().join(",")
+}
+
+/// Position of `name` in a `runs.csv` row.
+pub fn runs_column(name: &str) -> Option<usize> {
+    runs_columns().iter().position(|c| *c == name)
+}
 pub const CONVERGENCE_HEADER: &str =
     "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best";
 pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
 pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z";
 pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
 
-/// Column of `optimum` in a runs row, and of the grouping keys.
-pub const RUNS_SCENARIO: usize = 1;
-pub const RUNS_VARIANT: usize = 2;
-pub const RUNS_CELL: usize = 3;
-pub const RUNS_OPTIMUM: usize = 17;
 /// Column of `best_so_far` in a convergence row.
 pub const CONVERGENCE_BEST: usize = 2;
 
@@ -74,8 +100,6 @@ pub fn run_rows(
     wall_seconds: f64,
 ) -> RunRows {
     let p = &label.cell.params;
-    let acs = label.algorithm.uses_acs_parameters();
-    let when = |b: bool, s: String| if b { s } else { String::new() };
     let global = match label.algorithm {
         Algorithm::Acs(sw) => match sw.global {
             acs3d_engine::colony::GlobalRule::BestTour => "best-tour",
@@ -88,19 +112,21 @@ pub fn run_rows(
     let optimum = record
         .map(|r| r.optimum)
         .or_else(|| scenario.optimum().map(|o| o.cost));
-    let fields = [
+    let mut fields = vec![
         label.run_id.to_string(),
         label.scenario.to_string(),
         label.variant.to_string(),
         label.cell.key.clone(),
-        p.ants.to_string(),
-        p.iterations.to_string(),
-        when(acs, num(p.q0)),
-        when(acs, num(p.rho)),
-        when(acs, num(p.mu)),
-        when(acs, num(p.beta)),
-        when(label.algorithm.uses_critical_t(), p.critical_t.to_string()),
-        when(acs, p.heuristic.name().to_string()),
+    ];
+    // A parameter that does not apply to the variant is an empty field.
+    fields.extend(crate::registry::axes().map(|param| {
+        if param.applies.to(label.algorithm) {
+            (param.get)(p).to_string()
+        } else {
+            String::new()
+        }
+    }));
+    fields.extend([
         global.to_string(),
         label.seed_index.to_string(),
         label.seed.to_string(),
@@ -114,7 +140,7 @@ pub fn run_rows(
         opt(record.and_then(RunRecord::gap)),
         record.map(|r| r.dead_ants.to_string()).unwrap_or_default(),
         status.to_string(),
-    ];
+    ]);
     let convergence = record
         .map(|r| {
             r.iterations

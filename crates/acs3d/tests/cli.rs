@@ -33,6 +33,31 @@ fn every_command_has_help_and_a_bad_command_is_refused() {
 }
 
 #[test]
+fn run_help_lists_every_registry_parameter_with_its_default() {
+    let o = acs3d(std::path::Path::new("."), &["run", "--help"]);
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout).into_owned();
+    for param in acs3d_engine::params::PARAMS {
+        let flag = format!("--{}", param.flag());
+        let line = help
+            .lines()
+            .skip_while(|l| !l.contains(&flag))
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ");
+        assert!(!line.is_empty(), "{flag} missing from run --help");
+        let default = match param.default_value() {
+            acs3d_engine::params::Value::Auto => "auto".to_string(),
+            v => v.to_string(),
+        };
+        assert!(
+            line.contains(&format!("[default: {default}")),
+            "{flag}: no default in `{line}`"
+        );
+    }
+}
+
+#[test]
 fn the_book_program_runs_on_its_own_case_and_is_refused_elsewhere() {
     Command::cargo_bin("acs3d")
         .unwrap()
@@ -226,6 +251,21 @@ fn bad_run_input_is_one_line_exit_2_nothing_written() {
     run(&["--beta", "-1"], "beta = -1");
     run(&["--heuristic", "magic"], "magic");
     run(&["--seed", "x"], "'x'");
+    // Hard bounds of the registry: no giant allocation (issue 11, unbounded values).
+    run(
+        &["--iterations", "1000000000000"],
+        "iterations = 1000000000000",
+    );
+    run(&["--ants", "100001"], "ants = 100001");
+    // An option that does not apply to the variant is refused, as a sweep ignores such an axis.
+    run(
+        &["--variant", "book", "--q0", "0.5"],
+        "--q0 does not apply to variant book",
+    );
+    run(
+        &["--variant", "basic", "--critical-t", "50"],
+        "--critical-t does not apply to variant basic",
+    );
     refused(
         d,
         &["run", "--scenario", "nowhere", "--variant", "basic"],

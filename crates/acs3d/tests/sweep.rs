@@ -372,6 +372,59 @@ fn bad_experiment_files_are_refused_on_one_line_and_write_nothing() {
 }
 
 #[test]
+fn huge_experiments_are_refused_before_anything_is_expanded() {
+    let t = tempfile::tempdir().unwrap();
+    let values = |scale: f64| {
+        (1..=1000)
+            .map(|i| format!("{}", i as f64 / scale))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let head = "name = \"x\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\n";
+    let seed_list = (0..1_000_001)
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    let cases = [
+        (
+            "a 10^9-cell grid, even with --dry-run",
+            format!(
+                "{head}seeds = 2\n[grid]\nq0 = [{}]\nrho = [{}]\nmu = [{}]\n",
+                values(1000.0),
+                values(1000.0),
+                values(1000.0)
+            ),
+            "1000000000 cells",
+        ),
+        (
+            "too many iterations",
+            format!("{head}seeds = 2\n[params]\niterations = 1000000000000\n"),
+            "iterations = 1000000000000",
+        ),
+        (
+            "a seed count above the limit",
+            format!("{head}seeds = 1000001\n"),
+            "1000001 seeds",
+        ),
+        (
+            "a seed list above the same limit",
+            format!("{head}seeds = [{seed_list}]\n"),
+            "1000001 seeds",
+        ),
+    ];
+    for (what, text, needle) in cases {
+        write(t.path(), "big.toml", &text);
+        let o = acs3d(
+            t.path(),
+            &["sweep", "big.toml", "--out", "out", "--dry-run"],
+        );
+        eprintln!("{what}: {}", stderr(&o).trim());
+        assert_bad_input(&o, needle);
+        assert!(!t.path().join("out").exists(), "{what}: nothing written");
+    }
+}
+
+#[test]
 fn ctrl_c_stops_scheduling_and_says_how_to_resume() {
     let t = tempfile::tempdir().unwrap();
     let exp = "name = \"int\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 400\n[params]\nants = 10\niterations = 60\n";

@@ -186,52 +186,19 @@ impl Default for ColonyParams {
     }
 }
 
-fn bad(name: &'static str, value: impl ToString, reason: &'static str) -> EngineError {
-    EngineError::InvalidParameter {
-        name,
-        value: value.to_string(),
-        reason,
-    }
-}
-
 impl ColonyParams {
-    /// Refuses values outside their ranges, naming the parameter and the value.
+    /// Refuses values outside their ranges (the registry's, [`crate::params::PARAMS`]), naming the
+    /// parameter and the value.
     pub fn validate(&self) -> Result<(), EngineError> {
-        if self.ants == 0 {
-            return Err(bad("ants", self.ants, "must be at least 1"));
-        }
-        if self.ants > 100_000 {
-            return Err(bad("ants", self.ants, "must be at most 100000"));
-        }
-        if self.iterations == 0 {
-            return Err(bad("iterations", self.iterations, "must be at least 1"));
-        }
-        if !(0.0..=1.0).contains(&self.q0) {
-            return Err(bad("q0", self.q0, "must lie in [0, 1]"));
-        }
-        if !(self.rho > 0.0 && self.rho <= 1.0) {
-            return Err(bad("rho", self.rho, "must lie in (0, 1]"));
-        }
-        if !(self.mu > 0.0 && self.mu <= 1.0) {
-            return Err(bad("mu", self.mu, "must lie in (0, 1]"));
-        }
-        if !(self.beta >= 0.0 && self.beta.is_finite()) {
-            return Err(bad("beta", self.beta, "must be a finite number ≥ 0"));
-        }
-        if self.critical_t == 0 {
-            return Err(bad("critical_t", self.critical_t, "must be at least 1"));
-        }
-        if let Some(tau0) = self.tau0
-            && !(tau0 > 0.0 && tau0.is_finite())
-        {
-            return Err(bad("tau0", tau0, "must be a finite number > 0"));
-        }
-        if !(0.0..1.0).contains(&self.backward_share) {
-            return Err(bad(
-                "backward_share",
-                self.backward_share,
-                "must lie in [0, 1)",
-            ));
+        for param in crate::params::PARAMS {
+            let value = (param.get)(self);
+            if param.check(value).is_err() {
+                return Err(EngineError::InvalidParameter {
+                    name: param.name,
+                    value: value.to_string(),
+                    reason: param.reason,
+                });
+            }
         }
         Ok(())
     }

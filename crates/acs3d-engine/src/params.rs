@@ -1,0 +1,553 @@
+//! The parameter registry: every colony parameter once, with its name, symbol, kind, range, default,
+//! unit, natural scale and the variants it applies to, plus get/set on [`ColonyParams`].
+//!
+//! Everything that lists parameters (the `run` flags, the experiment file's `[params]` and `[grid]`,
+//! the cell keys, the `runs.csv` columns, compare's matching, the figures' labels and
+//! [`ColonyParams::validate`]) iterates over [`PARAMS`], so adding a parameter is one entry here
+//! (plus its field in `ColonyParams`).
+
+use std::fmt;
+
+use thiserror::Error;
+
+use crate::colony::{Algorithm, BetaMode, ColonyParams, Ends, Heuristic};
+
+/// A value a parameter does not take: the parameter, the value as given and what it must be.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("invalid parameter {name} = {value}: {reason}")]
+pub struct ParamError {
+    pub name: &'static str,
+    pub value: String,
+    pub reason: String,
+}
+
+/// What values a parameter takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    /// A whole number (a count of ants, iterations…).
+    Integer,
+    /// A real number.
+    Real,
+    /// One of a fixed list of names.
+    Categorical(&'static [&'static str]),
+}
+
+/// One end of a parameter's valid range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    Inclusive(f64),
+    Exclusive(f64),
+    /// No limit at this end (only finite values are accepted).
+    Open,
+}
+
+/// Which variants a parameter matters for; for the others it is not applied, not written to
+/// `runs.csv` and refused on the `run` command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Applies {
+    /// Every colony, the book program included.
+    All,
+    /// Every ACS (not the book program).
+    Acs,
+    /// An ACS with the β schedule (eq. (3.4)).
+    BetaSchedule,
+    /// An ACS whose ants start at both ends (eq. (3.10)–(3.12)).
+    TwoEnded,
+}
+
+impl Applies {
+    pub fn to(self, algorithm: &Algorithm) -> bool {
+        match (self, algorithm) {
+            (Applies::All, _) => true,
+            (_, Algorithm::Book) => false,
+            (Applies::Acs, Algorithm::Acs(_)) => true,
+            (Applies::BetaSchedule, Algorithm::Acs(sw)) => sw.beta == BetaMode::Schedule,
+            (Applies::TwoEnded, Algorithm::Acs(sw)) => sw.ends == Ends::TwoEnded,
+        }
+    }
+
+    /// The variants, in words, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Applies::All => "every variant",
+            Applies::Acs => "the ACS variants (not the book program)",
+            Applies::BetaSchedule => "the variants with a β schedule",
+            Applies::TwoEnded => "the two-ended variants",
+        }
+    }
+}
+
+/// A parameter value. `Auto` is the absent optional value (τ0 from the ACS convention).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Int(u64),
+    Real(f64),
+    Choice(&'static str),
+    Auto,
+}
+
+impl fmt::Display for Value {
+    /// The text of the tables and cell keys: Rust's shortest round-trip `{}` for reals.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Int(v) => write!(f, "{v}"),
+            Value::Real(v) => write!(f, "{v}"),
+            Value::Choice(v) => f.write_str(v),
+            Value::Auto => f.write_str("auto"),
+        }
+    }
+}
+
+impl Value {
+    /// The value as a number, for range checks (`None` for names and `auto`).
+    pub fn number(self) -> Option<f64> {
+        match self {
+            Value::Int(v) => Some(v as f64),
+            Value::Real(v) => Some(v),
+            Value::Choice(_) | Value::Auto => None,
+        }
+    }
+
+    /// Same value: reals by bits (so a grid may not list 0.1 twice), the rest by equality.
+    pub fn same(self, other: Value) -> bool {
+        match (self, other) {
+            (Value::Real(a), Value::Real(b)) => a.to_bits() == b.to_bits(),
+            (a, b) => a == b,
+        }
+    }
+}
+
+/// One colony parameter.
+#[derive(Debug, Clone, Copy)]
+pub struct Param {
+    /// The key of the CLI (`--critical-t`), the TOML files, the cell keys and `runs.csv`.
+    pub name: &'static str,
+    /// The symbol of the figures and docs ("q₀", "ρ", "t").
+    pub symbol: &'static str,
+    /// One line for `--help`.
+    pub help: &'static str,
+    pub kind: Kind,
+    pub low: Bound,
+    /// A hard upper bound keeps memory sane even for numbers that are "valid" in theory.
+    pub high: Bound,
+    /// [`Param::check`]'s reason as a constant, for [`crate::EngineError::InvalidParameter`]; a
+    /// test keeps it equal to the text derived from `kind`, `low` and `high`.
+    pub reason: &'static str,
+    pub unit: &'static str,
+    /// Whether a tuner should sample on a log scale.
+    pub log_scale: bool,
+    /// Whether `auto` (no value) is allowed, and what it means.
+    pub auto: Option<&'static str>,
+    pub applies: Applies,
+    pub get: fn(&ColonyParams) -> Value,
+    pub set: fn(&mut ColonyParams, Value),
+}
+
+fn int(v: Value) -> usize {
+    match v {
+        Value::Int(n) => usize::try_from(n).unwrap_or(usize::MAX),
+        Value::Real(x) => x as usize,
+        Value::Choice(_) | Value::Auto => 0,
+    }
+}
+
+fn real(v: Value) -> f64 {
+    match v {
+        Value::Real(x) => x,
+        Value::Int(n) => n as f64,
+        Value::Choice(_) | Value::Auto => f64::NAN,
+    }
+}
+
+const HEURISTICS: &[&str] = &["segment", "goal"];
+
+/// Every colony parameter, in the order of the cell keys, the `run` flags and `runs.csv`.
+pub const PARAMS: &[Param] = &[
+    Param {
+        name: "ants",
+        reason: "must be an integer in [1, 100000]",
+        symbol: "ants",
+        help: "Ants per iteration",
+        kind: Kind::Integer,
+        low: Bound::Inclusive(1.0),
+        high: Bound::Inclusive(100_000.0),
+        unit: "",
+        log_scale: true,
+        auto: None,
+        applies: Applies::All,
+        get: |p| Value::Int(p.ants as u64),
+        set: |p, v| p.ants = int(v),
+    },
+    Param {
+        name: "iterations",
+        reason: "must be an integer in [1, 10000000]",
+        symbol: "iterations",
+        help: "Iterations of the colony",
+        kind: Kind::Integer,
+        low: Bound::Inclusive(1.0),
+        high: Bound::Inclusive(10_000_000.0),
+        unit: "",
+        log_scale: true,
+        auto: None,
+        applies: Applies::All,
+        get: |p| Value::Int(p.iterations as u64),
+        set: |p, v| p.iterations = int(v),
+    },
+    Param {
+        name: "q0",
+        reason: "must lie in [0, 1]",
+        symbol: "q₀",
+        help: "Exploitation probability of the pseudo-random proportional rule",
+        kind: Kind::Real,
+        low: Bound::Inclusive(0.0),
+        high: Bound::Inclusive(1.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        applies: Applies::Acs,
+        get: |p| Value::Real(p.q0),
+        set: |p, v| p.q0 = real(v),
+    },
+    Param {
+        name: "rho",
+        reason: "must lie in (0, 1]",
+        symbol: "ρ",
+        help: "Evaporation of the global update",
+        kind: Kind::Real,
+        low: Bound::Exclusive(0.0),
+        high: Bound::Inclusive(1.0),
+        unit: "",
+        log_scale: true,
+        auto: None,
+        applies: Applies::Acs,
+        get: |p| Value::Real(p.rho),
+        set: |p, v| p.rho = real(v),
+    },
+    Param {
+        name: "mu",
+        reason: "must lie in (0, 1]",
+        symbol: "μ",
+        help: "Evaporation of the local update",
+        kind: Kind::Real,
+        low: Bound::Exclusive(0.0),
+        high: Bound::Inclusive(1.0),
+        unit: "",
+        log_scale: true,
+        auto: None,
+        applies: Applies::Acs,
+        get: |p| Value::Real(p.mu),
+        set: |p, v| p.mu = real(v),
+    },
+    Param {
+        name: "beta",
+        reason: "must lie in [0, 1000]",
+        symbol: "β",
+        help: "Weight of the heuristic (the schedule's final value)",
+        kind: Kind::Real,
+        low: Bound::Inclusive(0.0),
+        high: Bound::Inclusive(1_000.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        applies: Applies::Acs,
+        get: |p| Value::Real(p.beta),
+        set: |p, v| p.beta = real(v),
+    },
+    Param {
+        name: "critical_t",
+        reason: "must be an integer in [1, 10000000]",
+        symbol: "t",
+        help: "Critical moment of the β schedule",
+        kind: Kind::Integer,
+        low: Bound::Inclusive(1.0),
+        high: Bound::Inclusive(10_000_000.0),
+        unit: "iterations",
+        log_scale: true,
+        auto: None,
+        applies: Applies::BetaSchedule,
+        get: |p| Value::Int(p.critical_t as u64),
+        set: |p, v| p.critical_t = int(v),
+    },
+    Param {
+        name: "heuristic",
+        reason: "must be segment or goal",
+        symbol: "η",
+        help: "Heuristic",
+        kind: Kind::Categorical(HEURISTICS),
+        low: Bound::Open,
+        high: Bound::Open,
+        unit: "",
+        log_scale: false,
+        auto: None,
+        applies: Applies::Acs,
+        get: |p| Value::Choice(p.heuristic.name()),
+        set: |p, v| {
+            p.heuristic = match v {
+                Value::Choice("goal") => Heuristic::Goal,
+                _ => Heuristic::Segment,
+            }
+        },
+    },
+    Param {
+        name: "tau0",
+        reason: "must lie in (0, ∞) or be auto",
+        symbol: "τ₀",
+        help: "Initial pheromone",
+        kind: Kind::Real,
+        low: Bound::Exclusive(0.0),
+        high: Bound::Open,
+        unit: "",
+        log_scale: true,
+        auto: Some("1 / (N · L_greedy)"),
+        applies: Applies::Acs,
+        get: |p| p.tau0.map_or(Value::Auto, Value::Real),
+        set: |p, v| {
+            p.tau0 = match v {
+                Value::Auto => None,
+                v => Some(real(v)),
+            }
+        },
+    },
+    Param {
+        name: "backward_share",
+        reason: "must lie in [0, 1)",
+        symbol: "backward share",
+        help: "Share of the ants that start at the goal when two-ended",
+        kind: Kind::Real,
+        low: Bound::Inclusive(0.0),
+        high: Bound::Exclusive(1.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        applies: Applies::TwoEnded,
+        get: |p| Value::Real(p.backward_share),
+        set: |p, v| p.backward_share = real(v),
+    },
+];
+
+/// Parameters are identified by their name (the registry holds each name once).
+impl PartialEq for Param {
+    fn eq(&self, other: &Param) -> bool {
+        self.name == other.name
+    }
+}
+
+/// The registry entry called `name`.
+pub fn param(name: &str) -> Option<&'static Param> {
+    PARAMS.iter().find(|p| p.name == name)
+}
+
+fn bound_text(b: Bound, low: bool) -> String {
+    match (b, low) {
+        (Bound::Inclusive(x), true) => format!("[{x}"),
+        (Bound::Exclusive(x), true) => format!("({x}"),
+        (Bound::Inclusive(x), false) => format!("{x}]"),
+        (Bound::Exclusive(x), false) => format!("{x})"),
+        (Bound::Open, true) => "(-∞".into(),
+        (Bound::Open, false) => "∞)".into(),
+    }
+}
+
+impl Param {
+    /// The range in words: `[0, 1]`, `(0, ∞)`, or the names.
+    pub fn range_text(&self) -> String {
+        match self.kind {
+            Kind::Categorical(names) => names.join(" or "),
+            Kind::Integer | Kind::Real => format!(
+                "{}, {}",
+                bound_text(self.low, true),
+                bound_text(self.high, false)
+            ),
+        }
+    }
+
+    /// Why a value outside the range is refused, from `kind`, `low`, `high` and `auto`.
+    pub fn derived_reason(&self) -> String {
+        let auto = if self.auto.is_some() {
+            " or be auto"
+        } else {
+            ""
+        };
+        match self.kind {
+            Kind::Categorical(names) => format!("must be {}{auto}", names.join(" or ")),
+            Kind::Integer => format!("must be an integer in {}{auto}", self.range_text()),
+            Kind::Real => format!("must lie in {}{auto}", self.range_text()),
+        }
+    }
+
+    /// Checks a value against the kind and range; the error names the parameter and the value.
+    pub fn check(&self, value: Value) -> Result<(), ParamError> {
+        let bad = |reason: String| ParamError {
+            name: self.name,
+            value: value.to_string(),
+            reason,
+        };
+        match (self.kind, value) {
+            (_, Value::Auto) if self.auto.is_some() => Ok(()),
+            (Kind::Categorical(names), Value::Choice(c)) if names.contains(&c) => Ok(()),
+            (Kind::Integer, Value::Int(_)) | (Kind::Real, Value::Real(_) | Value::Int(_)) => {
+                let x = value.number().unwrap_or(f64::NAN);
+                let above_low = match self.low {
+                    Bound::Inclusive(l) => x >= l,
+                    Bound::Exclusive(l) => x > l,
+                    Bound::Open => true,
+                };
+                let below_high = match self.high {
+                    Bound::Inclusive(h) => x <= h,
+                    Bound::Exclusive(h) => x < h,
+                    Bound::Open => true,
+                };
+                if x.is_finite() && above_low && below_high {
+                    Ok(())
+                } else {
+                    Err(bad(self.derived_reason()))
+                }
+            }
+            _ => Err(bad(format!("must be {}", self.expected()))),
+        }
+    }
+
+    /// What a value must look like, in words.
+    pub fn expected(&self) -> String {
+        let base = match self.kind {
+            Kind::Categorical(names) => names.join(" or "),
+            Kind::Integer => "an integer".into(),
+            Kind::Real => "a number".into(),
+        };
+        if self.auto.is_some() {
+            format!("{base} or auto")
+        } else {
+            base
+        }
+    }
+
+    /// Parses the text of a flag, a cell key or a table field (kind only; [`Param::check`] does
+    /// the range).
+    pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
+        let text = text.trim();
+        let bad = || ParamError {
+            name: self.name,
+            value: text.to_string(),
+            reason: format!("must be {}", self.expected()),
+        };
+        if text == "auto" && self.auto.is_some() {
+            return Ok(Value::Auto);
+        }
+        match self.kind {
+            Kind::Integer => text.parse::<u64>().map(Value::Int).map_err(|_| bad()),
+            Kind::Real => text
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .map(Value::Real)
+                .ok_or_else(bad),
+            Kind::Categorical(names) => names
+                .iter()
+                .find(|n| **n == text)
+                .map(|n| Value::Choice(n))
+                .ok_or_else(bad),
+        }
+    }
+
+    /// The default value, from [`ColonyParams::default`].
+    pub fn default_value(&self) -> Value {
+        (self.get)(&ColonyParams::default())
+    }
+
+    /// The CLI flag without dashes: `critical-t`.
+    pub fn flag(&self) -> String {
+        self.name.replace('_', "-")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_default_lies_in_its_range() {
+        for p in PARAMS {
+            p.check(p.default_value())
+                .unwrap_or_else(|e| panic!("{}: {e}", p.name));
+        }
+    }
+
+    #[test]
+    fn set_then_get_returns_the_value() {
+        let samples = [
+            ("ants", Value::Int(7)),
+            ("iterations", Value::Int(11)),
+            ("q0", Value::Real(0.25)),
+            ("rho", Value::Real(0.3)),
+            ("mu", Value::Real(0.4)),
+            ("beta", Value::Real(3.5)),
+            ("critical_t", Value::Int(42)),
+            ("heuristic", Value::Choice("goal")),
+            ("tau0", Value::Real(0.125)),
+            ("backward_share", Value::Real(0.25)),
+        ];
+        assert_eq!(samples.len(), PARAMS.len(), "a sample for every parameter");
+        for (name, value) in samples {
+            let entry = param(name).expect("registered");
+            let mut p = ColonyParams::default();
+            assert!(
+                !(entry.get)(&p).same(value),
+                "{name}: sample equals the default"
+            );
+            (entry.set)(&mut p, value);
+            assert!((entry.get)(&p).same(value), "{name}");
+        }
+    }
+
+    #[test]
+    fn ranges_refuse_their_open_ends_and_accept_closed_ones() {
+        let rho = param("rho").expect("rho");
+        assert!(rho.check(Value::Real(0.0)).is_err());
+        assert!(rho.check(Value::Real(1.0)).is_ok());
+        let share = param("backward_share").expect("backward_share");
+        assert!(share.check(Value::Real(0.0)).is_ok());
+        assert!(share.check(Value::Real(1.0)).is_err());
+        let iterations = param("iterations").expect("iterations");
+        assert!(iterations.check(Value::Int(10_000_000)).is_ok());
+        assert!(iterations.check(Value::Int(1_000_000_000_000)).is_err());
+        assert!(
+            param("q0")
+                .expect("q0")
+                .check(Value::Real(f64::NAN))
+                .is_err()
+        );
+    }
+
+    #[test]
+    fn parse_reads_what_display_writes() {
+        for p in PARAMS {
+            let v = p.default_value();
+            assert!(
+                p.parse(&v.to_string()).expect("parses").same(v),
+                "{}",
+                p.name
+            );
+        }
+        assert!(param("ants").expect("ants").parse("2.5").is_err());
+        assert!(param("heuristic").expect("h").parse("nope").is_err());
+    }
+
+    #[test]
+    fn constant_reasons_equal_the_derived_ones() {
+        for p in PARAMS {
+            assert_eq!(p.reason, p.derived_reason(), "{}", p.name);
+        }
+    }
+
+    #[test]
+    fn names_are_unique_and_flag_safe() {
+        for (i, p) in PARAMS.iter().enumerate() {
+            assert!(PARAMS[..i].iter().all(|q| q.name != p.name), "{}", p.name);
+            assert!(
+                p.name
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+            );
+        }
+    }
+}
