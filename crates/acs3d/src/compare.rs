@@ -1020,3 +1020,43 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     }
     result
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Parameter columns (in [`match_columns`] order) with the given values, the rest empty.
+    fn columns_with(values: &[(&str, &str)]) -> Vec<String> {
+        match_columns()
+            .iter()
+            .map(|c| {
+                values
+                    .iter()
+                    .find(|(k, _)| k == c)
+                    .map_or(String::new(), |(_, v)| (*v).to_string())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn cells_that_differ_only_in_tau0_or_backward_share_do_not_match() {
+        let base = [("ants", "20"), ("q0", "0.9"), ("tau0", "auto")];
+        let baseline = columns_with(&base);
+        assert!(parameters_match_with(
+            &columns_with(&base),
+            "default",
+            &baseline
+        ));
+        let other_tau0 = columns_with(&[("ants", "20"), ("q0", "0.9"), ("tau0", "0.01")]);
+        assert!(!parameters_match_with(&other_tau0, "tau0=0.01", &baseline));
+        let a = columns_with(&[("ants", "20"), ("backward_share", "0.25")]);
+        let b = columns_with(&[("ants", "20"), ("backward_share", "0.5")]);
+        assert!(!parameters_match_with(&a, "backward_share=0.25", &b));
+        // A start-only baseline has no backward share: it matches any two-ended cell.
+        assert!(parameters_match_with(
+            &a,
+            "backward_share=0.25",
+            &columns_with(&[("ants", "20")])
+        ));
+    }
+}

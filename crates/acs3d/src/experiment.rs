@@ -669,4 +669,30 @@ mod tests {
         assert_eq!(book.len(), 1);
         assert_eq!(book[0].key, "default");
     }
+
+    #[test]
+    fn tau0_and_backward_share_are_grid_axes_of_the_variants_they_apply_to() {
+        use acs3d_engine::params::Value;
+        let g = GridAxes::from_pairs(&[
+            ("backward_share", &[Value::Real(0.25), Value::Real(0.5)]),
+            ("tau0", &[Value::Auto, Value::Real(0.01)]),
+        ])
+        .unwrap();
+        let basic = expand_cells(
+            &Algorithm::preset("basic").unwrap(),
+            &ColonyParams::default(),
+            &g,
+        );
+        let improved = expand_cells(
+            &Algorithm::preset("improved").unwrap(),
+            &ColonyParams::default(),
+            &g,
+        );
+        let keys = |cells: &[Cell]| cells.iter().map(|c| c.key.clone()).collect::<Vec<_>>();
+        assert_eq!(keys(&basic), ["tau0=auto", "tau0=0.01"]);
+        assert_eq!(improved.len(), 4);
+        assert_eq!(improved[3].key, "tau0=0.01;backward_share=0.5");
+        assert_eq!(improved[3].params.tau0, Some(0.01));
+        assert_eq!(improved[3].params.backward_share, 0.5);
+    }
 }

@@ -9,10 +9,7 @@ use serde::{Deserialize, Deserializer};
 
 /// The parameters that are grid axes, `runs.csv` columns and cell keys, in registry order.
 pub fn axes() -> impl Iterator<Item = &'static Param> {
-    // Until the next commit, τ0 and the backward share stay what they were: [params] only.
-    PARAMS
-        .iter()
-        .filter(|p| !matches!(p.name, "tau0" | "backward_share"))
+    PARAMS.iter()
 }
 
 /// Names of [`axes`]: the parameter columns of `runs.csv` and compare's matching columns.

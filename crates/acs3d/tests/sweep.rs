@@ -184,7 +184,7 @@ fn csv_headers_are_pinned() {
     };
     assert_eq!(
         header("runs.csv"),
-        "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status"
+        "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,tau0,backward_share,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status"
     );
     assert_eq!(
         header("convergence.csv"),
@@ -201,7 +201,7 @@ fn csv_headers_are_pinned() {
     // cells: critical_t only for the schedule variants; runs rows have the documented shape
     let runs = std::fs::read_to_string(t.path().join("out/runs.csv")).unwrap();
     let row1: Vec<&str> = runs.lines().nth(1).unwrap().split(',').collect();
-    assert_eq!(row1.len(), 21);
+    assert_eq!(row1.len(), 23);
     assert_eq!(&row1[..4], ["0", "paper-spheres", "basic", "q0=0.5"]);
     assert_eq!(row1[10], "", "critical_t is empty for basic");
     assert!(runs.contains(",improved,q0=0.9;critical_t=8,"));
