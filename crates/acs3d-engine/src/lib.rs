@@ -21,6 +21,7 @@ pub mod model;
 pub mod optimum;
 pub mod params;
 pub mod scenario;
+pub mod sea;
 pub mod terrain;
 
 pub use colony::{Algorithm, ColonyParams, Heuristic, IterationRecord, RunRecord, run};
