@@ -136,14 +136,7 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
             a.alpha
         )));
     }
-    let metrics = a
-        .metrics
-        .iter()
-        .map(|m| {
-            m.parse::<Metric>()
-                .map_err(|e| input(format!("--metric {m}: {e}")))
-        })
-        .collect::<Result<Vec<_>>>()?;
+    let metrics = a.metrics.clone();
     let options = CompareOptions {
         baseline: a.baseline.clone(),
         metrics: if metrics.is_empty() {

@@ -126,9 +126,9 @@ pub struct CompareArgs {
     /// Significance level of the Holm-adjusted p-values.
     #[arg(long, default_value_t = 0.05)]
     pub alpha: f64,
-    /// Metrics to compare (final, hit1, auc); default all.
-    #[arg(long = "metric", value_name = "METRIC")]
-    pub metrics: Vec<String>,
+    /// Metrics to compare; default all.
+    #[arg(long = "metric", value_name = "METRIC", value_enum)]
+    pub metrics: Vec<crate::compare::Metric>,
     /// Exit with status 1 unless every variant beats the baseline on `final` in every cell.
     #[arg(long)]
     pub require_improvement: bool,
