@@ -5,6 +5,9 @@
 //! the cell keys, the `runs.csv` columns, compare's matching, the figures' labels and
 //! [`ColonyParams::validate`]) iterates over [`PARAMS`], so adding a parameter is one entry here
 //! (plus its field in `ColonyParams`).
+//!
+//! Over 500 lines because the table itself is one entry of ~15 lines per parameter; it stays in
+//! one file so that an addition is one place.
 
 use std::fmt;
 
