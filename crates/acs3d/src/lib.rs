@@ -14,6 +14,7 @@ pub mod lock;
 pub mod merge;
 pub mod plot;
 pub mod progress;
+pub mod registry;
 pub mod scenario_file;
 pub mod signals;
 pub mod sweep;
