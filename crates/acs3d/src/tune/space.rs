@@ -7,8 +7,10 @@
 //! standard deviation that starts at half the range and shrinks by `(1/N)^(1/d)` per iteration
 //! (`N` new configurations, `d` parameters); a categorical parameter takes a value from the
 //! parent's probability vector, biased towards the parent's value a little more each iteration.
+//! Names, kinds, ranges and which variants use a parameter come from the engine's registry
+//! (`acs3d_engine::params`).
 
-use acs3d_engine::colony::Heuristic;
+use acs3d_engine::params::{self, Kind, Param};
 use acs3d_engine::{Algorithm, ColonyParams};
 use rand_core::Rng;
 
@@ -34,63 +36,43 @@ pub struct Parameter {
 /// into the categorical values.
 pub type Value = f64;
 
-/// The names the tuner knows, the kind each must have, and whether a variant uses it.
-/// This is the single place that knows `ColonyParams`' fields (until the engine's parameter
-/// registry replaces it).
-pub fn known(name: &str) -> Option<&'static str> {
-    match name {
-        "q0" | "rho" | "mu" | "beta" => Some("real"),
-        "critical_t" => Some("integer"),
-        "heuristic" => Some("categorical"),
-        _ => None,
-    }
+/// The engine's registry entry of a tunable parameter: every registered parameter except the
+/// colony size and the run length, which set the cost of a run and are fixed by the tuning file.
+pub fn registered(name: &str) -> Option<&'static Param> {
+    params::param(name).filter(|p| !matches!(p.name, "ants" | "iterations"))
 }
 
-/// Whether `algorithm` uses parameter `name`.
+/// The names `acs3d tune` can tune, for messages.
+pub fn tunable_names() -> Vec<&'static str> {
+    params::PARAMS
+        .iter()
+        .map(|p| p.name)
+        .filter(|n| registered(n).is_some())
+        .collect()
+}
+
+/// Whether `algorithm` uses parameter `name` (the registry's `applies`).
 pub fn used_by(algorithm: &Algorithm, name: &str) -> bool {
-    match name {
-        "critical_t" => algorithm.uses_critical_t(),
-        _ => algorithm.uses_acs_parameters(),
-    }
+    registered(name).is_some_and(|p| p.applies.to(algorithm))
 }
 
-/// The bounds the engine accepts for a numeric parameter (`ColonyParams::validate`), as
-/// (min, max, whether the minimum itself is excluded).
-pub fn engine_bounds(name: &str) -> (f64, f64, bool) {
-    match name {
-        "q0" => (0.0, 1.0, false),
-        "rho" | "mu" => (0.0, 1.0, true),
-        "beta" => (0.0, f64::INFINITY, false),
-        "critical_t" => (1.0, f64::INFINITY, false),
-        _ => (f64::NEG_INFINITY, f64::INFINITY, false),
-    }
-}
-
-/// The categorical values the engine accepts for `name`.
-pub fn engine_values(name: &str) -> &'static [&'static str] {
-    match name {
-        "heuristic" => &["segment", "goal"],
-        _ => &[],
-    }
-}
-
-/// Writes a configuration's values into colony parameters.
-pub fn apply(params: &mut ColonyParams, space: &[Parameter], values: &[Value]) {
+/// Writes a configuration's values into colony parameters through the registry's setters.
+pub fn apply(colony: &mut ColonyParams, space: &[Parameter], values: &[Value]) {
     for (p, &v) in space.iter().zip(values) {
-        match (p.name.as_str(), &p.domain) {
-            ("q0", _) => params.q0 = v,
-            ("rho", _) => params.rho = v,
-            ("mu", _) => params.mu = v,
-            ("beta", _) => params.beta = v,
-            ("critical_t", _) => params.critical_t = v as usize,
-            ("heuristic", Domain::Categorical(names)) => {
-                params.heuristic = match names[v as usize].as_str() {
-                    "goal" => Heuristic::Goal,
-                    _ => Heuristic::Segment,
+        let Some(entry) = registered(&p.name) else {
+            continue;
+        };
+        let value = match (&p.domain, entry.kind) {
+            (Domain::Categorical(names), Kind::Categorical(allowed)) => {
+                match allowed.iter().find(|a| **a == names[v as usize]) {
+                    Some(choice) => params::Value::Choice(choice),
+                    None => continue,
                 }
             }
-            _ => {}
-        }
+            (Domain::Integer { .. }, _) => params::Value::Int(v as u64),
+            _ => params::Value::Real(v),
+        };
+        (entry.set)(colony, value);
     }
 }
 

@@ -5,6 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use acs3d_engine::params::{Kind, Param, Value};
 use acs3d_engine::{Algorithm, ColonyParams};
 use anyhow::Result;
 use serde::Deserialize;
@@ -86,7 +87,10 @@ impl TuneSpec {
 
 /// A parameter entry: a list of strings (categorical) or a table `{ min, max, log, integer }`;
 /// the message names what is wrong.
-fn raw_parameter(value: &toml::Value) -> std::result::Result<RawParameter, String> {
+fn raw_parameter(
+    value: &toml::Value,
+    log_default: bool,
+) -> std::result::Result<RawParameter, String> {
     match value {
         toml::Value::Array(items) => items
             .iter()
@@ -114,9 +118,9 @@ fn raw_parameter(value: &toml::Value) -> std::result::Result<RawParameter, Strin
                     None => Err(format!("`{key}` is missing")),
                 }
             };
-            let flag = |key: &str| -> std::result::Result<bool, String> {
+            let flag = |key: &str, default: bool| -> std::result::Result<bool, String> {
                 match table.get(key) {
-                    None => Ok(false),
+                    None => Ok(default),
                     Some(toml::Value::Boolean(b)) => Ok(*b),
                     Some(other) => Err(format!("`{key}` must be true or false, found {other}")),
                 }
@@ -124,8 +128,8 @@ fn raw_parameter(value: &toml::Value) -> std::result::Result<RawParameter, Strin
             Ok(RawParameter::Range(RawRange {
                 min: number("min")?,
                 max: number("max")?,
-                log: flag("log")?,
-                integer: flag("integer")?,
+                log: flag("log", log_default)?,
+                integer: flag("integer", false)?,
             }))
         }
         other => Err(format!(
@@ -164,13 +168,21 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
     for (name, raw) in &file.parameters {
         let field = format!("parameters.{name}");
         let span = raw.span();
-        let kind = space::known(name).ok_or_else(|| {
+        let entry = space::registered(name).ok_or_else(|| {
             at(
                 span.clone(),
                 &field,
-                "unknown parameter (tunable: q0, rho, mu, beta, critical_t, heuristic)".into(),
+                format!(
+                    "unknown parameter (tunable: {})",
+                    space::tunable_names().join(", ")
+                ),
             )
         })?;
+        let kind = match entry.kind {
+            Kind::Integer => "integer",
+            Kind::Real => "real",
+            Kind::Categorical(_) => "categorical",
+        };
         if !variants.iter().any(|(_, a)| space::used_by(a, name)) {
             return Err(at(
                 span,
@@ -178,10 +190,14 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
                 "no variant listed uses this parameter".into(),
             ));
         }
-        let parsed = raw_parameter(raw.get_ref()).map_err(|m| at(span.clone(), &field, m))?;
+        let parsed = raw_parameter(raw.get_ref(), entry.log_scale)
+            .map_err(|m| at(span.clone(), &field, m))?;
         let domain = match (&parsed, kind) {
             (RawParameter::Values(values), "categorical") => {
-                let allowed = space::engine_values(name);
+                let allowed: &[&str] = match entry.kind {
+                    Kind::Categorical(values) => values,
+                    _ => &[],
+                };
                 if values.is_empty() {
                     return Err(at(span, &field, "needs at least one value".into()));
                 }
@@ -191,7 +207,7 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
                 Domain::Categorical(values.clone())
             }
             (RawParameter::Range(r), "real" | "integer") => {
-                check_range(name, r).map_err(|m| at(span.clone(), &field, m))?;
+                check_range(entry, r).map_err(|m| at(span.clone(), &field, m))?;
                 if kind == "integer" || r.integer {
                     if kind == "real" {
                         return Err(at(
@@ -329,7 +345,7 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
 
 /// A numeric range: non-empty, not inverted, finite, inside what the engine accepts, and
 /// strictly positive when on a log scale.
-fn check_range(name: &str, r: &RawRange) -> std::result::Result<(), String> {
+fn check_range(entry: &Param, r: &RawRange) -> std::result::Result<(), String> {
     if !(r.min.is_finite() && r.max.is_finite()) {
         return Err("bounds must be finite".into());
     }
@@ -345,13 +361,23 @@ fn check_range(name: &str, r: &RawRange) -> std::result::Result<(), String> {
     if r.log && r.min <= 0.0 {
         return Err(format!("a log range must be > 0, min is {}", r.min));
     }
-    let (lo, hi, open) = space::engine_bounds(name);
-    if r.min < lo || (open && r.min <= lo) || r.max > hi {
+    let as_value = |x: f64| -> std::result::Result<Value, String> {
+        match entry.kind {
+            Kind::Integer if x.fract() != 0.0 || x < 0.0 => {
+                Err(format!("integer range needs whole bounds ≥ 0, found {x}"))
+            }
+            Kind::Integer => Ok(Value::Int(x as u64)),
+            _ => Ok(Value::Real(x)),
+        }
+    };
+    let (min, max) = (as_value(r.min)?, as_value(r.max)?);
+    if let Err(e) = entry.check(min).and_then(|()| entry.check(max)) {
         return Err(format!(
-            "[{}, {}] leaves the valid range {}{lo}, {hi}]",
+            "[{}, {}] leaves the valid range {}: {}",
             r.min,
             r.max,
-            if open { "(" } else { "[" }
+            entry.range_text(),
+            e.reason
         ));
     }
     Ok(())
