@@ -10,7 +10,7 @@ fn main() -> Result<(), EngineError> {
         for a in 0..sc.segments() {
             for s in (0..sc.slots()).filter(|&s| sc.is_active(a, s)) {
                 area += sc.forward_window(a, s).area();
-                exceptions += sc.forward_exceptions(a, s).len();
+                exceptions += sc.forward_exceptions(a, s).map_or(0, <[u32]>::len);
                 allowed += (0..sc.slots()).filter(|&t| sc.allowed(a, s, t)).count();
                 sources += 1;
             }

@@ -64,6 +64,16 @@ pub enum EngineError {
         scenario: String,
         reason: &'static str,
     },
+    #[error(
+        "scenario {scenario} needs an estimated {} MiB to build and run, above the limit of {} MiB (max_memory)",
+        estimate_bytes.div_ceil(1 << 20),
+        limit_bytes / (1 << 20)
+    )]
+    TooLarge {
+        scenario: String,
+        estimate_bytes: u64,
+        limit_bytes: u64,
+    },
     #[error("scenario {scenario} has no feasible path from start to goal")]
     NoFeasiblePath { scenario: String },
 }

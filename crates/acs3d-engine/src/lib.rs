@@ -15,14 +15,18 @@
 //! ```
 
 pub mod colony;
+pub mod env;
 pub mod error;
 pub mod geometry;
+pub mod graph;
 pub mod model;
 pub mod optimum;
 pub mod scenario;
 pub mod terrain;
 
 pub use colony::{Algorithm, ColonyParams, Heuristic, IterationRecord, RunRecord, run};
+pub use env::{Environment, Layer, VehicleLimits};
 pub use error::{EngineError, TerrainError};
+pub use graph::{BuildOptions, BuildProgress, DEFAULT_MAX_MEMORY_BYTES};
 pub use model::{Objective, Path, Scenario, TableOrientation};
 pub use scenario::{BUILTIN, ScenarioSpec, SeabedSpec, SphereSpec, builtin};

@@ -1,8 +1,13 @@
 //! The layered 3-D model (paper §2): planes along a travel axis, a node grid per plane, allowed sets, cost.
+//!
+//! [`Scenario`] is the built graph over an [`Environment`]: what a colony reads (slots, windows,
+//! masks, costs) is here; geometry stays in the environment.
 
+use std::sync::Arc;
+
+use crate::env::{Environment, Layer, euclid};
 use crate::error::EngineError;
-use crate::geometry::Sphere;
-use crate::terrain::Terrain;
+use crate::graph::{self, AllowedSets, BuildOptions};
 
 /// What a path costs (paper eq. (2.2)–(2.3), or the book program's fitness).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -11,7 +16,7 @@ pub enum Objective {
     /// Sum of Euclidean segment lengths in physical units (eq. (2.2)–(2.3)).
     Length,
     /// The teaching program's fitness, in grid units with heights unscaled:
-    /// F = Σ_{j=2..21} [√(1 + Δy_j² + Δh_j²) + |h_j|] (`book-case.md`).
+    /// F = Σ_{j=2..21} [√(1 + Δy_j² + Δh_j²) + |h_j|] (docs/algorithm.md, "The book program").
     BookFitness,
 }
 
@@ -33,21 +38,7 @@ pub struct AxisMap {
     pub vertical: usize,
 }
 
-/// The obstacles a scenario was built from, kept for drawing figures.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Obstacles {
-    Spheres {
-        spheres: Vec<Sphere>,
-        margin: f64,
-    },
-    Seabed {
-        terrain: Terrain,
-        orientation: TableOrientation,
-        /// Kilometres between table cells, on both horizontal axes.
-        cell_km: f64,
-        clearance_m: f64,
-    },
-}
+pub use crate::env::Obstacles;
 
 /// The bounding box, in target grid indices (half-open), of one node's allowed set.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -80,67 +71,57 @@ pub struct Path {
     pub cost: f64,
 }
 
-/// What a scenario constructor hands to [`Scenario::assemble`].
-pub(crate) struct ScenarioParts<'a> {
+/// What a scenario kind hands to [`Scenario::assemble`] besides its environment.
+pub(crate) struct ScenarioMeta {
     pub name: String,
     pub description: String,
     pub unit: &'static str,
     pub axes: AxisMap,
-    /// Travel coordinate of each plane, in cost units (plane 0 holds the start, the last the goal).
-    pub travel: Vec<f64>,
-    /// Lateral and vertical coordinate of each grid index, in cost units.
-    pub lateral: Vec<f64>,
-    pub vertical: Vec<f64>,
-    /// Grid numbers as the scenario's source counts them (the book objective uses them).
-    pub plane_labels: Vec<f64>,
-    pub lateral_labels: Vec<f64>,
-    pub vertical_labels: Vec<f64>,
+    /// Grid indices (i, k) of the start on plane 0 and of the goal on the last plane.
     pub start: (usize, usize),
     pub goal: (usize, usize),
     pub step_limit: Option<usize>,
     pub final_jump_unchecked: bool,
     pub objective: Objective,
     pub obstacles: Obstacles,
-    pub node_free: &'a dyn Fn(usize, usize, usize) -> bool,
-    /// Segment test between (plane, i, k) and (plane + 1, i', k'): Definition 1.
-    pub segment_clear: &'a (dyn Fn(usize, (usize, usize), (usize, usize)) -> bool + Sync),
 }
 
 /// A built scenario: the layered graph with its allowed sets, shared read-only by every run.
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    name: String,
-    description: String,
-    unit: &'static str,
-    axes: AxisMap,
+    meta: Arc<ScenarioMeta>,
+    env: Arc<dyn Environment>,
+    planes: usize,
     ni: usize,
     nk: usize,
-    travel: Vec<f64>,
-    lateral: Vec<f64>,
-    vertical: Vec<f64>,
-    plane_labels: Vec<f64>,
-    lateral_labels: Vec<f64>,
-    vertical_labels: Vec<f64>,
     start: usize,
     goal: usize,
-    step_limit: Option<usize>,
-    final_jump_unchecked: bool,
-    objective: Objective,
-    obstacles: Obstacles,
+    /// Model position and grid labels of every node, by plane · slots + slot.
+    positions: Vec<[f64; 3]>,
+    node_labels: Vec<[f64; 3]>,
     active: Vec<bool>,
-    forward_mask: Vec<u8>,
-    backward_mask: Vec<u8>,
-    forward: DirectionIndex,
-    backward: DirectionIndex,
-    offset_length: Option<Vec<f64>>,
+    sets: AllowedSets,
+    offset_cost: Option<Vec<f64>>,
     optimum: Option<Path>,
+    memory_estimate: u64,
+}
+
+impl std::fmt::Debug for ScenarioMeta {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ScenarioMeta")
+            .field("name", &self.name)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Scenario {
-    pub(crate) fn assemble(parts: ScenarioParts<'_>) -> Result<Self, EngineError> {
-        let ni = parts.lateral.len();
-        let nk = parts.vertical.len();
-        let planes = parts.travel.len();
+    pub(crate) fn assemble(
+        env: Arc<dyn Environment>,
+        meta: ScenarioMeta,
+        options: &BuildOptions<'_>,
+    ) -> Result<Self, EngineError> {
+        let (ni, nk) = env.grid();
+        let planes = env.planes();
         if planes < 2 || ni == 0 || nk == 0 {
             return Err(EngineError::InvalidScenario {
                 field: "grid".into(),
@@ -149,126 +130,118 @@ impl Scenario {
                 ),
             });
         }
-        // Allowed sets are dense per plane pair: keep them within a few hundred megabytes.
-        if ni * nk > MAX_SLOTS || (planes - 1) * (ni * nk) * (ni * nk) > MAX_MASK_BYTES {
+        // Windows hold 16-bit grid indices.
+        if ni >= u16::MAX as usize || nk >= u16::MAX as usize {
             return Err(EngineError::InvalidScenario {
                 field: "grid".into(),
-                message: format!(
-                    "{planes} planes of {ni} × {nk} nodes is too large (at most {MAX_SLOTS} nodes per plane and {MAX_MASK_BYTES} plane-pair entries)"
-                ),
+                message: format!("{ni} × {nk} nodes per plane: each axis must stay below 65535"),
             });
         }
         let slots = ni * nk;
-        let start = parts.start.0 * nk + parts.start.1;
-        let goal = parts.goal.0 * nk + parts.goal.1;
+        let start = meta.start.0 * nk + meta.start.1;
+        let goal = meta.goal.0 * nk + meta.goal.1;
         let segments = planes - 1;
-        let mut active = vec![false; planes * slots];
+        let nodes = planes
+            .checked_mul(slots)
+            .ok_or_else(|| EngineError::InvalidScenario {
+                field: "grid".into(),
+                message: format!("{planes} planes of {ni} × {nk} nodes overflow"),
+            })?;
+        // Per-node tables first: they are linear in the nodes, and the estimate needs activity.
+        graph::check_memory(&meta.name, nodes as u64 * 49, options.max_memory_bytes)?;
+        let mut active = vec![false; nodes];
         active[start] = true;
         active[segments * slots + goal] = true;
         for plane in 1..segments {
             for i in 0..ni {
                 for k in 0..nk {
-                    active[plane * slots + i * nk + k] = (parts.node_free)(plane, i, k);
+                    active[plane * slots + i * nk + k] = env.node_free(plane, i, k);
                 }
             }
         }
-        let mut forward_mask = vec![0u8; segments * slots * slots];
-        for a in 0..segments {
-            let unchecked = a + 1 == segments && parts.final_jump_unchecked;
-            for from in (0..slots).filter(|&from| active[a * slots + from]) {
-                let (fi, fk) = (from / nk, from % nk);
-                for to in (0..slots).filter(|&to| active[(a + 1) * slots + to]) {
-                    let (ti, tk) = (to / nk, to % nk);
-                    if !unchecked {
-                        if let Some(w) = parts.step_limit
-                            && (fi.abs_diff(ti) > w || fk.abs_diff(tk) > w)
-                        {
-                            continue;
-                        }
-                        if !(parts.segment_clear)(a, (fi, fk), (ti, tk)) {
-                            continue;
-                        }
-                    }
-                    forward_mask[(a * slots + from) * slots + to] = 1;
+        let (memory_estimate, _) = graph::estimate_memory(env.as_ref(), &active);
+        graph::check_memory(&meta.name, memory_estimate, options.max_memory_bytes)?;
+        let mut positions = Vec::with_capacity(nodes);
+        let mut node_labels = Vec::with_capacity(nodes);
+        for plane in 0..planes {
+            for i in 0..ni {
+                for k in 0..nk {
+                    positions.push(env.position(plane, i, k));
+                    node_labels.push(env.labels(plane, i, k));
                 }
             }
         }
-        let mut backward_mask = vec![0u8; segments * slots * slots];
-        for a in 0..segments {
-            for from in 0..slots {
-                for to in 0..slots {
-                    backward_mask[(a * slots + from) * slots + to] =
-                        forward_mask[(a * slots + to) * slots + from];
-                }
-            }
-        }
-        let forward = DirectionIndex::new(&forward_mask, &active, segments, ni, nk, 1);
-        let backward = DirectionIndex::new(&backward_mask, &active, segments, ni, nk, 0);
-        let offset_length = uniform_offset_lengths(&parts);
+        let sets = graph::build(env.as_ref(), &active, options.progress);
+        let offset_cost = env.offset_costs();
         let mut scenario = Scenario {
-            name: parts.name,
-            description: parts.description,
-            unit: parts.unit,
-            axes: parts.axes,
+            meta: Arc::new(meta),
+            env,
+            planes,
             ni,
             nk,
-            travel: parts.travel,
-            lateral: parts.lateral,
-            vertical: parts.vertical,
-            plane_labels: parts.plane_labels,
-            lateral_labels: parts.lateral_labels,
-            vertical_labels: parts.vertical_labels,
             start,
             goal,
-            step_limit: parts.step_limit,
-            final_jump_unchecked: parts.final_jump_unchecked,
-            objective: parts.objective,
-            obstacles: parts.obstacles,
+            positions,
+            node_labels,
             active,
-            forward_mask,
-            backward_mask,
-            forward,
-            backward,
-            offset_length,
+            sets,
+            offset_cost,
             optimum: None,
+            memory_estimate,
         };
         scenario.optimum = crate::optimum::solve(&scenario);
         Ok(scenario)
     }
 
     pub fn name(&self) -> &str {
-        &self.name
+        &self.meta.name
     }
 
     pub fn description(&self) -> &str {
-        &self.description
+        &self.meta.description
     }
 
     /// Unit of the objective ("km" or "grid units").
     pub fn unit(&self) -> &'static str {
-        self.unit
+        self.meta.unit
     }
 
     pub fn axes(&self) -> AxisMap {
-        self.axes
+        self.meta.axes
     }
 
     pub fn objective(&self) -> Objective {
-        self.objective
+        self.meta.objective
     }
 
+    /// The obstacles the scenario was built from (derived data for the runner's figures).
     pub fn obstacles(&self) -> &Obstacles {
-        &self.obstacles
+        &self.meta.obstacles
+    }
+
+    /// What the figures draw besides the path, from the environment.
+    pub fn layers(&self) -> Vec<Layer> {
+        self.env.layers()
+    }
+
+    /// The environment the scenario was built over.
+    pub fn environment(&self) -> &dyn Environment {
+        self.env.as_ref()
+    }
+
+    /// The estimate of build plus one run's memory that the build checked against its limit.
+    pub fn memory_estimate_bytes(&self) -> u64 {
+        self.memory_estimate
     }
 
     /// Number of planes Π_0 … Π_N, i.e. N + 1.
     pub fn planes(&self) -> usize {
-        self.travel.len()
+        self.planes
     }
 
     /// Number of segments N of every path.
     pub fn segments(&self) -> usize {
-        self.travel.len() - 1
+        self.planes - 1
     }
 
     /// Grid size of a plane: lateral × vertical node counts.
@@ -290,11 +263,11 @@ impl Scenario {
     }
 
     pub fn step_limit(&self) -> Option<usize> {
-        self.step_limit
+        self.meta.step_limit
     }
 
     pub fn final_jump_unchecked(&self) -> bool {
-        self.final_jump_unchecked
+        self.meta.final_jump_unchecked
     }
 
     /// Grid indices (lateral i, vertical k) of a slot.
@@ -312,51 +285,76 @@ impl Scenario {
     /// Definition 1: whether the move from `from` on plane `a` to `to` on plane `a + 1` is allowed.
     #[inline]
     pub fn allowed(&self, a: usize, from: usize, to: usize) -> bool {
-        let s = self.slots();
-        self.forward_mask[(a * s + from) * s + to] == 1
+        let source = a * self.slots() + from;
+        let window = self.sets.forward.window(source);
+        graph::position_in(window, self.nk, to)
+            .is_some_and(|position| self.sets.forward.mask(source)[position] == 1)
     }
 
-    /// The allowed mask row of `from` on plane `a` over plane `a + 1` (1 = allowed).
-    #[inline]
-    pub fn forward_row(&self, a: usize, from: usize) -> &[u8] {
-        let s = self.slots();
-        &self.forward_mask[(a * s + from) * s..(a * s + from + 1) * s]
-    }
-
+    /// The window of `from` on plane `a` over plane `a + 1`: the candidates a colony weighs.
     #[inline]
     pub fn forward_window(&self, a: usize, from: usize) -> Window {
-        self.forward.windows[a * self.slots() + from]
+        self.sets.forward.window(a * self.slots() + from)
+    }
+
+    /// The allowed mask of `from` on plane `a` over its forward window (row-major, 1 = allowed).
+    #[inline]
+    pub fn forward_mask(&self, a: usize, from: usize) -> &[u8] {
+        self.sets.forward.mask(a * self.slots() + from)
+    }
+
+    /// Where `from`'s forward window starts in the concatenation of all forward windows (plane
+    /// by plane, slot by slot): the layout of per-edge state such as edge pheromone.
+    #[inline]
+    pub fn forward_offset(&self, a: usize, from: usize) -> usize {
+        self.sets.forward.offset(a * self.slots() + from)
+    }
+
+    /// Total area of all forward windows.
+    pub fn forward_area(&self) -> usize {
+        self.sets.forward.total_area()
+    }
+
+    /// Total area of all backward windows.
+    pub fn backward_area(&self) -> usize {
+        self.sets.backward.total_area()
     }
 
     /// Active targets inside the forward window of `from` that are nevertheless not allowed
-    /// (blocked segments, step limit): the only ones a colony must zero besides inactive nodes.
+    /// (blocked segments, limits): the only ones a colony must zero besides inactive nodes.
+    /// `None` when they are too many to be worth zeroing one by one (mask instead).
     #[inline]
-    pub fn forward_exceptions(&self, a: usize, from: usize) -> &[u16] {
-        self.forward.exceptions(a * self.slots() + from)
+    pub fn forward_exceptions(&self, a: usize, from: usize) -> Option<&[u32]> {
+        self.sets.forward.exceptions(a * self.slots() + from)
     }
 
     /// As [`Scenario::forward_exceptions`], for moves from plane `a + 1` towards plane `a`.
     #[inline]
-    pub fn backward_exceptions(&self, a: usize, from: usize) -> &[u16] {
-        self.backward.exceptions(a * self.slots() + from)
+    pub fn backward_exceptions(&self, a: usize, from: usize) -> Option<&[u32]> {
+        self.sets.backward.exceptions(a * self.slots() + from)
     }
 
-    /// The allowed mask row of `from` on plane `a + 1` over plane `a` (moves towards the start).
+    /// The allowed mask of `from` on plane `a + 1` over its backward window on plane `a`.
     #[inline]
-    pub fn backward_row(&self, a: usize, from: usize) -> &[u8] {
-        let s = self.slots();
-        &self.backward_mask[(a * s + from) * s..(a * s + from + 1) * s]
+    pub fn backward_mask(&self, a: usize, from: usize) -> &[u8] {
+        self.sets.backward.mask(a * self.slots() + from)
     }
 
     #[inline]
     pub fn backward_window(&self, a: usize, from: usize) -> Window {
-        self.backward.windows[a * self.slots() + from]
+        self.sets.backward.window(a * self.slots() + from)
     }
 
-    /// Segment lengths indexed by grid offset when the cost depends on (Δi, Δk) only: see
+    /// Where `from`'s backward window starts in the concatenation of all backward windows.
+    #[inline]
+    pub fn backward_offset(&self, a: usize, from: usize) -> usize {
+        self.sets.backward.offset(a * self.slots() + from)
+    }
+
+    /// Edge costs indexed by grid offset when they depend on (Δi, Δk) only: see
     /// [`Scenario::offset_index`]. Present for the Length objective on uniform grids.
     pub fn offset_lengths(&self) -> Option<&[f64]> {
-        self.offset_length.as_deref()
+        self.offset_cost.as_deref()
     }
 
     /// Index into [`Scenario::offset_lengths`] of the move from slot `from` to slot `to`.
@@ -370,51 +368,43 @@ impl Scenario {
     /// Physical coordinate of a node in cost units, as (travel, lateral, vertical).
     #[inline]
     pub fn model_position(&self, plane: usize, slot: usize) -> [f64; 3] {
-        let (i, k) = self.grid_index(slot);
-        [self.travel[plane], self.lateral[i], self.vertical[k]]
+        self.positions[plane * self.slots() + slot]
     }
 
     /// Physical coordinate of a node as (x, y, z), following the scenario's axis map.
     pub fn position(&self, plane: usize, slot: usize) -> [f64; 3] {
         let m = self.model_position(plane, slot);
+        let axes = self.meta.axes;
         let mut out = [0.0; 3];
-        out[self.axes.travel] = m[0];
-        out[self.axes.lateral] = m[1];
-        out[self.axes.vertical] = m[2];
+        out[axes.travel] = m[0];
+        out[axes.lateral] = m[1];
+        out[axes.vertical] = m[2];
         out
     }
 
     /// Grid numbers of a node as the scenario's source counts them: (plane, lateral, vertical).
+    #[inline]
     pub fn labels(&self, plane: usize, slot: usize) -> [f64; 3] {
-        let (i, k) = self.grid_index(slot);
-        [
-            self.plane_labels[plane],
-            self.lateral_labels[i],
-            self.vertical_labels[k],
-        ]
+        self.node_labels[plane * self.slots() + slot]
     }
 
     /// Distance between two nodes of any planes, in cost units (eq. (2.2)).
     #[inline]
     pub fn distance(&self, plane_a: usize, slot_a: usize, plane_b: usize, slot_b: usize) -> f64 {
-        let a = self.model_position(plane_a, slot_a);
-        let b = self.model_position(plane_b, slot_b);
-        ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+        euclid(
+            self.model_position(plane_a, slot_a),
+            self.model_position(plane_b, slot_b),
+        )
     }
 
     /// Cost of the move from `from` on plane `a` to `to` on plane `a + 1` under the objective.
     #[inline]
     pub fn edge_cost(&self, a: usize, from: usize, to: usize) -> f64 {
-        match self.objective {
-            Objective::Length => match &self.offset_length {
-                Some(table) => table[self.offset_index(from, to)],
-                None => self.distance(a, from, a + 1, to),
-            },
-            Objective::BookFitness => {
-                let f = self.labels(a, from);
-                let t = self.labels(a + 1, to);
-                (1.0 + (t[1] - f[1]).powi(2) + (t[2] - f[2]).powi(2)).sqrt() + t[2].abs()
-            }
+        match &self.offset_cost {
+            Some(table) => table[self.offset_index(from, to)],
+            None => self
+                .env
+                .edge_cost(a, self.grid_index(from), self.grid_index(to)),
         }
     }
 
@@ -442,123 +432,4 @@ impl Scenario {
     pub fn optimum(&self) -> Option<&Path> {
         self.optimum.as_ref()
     }
-}
-
-const MAX_SLOTS: usize = 4096;
-const MAX_MASK_BYTES: usize = 256 << 20;
-
-/// Per source node, for one direction: the window a colony weighs and the exceptions in it.
-#[derive(Debug, Clone)]
-struct DirectionIndex {
-    windows: Vec<Window>,
-    exception_start: Vec<u32>,
-    exception_slots: Vec<u16>,
-}
-
-impl DirectionIndex {
-    /// `target_shift` is 1 when moves go from plane a to a + 1, 0 when from a + 1 to a.
-    fn new(
-        mask: &[u8],
-        active: &[bool],
-        segments: usize,
-        ni: usize,
-        nk: usize,
-        target_shift: usize,
-    ) -> Self {
-        let slots = ni * nk;
-        let mut windows = vec![Window::default(); segments * slots];
-        let mut exception_start = Vec::with_capacity(segments * slots + 1);
-        let mut exception_slots = Vec::new();
-        for a in 0..segments {
-            let target_plane = a + target_shift;
-            for from in 0..slots {
-                exception_start.push(exception_slots.len() as u32);
-                let row = &mask[(a * slots + from) * slots..(a * slots + from + 1) * slots];
-                let mut w = Window {
-                    i0: u16::MAX,
-                    i1: 0,
-                    k0: u16::MAX,
-                    k1: 0,
-                };
-                for (to, _) in row.iter().enumerate().filter(|(_, allowed)| **allowed == 1) {
-                    let (ti, tk) = ((to / nk) as u16, (to % nk) as u16);
-                    w.i0 = w.i0.min(ti);
-                    w.i1 = w.i1.max(ti + 1);
-                    w.k0 = w.k0.min(tk);
-                    w.k1 = w.k1.max(tk + 1);
-                }
-                if w.i1 == 0 {
-                    continue;
-                }
-                if 2 * (w.k1 - w.k0) as usize > nk {
-                    // Whole rows: the window becomes one contiguous run of slots.
-                    w.k0 = 0;
-                    w.k1 = nk as u16;
-                }
-                windows[a * slots + from] = w;
-                for i in w.i0 as usize..w.i1 as usize {
-                    for k in w.k0 as usize..w.k1 as usize {
-                        let to = i * nk + k;
-                        if row[to] == 0 && active[target_plane * slots + to] {
-                            exception_slots.push(to as u16);
-                        }
-                    }
-                }
-            }
-        }
-        exception_start.push(exception_slots.len() as u32);
-        DirectionIndex {
-            windows,
-            exception_start,
-            exception_slots,
-        }
-    }
-
-    fn exceptions(&self, source: usize) -> &[u16] {
-        &self.exception_slots
-            [self.exception_start[source] as usize..self.exception_start[source + 1] as usize]
-    }
-}
-
-fn uniform_spacing(values: &[f64]) -> bool {
-    if values.len() < 3 {
-        return true;
-    }
-    let step = values[1] - values[0];
-    values
-        .windows(2)
-        .all(|w| ((w[1] - w[0]) - step).abs() <= 1e-12 * step.abs().max(1.0))
-}
-
-/// Segment length by grid offset, valid when every plane is equally spaced and the lateral grid is
-/// uniform, so that η^β of the segment heuristic depends on the offset only (one small table).
-fn uniform_offset_lengths(parts: &ScenarioParts<'_>) -> Option<Vec<f64>> {
-    if parts.objective != Objective::Length
-        || !uniform_spacing(&parts.travel)
-        || !uniform_spacing(&parts.lateral)
-        || !uniform_spacing(&parts.vertical)
-    {
-        return None;
-    }
-    let (ni, nk) = (parts.lateral.len(), parts.vertical.len());
-    let dt = parts.travel[1] - parts.travel[0];
-    let du = if ni > 1 {
-        parts.lateral[1] - parts.lateral[0]
-    } else {
-        0.0
-    };
-    let dv = if nk > 1 {
-        parts.vertical[1] - parts.vertical[0]
-    } else {
-        0.0
-    };
-    let mut table = Vec::with_capacity((2 * ni - 1) * (2 * nk - 1));
-    for di in 0..(2 * ni - 1) {
-        for dk in 0..(2 * nk - 1) {
-            let u = (di as f64 - (ni - 1) as f64) * du;
-            let v = (dk as f64 - (nk - 1) as f64) * dv;
-            table.push((dt * dt + u * u + v * v).sqrt());
-        }
-    }
-    Some(table)
 }

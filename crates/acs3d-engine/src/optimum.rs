@@ -1,5 +1,6 @@
 //! The exact optimum: a dynamic programme over the planes on the scenario's own allowed sets.
 
+use crate::graph::for_each_in_window;
 use crate::model::{Path, Scenario};
 
 /// Shortest path from the start to the goal under the scenario's additive objective, by a
@@ -8,6 +9,7 @@ use crate::model::{Path, Scenario};
 pub fn solve(scenario: &Scenario) -> Option<Path> {
     let slots = scenario.slots();
     let segments = scenario.segments();
+    let nk = scenario.grid().1;
     let mut best = vec![f64::INFINITY; slots];
     best[scenario.start_slot()] = 0.0;
     let mut parent = vec![u32::MAX; segments * slots];
@@ -18,22 +20,18 @@ pub fn solve(scenario: &Scenario) -> Option<Path> {
             if !cost_from.is_finite() {
                 continue;
             }
-            let row = scenario.forward_row(a, from);
+            let mask = scenario.forward_mask(a, from);
             let window = scenario.forward_window(a, from);
-            let (_, nk) = scenario.grid();
-            for i in window.i0 as usize..window.i1 as usize {
-                for k in window.k0 as usize..window.k1 as usize {
-                    let to = i * nk + k;
-                    if row[to] == 0 {
-                        continue;
-                    }
-                    let cost = cost_from + scenario.edge_cost(a, from, to);
-                    if cost < next[to] {
-                        next[to] = cost;
-                        parent[a * slots + to] = from as u32;
-                    }
+            for_each_in_window(window, nk, |position, to| {
+                if mask[position] == 0 {
+                    return;
                 }
-            }
+                let cost = cost_from + scenario.edge_cost(a, from, to);
+                if cost < next[to] {
+                    next[to] = cost;
+                    parent[a * slots + to] = from as u32;
+                }
+            });
         }
         std::mem::swap(&mut best, &mut next);
     }

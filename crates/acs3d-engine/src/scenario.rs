@@ -2,9 +2,11 @@
 
 use nalgebra::Vector3;
 
+use crate::env::VehicleLimits;
 use crate::error::EngineError;
-use crate::geometry::{Sphere, TablePoint, segment_clears_sphere, segment_clears_terrain};
-use crate::model::{AxisMap, Objective, Obstacles, Scenario, ScenarioParts, TableOrientation};
+use crate::geometry::Sphere;
+use crate::graph::BuildOptions;
+use crate::model::{Objective, Scenario, TableOrientation};
 use crate::terrain::{Terrain, book_terrain};
 
 /// The built-in scenarios: name and one-line description.
@@ -49,6 +51,8 @@ pub struct SphereSpec {
     pub start: (usize, usize),
     pub goal: (usize, usize),
     pub step_limit: Option<usize>,
+    /// `max_heading_deg` and `max_pitch_deg`; unlimited by default.
+    pub limits: VehicleLimits,
 }
 
 /// A seabed read from a terrain table (§4): planes along one table axis, levels above it.
@@ -74,12 +78,14 @@ pub struct SeabedSpec {
     pub objective: Objective,
     /// Test segments against the bilinear surface (the paper); off tests nodes only (the book).
     pub segment_test: bool,
-    /// The book's last jump to the goal is neither limited nor checked.
+    /// The book's last jump to the goal is neither step-limited nor checked against the seabed.
     pub final_jump_unchecked: bool,
+    /// `max_heading_deg` and `max_pitch_deg`; unlimited by default.
+    pub limits: VehicleLimits,
 }
 
 impl SphereSpec {
-    /// The paper's §2 cube with our three spheres (`paper-reading.md`).
+    /// The paper's §2 cube with our three spheres (docs/algorithm.md §2).
     pub fn paper() -> Self {
         let sphere = |x: f64, y: f64, z: f64, r: f64| Sphere {
             centre: Vector3::new(x, y, z),
@@ -100,6 +106,7 @@ impl SphereSpec {
             start: (10, 10),
             goal: (10, 10),
             step_limit: None,
+            limits: VehicleLimits::NONE,
         }
     }
 }
@@ -125,10 +132,11 @@ impl SeabedSpec {
             objective: Objective::Length,
             segment_test: true,
             final_jump_unchecked: false,
+            limits: VehicleLimits::NONE,
         }
     }
 
-    /// The teaching program's own rules (`paper-reading.md`, `book-case.md`).
+    /// The teaching program's own rules (docs/algorithm.md, "The book program").
     pub fn book_case() -> Self {
         SeabedSpec {
             name: "book-case".into(),
@@ -158,7 +166,7 @@ pub fn builtin(name: &str) -> Result<ScenarioSpec, EngineError> {
     }
 }
 
-fn invalid(field: &str, message: String) -> EngineError {
+pub(crate) fn invalid(field: &str, message: String) -> EngineError {
     EngineError::InvalidScenario {
         field: field.to_string(),
         message,
@@ -175,303 +183,14 @@ impl ScenarioSpec {
 
     /// Validates the spec and builds the scenario: nodes, allowed sets and the exact optimum.
     pub fn build(&self) -> Result<Scenario, EngineError> {
+        self.build_with(&BuildOptions::default())
+    }
+
+    /// As [`ScenarioSpec::build`], with a memory limit and a progress observer.
+    pub fn build_with(&self, options: &BuildOptions<'_>) -> Result<Scenario, EngineError> {
         match self {
-            ScenarioSpec::Spheres(spec) => build_spheres(spec),
-            ScenarioSpec::Seabed(spec) => build_seabed(spec),
+            ScenarioSpec::Spheres(spec) => crate::env::spheres::build(spec, options),
+            ScenarioSpec::Seabed(spec) => crate::env::seabed::build(spec, options),
         }
     }
-}
-
-fn build_spheres(spec: &SphereSpec) -> Result<Scenario, EngineError> {
-    if !(spec.half_width.is_finite() && spec.half_width > 0.0) {
-        return Err(invalid(
-            "half_width",
-            format!("{} must be positive", spec.half_width),
-        ));
-    }
-    if spec.divisions == 0 || spec.divisions > 400 {
-        return Err(invalid(
-            "divisions",
-            format!("{} must be in 1 … 400", spec.divisions),
-        ));
-    }
-    if !(spec.length.is_finite() && spec.length > 0.0) {
-        return Err(invalid(
-            "length",
-            format!("{} must be positive", spec.length),
-        ));
-    }
-    if spec.segments < 2 || spec.segments > 1000 {
-        return Err(invalid(
-            "segments",
-            format!("{} must be in 2 … 1000", spec.segments),
-        ));
-    }
-    if !(spec.margin.is_finite() && spec.margin >= 0.0) {
-        return Err(invalid("margin", format!("{} must be ≥ 0", spec.margin)));
-    }
-    for (n, s) in spec.spheres.iter().enumerate() {
-        if !(s.radius.is_finite() && s.radius > 0.0 && s.centre.iter().all(|c| c.is_finite())) {
-            return Err(invalid(
-                &format!("spheres[{n}]"),
-                "centre must be finite and radius positive".into(),
-            ));
-        }
-    }
-    let m = spec.divisions;
-    for (field, (i, k)) in [("start", spec.start), ("goal", spec.goal)] {
-        if i > m || k > m {
-            return Err(invalid(
-                field,
-                format!("grid index ({i}, {k}) is off the grid 0 … {m}"),
-            ));
-        }
-    }
-    // Eq. (2.1): x = −l + 2l·i/m, z = −l + 2l·k/m; planes y_j = j·h/N (paper-reading §1).
-    let l = spec.half_width;
-    let coord: Vec<f64> = (0..=m)
-        .map(|i| -l + 2.0 * l * i as f64 / m as f64)
-        .collect();
-    let travel: Vec<f64> = (0..=spec.segments)
-        .map(|j| j as f64 * spec.length / spec.segments as f64)
-        .collect();
-    let point = |plane: usize, i: usize, k: usize| Vector3::new(coord[i], travel[plane], coord[k]);
-    let start_point = point(0, spec.start.0, spec.start.1);
-    let goal_point = point(spec.segments, spec.goal.0, spec.goal.1);
-    for (field, p) in [("start", start_point), ("goal", goal_point)] {
-        if spec
-            .spheres
-            .iter()
-            .any(|s| (p - s.centre).norm() < s.radius + spec.margin)
-        {
-            return Err(invalid(
-                field,
-                format!("({}, {}, {}) lies inside an obstacle", p.x, p.y, p.z),
-            ));
-        }
-    }
-    let node_free = |plane: usize, i: usize, k: usize| {
-        let p = point(plane, i, k);
-        spec.spheres
-            .iter()
-            .all(|s| (p - s.centre).norm() >= s.radius + spec.margin)
-    };
-    let segment_clear = |a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)| {
-        let p = point(a, fi, fk);
-        let q = point(a + 1, ti, tk);
-        spec.spheres
-            .iter()
-            .all(|s| segment_clears_sphere(&p, &q, s, spec.margin))
-    };
-    let labels: Vec<f64> = (0..=m).map(|i| i as f64).collect();
-    Scenario::assemble(ScenarioParts {
-        name: spec.name.clone(),
-        description: format!(
-            "{} spheres in a {}-wide cube of length {}, {} × {} nodes per plane, {} segments",
-            spec.spheres.len(),
-            2.0 * l,
-            spec.length,
-            m + 1,
-            m + 1,
-            spec.segments
-        ),
-        unit: "units",
-        axes: AxisMap {
-            travel: 1,
-            lateral: 0,
-            vertical: 2,
-        },
-        travel: travel.clone(),
-        lateral: coord.clone(),
-        vertical: coord.clone(),
-        plane_labels: (0..=spec.segments).map(|j| j as f64).collect(),
-        lateral_labels: labels.clone(),
-        vertical_labels: labels,
-        start: spec.start,
-        goal: spec.goal,
-        step_limit: spec.step_limit,
-        final_jump_unchecked: false,
-        objective: Objective::Length,
-        obstacles: Obstacles::Spheres {
-            spheres: spec.spheres.clone(),
-            margin: spec.margin,
-        },
-        node_free: &node_free,
-        segment_clear: &segment_clear,
-    })
-}
-
-fn build_seabed(spec: &SeabedSpec) -> Result<Scenario, EngineError> {
-    let (travel_len, lateral_len) = match spec.orientation {
-        TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
-        TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
-    };
-    if travel_len < 2 {
-        return Err(invalid(
-            "terrain",
-            format!("needs at least 2 cells along the travel axis, has {travel_len}"),
-        ));
-    }
-    if !(spec.cell_km.is_finite() && spec.cell_km > 0.0) {
-        return Err(invalid(
-            "cell_km",
-            format!("{} must be positive", spec.cell_km),
-        ));
-    }
-    if !(spec.level_m.is_finite() && spec.level_m > 0.0) {
-        return Err(invalid(
-            "level_m",
-            format!("{} must be positive", spec.level_m),
-        ));
-    }
-    if !(spec.clearance_m.is_finite() && spec.clearance_m >= 0.0) {
-        return Err(invalid(
-            "clearance_m",
-            format!("{} must be ≥ 0", spec.clearance_m),
-        ));
-    }
-    let (y_lo, y_hi) = spec.lateral_range;
-    if y_lo == 0 || y_lo > y_hi || y_hi > lateral_len {
-        return Err(invalid(
-            "lateral_range",
-            format!("[{y_lo}, {y_hi}] must lie within 1 … {lateral_len}"),
-        ));
-    }
-    let (h_lo, h_hi) = spec.level_range;
-    if h_lo == 0 || h_lo > h_hi || h_hi > 10_000 {
-        return Err(invalid(
-            "level_range",
-            format!("[{h_lo}, {h_hi}] must be 1-based and ascending"),
-        ));
-    }
-    for (field, (x, y, h), plane_x) in [("start", spec.start, 1), ("goal", spec.goal, travel_len)] {
-        if x != plane_x {
-            return Err(invalid(
-                field,
-                format!(
-                    "x = {x} must be the {} travel plane, {plane_x}",
-                    if plane_x == 1 { "first" } else { "last" }
-                ),
-            ));
-        }
-        if y < y_lo || y > y_hi || h < h_lo || h > h_hi {
-            return Err(invalid(
-                field,
-                format!("({x}, {y}, {h}) is off the grid y ∈ {y_lo} … {y_hi}, h ∈ {h_lo} … {h_hi}"),
-            ));
-        }
-    }
-    let terrain = &spec.terrain;
-    // Table height under grid numbers (x, y), 1-based, in the chosen orientation.
-    let table_point = |x: f64, y: f64, height: f64| match spec.orientation {
-        TableOrientation::RowIsTravel => TablePoint {
-            row: x - 1.0,
-            col: y - 1.0,
-            height,
-        },
-        TableOrientation::RowIsLateral => TablePoint {
-            row: y - 1.0,
-            col: x - 1.0,
-            height,
-        },
-    };
-    let height_at = |x: usize, y: usize| {
-        let p = table_point(x as f64, y as f64, 0.0);
-        terrain.height(p.row as usize, p.col as usize)
-    };
-    for (field, (x, y, h)) in [("start", spec.start), ("goal", spec.goal)] {
-        let ground = height_at(x, y);
-        if (h as f64) * spec.level_m < ground {
-            return Err(invalid(
-                field,
-                format!(
-                    "({x}, {y}, {h}) at {} m lies inside the seabed ({ground} m)",
-                    h as f64 * spec.level_m
-                ),
-            ));
-        }
-    }
-    let planes = travel_len;
-    let lateral_numbers: Vec<usize> = (y_lo..=y_hi).collect();
-    let level_numbers: Vec<usize> = (h_lo..=h_hi).collect();
-    let node_free = |plane: usize, i: usize, k: usize| {
-        let level = level_numbers[k] as f64 * spec.level_m;
-        level > height_at(plane + 1, lateral_numbers[i]) + spec.clearance_m
-    };
-    let point = |plane: usize, i: usize, k: usize| {
-        table_point(
-            (plane + 1) as f64,
-            lateral_numbers[i] as f64,
-            level_numbers[k] as f64 * spec.level_m,
-        )
-    };
-    let segment_clear = |a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)| {
-        if !spec.segment_test {
-            return true;
-        }
-        segment_clears_terrain(
-            terrain,
-            point(a, fi, fk),
-            point(a + 1, ti, tk),
-            spec.clearance_m,
-            a == 0,
-            a + 2 == planes,
-        )
-    };
-    let index_of = |numbers: &[usize], n: usize| numbers.iter().position(|&v| v == n).unwrap_or(0);
-    let km_per_level = spec.level_m / 1000.0;
-    Scenario::assemble(ScenarioParts {
-        name: spec.name.clone(),
-        description: format!(
-            "seabed {} × {} cells of {} km, levels of {} m, table read as {}",
-            terrain.rows(),
-            terrain.cols(),
-            spec.cell_km,
-            spec.level_m,
-            match spec.orientation {
-                TableOrientation::RowIsTravel => "H(x, y)",
-                TableOrientation::RowIsLateral => "H(y, x)",
-            }
-        ),
-        unit: match spec.objective {
-            Objective::Length => "km",
-            Objective::BookFitness => "grid units",
-        },
-        axes: AxisMap {
-            travel: 0,
-            lateral: 1,
-            vertical: 2,
-        },
-        travel: (1..=planes).map(|x| x as f64 * spec.cell_km).collect(),
-        lateral: lateral_numbers
-            .iter()
-            .map(|&y| y as f64 * spec.cell_km)
-            .collect(),
-        vertical: level_numbers
-            .iter()
-            .map(|&h| h as f64 * km_per_level)
-            .collect(),
-        plane_labels: (1..=planes).map(|x| x as f64).collect(),
-        lateral_labels: lateral_numbers.iter().map(|&y| y as f64).collect(),
-        vertical_labels: level_numbers.iter().map(|&h| h as f64).collect(),
-        start: (
-            index_of(&lateral_numbers, spec.start.1),
-            index_of(&level_numbers, spec.start.2),
-        ),
-        goal: (
-            index_of(&lateral_numbers, spec.goal.1),
-            index_of(&level_numbers, spec.goal.2),
-        ),
-        step_limit: spec.step_limit,
-        final_jump_unchecked: spec.final_jump_unchecked,
-        objective: spec.objective,
-        obstacles: Obstacles::Seabed {
-            terrain: terrain.clone(),
-            orientation: spec.orientation,
-            cell_km: spec.cell_km,
-            clearance_m: spec.clearance_m,
-        },
-        node_free: &node_free,
-        segment_clear: &segment_clear,
-    })
 }

@@ -31,6 +31,7 @@ fn tiny_spheres(
         start: (divisions / 2, divisions / 2),
         goal: (divisions / 2, divisions / 2),
         step_limit,
+        limits: acs3d_engine::VehicleLimits::NONE,
     };
     ScenarioSpec::Spheres(spec).build()
 }
@@ -222,6 +223,7 @@ fn a_scenario_without_a_feasible_path_is_reported_not_panicked() {
         start: (1, 1),
         goal: (1, 1),
         step_limit: None,
+        limits: acs3d_engine::VehicleLimits::NONE,
     };
     let sc = ScenarioSpec::Spheres(spec).build().unwrap();
     assert!(sc.optimum().is_none());

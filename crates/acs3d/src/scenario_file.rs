@@ -9,7 +9,9 @@ use std::path::Path;
 
 use acs3d_engine::geometry::Sphere;
 use acs3d_engine::terrain::{Terrain, parse_csv_matrix, parse_esri_ascii};
-use acs3d_engine::{Objective, ScenarioSpec, SeabedSpec, SphereSpec, TableOrientation, builtin};
+use acs3d_engine::{
+    Objective, ScenarioSpec, SeabedSpec, SphereSpec, TableOrientation, VehicleLimits, builtin,
+};
 use anyhow::Result;
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
@@ -185,6 +187,8 @@ struct SpheresFile {
     start: Option<(usize, usize)>,
     goal: Option<(usize, usize)>,
     step_limit: Option<usize>,
+    max_heading_deg: Option<f64>,
+    max_pitch_deg: Option<f64>,
 }
 
 impl SpheresFile {
@@ -210,24 +214,12 @@ impl SpheresFile {
             start: self.start.unwrap_or(paper.start),
             goal: self.goal.unwrap_or(paper.goal),
             step_limit: self.step_limit.or(paper.step_limit),
+            limits: VehicleLimits {
+                max_heading_deg: self.max_heading_deg,
+                max_pitch_deg: self.max_pitch_deg,
+            },
         }
     }
-}
-
-/// Mirrors [`TableOrientation`] for serde.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-enum Orientation {
-    RowIsTravel,
-    RowIsLateral,
-}
-
-/// Mirrors [`Objective`] for serde.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-enum ObjectiveName {
-    Length,
-    BookFitness,
 }
 
 #[derive(Debug, Deserialize)]
@@ -237,7 +229,7 @@ struct SeabedFile {
     kind: String,
     name: Option<String>,
     terrain: Option<String>,
-    orientation: Option<Orientation>,
+    orientation: Option<TableOrientation>,
     cell_km: Option<f64>,
     level_m: Option<f64>,
     lateral_range: Option<(usize, usize)>,
@@ -246,17 +238,16 @@ struct SeabedFile {
     goal: Option<(usize, usize, usize)>,
     clearance_m: Option<f64>,
     step_limit: Option<usize>,
-    objective: Option<ObjectiveName>,
+    objective: Option<Objective>,
     segment_test: Option<bool>,
     final_jump_unchecked: Option<bool>,
+    max_heading_deg: Option<f64>,
+    max_pitch_deg: Option<f64>,
 }
 
 impl SeabedFile {
     fn into_spec(self, stem: String, terrain: Option<Terrain>) -> SeabedSpec {
-        let orientation = match self.orientation {
-            Some(Orientation::RowIsLateral) => TableOrientation::RowIsLateral,
-            Some(Orientation::RowIsTravel) | None => TableOrientation::RowIsTravel,
-        };
+        let orientation = self.orientation.unwrap_or(TableOrientation::RowIsTravel);
         let paper = SeabedSpec::paper(orientation);
         SeabedSpec {
             name: self.name.unwrap_or(stem),
@@ -270,14 +261,15 @@ impl SeabedFile {
             goal: self.goal.unwrap_or(paper.goal),
             clearance_m: self.clearance_m.unwrap_or(paper.clearance_m),
             step_limit: self.step_limit.or(paper.step_limit),
-            objective: match self.objective {
-                Some(ObjectiveName::BookFitness) => Objective::BookFitness,
-                Some(ObjectiveName::Length) | None => paper.objective,
-            },
+            objective: self.objective.unwrap_or(paper.objective),
             segment_test: self.segment_test.unwrap_or(paper.segment_test),
             final_jump_unchecked: self
                 .final_jump_unchecked
                 .unwrap_or(paper.final_jump_unchecked),
+            limits: VehicleLimits {
+                max_heading_deg: self.max_heading_deg,
+                max_pitch_deg: self.max_pitch_deg,
+            },
         }
     }
 }

@@ -8,6 +8,7 @@ use super::{
     ColonyParams, Ends, GlobalRule, Heuristic, IterationRecord, MeetRule, PheromoneStore,
     RunRecord, Switches,
 };
+use crate::graph::{EXCEPTIONS_PER_MASK, for_each_in_window, position_in};
 use crate::model::{Path, Scenario, Window};
 
 /// One ant's state during an iteration. `trail[plane]` is the slot chosen on that plane, so a
@@ -200,12 +201,13 @@ impl<'a> Colony<'a> {
                     .collect();
             }
             PheromoneStore::Edge => {
-                colony.edge_tau = vec![0.0; segments * slots * slots];
+                // One entry per candidate of every forward window, in window order.
+                colony.edge_tau = vec![0.0; sc.forward_area()];
                 for a in 0..segments {
                     for from in 0..slots {
-                        let row = sc.forward_row(a, from);
-                        let taus = &mut colony.edge_tau[(a * slots + from) * slots..][..slots];
-                        for (tau, &allowed) in taus.iter_mut().zip(row) {
+                        let mask = sc.forward_mask(a, from);
+                        let taus = &mut colony.edge_tau[sc.forward_offset(a, from)..][..mask.len()];
+                        for (tau, &allowed) in taus.iter_mut().zip(mask) {
                             if allowed == 1 {
                                 *tau = colony.tau0 as Weight;
                             }
@@ -224,20 +226,17 @@ impl<'a> Colony<'a> {
         let mut length = 0.0;
         for a in 0..self.segments {
             let window = self.sc.forward_window(a, slot);
-            let row = self.sc.forward_row(a, slot);
+            let mask = self.sc.forward_mask(a, slot);
             let nk = self.sc.grid().1;
             let mut best: Option<(f64, usize)> = None;
-            for i in window.i0 as usize..window.i1 as usize {
-                for k in window.k0 as usize..window.k1 as usize {
-                    let to = i * nk + k;
-                    if row[to] == 1 {
-                        let eta = self.eta(true, a, slot, to);
-                        if best.is_none_or(|(b, _)| eta > b) {
-                            best = Some((eta, to));
-                        }
+            for_each_in_window(window, nk, |position, to| {
+                if mask[position] == 1 {
+                    let eta = self.eta(true, a, slot, to);
+                    if best.is_none_or(|(b, _)| eta > b) {
+                        best = Some((eta, to));
                     }
                 }
-            }
+            });
             match best {
                 Some((_, to)) => {
                     length += self.sc.edge_cost(a, slot, to);
@@ -451,9 +450,9 @@ impl<'a> Colony<'a> {
     ) -> Option<usize> {
         let sc = self.sc;
         let (window, mask) = if forward {
-            (sc.forward_window(a, from), sc.forward_row(a, from))
+            (sc.forward_window(a, from), sc.forward_mask(a, from))
         } else {
-            (sc.backward_window(a, from), sc.backward_row(a, from))
+            (sc.backward_window(a, from), sc.backward_mask(a, from))
         };
         if window.is_empty() {
             return None;
@@ -515,7 +514,7 @@ impl<'a> Colony<'a> {
             let len = (window.i1 - window.i0) as usize * nk;
             let tau = match self.sw.store {
                 PheromoneStore::Node => &self.node_tau[target_plane * slots + base..][..len],
-                PheromoneStore::Edge => &self.edge_tau[(a * slots + from) * slots + base..][..len],
+                PheromoneStore::Edge => &self.edge_tau[sc.forward_offset(a, from)..][..len],
             };
             let eta_start = (fk * (2 * ni - 1) + (window.i0 as usize + ni - 1 - fi)) * nk;
             let eta = &self.eta_by_source_k[eta_start..eta_start + len];
@@ -527,18 +526,21 @@ impl<'a> Colony<'a> {
             } else {
                 sc.backward_exceptions(a, from)
             };
-            if exceptions.len() * EXCEPTIONS_PER_MASK > len {
-                let mask = &mask[base..base + len];
-                for c in 0..len {
-                    let w = tau[c] * eta[c];
-                    out[c] = if mask[c] != 0 { w } else { 0.0 };
+            match exceptions {
+                Some(exceptions) if exceptions.len() * EXCEPTIONS_PER_MASK <= len => {
+                    for c in 0..len {
+                        out[c] = tau[c] * eta[c];
+                    }
+                    for &to in exceptions {
+                        out[to as usize - base] = 0.0;
+                    }
                 }
-            } else {
-                for c in 0..len {
-                    out[c] = tau[c] * eta[c];
-                }
-                for &to in exceptions {
-                    out[to as usize - base] = 0.0;
+                _ => {
+                    let mask = &mask[..len];
+                    for c in 0..len {
+                        let w = tau[c] * eta[c];
+                        out[c] = if mask[c] != 0 { w } else { 0.0 };
+                    }
                 }
             }
             if track_max {
@@ -563,17 +565,21 @@ impl<'a> Colony<'a> {
         let mut position = 0;
         for i in window.i0 as usize..window.i1 as usize {
             let row_start = i * nk + window.k0 as usize;
-            let mask_row = &mask[row_start..row_start + width];
+            let mask_row = &mask[position..position + width];
             let tau_row: &[Weight] = match (self.sw.store, forward) {
                 (PheromoneStore::Node, _) => {
                     &self.node_tau[target_plane * slots + row_start..][..width]
                 }
                 (PheromoneStore::Edge, true) => {
-                    &self.edge_tau[(a * slots + from) * slots + row_start..][..width]
+                    &self.edge_tau[sc.forward_offset(a, from) + position..][..width]
                 }
                 (PheromoneStore::Edge, false) => {
+                    // The edge target → from of the start-to-goal direction; outside the
+                    // target's forward window it is not allowed and weighs 0.
                     for (c, value) in self.scratch_tau[..width].iter_mut().enumerate() {
-                        *value = self.edge_tau[(a * slots + row_start + c) * slots + from];
+                        let target = row_start + c;
+                        *value = position_in(sc.forward_window(a, target), nk, from)
+                            .map_or(0.0, |p| self.edge_tau[sc.forward_offset(a, target) + p]);
                     }
                     &self.scratch_tau[..width]
                 }
@@ -621,22 +627,26 @@ impl<'a> Colony<'a> {
         let start = self.eta_row_start[source];
         if self.eta_row_beta[source] != beta {
             let nk = self.sc.grid().1;
-            let mut position = start;
-            for i in window.i0 as usize..window.i1 as usize {
-                for k in window.k0 as usize..window.k1 as usize {
-                    let to = i * nk + k;
-                    let value = if mask[to] == 0 {
-                        0.0
-                    } else {
-                        pow(self.eta(forward, a, from, to), beta) as Weight
-                    };
-                    self.eta_rows[position] = value;
-                    position += 1;
-                }
-            }
+            for_each_in_window(window, nk, |position, to| {
+                let value = if mask[position] == 0 {
+                    0.0
+                } else {
+                    pow(self.eta(forward, a, from, to), beta) as Weight
+                };
+                self.eta_rows[start + position] = value;
+            });
             self.eta_row_beta[source] = beta;
         }
         start
+    }
+
+    /// Index in `edge_tau` of the allowed edge `from` (plane a) → `to` (plane a + 1).
+    #[inline]
+    fn edge_index(&self, a: usize, from: usize, to: usize) -> usize {
+        let sc = self.sc;
+        let position = position_in(sc.forward_window(a, from), sc.grid().1, to)
+            .expect("an allowed edge lies inside its source's window");
+        sc.forward_offset(a, from) + position
     }
 
     /// Eq. (3.9), applied each time an ant selects a node: τ ← (1 − μ)·τ + μ·τ0, on the node or
@@ -650,7 +660,8 @@ impl<'a> Colony<'a> {
             }
             PheromoneStore::Edge => {
                 let (f, t) = if forward { (from, to) } else { (to, from) };
-                &mut self.edge_tau[(a * self.slots + f) * self.slots + t]
+                let index = self.edge_index(a, f, t);
+                &mut self.edge_tau[index]
             }
         };
         *tau = local_rule(f64::from(*tau), mu, self.tau0) as Weight;
@@ -769,7 +780,8 @@ impl<'a> Colony<'a> {
             PheromoneStore::Edge => {
                 for a in 0..self.segments {
                     let (from, to) = (trail[a] as usize, trail[a + 1] as usize);
-                    f(&mut self.edge_tau[(a * slots + from) * slots + to]);
+                    let index = self.edge_index(a, from, to);
+                    f(&mut self.edge_tau[index]);
                 }
             }
         }
@@ -810,9 +822,6 @@ fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
     }
     cost
 }
-
-/// Above one exception per this many candidates, the weighing loop masks instead of zeroing.
-const EXCEPTIONS_PER_MASK: usize = 16;
 
 /// Block length over which exploitation keeps a running maximum before the final scan.
 const MAX_BLOCK: usize = 64;

@@ -1,7 +1,8 @@
-//! The teaching program's own colony (`book-case.md`): roulette on η·τ, halving at x + 1, elitist update.
+//! The teaching program's own colony (docs/algorithm.md, "The book program"): roulette on η·τ, halving at x + 1, elitist update.
 
 use super::random::UnitRng;
 use super::{ColonyParams, IterationRecord, RunRecord};
+use crate::graph::for_each_in_window;
 use crate::model::{Path, Scenario};
 
 /// Heuristic of the book program for candidate (y', h') on plane x, coming from (y, h):
@@ -50,29 +51,25 @@ pub(super) fn run(sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> R
             let mut alive = true;
             for a in 0..segments {
                 let window = sc.forward_window(a, slot);
-                let row = sc.forward_row(a, slot);
+                let mask = sc.forward_mask(a, slot);
                 let here = sc.labels(a, slot);
                 let x = sc.labels(a + 1, 0)[0];
-                let mut position = 0;
                 let mut total = 0.0;
-                for i in window.i0 as usize..window.i1 as usize {
-                    for k in window.k0 as usize..window.k1 as usize {
-                        let to = i * nk + k;
-                        let w = if row[to] == 0 {
-                            0.0
-                        } else if a + 1 == segments {
-                            // The goal is appended without weighing (the program's last step).
-                            1.0
-                        } else {
-                            let next = sc.labels(a + 1, to);
-                            book_eta(x, here[1], here[2], next[1], next[2], goal)
-                                * tau[(a + 1) * slots + to]
-                        };
-                        weights[position] = w;
-                        total += w;
-                        position += 1;
-                    }
-                }
+                for_each_in_window(window, nk, |position, to| {
+                    let w = if mask[position] == 0 {
+                        0.0
+                    } else if a + 1 == segments {
+                        // The goal is appended without weighing (the program's last step).
+                        1.0
+                    } else {
+                        let next = sc.labels(a + 1, to);
+                        book_eta(x, here[1], here[2], next[1], next[2], goal)
+                            * tau[(a + 1) * slots + to]
+                    };
+                    weights[position] = w;
+                    total += w;
+                });
+                let position = window.area();
                 candidates += position as u64;
                 if total <= 0.0 || !total.is_finite() {
                     alive = false;

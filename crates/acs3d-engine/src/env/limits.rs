@@ -1,0 +1,197 @@
+//! Vehicle limits: the largest heading off the travel axis and the largest pitch of a segment.
+
+use crate::error::EngineError;
+
+/// Relative tolerance of the limit test, so that a segment exactly at a limit is allowed.
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
+
+/// `max_heading_deg` and `max_pitch_deg` of a scenario; `None` is unlimited.
+///
+/// A segment with forward step dx, lateral step dy and vertical step dz is allowed iff
+/// |dy| ≤ dx·tan(max_heading) and |dz| ≤ √(dx² + dy²)·tan(max_pitch), each with relative
+/// tolerance [`LIMIT_TOLERANCE`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct VehicleLimits {
+    pub max_heading_deg: Option<f64>,
+    pub max_pitch_deg: Option<f64>,
+}
+
+impl VehicleLimits {
+    pub const NONE: VehicleLimits = VehicleLimits {
+        max_heading_deg: None,
+        max_pitch_deg: None,
+    };
+
+    /// Refuses a limit outside 0 < v ≤ 90 degrees, naming the key.
+    pub fn validate(&self) -> Result<(), EngineError> {
+        for (field, value) in [
+            ("max_heading_deg", self.max_heading_deg),
+            ("max_pitch_deg", self.max_pitch_deg),
+        ] {
+            if let Some(v) = value
+                && !(v > 0.0 && v <= 90.0)
+            {
+                return Err(EngineError::InvalidScenario {
+                    field: field.into(),
+                    message: format!("{v} must lie in (0, 90] degrees"),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// tan of a limit, `None` when the limit is absent or 90° (no bound).
+    fn tan_of(limit: Option<f64>) -> Option<f64> {
+        limit
+            .filter(|&deg| deg < 90.0)
+            .map(|deg| deg.to_radians().tan())
+    }
+
+    /// The largest |dy| allowed over a forward step dx (tolerance included), if bounded.
+    pub fn max_lateral(&self, dx: f64) -> Option<f64> {
+        Self::tan_of(self.max_heading_deg).map(|t| dx.abs() * t * (1.0 + LIMIT_TOLERANCE))
+    }
+
+    /// The largest |dz| allowed over a forward step dx and any of the lateral steps `dys`
+    /// (tolerance included), if bounded.
+    pub fn max_vertical(&self, dx: f64, dys: impl Iterator<Item = f64>) -> Option<f64> {
+        let t = Self::tan_of(self.max_pitch_deg)?;
+        let widest = dys.fold(0.0f64, |m, dy| m.max(dy.abs()));
+        Some((dx * dx + widest * widest).sqrt() * t * (1.0 + LIMIT_TOLERANCE))
+    }
+
+    /// The limit test of one segment.
+    #[inline]
+    pub fn allows(&self, dx: f64, dy: f64, dz: f64) -> bool {
+        if let Some(t) = Self::tan_of(self.max_heading_deg)
+            && dy.abs() > dx.abs() * t * (1.0 + LIMIT_TOLERANCE)
+        {
+            return false;
+        }
+        if let Some(t) = Self::tan_of(self.max_pitch_deg)
+            && dz.abs() > (dx * dx + dy * dy).sqrt() * t * (1.0 + LIMIT_TOLERANCE)
+        {
+            return false;
+        }
+        true
+    }
+
+    pub fn is_unlimited(&self) -> bool {
+        self.max_heading_deg.is_none() && self.max_pitch_deg.is_none()
+    }
+
+    /// Refuses a goal that no path can reach under the limits: `travel` is the start-to-goal
+    /// distance along the planes, `sideways` and `climb` the goal's lateral and vertical offset,
+    /// `planes` the number of segments, `unit` the length unit for the message.
+    pub fn check_reachable(
+        &self,
+        travel: f64,
+        sideways: f64,
+        climb: f64,
+        segments: usize,
+        unit: &str,
+    ) -> Result<(), EngineError> {
+        if let Some(max_dy) = self.max_lateral(travel)
+            && sideways.abs() > max_dy
+        {
+            return Err(EngineError::InvalidScenario {
+                field: "max_heading_deg".into(),
+                message: format!(
+                    "the goal is {:.1} {unit} sideways of the start over {segments} planes; max_heading {}° allows {:.1} {unit}",
+                    sideways.abs(),
+                    self.max_heading_deg.unwrap_or(90.0),
+                    max_dy / (1.0 + LIMIT_TOLERANCE)
+                ),
+            });
+        }
+        // The longest horizontal run: every segment as far sideways as the heading allows.
+        let horizontal = match self.max_lateral(travel) {
+            Some(max_dy) => (travel * travel + max_dy * max_dy).sqrt(),
+            None => f64::INFINITY,
+        };
+        if let Some(t) = Self::tan_of(self.max_pitch_deg)
+            && climb.abs() > horizontal * t * (1.0 + LIMIT_TOLERANCE)
+        {
+            return Err(EngineError::InvalidScenario {
+                field: "max_pitch_deg".into(),
+                message: format!(
+                    "the goal is {:.3} {unit} above or below the start over {:.1} {unit} of travel in {segments} planes; max_pitch {}° allows {:.3} {unit}",
+                    climb.abs(),
+                    travel,
+                    self.max_pitch_deg.unwrap_or(90.0),
+                    horizontal * t
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vehicle_limit_rule_heading_and_pitch_with_relative_tolerance() {
+        let limits = VehicleLimits {
+            max_heading_deg: Some(45.0),
+            max_pitch_deg: Some(30.0),
+        };
+        // |dy| ≤ dx·tan 45° = dx, at the limit allowed.
+        assert!(limits.allows(1.0, 1.0, 0.0));
+        assert!(limits.allows(1.0, -1.0 * (1.0 + 0.5e-9), 0.0));
+        assert!(!limits.allows(1.0, 1.0 + 1e-6, 0.0));
+        // |dz| ≤ √(dx² + dy²)·tan 30°.
+        let t = 30f64.to_radians().tan();
+        assert!(limits.allows(1.0, 1.0, 2f64.sqrt() * t));
+        assert!(!limits.allows(1.0, 1.0, 2f64.sqrt() * t * (1.0 + 1e-6)));
+        assert!(!limits.allows(1.0, 0.0, 2f64.sqrt() * t));
+        assert!(VehicleLimits::NONE.allows(1.0, 1e9, -1e9));
+    }
+
+    #[test]
+    fn limits_out_of_range_are_refused_by_key() {
+        for (h, p, key) in [
+            (Some(0.0), None, "max_heading_deg"),
+            (Some(90.5), None, "max_heading_deg"),
+            (None, Some(-3.0), "max_pitch_deg"),
+            (None, Some(f64::NAN), "max_pitch_deg"),
+        ] {
+            let err = VehicleLimits {
+                max_heading_deg: h,
+                max_pitch_deg: p,
+            }
+            .validate()
+            .unwrap_err();
+            assert!(
+                matches!(&err, EngineError::InvalidScenario { field, .. } if field == key),
+                "{err}"
+            );
+        }
+        assert!(
+            VehicleLimits {
+                max_heading_deg: Some(90.0),
+                max_pitch_deg: Some(0.1)
+            }
+            .validate()
+            .is_ok()
+        );
+    }
+
+    #[test]
+    fn unreachable_goal_names_the_limit_and_the_shortfall() {
+        let limits = VehicleLimits {
+            max_heading_deg: Some(10.0),
+            max_pitch_deg: None,
+        };
+        let err = limits
+            .check_reachable(20.0, 6.0, 0.0, 20, "km")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("6.0 km sideways") && err.contains("max_heading 10° allows 3.5 km"),
+            "{err}"
+        );
+        assert!(limits.check_reachable(20.0, 3.0, 5.0, 20, "km").is_ok());
+    }
+}

@@ -1,0 +1,216 @@
+//! The environment seam: what a scenario kind owns (geometry, segment test, edge cost, layers).
+//!
+//! The layered graph ([`crate::graph`]) and every colony see a scenario only through slot
+//! indices, windows, allowed tests and costs; where nodes lie, which segments are clear and what
+//! a move costs is the environment's business. Spheres ([`spheres`]) and seabeds ([`seabed`])
+//! are the two kinds today; a new kind is one more implementation of [`Environment`].
+
+pub mod limits;
+pub mod seabed;
+pub mod spheres;
+
+use std::fmt;
+
+use crate::geometry::Sphere;
+use crate::model::Window;
+use crate::terrain::Terrain;
+
+pub use limits::VehicleLimits;
+
+/// One scenario kind's geometry on a layered grid of `planes()` planes of `grid()` nodes each.
+///
+/// Node (plane, i, k) has lateral index i and vertical index k; slot = i · nk + k. Planes 0 and
+/// N hold only the start and the goal (the graph builder ignores [`Environment::node_free`] there).
+///
+/// The exact optimum needs nothing beyond this trait: it runs a dynamic programme over the
+/// allowed sets with [`Environment::edge_cost`], which must be additive over segments.
+pub trait Environment: fmt::Debug + Send + Sync {
+    /// Number of planes Π_0 … Π_N.
+    fn planes(&self) -> usize;
+
+    /// Lateral × vertical node counts of every plane.
+    fn grid(&self) -> (usize, usize);
+
+    /// Model coordinates (travel, lateral, vertical) of a node, in the scenario's cost unit.
+    fn position(&self, plane: usize, i: usize, k: usize) -> [f64; 3];
+
+    /// Grid numbers of a node as the scenario's source counts them: (plane, lateral, vertical).
+    fn labels(&self, plane: usize, i: usize, k: usize) -> [f64; 3];
+
+    /// Whether an interior node exists and is free of obstacles.
+    fn node_free(&self, plane: usize, i: usize, k: usize) -> bool;
+
+    /// The box of targets on plane `a + 1` worth testing from `from` on plane `a` (half-open
+    /// grid indices). Targets outside it are never allowed; limits shrink it.
+    fn candidate_window(&self, a: usize, from: (usize, usize)) -> Window;
+
+    /// Definition 1 plus the scenario's rules (step limit, vehicle limits) for one segment
+    /// between free nodes (plane a, from) and (plane a + 1, to).
+    fn segment_allowed(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> bool;
+
+    /// Writes, for every target of `window` in row-major order, 1 if the move is allowed and the
+    /// target is free (`target_free[slot]`), else 0. The default tests target by target; a kind
+    /// with structure (a seabed: raising a target keeps a segment clear) may do it faster, but
+    /// must give the same answers as [`Environment::segment_allowed`].
+    fn allowed_targets(
+        &self,
+        a: usize,
+        from: (usize, usize),
+        window: Window,
+        target_free: &[bool],
+        out: &mut Vec<u8>,
+    ) {
+        let nk = self.grid().1;
+        out.clear();
+        for i in window.i0 as usize..window.i1 as usize {
+            for k in window.k0 as usize..window.k1 as usize {
+                out.push(u8::from(
+                    target_free[i * nk + k] && self.segment_allowed(a, from, (i, k)),
+                ));
+            }
+        }
+    }
+
+    /// Cost of the move from (plane a, from) to (plane a + 1, to). It need not be symmetric:
+    /// a colony moving towards the start still pays `edge_cost(a, to_node, from_node)` of the
+    /// start-to-goal direction, so direction-dependent costs (currents) fit.
+    fn edge_cost(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> f64;
+
+    /// When every edge cost depends on the grid offset (Δi, Δk) only: the costs indexed by
+    /// `(Δi + ni − 1) · (2nk − 1) + (Δk + nk − 1)`, so colonies can use one small table.
+    fn offset_costs(&self) -> Option<Vec<f64>> {
+        None
+    }
+
+    /// What the figures draw besides the path, as plain data in model coordinates.
+    fn layers(&self) -> Vec<Layer>;
+}
+
+/// A drawing layer of a scenario, in model coordinates (travel, lateral, vertical).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Layer {
+    /// Spherical obstacles; `radius` includes the safety margin.
+    Spheres(Vec<LayerSphere>),
+    /// A surface height over (travel, lateral): `heights[t * lateral.len() + l]` at
+    /// (`travel[t]`, `lateral[l]`), in the vertical model unit, plus the clearance kept above it.
+    Surface {
+        travel: Vec<f64>,
+        lateral: Vec<f64>,
+        heights: Vec<f64>,
+        clearance: f64,
+    },
+}
+
+/// One sphere of a [`Layer::Spheres`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LayerSphere {
+    pub centre: [f64; 3],
+    pub radius: f64,
+}
+
+/// The obstacles a scenario was built from, kept for the runner's figures until they draw
+/// [`Environment::layers`] (a new kind describes itself through layers only).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Obstacles {
+    Spheres {
+        spheres: Vec<Sphere>,
+        margin: f64,
+    },
+    Seabed {
+        terrain: Terrain,
+        orientation: crate::model::TableOrientation,
+        /// Kilometres between table cells, on both horizontal axes.
+        cell_km: f64,
+        clearance_m: f64,
+    },
+}
+
+/// Euclidean distance between two model positions (eq. (2.2)); one formula for every caller so
+/// that costs computed in different places agree to the last bit.
+#[inline]
+pub fn euclid(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+}
+
+fn uniform_spacing(values: &[f64]) -> bool {
+    if values.len() < 3 {
+        return true;
+    }
+    let step = values[1] - values[0];
+    values
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) - step).abs() <= 1e-12 * step.abs().max(1.0))
+}
+
+/// Segment length by grid offset on an axis-aligned lattice, when every axis is uniformly spaced
+/// (so that η^β of the segment heuristic depends on the offset only: one small table).
+pub(crate) fn lattice_offset_lengths(
+    travel: &[f64],
+    lateral: &[f64],
+    vertical: &[f64],
+) -> Option<Vec<f64>> {
+    if !uniform_spacing(travel) || !uniform_spacing(lateral) || !uniform_spacing(vertical) {
+        return None;
+    }
+    let (ni, nk) = (lateral.len(), vertical.len());
+    let dt = travel[1] - travel[0];
+    let du = if ni > 1 { lateral[1] - lateral[0] } else { 0.0 };
+    let dv = if nk > 1 {
+        vertical[1] - vertical[0]
+    } else {
+        0.0
+    };
+    let mut table = Vec::with_capacity((2 * ni - 1) * (2 * nk - 1));
+    for di in 0..(2 * ni - 1) {
+        for dk in 0..(2 * nk - 1) {
+            let u = (di as f64 - (ni - 1) as f64) * du;
+            let v = (dk as f64 - (nk - 1) as f64) * dv;
+            table.push((dt * dt + u * u + v * v).sqrt());
+        }
+    }
+    Some(table)
+}
+
+/// The candidate box of a lattice source under a step limit and vehicle limits: Δi, Δk within
+/// `step_limit`, and within what the limits allow for the forward step `dx` (with the same
+/// tolerance as the limit test, so that the box never cuts an allowed target).
+pub(crate) fn lattice_candidate_window(
+    lateral: &[f64],
+    vertical: &[f64],
+    from: (usize, usize),
+    dx: f64,
+    step_limit: Option<usize>,
+    limits: &VehicleLimits,
+) -> Window {
+    let (ni, nk) = (lateral.len(), vertical.len());
+    let (fi, fk) = from;
+    let (mut i0, mut i1, mut k0, mut k1) = (0, ni, 0, nk);
+    if let Some(w) = step_limit {
+        i0 = fi.saturating_sub(w);
+        i1 = (fi + w + 1).min(ni);
+        k0 = fk.saturating_sub(w);
+        k1 = (fk + w + 1).min(nk);
+    }
+    if let Some(max_dy) = limits.max_lateral(dx) {
+        while i0 < fi && (lateral[i0] - lateral[fi]).abs() > max_dy {
+            i0 += 1;
+        }
+        while i1 > fi + 1 && (lateral[i1 - 1] - lateral[fi]).abs() > max_dy {
+            i1 -= 1;
+        }
+    }
+    if let Some(max_dz) = limits.max_vertical(dx, lateral[i0..i1].iter().map(|y| y - lateral[fi])) {
+        while k0 < fk && (vertical[k0] - vertical[fk]).abs() > max_dz {
+            k0 += 1;
+        }
+        while k1 > fk + 1 && (vertical[k1 - 1] - vertical[fk]).abs() > max_dz {
+            k1 -= 1;
+        }
+    }
+    Window {
+        i0: i0 as u16,
+        i1: i1 as u16,
+        k0: k0 as u16,
+        k1: k1 as u16,
+    }
+}

@@ -1,0 +1,438 @@
+//! A seabed read from a terrain table (§4): planes along one table axis, depth levels above it.
+//!
+//! Allowed targets are found per source and target column by one threshold level: a segment that
+//! clears the surface still clears it when its far end is raised (the segment rises at every
+//! interior point), so the lowest clear level of a column, found by bisection, decides the rest.
+
+use std::sync::Arc;
+
+use super::{Environment, Layer, VehicleLimits, lattice_candidate_window, lattice_offset_lengths};
+use crate::error::EngineError;
+use crate::geometry::{TablePoint, segment_clears_terrain};
+use crate::graph::BuildOptions;
+use crate::model::{
+    AxisMap, Objective, Obstacles, Scenario, ScenarioMeta, TableOrientation, Window,
+};
+use crate::scenario::{SeabedSpec, invalid};
+use crate::terrain::Terrain;
+
+/// The seabed as an environment: model axes (travel, lateral, vertical) = (x, y, z) in km.
+#[derive(Debug)]
+pub struct SeabedEnv {
+    terrain: Terrain,
+    orientation: TableOrientation,
+    level_m: f64,
+    clearance_m: f64,
+    /// 1-based grid numbers of the planes, lateral rows and levels used.
+    lateral_numbers: Vec<usize>,
+    level_numbers: Vec<usize>,
+    travel: Vec<f64>,
+    lateral: Vec<f64>,
+    vertical: Vec<f64>,
+    step_limit: Option<usize>,
+    limits: VehicleLimits,
+    objective: Objective,
+    segment_test: bool,
+    final_jump_unchecked: bool,
+}
+
+impl SeabedEnv {
+    /// Table coordinates of grid numbers (x, y) at a height, in the chosen orientation.
+    fn table_point(&self, x: f64, y: f64, height: f64) -> TablePoint {
+        match self.orientation {
+            TableOrientation::RowIsTravel => TablePoint {
+                row: x - 1.0,
+                col: y - 1.0,
+                height,
+            },
+            TableOrientation::RowIsLateral => TablePoint {
+                row: y - 1.0,
+                col: x - 1.0,
+                height,
+            },
+        }
+    }
+
+    /// Table height under grid numbers (x, y), 1-based.
+    fn height_at(&self, x: usize, y: usize) -> f64 {
+        let p = self.table_point(x as f64, y as f64, 0.0);
+        self.terrain.height(p.row as usize, p.col as usize)
+    }
+
+    fn point(&self, plane: usize, i: usize, k: usize) -> TablePoint {
+        self.table_point(
+            (plane + 1) as f64,
+            self.lateral_numbers[i] as f64,
+            self.level_numbers[k] as f64 * self.level_m,
+        )
+    }
+
+    fn unchecked(&self, a: usize) -> bool {
+        self.final_jump_unchecked && a + 2 == self.travel.len()
+    }
+
+    /// The geometric part of the rules (step limit and vehicle limits), not the surface test.
+    fn within_limits(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> bool {
+        if !self.unchecked(a)
+            && let Some(w) = self.step_limit
+            && (fi.abs_diff(ti) > w || fk.abs_diff(tk) > w)
+        {
+            return false;
+        }
+        self.limits.is_unlimited()
+            || self.limits.allows(
+                self.travel[a + 1] - self.travel[a],
+                self.lateral[ti] - self.lateral[fi],
+                self.vertical[tk] - self.vertical[fk],
+            )
+    }
+
+    fn clears(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> bool {
+        if !self.segment_test || self.unchecked(a) {
+            return true;
+        }
+        segment_clears_terrain(
+            &self.terrain,
+            self.point(a, fi, fk),
+            self.point(a + 1, ti, tk),
+            self.clearance_m,
+            a == 0,
+            a + 2 == self.travel.len(),
+        )
+    }
+}
+
+impl Environment for SeabedEnv {
+    fn planes(&self) -> usize {
+        self.travel.len()
+    }
+
+    fn grid(&self) -> (usize, usize) {
+        (self.lateral.len(), self.vertical.len())
+    }
+
+    fn position(&self, plane: usize, i: usize, k: usize) -> [f64; 3] {
+        [self.travel[plane], self.lateral[i], self.vertical[k]]
+    }
+
+    fn labels(&self, plane: usize, i: usize, k: usize) -> [f64; 3] {
+        [
+            (plane + 1) as f64,
+            self.lateral_numbers[i] as f64,
+            self.level_numbers[k] as f64,
+        ]
+    }
+
+    fn node_free(&self, plane: usize, i: usize, k: usize) -> bool {
+        let level = self.level_numbers[k] as f64 * self.level_m;
+        level > self.height_at(plane + 1, self.lateral_numbers[i]) + self.clearance_m
+    }
+
+    fn candidate_window(&self, a: usize, from: (usize, usize)) -> Window {
+        let step_limit = if self.unchecked(a) {
+            None
+        } else {
+            self.step_limit
+        };
+        lattice_candidate_window(
+            &self.lateral,
+            &self.vertical,
+            from,
+            self.travel[a + 1] - self.travel[a],
+            step_limit,
+            &self.limits,
+        )
+    }
+
+    fn segment_allowed(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> bool {
+        self.within_limits(a, from, to) && self.clears(a, from, to)
+    }
+
+    fn allowed_targets(
+        &self,
+        a: usize,
+        from: (usize, usize),
+        window: Window,
+        target_free: &[bool],
+        out: &mut Vec<u8>,
+    ) {
+        let nk = self.vertical.len();
+        let (k0, k1) = (window.k0 as usize, window.k1 as usize);
+        out.clear();
+        for ti in window.i0 as usize..window.i1 as usize {
+            // The lowest level of the column whose segment clears; every level above clears too.
+            // Free targets are an upward-closed set of levels as well (level > ground + clearance).
+            let threshold = if !self.segment_test || self.unchecked(a) {
+                k0
+            } else if !self.clears(a, from, (ti, k1 - 1)) {
+                k1
+            } else {
+                let (mut lo, mut hi) = (k0, k1 - 1);
+                while lo < hi {
+                    let mid = lo + (hi - lo) / 2;
+                    if self.clears(a, from, (ti, mid)) {
+                        hi = mid;
+                    } else {
+                        lo = mid + 1;
+                    }
+                }
+                lo
+            };
+            for tk in k0..k1 {
+                out.push(u8::from(
+                    tk >= threshold
+                        && target_free[ti * nk + tk]
+                        && self.within_limits(a, from, (ti, tk)),
+                ));
+            }
+        }
+    }
+
+    fn edge_cost(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> f64 {
+        match self.objective {
+            Objective::Length => {
+                super::euclid(self.position(a, fi, fk), self.position(a + 1, ti, tk))
+            }
+            Objective::BookFitness => {
+                let f = self.labels(a, fi, fk);
+                let t = self.labels(a + 1, ti, tk);
+                (1.0 + (t[1] - f[1]).powi(2) + (t[2] - f[2]).powi(2)).sqrt() + t[2].abs()
+            }
+        }
+    }
+
+    fn offset_costs(&self) -> Option<Vec<f64>> {
+        match self.objective {
+            Objective::Length => {
+                lattice_offset_lengths(&self.travel, &self.lateral, &self.vertical)
+            }
+            Objective::BookFitness => None,
+        }
+    }
+
+    fn layers(&self) -> Vec<Layer> {
+        let planes = self.travel.len();
+        let lateral_cells = match self.orientation {
+            TableOrientation::RowIsTravel => self.terrain.cols(),
+            TableOrientation::RowIsLateral => self.terrain.rows(),
+        };
+        let cell_km = self.travel[1] - self.travel[0];
+        let mut heights = Vec::with_capacity(planes * lateral_cells);
+        for x in 1..=planes {
+            for y in 1..=lateral_cells {
+                heights.push(self.height_at(x, y) / 1000.0);
+            }
+        }
+        vec![Layer::Surface {
+            travel: self.travel.clone(),
+            lateral: (1..=lateral_cells).map(|y| y as f64 * cell_km).collect(),
+            heights,
+            clearance: self.clearance_m / 1000.0,
+        }]
+    }
+}
+
+/// Validates a seabed spec and builds its scenario: nodes, allowed sets and the exact optimum.
+pub(crate) fn build(
+    spec: &SeabedSpec,
+    options: &BuildOptions<'_>,
+) -> Result<Scenario, EngineError> {
+    let (travel_len, lateral_len) = match spec.orientation {
+        TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
+        TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
+    };
+    if travel_len < 2 {
+        return Err(invalid(
+            "terrain",
+            format!("needs at least 2 cells along the travel axis, has {travel_len}"),
+        ));
+    }
+    if !(spec.cell_km.is_finite() && spec.cell_km > 0.0) {
+        return Err(invalid(
+            "cell_km",
+            format!("{} must be positive", spec.cell_km),
+        ));
+    }
+    if !(spec.level_m.is_finite() && spec.level_m > 0.0) {
+        return Err(invalid(
+            "level_m",
+            format!("{} must be positive", spec.level_m),
+        ));
+    }
+    if !(spec.clearance_m.is_finite() && spec.clearance_m >= 0.0) {
+        return Err(invalid(
+            "clearance_m",
+            format!("{} must be ≥ 0", spec.clearance_m),
+        ));
+    }
+    spec.limits.validate()?;
+    let (y_lo, y_hi) = spec.lateral_range;
+    if y_lo == 0 || y_lo > y_hi || y_hi > lateral_len {
+        return Err(invalid(
+            "lateral_range",
+            format!("[{y_lo}, {y_hi}] must lie within 1 … {lateral_len}"),
+        ));
+    }
+    let (h_lo, h_hi) = spec.level_range;
+    if h_lo == 0 || h_lo > h_hi || h_hi > 10_000 {
+        return Err(invalid(
+            "level_range",
+            format!("[{h_lo}, {h_hi}] must be 1-based and ascending"),
+        ));
+    }
+    for (field, (x, y, h), plane_x) in [("start", spec.start, 1), ("goal", spec.goal, travel_len)] {
+        if x != plane_x {
+            return Err(invalid(
+                field,
+                format!(
+                    "x = {x} must be the {} travel plane, {plane_x}",
+                    if plane_x == 1 { "first" } else { "last" }
+                ),
+            ));
+        }
+        if y < y_lo || y > y_hi || h < h_lo || h > h_hi {
+            return Err(invalid(
+                field,
+                format!("({x}, {y}, {h}) is off the grid y ∈ {y_lo} … {y_hi}, h ∈ {h_lo} … {h_hi}"),
+            ));
+        }
+    }
+    let planes = travel_len;
+    let lateral_numbers: Vec<usize> = (y_lo..=y_hi).collect();
+    let level_numbers: Vec<usize> = (h_lo..=h_hi).collect();
+    let km_per_level = spec.level_m / 1000.0;
+    let env = SeabedEnv {
+        terrain: spec.terrain.clone(),
+        orientation: spec.orientation,
+        level_m: spec.level_m,
+        clearance_m: spec.clearance_m,
+        travel: (1..=planes).map(|x| x as f64 * spec.cell_km).collect(),
+        lateral: lateral_numbers
+            .iter()
+            .map(|&y| y as f64 * spec.cell_km)
+            .collect(),
+        vertical: level_numbers
+            .iter()
+            .map(|&h| h as f64 * km_per_level)
+            .collect(),
+        lateral_numbers,
+        level_numbers,
+        step_limit: spec.step_limit,
+        limits: spec.limits,
+        objective: spec.objective,
+        segment_test: spec.segment_test,
+        final_jump_unchecked: spec.final_jump_unchecked,
+    };
+    for (field, (x, y, h)) in [("start", spec.start), ("goal", spec.goal)] {
+        let ground = env.height_at(x, y);
+        if (h as f64) * spec.level_m < ground {
+            return Err(invalid(
+                field,
+                format!(
+                    "({x}, {y}, {h}) at {} m lies inside the seabed ({ground} m)",
+                    h as f64 * spec.level_m
+                ),
+            ));
+        }
+    }
+    let (sx, sy, sh) = spec.start;
+    let (gx, gy, gh) = spec.goal;
+    spec.limits.check_reachable(
+        (gx - sx) as f64 * spec.cell_km,
+        (gy as f64 - sy as f64) * spec.cell_km,
+        (gh as f64 - sh as f64) * km_per_level,
+        planes - 1,
+        "km",
+    )?;
+    let index_of = |numbers: &[usize], n: usize| numbers.iter().position(|&v| v == n).unwrap_or(0);
+    let meta = ScenarioMeta {
+        name: spec.name.clone(),
+        description: format!(
+            "seabed {} × {} cells of {} km, levels of {} m, table read as {}",
+            spec.terrain.rows(),
+            spec.terrain.cols(),
+            spec.cell_km,
+            spec.level_m,
+            match spec.orientation {
+                TableOrientation::RowIsTravel => "H(x, y)",
+                TableOrientation::RowIsLateral => "H(y, x)",
+            }
+        ),
+        unit: match spec.objective {
+            Objective::Length => "km",
+            Objective::BookFitness => "grid units",
+        },
+        axes: AxisMap {
+            travel: 0,
+            lateral: 1,
+            vertical: 2,
+        },
+        start: (
+            index_of(&env.lateral_numbers, spec.start.1),
+            index_of(&env.level_numbers, spec.start.2),
+        ),
+        goal: (
+            index_of(&env.lateral_numbers, spec.goal.1),
+            index_of(&env.level_numbers, spec.goal.2),
+        ),
+        step_limit: spec.step_limit,
+        final_jump_unchecked: spec.final_jump_unchecked,
+        objective: spec.objective,
+        obstacles: Obstacles::Seabed {
+            terrain: spec.terrain.clone(),
+            orientation: spec.orientation,
+            cell_km: spec.cell_km,
+            clearance_m: spec.clearance_m,
+        },
+    };
+    Scenario::assemble(Arc::new(env), meta, options)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The threshold search gives the same verdicts as testing every target of every window.
+    #[test]
+    fn threshold_levels_match_the_test_of_every_target() {
+        for spec in [
+            SeabedSpec::paper(TableOrientation::RowIsTravel),
+            SeabedSpec {
+                clearance_m: 150.0,
+                start: (1, 10, 12),
+                goal: (21, 4, 12),
+                ..SeabedSpec::paper(TableOrientation::RowIsLateral)
+            },
+        ] {
+            let sc = build(&spec, &BuildOptions::default()).expect("builds");
+            let env = sc.environment();
+            let (ni, nk) = sc.grid();
+            let slots = ni * nk;
+            let mut free = vec![false; slots];
+            let mut fast = Vec::new();
+            for a in 0..sc.segments() {
+                for (to, f) in free.iter_mut().enumerate() {
+                    *f = sc.is_active(a + 1, to);
+                }
+                for from in (0..slots).filter(|&s| sc.is_active(a, s)) {
+                    let from_ik = sc.grid_index(from);
+                    let window = env.candidate_window(a, from_ik);
+                    env.allowed_targets(a, from_ik, window, &free, &mut fast);
+                    let mut position = 0;
+                    for ti in window.i0 as usize..window.i1 as usize {
+                        for tk in window.k0 as usize..window.k1 as usize {
+                            let slow =
+                                free[ti * nk + tk] && env.segment_allowed(a, from_ik, (ti, tk));
+                            assert_eq!(
+                                fast[position] == 1,
+                                slow,
+                                "plane {a} from {from} to ({ti}, {tk})"
+                            );
+                            position += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,232 @@
+//! Spherical obstacles in the paper's cube (§2, eq. (2.1)): the environment and its build.
+
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+
+use super::{
+    Environment, Layer, LayerSphere, VehicleLimits, euclid, lattice_candidate_window,
+    lattice_offset_lengths,
+};
+use crate::error::EngineError;
+use crate::geometry::{Sphere, segment_clears_sphere};
+use crate::graph::BuildOptions;
+use crate::model::{AxisMap, Objective, Obstacles, Scenario, ScenarioMeta, Window};
+use crate::scenario::{SphereSpec, invalid};
+
+/// The sphere cube as an environment: model axes (travel, lateral, vertical) = (y, x, z).
+#[derive(Debug)]
+pub struct SpheresEnv {
+    travel: Vec<f64>,
+    coord: Vec<f64>,
+    spheres: Vec<Sphere>,
+    margin: f64,
+    step_limit: Option<usize>,
+    limits: VehicleLimits,
+}
+
+impl SpheresEnv {
+    fn point(&self, plane: usize, i: usize, k: usize) -> Vector3<f64> {
+        Vector3::new(self.coord[i], self.travel[plane], self.coord[k])
+    }
+}
+
+impl Environment for SpheresEnv {
+    fn planes(&self) -> usize {
+        self.travel.len()
+    }
+
+    fn grid(&self) -> (usize, usize) {
+        (self.coord.len(), self.coord.len())
+    }
+
+    fn position(&self, plane: usize, i: usize, k: usize) -> [f64; 3] {
+        [self.travel[plane], self.coord[i], self.coord[k]]
+    }
+
+    fn labels(&self, plane: usize, i: usize, k: usize) -> [f64; 3] {
+        [plane as f64, i as f64, k as f64]
+    }
+
+    fn node_free(&self, plane: usize, i: usize, k: usize) -> bool {
+        let p = self.point(plane, i, k);
+        self.spheres
+            .iter()
+            .all(|s| (p - s.centre).norm() >= s.radius + self.margin)
+    }
+
+    fn candidate_window(&self, a: usize, from: (usize, usize)) -> Window {
+        lattice_candidate_window(
+            &self.coord,
+            &self.coord,
+            from,
+            self.travel[a + 1] - self.travel[a],
+            self.step_limit,
+            &self.limits,
+        )
+    }
+
+    fn segment_allowed(
+        &self,
+        a: usize,
+        (fi, fk): (usize, usize),
+        (ti, tk): (usize, usize),
+    ) -> bool {
+        if let Some(w) = self.step_limit
+            && (fi.abs_diff(ti) > w || fk.abs_diff(tk) > w)
+        {
+            return false;
+        }
+        if !self.limits.is_unlimited()
+            && !self.limits.allows(
+                self.travel[a + 1] - self.travel[a],
+                self.coord[ti] - self.coord[fi],
+                self.coord[tk] - self.coord[fk],
+            )
+        {
+            return false;
+        }
+        let p = self.point(a, fi, fk);
+        let q = self.point(a + 1, ti, tk);
+        self.spheres
+            .iter()
+            .all(|s| segment_clears_sphere(&p, &q, s, self.margin))
+    }
+
+    fn edge_cost(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> f64 {
+        euclid(self.position(a, fi, fk), self.position(a + 1, ti, tk))
+    }
+
+    fn offset_costs(&self) -> Option<Vec<f64>> {
+        lattice_offset_lengths(&self.travel, &self.coord, &self.coord)
+    }
+
+    fn layers(&self) -> Vec<Layer> {
+        vec![Layer::Spheres(
+            self.spheres
+                .iter()
+                .map(|s| LayerSphere {
+                    centre: [s.centre.y, s.centre.x, s.centre.z],
+                    radius: s.radius + self.margin,
+                })
+                .collect(),
+        )]
+    }
+}
+
+/// Validates a sphere spec and builds its scenario: nodes, allowed sets and the exact optimum.
+pub(crate) fn build(
+    spec: &SphereSpec,
+    options: &BuildOptions<'_>,
+) -> Result<Scenario, EngineError> {
+    if !(spec.half_width.is_finite() && spec.half_width > 0.0) {
+        return Err(invalid(
+            "half_width",
+            format!("{} must be positive", spec.half_width),
+        ));
+    }
+    if spec.divisions == 0 || spec.divisions > 4000 {
+        return Err(invalid(
+            "divisions",
+            format!("{} must be in 1 … 4000", spec.divisions),
+        ));
+    }
+    if !(spec.length.is_finite() && spec.length > 0.0) {
+        return Err(invalid(
+            "length",
+            format!("{} must be positive", spec.length),
+        ));
+    }
+    if spec.segments < 2 || spec.segments > 100_000 {
+        return Err(invalid(
+            "segments",
+            format!("{} must be in 2 … 100000", spec.segments),
+        ));
+    }
+    if !(spec.margin.is_finite() && spec.margin >= 0.0) {
+        return Err(invalid("margin", format!("{} must be ≥ 0", spec.margin)));
+    }
+    spec.limits.validate()?;
+    for (n, s) in spec.spheres.iter().enumerate() {
+        if !(s.radius.is_finite() && s.radius > 0.0 && s.centre.iter().all(|c| c.is_finite())) {
+            return Err(invalid(
+                &format!("spheres[{n}]"),
+                "centre must be finite and radius positive".into(),
+            ));
+        }
+    }
+    let m = spec.divisions;
+    for (field, (i, k)) in [("start", spec.start), ("goal", spec.goal)] {
+        if i > m || k > m {
+            return Err(invalid(
+                field,
+                format!("grid index ({i}, {k}) is off the grid 0 … {m}"),
+            ));
+        }
+    }
+    // Eq. (2.1): x = −l + 2l·i/m, z = −l + 2l·k/m; planes y_j = j·h/N (docs/algorithm.md §2).
+    let l = spec.half_width;
+    let coord: Vec<f64> = (0..=m)
+        .map(|i| -l + 2.0 * l * i as f64 / m as f64)
+        .collect();
+    let travel: Vec<f64> = (0..=spec.segments)
+        .map(|j| j as f64 * spec.length / spec.segments as f64)
+        .collect();
+    let env = SpheresEnv {
+        travel,
+        coord,
+        spheres: spec.spheres.clone(),
+        margin: spec.margin,
+        step_limit: spec.step_limit,
+        limits: spec.limits,
+    };
+    let start_point = env.point(0, spec.start.0, spec.start.1);
+    let goal_point = env.point(spec.segments, spec.goal.0, spec.goal.1);
+    for (field, p) in [("start", start_point), ("goal", goal_point)] {
+        if spec
+            .spheres
+            .iter()
+            .any(|s| (p - s.centre).norm() < s.radius + spec.margin)
+        {
+            return Err(invalid(
+                field,
+                format!("({}, {}, {}) lies inside an obstacle", p.x, p.y, p.z),
+            ));
+        }
+    }
+    spec.limits.check_reachable(
+        goal_point.y - start_point.y,
+        goal_point.x - start_point.x,
+        goal_point.z - start_point.z,
+        spec.segments,
+        "units",
+    )?;
+    let meta = ScenarioMeta {
+        name: spec.name.clone(),
+        description: format!(
+            "{} spheres in a {}-wide cube of length {}, {} × {} nodes per plane, {} segments",
+            spec.spheres.len(),
+            2.0 * l,
+            spec.length,
+            m + 1,
+            m + 1,
+            spec.segments
+        ),
+        unit: "units",
+        axes: AxisMap {
+            travel: 1,
+            lateral: 0,
+            vertical: 2,
+        },
+        start: spec.start,
+        goal: spec.goal,
+        step_limit: spec.step_limit,
+        final_jump_unchecked: false,
+        objective: Objective::Length,
+        obstacles: Obstacles::Spheres {
+            spheres: spec.spheres.clone(),
+            margin: spec.margin,
+        },
+    };
+    Scenario::assemble(Arc::new(env), meta, options)
+}

@@ -1,0 +1,363 @@
+//! Windowed allowed sets: per source node a window (bounding box of its allowed targets) and a
+//! byte mask inside it, for both directions; work and memory grow with the windows, not nodes².
+
+use crate::env::Environment;
+use crate::error::EngineError;
+use crate::model::Window;
+
+/// Watches a long scenario build; the engine calls it and does no I/O itself.
+pub trait BuildProgress {
+    /// `done` of `total` plane pairs have their allowed sets.
+    fn advance(&self, done: usize, total: usize);
+}
+
+/// Options of a scenario build.
+#[derive(Clone, Copy)]
+pub struct BuildOptions<'a> {
+    /// Refuse a scenario whose build plus one run is estimated to need more than this.
+    pub max_memory_bytes: u64,
+    pub progress: Option<&'a dyn BuildProgress>,
+}
+
+/// The default memory limit of a build: 4 GiB.
+pub const DEFAULT_MAX_MEMORY_BYTES: u64 = 4 << 30;
+
+impl Default for BuildOptions<'_> {
+    fn default() -> Self {
+        BuildOptions {
+            max_memory_bytes: DEFAULT_MAX_MEMORY_BYTES,
+            progress: None,
+        }
+    }
+}
+
+impl std::fmt::Debug for BuildOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BuildOptions")
+            .field("max_memory_bytes", &self.max_memory_bytes)
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
+}
+
+/// A colony weighs a window whose allowed targets span more than half the vertical range as whole
+/// rows, so that the window is one contiguous run of slots.
+#[inline]
+pub(crate) fn widen_to_rows(mut w: Window, nk: usize) -> Window {
+    if 2 * (w.k1 - w.k0) as usize > nk {
+        w.k0 = 0;
+        w.k1 = nk as u16;
+    }
+    w
+}
+
+/// Visits every target slot of a window in the row-major order colonies weigh them, with its
+/// position in the window: the one window iteration of the crate.
+#[inline]
+pub fn for_each_in_window(window: Window, nk: usize, mut f: impl FnMut(usize, usize)) {
+    let mut position = 0;
+    for i in window.i0 as usize..window.i1 as usize {
+        let row = i * nk;
+        for k in window.k0 as usize..window.k1 as usize {
+            f(position, row + k);
+            position += 1;
+        }
+    }
+}
+
+/// Above one exception per this many candidates a colony masks instead of zeroing, so longer
+/// exception lists are not kept.
+pub const EXCEPTIONS_PER_MASK: usize = 16;
+
+/// Per source node, for one direction: its window, its mask inside the window (row-major,
+/// 1 = allowed), and the active targets inside the window that are nevertheless not allowed.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct DirectionIndex {
+    windows: Vec<Window>,
+    /// Offset of each source's mask in `mask`; also the layout of per-edge colony state.
+    start: Vec<usize>,
+    mask: Vec<u8>,
+    exception_start: Vec<usize>,
+    exception_slots: Vec<u32>,
+    /// Sources with more exceptions than [`EXCEPTIONS_PER_MASK`] allows (none kept).
+    many_exceptions: Vec<bool>,
+}
+
+impl DirectionIndex {
+    #[inline]
+    pub fn window(&self, source: usize) -> Window {
+        self.windows[source]
+    }
+
+    #[inline]
+    pub fn offset(&self, source: usize) -> usize {
+        self.start[source]
+    }
+
+    #[inline]
+    pub fn mask(&self, source: usize) -> &[u8] {
+        &self.mask[self.start[source]..self.start[source + 1]]
+    }
+
+    pub fn total_area(&self) -> usize {
+        self.mask.len()
+    }
+
+    /// `None` when there are too many to be worth zeroing one by one.
+    #[inline]
+    pub fn exceptions(&self, source: usize) -> Option<&[u32]> {
+        if self.many_exceptions[source] {
+            None
+        } else {
+            Some(
+                &self.exception_slots
+                    [self.exception_start[source]..self.exception_start[source + 1]],
+            )
+        }
+    }
+
+    /// Fills the exception lists once windows and masks are final.
+    fn index_exceptions(&mut self, active: &[bool], slots: usize, nk: usize, target_shift: usize) {
+        let sources = self.windows.len();
+        self.exception_start = Vec::with_capacity(sources + 1);
+        self.many_exceptions = vec![false; sources];
+        for source in 0..sources {
+            self.exception_start.push(self.exception_slots.len());
+            let w = self.windows[source];
+            if w.is_empty() {
+                continue;
+            }
+            let target_plane = source / slots + target_shift;
+            let first = self.exception_slots.len();
+            let (mask_start, area) = (self.start[source], w.area());
+            let mask = &self.mask[mask_start..mask_start + area];
+            let mut exceptions = 0;
+            for_each_in_window(w, nk, |position, to| {
+                if mask[position] == 0 && active[target_plane * slots + to] {
+                    exceptions += 1;
+                }
+            });
+            if exceptions * EXCEPTIONS_PER_MASK > area {
+                self.many_exceptions[source] = true;
+                continue;
+            }
+            for_each_in_window(w, nk, |position, to| {
+                if mask[position] == 0 && active[target_plane * slots + to] {
+                    self.exception_slots.push(to as u32);
+                }
+            });
+            debug_assert_eq!(self.exception_slots.len() - first, exceptions);
+        }
+        self.exception_start.push(self.exception_slots.len());
+    }
+}
+
+/// Both directions' allowed sets of a scenario.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct AllowedSets {
+    pub forward: DirectionIndex,
+    pub backward: DirectionIndex,
+}
+
+/// The bytes one allowed-set entry (a source's candidate) costs across a build and one run:
+/// forward and backward masks, edge pheromone and two cached η^β rows (f32 each).
+const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8;
+/// Per node: activity, windows, offsets and exception starts of two directions, cached
+/// positions and labels, the optimum's parents and two costs, node pheromone, meeting records.
+const BYTES_PER_NODE: u64 = 1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16;
+
+/// An upper bound on the memory a build plus one run needs, from the candidate windows alone
+/// (before anything large is allocated), and the total candidate-window area.
+pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u64) {
+    let (ni, nk) = env.grid();
+    let slots = ni * nk;
+    let segments = env.planes() - 1;
+    let mut entries = 0u64;
+    for a in 0..segments {
+        for from in 0..slots {
+            if !active[a * slots + from] {
+                continue;
+            }
+            let w = env.candidate_window(a, (from / nk, from % nk));
+            if !w.is_empty() {
+                entries += widen_to_rows(w, nk).area() as u64;
+            }
+        }
+    }
+    let nodes = (env.planes() * slots) as u64;
+    (entries * BYTES_PER_ENTRY + nodes * BYTES_PER_NODE, entries)
+}
+
+/// Refuses a scenario estimated to need more than `limit` bytes.
+pub(crate) fn check_memory(name: &str, estimate: u64, limit: u64) -> Result<(), EngineError> {
+    if estimate > limit {
+        return Err(EngineError::TooLarge {
+            scenario: name.to_string(),
+            estimate_bytes: estimate,
+            limit_bytes: limit,
+        });
+    }
+    Ok(())
+}
+
+/// Builds the allowed sets: per active source, the environment's verdict on every target of its
+/// candidate window; the window kept is the bounding box of the allowed targets (widened to whole
+/// rows past half the vertical range), so every colony weighs exactly the candidates it always has.
+pub(crate) fn build(
+    env: &dyn Environment,
+    active: &[bool],
+    progress: Option<&dyn BuildProgress>,
+) -> AllowedSets {
+    let (ni, nk) = env.grid();
+    let slots = ni * nk;
+    let segments = env.planes() - 1;
+    let sources = segments * slots;
+    let mut forward = DirectionIndex {
+        windows: vec![Window::default(); sources],
+        start: Vec::with_capacity(sources + 1),
+        ..DirectionIndex::default()
+    };
+    let mut verdicts = Vec::new();
+    for a in 0..segments {
+        let target_free = &active[(a + 1) * slots..(a + 2) * slots];
+        for from in 0..slots {
+            forward.start.push(forward.mask.len());
+            if !active[a * slots + from] {
+                continue;
+            }
+            let (fi, fk) = (from / nk, from % nk);
+            let candidates = env.candidate_window(a, (fi, fk));
+            if candidates.is_empty() {
+                continue;
+            }
+            env.allowed_targets(a, (fi, fk), candidates, target_free, &mut verdicts);
+            let mut w = Window {
+                i0: u16::MAX,
+                i1: 0,
+                k0: u16::MAX,
+                k1: 0,
+            };
+            for_each_in_window(candidates, nk, |position, to| {
+                if verdicts[position] == 1 {
+                    let (ti, tk) = ((to / nk) as u16, (to % nk) as u16);
+                    w.i0 = w.i0.min(ti);
+                    w.i1 = w.i1.max(ti + 1);
+                    w.k0 = w.k0.min(tk);
+                    w.k1 = w.k1.max(tk + 1);
+                }
+            });
+            if w.i1 == 0 {
+                continue;
+            }
+            let w = widen_to_rows(w, nk);
+            forward.windows[a * slots + from] = w;
+            let base = forward.mask.len();
+            forward.mask.resize(base + w.area(), 0);
+            let width = (w.k1 - w.k0) as usize;
+            for_each_in_window(candidates, nk, |position, to| {
+                if verdicts[position] == 1 {
+                    let (ti, tk) = (to / nk, to % nk);
+                    let inside = (ti - w.i0 as usize) * width + (tk - w.k0 as usize);
+                    forward.mask[base + inside] = 1;
+                }
+            });
+        }
+        if let Some(p) = progress {
+            p.advance(a + 1, segments);
+        }
+    }
+    forward.start.push(forward.mask.len());
+    let backward = transpose(&forward, segments, ni, nk);
+    let mut sets = AllowedSets { forward, backward };
+    sets.forward.index_exceptions(active, slots, nk, 1);
+    sets.backward.index_exceptions(active, slots, nk, 0);
+    sets
+}
+
+/// The backward sets: `to` on plane a + 1 may move to `from` on plane a iff the forward move
+/// `from` → `to` is allowed.
+fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) -> DirectionIndex {
+    let slots = ni * nk;
+    let sources = segments * slots;
+    let mut boxes = vec![
+        Window {
+            i0: u16::MAX,
+            i1: 0,
+            k0: u16::MAX,
+            k1: 0,
+        };
+        sources
+    ];
+    for a in 0..segments {
+        for from in 0..slots {
+            let source = a * slots + from;
+            let w = forward.windows[source];
+            if w.is_empty() {
+                continue;
+            }
+            let mask = forward.mask(source);
+            let (fi, fk) = ((from / nk) as u16, (from % nk) as u16);
+            for_each_in_window(w, nk, |position, to| {
+                if mask[position] == 1 {
+                    let b = &mut boxes[a * slots + to];
+                    b.i0 = b.i0.min(fi);
+                    b.i1 = b.i1.max(fi + 1);
+                    b.k0 = b.k0.min(fk);
+                    b.k1 = b.k1.max(fk + 1);
+                }
+            });
+        }
+    }
+    let mut backward = DirectionIndex {
+        windows: vec![Window::default(); sources],
+        start: Vec::with_capacity(sources + 1),
+        ..DirectionIndex::default()
+    };
+    let mut total = 0;
+    for (source, b) in boxes.iter().enumerate() {
+        backward.start.push(total);
+        if b.i1 == 0 {
+            continue;
+        }
+        let w = widen_to_rows(*b, nk);
+        backward.windows[source] = w;
+        total += w.area();
+    }
+    backward.start.push(total);
+    backward.mask = vec![0; total];
+    for a in 0..segments {
+        for from in 0..slots {
+            let source = a * slots + from;
+            let w = forward.windows[source];
+            if w.is_empty() {
+                continue;
+            }
+            let (fi, fk) = (from / nk, from % nk);
+            let mask_start = forward.start[source];
+            for_each_in_window(w, nk, |position, to| {
+                if forward.mask[mask_start + position] == 1 {
+                    let back = a * slots + to;
+                    let bw = backward.windows[back];
+                    let width = (bw.k1 - bw.k0) as usize;
+                    let inside = (fi - bw.i0 as usize) * width + (fk - bw.k0 as usize);
+                    backward.mask[backward.start[back] + inside] = 1;
+                }
+            });
+        }
+    }
+    backward
+}
+
+/// Position of `to` inside `window` (row-major), if it lies inside.
+#[inline]
+pub fn position_in(window: Window, nk: usize, to: usize) -> Option<usize> {
+    let (ti, tk) = (to / nk, to % nk);
+    if ti < window.i0 as usize
+        || ti >= window.i1 as usize
+        || tk < window.k0 as usize
+        || tk >= window.k1 as usize
+    {
+        return None;
+    }
+    Some((ti - window.i0 as usize) * (window.k1 - window.k0) as usize + (tk - window.k0 as usize))
+}
