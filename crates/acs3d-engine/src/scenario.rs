@@ -85,7 +85,7 @@ pub struct SeabedSpec {
 }
 
 impl SphereSpec {
-    /// The paper's §2 cube with our three spheres (docs/algorithm.md §2).
+    /// The paper's §2 cube with our three spheres (docs/algorithm.md, "Equations", (2.1)).
     pub fn paper() -> Self {
         let sphere = |x: f64, y: f64, z: f64, r: f64| Sphere {
             centre: Vector3::new(x, y, z),
@@ -150,6 +150,33 @@ impl SeabedSpec {
             segment_test: false,
             final_jump_unchecked: true,
             ..SeabedSpec::paper(TableOrientation::RowIsLateral)
+        }
+    }
+}
+
+impl SeabedSpec {
+    /// A smooth synthetic seabed of `planes` × `lateral` cells of 1 km with levels 1 … `levels`
+    /// of 100 m, start and goal on the middle row at the top level: the size benchmarks' yardstick
+    /// (e.g. 201 × 201 × 51 = 2.06 million nodes).
+    pub fn synthetic(planes: usize, lateral: usize, levels: usize, limits: VehicleLimits) -> Self {
+        let mut heights = Vec::with_capacity(planes * lateral);
+        for x in 0..planes {
+            for y in 0..lateral {
+                let (xf, yf) = (x as f64, y as f64);
+                heights.push(1500.0 + 1200.0 * (xf / 17.0).sin() * (yf / 23.0).cos());
+            }
+        }
+        SeabedSpec {
+            name: format!("synthetic-{planes}x{lateral}x{levels}"),
+            terrain: Terrain::from_elevations(planes.max(1), lateral.max(1), heights)
+                .unwrap_or_else(|_| book_terrain()),
+            level_m: 100.0,
+            lateral_range: (1, lateral),
+            level_range: (1, levels),
+            start: (1, lateral / 2 + 1, levels),
+            goal: (planes, lateral / 2 + 1, levels),
+            limits,
+            ..SeabedSpec::paper(TableOrientation::RowIsTravel)
         }
     }
 }

@@ -1,4 +1,4 @@
-//! The built-in scenarios as `paper-reading.md` defines them, and the exact obstacle tests against sampling.
+//! The built-in scenarios as docs/algorithm.md defines them, and the exact obstacle tests against sampling.
 
 use acs3d_engine::geometry::{
     Sphere, TablePoint, segment_clears_sphere, segment_clears_terrain, segment_point_distance,

@@ -200,9 +200,7 @@ fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
 }
 
 fn build(loaded: &LoadedScenario) -> Result<Scenario> {
-    loaded
-        .spec
-        .build()
+    crate::build_progress::build(&loaded.spec, false)
         .map_err(|e| input(format!("scenario {}: {e}", loaded.spec.name())))
 }
 

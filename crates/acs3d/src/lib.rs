@@ -2,6 +2,7 @@
 
 pub mod app;
 pub mod assemble;
+pub mod build_progress;
 pub mod cli;
 pub mod compare;
 pub mod error;

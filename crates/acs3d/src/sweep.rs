@@ -83,13 +83,12 @@ pub fn default_out(name: &str, shard: Option<Shard>) -> PathBuf {
 }
 
 /// Builds each scenario once (in parallel) and checks every variant can run on it.
-fn build_scenarios(exp: &Experiment) -> Result<Vec<Scenario>> {
+fn build_scenarios(exp: &Experiment, quiet: bool) -> Result<Vec<Scenario>> {
     let built: Vec<Result<Scenario>> = exp
         .scenarios
         .par_iter()
         .map(|s| {
-            s.spec
-                .build()
+            crate::build_progress::build(&s.spec, quiet)
                 .map_err(|e| input(format!("scenario {}: {e}", s.source)))
         })
         .collect();
@@ -252,7 +251,7 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         .num_threads(threads)
         .build()
         .context("cannot start the thread pool")?;
-    let scenarios = pool.install(|| build_scenarios(&exp))?;
+    let scenarios = pool.install(|| build_scenarios(&exp, opts.quiet))?;
     prepare_folder(&out, &meta, opts)?;
 
     std::fs::create_dir_all(journal::journal_dir(&out))

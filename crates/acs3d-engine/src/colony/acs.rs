@@ -861,13 +861,15 @@ fn sum(weights: &[Weight]) -> Weight {
 
 /// Roulette wheel (eq. (3.2)): the first position whose cumulative weight exceeds `target`;
 /// rounding at the very end falls back to the last positive weight.
+/// Shared by every colony (the book program's weights are f64, the ACS's f32).
 #[inline]
-fn roulette(weights: &[Weight], target: f64) -> usize {
+pub(super) fn roulette<W: Copy + Into<f64>>(weights: &[W], target: f64) -> usize {
     let mut acc = 0.0;
     let mut last_positive = 0;
     for (position, &w) in weights.iter().enumerate() {
+        let w: f64 = w.into();
         if w > 0.0 {
-            acc += f64::from(w);
+            acc += w;
             last_positive = position;
             if acc > target {
                 return position;

@@ -1,5 +1,6 @@
 //! The teaching program's own colony (docs/algorithm.md, "The book program"): roulette on η·τ, halving at x + 1, elitist update.
 
+use super::acs::roulette;
 use super::random::UnitRng;
 use super::{ColonyParams, IterationRecord, RunRecord};
 use crate::graph::for_each_in_window;
@@ -75,21 +76,7 @@ pub(super) fn run(sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> R
                     alive = false;
                     break;
                 }
-                let target = rng.unit() * total;
-                let mut acc = 0.0;
-                let mut chosen = position - 1;
-                let mut last_positive = 0;
-                for (j, &w) in weights[..position].iter().enumerate() {
-                    if w > 0.0 {
-                        acc += w;
-                        last_positive = j;
-                        if acc > target {
-                            chosen = j;
-                            break;
-                        }
-                    }
-                    chosen = last_positive;
-                }
+                let chosen = roulette(&weights[..position], rng.unit() * total);
                 let width = (window.k1 - window.k0) as usize;
                 let to = (window.i0 as usize + chosen / width) * nk
                     + window.k0 as usize

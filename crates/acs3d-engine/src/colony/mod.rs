@@ -27,7 +27,7 @@ pub enum BetaMode {
     Schedule,
 }
 
-/// The global update after each iteration (eq. (3.5)–(3.7)); `paper-reading.md` §2 gives both readings.
+/// The global update after each iteration (eq. (3.5)–(3.7)); docs/algorithm.md reading 5 gives both.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum GlobalRule {

@@ -164,7 +164,7 @@ pub(crate) fn build(
             ));
         }
     }
-    // Eq. (2.1): x = −l + 2l·i/m, z = −l + 2l·k/m; planes y_j = j·h/N (docs/algorithm.md §2).
+    // Eq. (2.1): x = −l + 2l·i/m, z = −l + 2l·k/m; planes y_j = j·h/N (docs/algorithm.md, "Equations", (2.1)).
     let l = spec.half_width;
     let coord: Vec<f64> = (0..=m)
         .map(|i| -l + 2.0 * l * i as f64 / m as f64)

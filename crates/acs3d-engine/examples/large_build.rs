@@ -1,0 +1,51 @@
+//! Builds a synthetic seabed and times the build and one improved run (for peak RSS, run it under
+//! `/usr/bin/time -v`).
+//!
+//! `cargo run --release -p acs3d-engine --example large_build -- 201 201 51 45 30`
+use std::time::Instant;
+
+use acs3d_engine::{Algorithm, ColonyParams, ScenarioSpec, SeabedSpec, VehicleLimits, run};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<f64> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse::<f64>())
+        .collect::<Result<_, _>>()?;
+    let get = |n: usize, default: f64| args.get(n).copied().unwrap_or(default);
+    let limit = |v: f64| (v > 0.0).then_some(v);
+    let limits = VehicleLimits {
+        max_heading_deg: limit(get(3, 45.0)),
+        max_pitch_deg: limit(get(4, 30.0)),
+    };
+    let spec = ScenarioSpec::Seabed(SeabedSpec::synthetic(
+        get(0, 201.0) as usize,
+        get(1, 201.0) as usize,
+        get(2, 51.0) as usize,
+        limits,
+    ));
+    let t = Instant::now();
+    let sc = spec.build()?;
+    let build = t.elapsed();
+    println!(
+        "{}: build + optimum {:.3} s, estimate {} MiB, forward entries {}, optimum {:?}",
+        sc.name(),
+        build.as_secs_f64(),
+        sc.memory_estimate_bytes() >> 20,
+        sc.forward_area(),
+        sc.optimum().map(|p| p.cost)
+    );
+    let t = Instant::now();
+    let record = run(
+        &sc,
+        &Algorithm::preset("improved")?,
+        &ColonyParams::default(),
+        1,
+    )?;
+    println!(
+        "improved 20 × 400: {:.3} s, gap {:?}, {:.2} ns per candidate",
+        t.elapsed().as_secs_f64(),
+        record.gap(),
+        t.elapsed().as_secs_f64() * 1e9 / record.candidates_weighed.max(1) as f64
+    );
+    Ok(())
+}
