@@ -21,6 +21,7 @@ pub mod geometry;
 pub mod graph;
 pub mod model;
 pub mod optimum;
+pub mod profile;
 pub mod scenario;
 pub mod terrain;
 

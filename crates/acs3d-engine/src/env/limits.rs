@@ -63,17 +63,15 @@ impl VehicleLimits {
     /// The limit test of one segment.
     #[inline]
     pub fn allows(&self, dx: f64, dy: f64, dz: f64) -> bool {
-        if let Some(t) = Self::tan_of(self.max_heading_deg)
-            && dy.abs() > dx.abs() * t * (1.0 + LIMIT_TOLERANCE)
-        {
-            return false;
+        self.prepared().allows(dx, dy, dz)
+    }
+
+    /// The limits with their tangents computed once, for testing many segments.
+    pub fn prepared(&self) -> PreparedLimits {
+        PreparedLimits {
+            tan_heading: Self::tan_of(self.max_heading_deg),
+            tan_pitch: Self::tan_of(self.max_pitch_deg),
         }
-        if let Some(t) = Self::tan_of(self.max_pitch_deg)
-            && dz.abs() > (dx * dx + dy * dy).sqrt() * t * (1.0 + LIMIT_TOLERANCE)
-        {
-            return false;
-        }
-        true
     }
 
     pub fn is_unlimited(&self) -> bool {
@@ -124,6 +122,51 @@ impl VehicleLimits {
             });
         }
         Ok(())
+    }
+}
+
+/// [`VehicleLimits`] with tan(max_heading) and tan(max_pitch) at hand.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PreparedLimits {
+    tan_heading: Option<f64>,
+    tan_pitch: Option<f64>,
+}
+
+impl PreparedLimits {
+    /// |dy| ≤ dx·tan(max_heading) and |dz| ≤ √(dx² + dy²)·tan(max_pitch), relative tolerance 1e-9.
+    #[inline]
+    pub fn allows(&self, dx: f64, dy: f64, dz: f64) -> bool {
+        if let Some(t) = self.tan_heading
+            && dy.abs() > dx.abs() * t * (1.0 + LIMIT_TOLERANCE)
+        {
+            return false;
+        }
+        if let Some(t) = self.tan_pitch
+            && dz.abs() > (dx * dx + dy * dy).sqrt() * t * (1.0 + LIMIT_TOLERANCE)
+        {
+            return false;
+        }
+        true
+    }
+
+    pub fn is_unlimited(&self) -> bool {
+        self.tan_heading.is_none() && self.tan_pitch.is_none()
+    }
+
+    /// The largest |dy| allowed over a forward step dx (tolerance included), if bounded.
+    #[inline]
+    pub fn max_lateral(&self, dx: f64) -> Option<f64> {
+        self.tan_heading
+            .map(|t| dx.abs() * t * (1.0 + LIMIT_TOLERANCE))
+    }
+
+    /// The largest |dz| allowed over a forward step dx and any of the lateral steps `dys`
+    /// (tolerance included), if bounded.
+    #[inline]
+    pub fn max_vertical(&self, dx: f64, dys: impl Iterator<Item = f64>) -> Option<f64> {
+        let t = self.tan_pitch?;
+        let widest = dys.fold(0.0f64, |m, dy| m.max(dy.abs()));
+        Some((dx * dx + widest * widest).sqrt() * t * (1.0 + LIMIT_TOLERANCE))
     }
 }
 

@@ -180,7 +180,7 @@ pub(crate) fn lattice_candidate_window(
     from: (usize, usize),
     dx: f64,
     step_limit: Option<usize>,
-    limits: &VehicleLimits,
+    limits: &limits::PreparedLimits,
 ) -> Window {
     let (ni, nk) = (lateral.len(), vertical.len());
     let (fi, fk) = from;

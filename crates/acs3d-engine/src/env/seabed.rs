@@ -4,15 +4,18 @@
 //! clears the surface still clears it when its far end is raised (the segment rises at every
 //! interior point), so the lowest clear level of a column, found by bisection, decides the rest.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
-use super::{Environment, Layer, VehicleLimits, lattice_candidate_window, lattice_offset_lengths};
+use super::{
+    Environment, Layer, lattice_candidate_window, lattice_offset_lengths, limits::PreparedLimits,
+};
 use crate::error::EngineError;
 use crate::geometry::{TablePoint, segment_clears_terrain};
 use crate::graph::BuildOptions;
 use crate::model::{
     AxisMap, Objective, Obstacles, Scenario, ScenarioMeta, TableOrientation, Window,
 };
+use crate::profile::SegmentProfile;
 use crate::scenario::{SeabedSpec, invalid};
 use crate::terrain::Terrain;
 
@@ -30,10 +33,19 @@ pub struct SeabedEnv {
     lateral: Vec<f64>,
     vertical: Vec<f64>,
     step_limit: Option<usize>,
-    limits: VehicleLimits,
+    limit_test: PreparedLimits,
     objective: Objective,
     segment_test: bool,
     final_jump_unchecked: bool,
+    profiles: Mutex<ProfileCache>,
+}
+
+/// The segment profiles of the last source column, by target column.
+#[derive(Debug, Default)]
+struct ProfileCache {
+    key: Option<(usize, usize)>,
+    ready: Vec<bool>,
+    profiles: Vec<SegmentProfile>,
 }
 
 impl SeabedEnv {
@@ -79,12 +91,51 @@ impl SeabedEnv {
         {
             return false;
         }
-        self.limits.is_unlimited()
-            || self.limits.allows(
+        self.limit_test.is_unlimited()
+            || self.limit_test.allows(
                 self.travel[a + 1] - self.travel[a],
                 self.lateral[ti] - self.lateral[fi],
                 self.vertical[tk] - self.vertical[fk],
             )
+    }
+
+    /// The lowest level in `k0 .. k1` of column `ti` whose segment from `from` clears the
+    /// surface (`k1` if none), by bisection on the column's [`SegmentProfile`].
+    fn threshold(
+        &self,
+        cache: &mut ProfileCache,
+        a: usize,
+        (fi, fk): (usize, usize),
+        ti: usize,
+        k0: usize,
+        k1: usize,
+    ) -> usize {
+        if !cache.ready[ti] {
+            let p = self.point(a, fi, 0);
+            let q = self.point(a + 1, ti, 0);
+            cache.profiles[ti].reset(&self.terrain, (p.row, p.col), (q.row, q.col));
+            cache.ready[ti] = true;
+        }
+        let profile = &cache.profiles[ti];
+        let za = self.level_numbers[fk] as f64 * self.level_m;
+        let (exempt_a, exempt_b) = (a == 0, a + 2 == self.travel.len());
+        let clears = |tk: usize| {
+            let zb = self.level_numbers[tk] as f64 * self.level_m;
+            profile.clears(za, zb, self.clearance_m, exempt_a, exempt_b)
+        };
+        if !clears(k1 - 1) {
+            return k1;
+        }
+        let (mut lo, mut hi) = (k0, k1 - 1);
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            if clears(mid) {
+                hi = mid;
+            } else {
+                lo = mid + 1;
+            }
+        }
+        lo
     }
 
     fn clears(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> bool {
@@ -140,7 +191,7 @@ impl Environment for SeabedEnv {
             from,
             self.travel[a + 1] - self.travel[a],
             step_limit,
-            &self.limits,
+            &self.limit_test,
         )
     }
 
@@ -159,24 +210,26 @@ impl Environment for SeabedEnv {
         let nk = self.vertical.len();
         let (k0, k1) = (window.k0 as usize, window.k1 as usize);
         out.clear();
+        // Profiles depend on the source's column only: sources of one column share them.
+        let mut cache = match self.profiles.lock() {
+            Ok(guard) => guard,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        if cache.key != Some((a, from.0)) {
+            cache.key = Some((a, from.0));
+            cache.ready.clear();
+            cache.ready.resize(self.lateral.len(), false);
+            cache
+                .profiles
+                .resize_with(self.lateral.len(), SegmentProfile::default);
+        }
         for ti in window.i0 as usize..window.i1 as usize {
             // The lowest level of the column whose segment clears; every level above clears too.
             // Free targets are an upward-closed set of levels as well (level > ground + clearance).
             let threshold = if !self.segment_test || self.unchecked(a) {
                 k0
-            } else if !self.clears(a, from, (ti, k1 - 1)) {
-                k1
             } else {
-                let (mut lo, mut hi) = (k0, k1 - 1);
-                while lo < hi {
-                    let mid = lo + (hi - lo) / 2;
-                    if self.clears(a, from, (ti, mid)) {
-                        hi = mid;
-                    } else {
-                        lo = mid + 1;
-                    }
-                }
-                lo
+                self.threshold(&mut cache, a, from, ti, k0, k1)
             };
             for tk in k0..k1 {
                 out.push(u8::from(
@@ -318,10 +371,11 @@ pub(crate) fn build(
         lateral_numbers,
         level_numbers,
         step_limit: spec.step_limit,
-        limits: spec.limits,
+        limit_test: spec.limits.prepared(),
         objective: spec.objective,
         segment_test: spec.segment_test,
         final_jump_unchecked: spec.final_jump_unchecked,
+        profiles: Mutex::new(ProfileCache::default()),
     };
     for (field, (x, y, h)) in [("start", spec.start), ("goal", spec.goal)] {
         let ground = env.height_at(x, y);

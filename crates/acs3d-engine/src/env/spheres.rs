@@ -5,8 +5,8 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 use super::{
-    Environment, Layer, LayerSphere, VehicleLimits, euclid, lattice_candidate_window,
-    lattice_offset_lengths,
+    Environment, Layer, LayerSphere, euclid, lattice_candidate_window, lattice_offset_lengths,
+    limits::PreparedLimits,
 };
 use crate::error::EngineError;
 use crate::geometry::{Sphere, segment_clears_sphere};
@@ -22,7 +22,7 @@ pub struct SpheresEnv {
     spheres: Vec<Sphere>,
     margin: f64,
     step_limit: Option<usize>,
-    limits: VehicleLimits,
+    limit_test: PreparedLimits,
 }
 
 impl SpheresEnv {
@@ -62,7 +62,7 @@ impl Environment for SpheresEnv {
             from,
             self.travel[a + 1] - self.travel[a],
             self.step_limit,
-            &self.limits,
+            &self.limit_test,
         )
     }
 
@@ -77,8 +77,8 @@ impl Environment for SpheresEnv {
         {
             return false;
         }
-        if !self.limits.is_unlimited()
-            && !self.limits.allows(
+        if !self.limit_test.is_unlimited()
+            && !self.limit_test.allows(
                 self.travel[a + 1] - self.travel[a],
                 self.coord[ti] - self.coord[fi],
                 self.coord[tk] - self.coord[fk],
@@ -178,7 +178,7 @@ pub(crate) fn build(
         spheres: spec.spheres.clone(),
         margin: spec.margin,
         step_limit: spec.step_limit,
-        limits: spec.limits,
+        limit_test: spec.limits.prepared(),
     };
     let start_point = env.point(0, spec.start.0, spec.start.1);
     let goal_point = env.point(spec.segments, spec.goal.0, spec.goal.1);
