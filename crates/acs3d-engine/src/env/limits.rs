@@ -182,7 +182,7 @@ mod tests {
         };
         // |dy| ≤ dx·tan 45° = dx, at the limit allowed.
         assert!(limits.allows(1.0, 1.0, 0.0));
-        assert!(limits.allows(1.0, -1.0 * (1.0 + 0.5e-9), 0.0));
+        assert!(limits.allows(1.0, -(1.0 + 0.5e-9), 0.0));
         assert!(!limits.allows(1.0, 1.0 + 1e-6, 0.0));
         // |dz| ≤ √(dx² + dy²)·tan 30°.
         let t = 30f64.to_radians().tan();
