@@ -21,8 +21,10 @@ pub mod geometry;
 pub mod graph;
 pub mod model;
 pub mod optimum;
+pub mod params;
 pub mod profile;
 pub mod scenario;
+pub mod sea;
 pub mod terrain;
 
 pub use colony::{Algorithm, ColonyParams, Heuristic, IterationRecord, RunRecord, run};
