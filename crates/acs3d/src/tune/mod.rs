@@ -285,13 +285,38 @@ impl EvalContext<'_> {
     }
 }
 
-/// The cost of a run from its `runs.csv` row: the relative gap to the optimum (column `gap`).
+/// The cost of a run from its `runs.csv` row: the relative gap to the optimum (the column named
+/// `gap` in the runs header, whose layout follows the parameter registry).
 fn cost_of(runs_row: &str) -> f64 {
-    runs_row
-        .split(',')
-        .nth(18)
+    static GAP_COLUMN: std::sync::OnceLock<Option<usize>> = std::sync::OnceLock::new();
+    let column = GAP_COLUMN.get_or_init(|| {
+        crate::tables::runs_header()
+            .split(',')
+            .position(|name| name == "gap")
+    });
+    column
+        .and_then(|c| runs_row.split(',').nth(c))
         .and_then(|g| g.parse::<f64>().ok())
         .unwrap_or(NO_PATH_COST)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn cost_is_read_from_the_gap_column_of_the_runs_header() {
+        let header = crate::tables::runs_header();
+        let row: Vec<String> = header
+            .split(',')
+            .map(|h| {
+                if h == "gap" {
+                    "0.25".into()
+                } else {
+                    "7".into()
+                }
+            })
+            .collect();
+        assert_eq!(super::cost_of(&row.join(",")), 0.25);
+    }
 }
 
 /// What the tuning produced for each variant, for the writers.
