@@ -300,6 +300,9 @@ fn cost_of(runs_row: &str) -> f64 {
         .unwrap_or(NO_PATH_COST)
 }
 
+/// What the tuning produced for each variant, for the writers.
+pub type VariantOutcome = (String, Algorithm, Vec<space::Parameter>, Outcome);
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -318,6 +321,3 @@ mod tests {
         assert_eq!(super::cost_of(&row.join(",")), 0.25);
     }
 }
-
-/// What the tuning produced for each variant, for the writers.
-pub type VariantOutcome = (String, Algorithm, Vec<space::Parameter>, Outcome);
