@@ -3,7 +3,7 @@
 
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use common::{acs3d, assert_bad_input};
 
@@ -187,8 +187,31 @@ fn tuning_is_independent_of_threads_and_resumes_byte_identical() {
     }
     let refused = acs3d(tmp.path(), &["tune", "t.toml", "--out", "two", "--quiet"]);
     assert_bad_input(&refused, "--resume");
+    // The surviving entries are reused, not re-run: an atomic rewrite would give a new inode.
+    let inodes = |dir: &Path| -> Vec<(PathBuf, u64)> {
+        use std::os::unix::fs::MetadataExt;
+        let mut v: Vec<_> = walk(&dir.join(".journal"))
+            .into_iter()
+            .filter(|e| e.file_name().unwrap().to_string_lossy().starts_with("run-"))
+            .map(|e| {
+                let ino = std::fs::metadata(&e).unwrap().ino();
+                (e, ino)
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let kept = inodes(&two);
     run("two", "2", &["--resume"]);
     assert_eq!(one, files(&two));
+    let after = inodes(&two);
+    for entry in &kept {
+        assert!(
+            after.contains(entry),
+            "{} was re-run on resume",
+            entry.0.display()
+        );
+    }
 }
 
 #[test]

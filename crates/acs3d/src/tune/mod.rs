@@ -252,10 +252,7 @@ impl EvalContext<'_> {
         let seed = run_seed(self.spec.master_seed, seed_index);
         if let Ok(Some(rows)) = journal::read_entry(self.dir, id, self.spec_hash) {
             let expected_key = output::configuration_key(self.variant, configuration.id);
-            let fields: Vec<&str> = rows.runs.split(',').collect();
-            if fields.get(3) == Some(&expected_key.as_str())
-                && fields.get(14) == Some(&seed.to_string().as_str())
-            {
+            if is_run_of(&rows.runs, &expected_key, seed) {
                 return Ok(cost_of(&rows.runs));
             }
         }
@@ -283,6 +280,14 @@ impl EvalContext<'_> {
         journal::write_entry(self.dir, id, self.spec_hash, &rows)?;
         Ok(cost_of(&rows.runs))
     }
+}
+
+/// Whether a journalled `runs.csv` row is the run of configuration `key` at `seed` (columns
+/// looked up by name: the layout follows the parameter registry, so fixed positions go stale).
+fn is_run_of(runs_row: &str, key: &str, seed: u64) -> bool {
+    let fields: Vec<&str> = runs_row.split(',').collect();
+    let field = |name: &str| crate::tables::runs_column(name).and_then(|c| fields.get(c).copied());
+    field("cell") == Some(key) && field("seed") == Some(seed.to_string().as_str())
 }
 
 /// The cost of a run from its `runs.csv` row: the relative gap to the optimum (the column named
@@ -319,5 +324,32 @@ mod tests {
             })
             .collect();
         assert_eq!(super::cost_of(&row.join(",")), 0.25);
+    }
+
+    #[test]
+    fn journal_entry_is_matched_by_the_cell_and_seed_columns_of_the_runs_header() {
+        let header = crate::tables::runs_header();
+        let row = |cell: &str, seed: &str| -> String {
+            header
+                .split(',')
+                .map(|h| match h {
+                    "cell" => cell.to_string(),
+                    "seed" => seed.to_string(),
+                    _ => "7".to_string(),
+                })
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        assert!(super::is_run_of(&row("improved-3", "42"), "improved-3", 42));
+        assert!(!super::is_run_of(
+            &row("improved-4", "42"),
+            "improved-3",
+            42
+        ));
+        assert!(!super::is_run_of(
+            &row("improved-3", "43"),
+            "improved-3",
+            42
+        ));
     }
 }
