@@ -3,7 +3,7 @@
 //! or the end of that time, exits at once. Either way the finished runs are in the journal and the
 //! resume command is printed; the exit status is 130 ([`crate::error::status::INTERRUPTED`]).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
@@ -37,6 +37,29 @@ pub fn grace() -> Duration {
         .map_or(DEFAULT_GRACE, Duration::from_secs_f64)
 }
 
+/// Runs started and not yet saved in the journal. Only they justify the forced exit at the end of
+/// the grace period: with none in flight the sweep ends by itself (and prints its own resume line),
+/// and a timer firing then would race with it (two messages, or an exit in the middle of table
+/// assembly).
+static RUNS_IN_FLIGHT: AtomicUsize = AtomicUsize::new(0);
+
+/// Counts one run as in flight from [`InFlight::start`] until the guard is dropped (after the run
+/// is saved, or on error).
+pub struct InFlight(());
+
+impl InFlight {
+    pub fn start() -> InFlight {
+        RUNS_IN_FLIGHT.fetch_add(1, Ordering::SeqCst);
+        InFlight(())
+    }
+}
+
+impl Drop for InFlight {
+    fn drop(&mut self) {
+        RUNS_IN_FLIGHT.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
 fn exit_now(why: &str) -> ! {
     let resume = resume_command()
         .lock()
@@ -65,6 +88,9 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
             );
             std::thread::spawn(move || {
                 std::thread::sleep(grace);
+                if RUNS_IN_FLIGHT.load(Ordering::SeqCst) == 0 {
+                    return;
+                }
                 exit_now(&format!(
                     "the runs in flight did not finish within {} s",
                     grace.as_secs_f64()

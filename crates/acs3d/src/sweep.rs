@@ -20,6 +20,7 @@ use crate::fsutil::{sync_dir, write_atomic};
 use crate::journal::{self, Meta};
 use crate::lock::{FolderLock, is_lock_file};
 use crate::progress::{Progress, plural};
+use crate::signals::InFlight;
 use crate::tables::{RunLabel, execute, run_rows};
 
 /// Shard K of N, 1-based: run r belongs to shard (r mod N) + 1.
@@ -333,12 +334,13 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     }
     std::fs::create_dir_all(journal::journal_dir(&out))
         .with_context(|| format!("cannot create {}", out.display()))?;
+    // Known before the folder shows any sign of the sweep: a signal may arrive from then on.
+    let again = resume_command(opts, &out);
+    crate::signals::set_resume_command(again.clone());
     journal::remove_temp_files(&out);
     journal::write_meta(&out, &meta)?;
     write_atomic(&out.join("experiment.toml"), exp.resolved_toml().as_bytes())?;
     sync_dir(&out);
-    let again = resume_command(opts, &out);
-    crate::signals::set_resume_command(again.clone());
 
     let mut specs: Vec<RunSpec> = exp.runs().filter(|r| meta.owns(r.id)).collect();
     let total = specs.len();
@@ -372,6 +374,8 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     let start = Instant::now();
     let result: Result<()> = pool.install(|| {
         specs.par_iter().try_for_each(|spec| {
+            // Counted before the check so that a signal seen after it finds this run in flight.
+            let _in_flight = InFlight::start();
             if interrupt.load(Ordering::SeqCst) {
                 return Ok(());
             }

@@ -293,19 +293,19 @@ fn sigterm_stops_scheduling_like_ctrl_c_and_says_how_to_resume() {
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
-#[test]
-fn runs_in_flight_get_a_bounded_time_after_sigterm() {
-    let t = tempfile::tempdir().unwrap();
-    // one run of many iterations: certainly still in flight when the grace of 0 s ends
-    let slow = "name = \"slow\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 2\n[params]\nants = 10\niterations = 200000\n";
-    write(t.path(), "slow.toml", slow);
+/// One attempt of the test below: a sweep of a short run then a long one on one thread; SIGTERM
+/// once the short run is in the journal, when the long run has (almost certainly) begun.
+fn sigterm_a_slow_sweep(cwd: &Path, out: &str) -> (Option<i32>, String) {
+    // 200 000 iterations: certainly still in flight when the grace of 0 s ends
+    let slow = "name = \"slow\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 1\n[params]\nants = 10\n[grid]\niterations = [5, 200000]\n";
+    write(cwd, "slow.toml", slow);
     let child = bin()
-        .current_dir(t.path())
+        .current_dir(cwd)
         .args([
             "sweep",
             "slow.toml",
             "--out",
-            "o",
+            out,
             "--threads",
             "1",
             "--quiet",
@@ -315,20 +315,44 @@ fn runs_in_flight_get_a_bounded_time_after_sigterm() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
+    let journal = cwd.join(out).join(".journal");
     let start = Instant::now();
-    while !t.path().join("o/.journal/meta.toml").exists() {
-        assert!(start.elapsed() < Duration::from_secs(60), "no start");
-        std::thread::sleep(Duration::from_millis(5));
+    while entries(&journal) < 1 {
+        assert!(start.elapsed() < Duration::from_secs(120), "no progress");
+        std::thread::sleep(Duration::from_millis(2));
     }
     signal(&child, "TERM");
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
-    assert!(err.contains("did not finish within 0 s"), "{err}");
-    assert!(
-        err.contains("resume with: acs3d sweep slow.toml --out o --resume"),
-        "{err}"
-    );
+    let output = child.wait_with_output().unwrap();
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn runs_in_flight_get_a_bounded_time_after_sigterm() {
+    let t = tempfile::tempdir().unwrap();
+    // The signal may still arrive between the end of the short run and the start of the long one;
+    // the sweep then stops by itself with no run in flight, which is not what this test is about
+    // (the exit status and the resume line must be right all the same), so it tries again.
+    for attempt in 0..5 {
+        let out = format!("o{attempt}");
+        let (status, err) = sigterm_a_slow_sweep(t.path(), &out);
+        assert_eq!(status, Some(130), "{err}");
+        assert!(
+            err.contains(&format!(
+                "resume with: acs3d sweep slow.toml --out {out} --resume"
+            )),
+            "{err}"
+        );
+        if err.contains("1 of 2 runs done and saved") {
+            assert!(!err.contains("did not finish"), "{err}");
+            continue;
+        }
+        assert!(err.contains("did not finish within 0 s"), "{err}");
+        return;
+    }
+    panic!("in 5 attempts SIGTERM never found a run in flight");
 }
 
 #[test]
