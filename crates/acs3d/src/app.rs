@@ -244,7 +244,7 @@ fn run(args: &RunArgs) -> Result<()> {
         return Err(input(format!("--out {}: not a folder", dir.display())));
     }
     let cell = Cell {
-        key: "default".into(),
+        key: crate::rows::CellKey::default_cell(),
         params,
     };
     eprintln!(
@@ -271,23 +271,13 @@ fn run(args: &RunArgs) -> Result<()> {
         };
         let rows = run_rows(&label, &scenario, record.as_ref(), wall);
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let table = |header: &str, lines: &[String]| {
-            let mut s = String::with_capacity(64 * (lines.len() + 1));
-            s.push_str(header);
-            s.push('\n');
-            for l in lines {
-                s.push_str(l);
-                s.push('\n');
-            }
-            s
-        };
         write_atomic(
             &dir.join("convergence.csv"),
-            table(CONVERGENCE_HEADER, &rows.convergence).as_bytes(),
+            crate::rows::table(CONVERGENCE_HEADER, &rows.convergence).as_bytes(),
         )?;
         write_atomic(
             &dir.join("path.csv"),
-            table(PATHS_HEADER, &rows.paths).as_bytes(),
+            crate::rows::table(PATHS_HEADER, &rows.paths).as_bytes(),
         )?;
     }
     let best = record.as_ref().and_then(|r| r.best.as_ref());

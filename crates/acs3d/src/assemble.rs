@@ -5,12 +5,12 @@ use std::io::Write;
 use std::path::Path;
 
 use acs3d_engine::colony::relative_gap;
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Context, Result};
 
 use crate::fsutil::{AtomicFile, sync_dir};
+use crate::rows::{self, CellKey, Num, Stats, SummaryRow, num};
 use crate::tables::{
-    CONVERGENCE_BEST, CONVERGENCE_HEADER, PATHS_HEADER, RunRows, SUMMARY_HEADER, TIMINGS_HEADER,
-    num, runs_column, runs_header,
+    CONVERGENCE_HEADER, PATHS_HEADER, RunRows, SUMMARY_HEADER, TIMINGS_HEADER, runs_header,
 };
 
 /// The final table files of a sweep folder.
@@ -25,74 +25,61 @@ pub const TABLES: [&str; 5] = [
 /// Best-so-far values of one run group, per iteration, with each run's optimum.
 #[derive(Default)]
 struct Group {
-    key: Option<(String, String, String)>,
+    key: Option<(String, String, CellKey)>,
     /// `values[it]`: (best_so_far, optimum) of every run that has one at iteration `it`.
     values: Vec<Vec<(f64, f64)>>,
 }
 
-fn stats_fields(x: &[f64]) -> [String; 7] {
+fn stats(x: &[f64]) -> Stats {
     if x.is_empty() {
-        return Default::default();
+        return Stats::default();
     }
-    let mean = acs3d_stats::mean(x).map(num).unwrap_or_default();
-    let sd = acs3d_stats::sd(x).map(num).unwrap_or_default();
-    let (q1, median, q3) = acs3d_stats::quartiles(x)
-        .map(|q| (num(q.q1), num(q.median), num(q.q3)))
-        .unwrap_or_default();
-    let min = x.iter().copied().fold(f64::INFINITY, f64::min);
-    let max = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    [mean, sd, median, q1, q3, num(min), num(max)]
+    let quartiles = acs3d_stats::quartiles(x).ok();
+    Stats {
+        mean: num(acs3d_stats::mean(x).ok()),
+        sd: num(acs3d_stats::sd(x).ok()),
+        median: num(quartiles.as_ref().map(|q| q.median)),
+        q1: num(quartiles.as_ref().map(|q| q.q1)),
+        q3: num(quartiles.as_ref().map(|q| q.q3)),
+        min: Some(Num(x.iter().copied().fold(f64::INFINITY, f64::min))),
+        max: Some(Num(x.iter().copied().fold(f64::NEG_INFINITY, f64::max))),
+    }
 }
 
 impl Group {
     fn flush(&mut self, out: &mut impl Write) -> Result<()> {
-        let Some((scenario, variant, cell)) = self.key.take() else {
+        let Some(key) = self.key.take() else {
             return Ok(());
         };
         for (it, vals) in self.values.iter().enumerate() {
             let best: Vec<f64> = vals.iter().map(|v| v.0).collect();
             let gap: Vec<f64> = vals.iter().map(|&(b, o)| relative_gap(b, o)).collect();
-            writeln!(
-                out,
-                "{scenario},{variant},{cell},{it},{},{},{}",
-                vals.len(),
-                stats_fields(&best).join(","),
-                stats_fields(&gap).join(",")
-            )?;
+            let row = SummaryRow::new(
+                key.clone(),
+                it as u64,
+                vals.len() as u64,
+                stats(&best),
+                stats(&gap),
+            );
+            writeln!(out, "{}", rows::line(&row))?;
         }
         self.values.clear();
         Ok(())
     }
 
     fn add(&mut self, rows: &RunRows, out: &mut impl Write) -> Result<()> {
-        let fields: Vec<&str> = rows.runs.split(',').collect();
-        let field = |i: usize| {
-            fields
-                .get(i)
-                .copied()
-                .ok_or_else(|| anyhow!("short runs row '{}'", rows.runs))
-        };
-        let column = |name: &str| runs_column(name).ok_or_else(|| anyhow!("no {name} column"));
-        let key = (
-            field(column("scenario")?)?.to_string(),
-            field(column("variant")?)?.to_string(),
-            field(column("cell")?)?.to_string(),
-        );
+        let run = &rows.runs;
+        let key = (run.scenario.clone(), run.variant.clone(), run.cell.clone());
         if self.key.as_ref() != Some(&key) {
             self.flush(out)?;
             self.key = Some(key);
         }
-        let optimum: Option<f64> = field(column("optimum")?)?.parse().ok();
         if self.values.len() < rows.convergence.len() {
             self.values.resize_with(rows.convergence.len(), Vec::new);
         }
-        for (it, line) in rows.convergence.iter().enumerate() {
-            let best = line
-                .split(',')
-                .nth(CONVERGENCE_BEST)
-                .and_then(|s| s.parse::<f64>().ok());
-            if let (Some(b), Some(o)) = (best, optimum) {
-                self.values[it].push((b, o));
+        for (it, row) in rows.convergence.iter().enumerate() {
+            if let (Some(b), Some(o)) = (row.best_so_far, run.optimum) {
+                self.values[it].push((b.0, o));
             }
         }
         Ok(())
@@ -121,14 +108,14 @@ pub fn assemble(
     let mut count = 0;
     for id in ids {
         let rows = entry(id)?;
-        writeln!(runs, "{}", rows.runs)?;
-        for line in &rows.convergence {
-            writeln!(convergence, "{line}")?;
+        writeln!(runs, "{}", rows.runs.line())?;
+        for row in &rows.convergence {
+            writeln!(convergence, "{}", rows::line(row))?;
         }
-        for line in &rows.paths {
-            writeln!(paths, "{line}")?;
+        for row in &rows.paths {
+            writeln!(paths, "{}", rows::line(row))?;
         }
-        writeln!(timings, "{}", rows.timing)?;
+        writeln!(timings, "{}", rows::line(&rows.timing))?;
         group.add(&rows, summary)?;
         count += 1;
     }

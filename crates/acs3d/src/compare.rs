@@ -41,9 +41,7 @@
 
 use std::collections::HashMap;
 use std::fmt::{self, Write as _};
-use std::fs::File;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::str::FromStr;
 
 use acs3d_stats::{
@@ -51,6 +49,9 @@ use acs3d_stats::{
     quartiles,
 };
 use anyhow::{Context, Result, anyhow, bail};
+
+use crate::fsutil::write_atomic;
+use crate::rows::{CellKey, ConvergenceRow, Num};
 
 /// The parameter columns of `runs.csv` that a variant cell must share with its baseline cell
 /// (those for which both have a value): the sweep's grid axes.
@@ -437,8 +438,8 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     }
 
     let markdown = render_markdown(&rows, &unmatched, &options);
-    write_atomically(&dir.join("comparison.csv"), &render_csv(&rows)?)?;
-    write_atomically(&dir.join("comparison.md"), markdown.as_bytes())?;
+    write_atomic(&dir.join("comparison.csv"), &render_csv(&rows)?)?;
+    write_atomic(&dir.join("comparison.md"), markdown.as_bytes())?;
     Ok(CompareReport {
         rows,
         unmatched,
@@ -472,122 +473,30 @@ struct Group {
     runs: Vec<usize>,
 }
 
-/// Column lookup by header name, with file-and-line error messages.
-struct Columns {
-    path: PathBuf,
-    index: HashMap<String, usize>,
-}
-
-impl Columns {
-    fn new(path: &Path, headers: &csv::StringRecord) -> Self {
-        Self {
-            path: path.to_owned(),
-            index: headers
-                .iter()
-                .enumerate()
-                .map(|(i, h)| (h.trim().to_owned(), i))
-                .collect(),
-        }
-    }
-
-    fn require(&self, name: &str) -> Result<usize> {
-        self.index.get(name).copied().ok_or_else(|| {
-            anyhow!(
-                "{}: line 1: missing column `{name}` in the header",
-                self.path.display()
-            )
-        })
-    }
-
-    fn field<'r>(&self, rec: &'r csv::StringRecord, col: usize) -> &'r str {
-        rec.get(col).unwrap_or("").trim()
-    }
-
-    fn number(&self, rec: &csv::StringRecord, col: usize, name: &str) -> Result<Option<f64>> {
-        let s = self.field(rec, col);
-        if s.is_empty() {
-            return Ok(None);
-        }
-        s.parse::<f64>().map(Some).map_err(|_| {
-            anyhow!(
-                "{}: line {}, column `{name}`: `{s}` is not a number",
-                self.path.display(),
-                line(rec)
-            )
-        })
-    }
-
-    fn required_number(&self, rec: &csv::StringRecord, col: usize, name: &str) -> Result<f64> {
-        self.number(rec, col, name)?.ok_or_else(|| {
-            anyhow!(
-                "{}: line {}, column `{name}`: empty, a number is needed",
-                self.path.display(),
-                line(rec)
-            )
-        })
-    }
-}
-
-fn line(rec: &csv::StringRecord) -> u64 {
-    rec.position().map_or(0, |p| p.line())
-}
-
-fn open_csv(path: &Path) -> Result<(csv::Reader<File>, Columns)> {
-    let file = File::open(path).with_context(|| format!("{}: cannot open", path.display()))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .from_reader(file);
-    let headers = reader
-        .headers()
-        .with_context(|| format!("{}: cannot read the header", path.display()))?
-        .clone();
-    let cols = Columns::new(path, &headers);
-    Ok((reader, cols))
-}
-
 fn read_runs(path: &Path) -> Result<Vec<Run>> {
-    let (mut reader, cols) = open_csv(path)?;
-    let run_id = cols.require("run_id")?;
-    let scenario = cols.require("scenario")?;
-    let variant = cols.require("variant")?;
-    let cell = cols.require("cell")?;
-    let iterations = cols.require("iterations")?;
-    let best = cols.require("best")?;
-    let optimum = cols.require("optimum")?;
-    let status = cols.require("status")?;
-    let params: Vec<Option<usize>> = match_columns()
-        .iter()
-        .map(|c| cols.index.get(*c).copied())
-        .collect();
     let mut runs = Vec::new();
-    for rec in reader.records() {
-        let rec = rec.with_context(|| format!("{}: malformed CSV", path.display()))?;
-        let id = cols.required_number(&rec, run_id, "run_id")?;
-        if id < 0.0 || id.fract() != 0.0 {
-            bail!(
-                "{}: line {}, column `run_id`: `{id}` is not a run index",
-                path.display(),
-                line(&rec)
-            );
-        }
-        let status_value = cols.field(&rec, status);
-        let best_value = cols.number(&rec, best, "best")?;
+    for row in crate::rows::read_runs(path)? {
+        let at = || format!("{}: run {}", path.display(), row.run_id);
+        let iterations = row
+            .param("iterations")
+            .and_then(|v| v.parse::<f64>().ok())
+            .ok_or_else(|| anyhow!("{}, column `iterations`: a number is needed", at()))?;
+        let optimum = row
+            .optimum
+            .ok_or_else(|| anyhow!("{}, column `optimum`: empty, a number is needed", at()))?;
         runs.push(Run {
-            run_id: id as u64,
-            scenario: cols.field(&rec, scenario).to_owned(),
-            variant: cols.field(&rec, variant).to_owned(),
-            cell: cols.field(&rec, cell).to_owned(),
-            params: params
-                .iter()
-                .map(|c| c.map_or(String::new(), |c| cols.field(&rec, c).to_owned()))
-                .collect(),
-            iterations: cols.required_number(&rec, iterations, "iterations")?,
-            best: if status_value == "no_path" {
+            run_id: row.run_id,
+            best: if row.status == "no_path" {
                 None
             } else {
-                best_value
+                row.best
             },
-            optimum: cols.required_number(&rec, optimum, "optimum")?,
+            scenario: row.scenario,
+            variant: row.variant,
+            cell: row.cell.to_string(),
+            params: row.params,
+            iterations,
+            optimum,
             hit1: None,
             max_iteration: None,
             gap_sum: 0.0,
@@ -607,33 +516,20 @@ fn read_convergence(path: &Path, runs: &mut [Run]) -> Result<()> {
         .enumerate()
         .map(|(i, r)| (r.run_id, i))
         .collect();
-    let (mut reader, cols) = open_csv(path)?;
-    let run_id = cols.require("run_id")?;
-    let iteration = cols.require("iteration")?;
-    let best_so_far = cols.require("best_so_far")?;
-    let mut rec = csv::StringRecord::new();
-    loop {
-        let more = reader
-            .read_record(&mut rec)
-            .with_context(|| format!("{}: malformed CSV", path.display()))?;
-        if !more {
-            break;
-        }
-        let id = cols.required_number(&rec, run_id, "run_id")?;
-        let Some(&i) = by_id.get(&(id as u64)) else {
+    crate::rows::read_each(path, |line, row: ConvergenceRow| {
+        let Some(&i) = by_id.get(&row.run_id) else {
             bail!(
-                "{}: line {}, column `run_id`: run {id} is not in runs.csv",
+                "{}: line {line}, column `run_id`: run {} is not in runs.csv",
                 path.display(),
-                line(&rec)
+                row.run_id
             );
         };
-        let it = cols.required_number(&rec, iteration, "iteration")?;
-        let bsf = cols.number(&rec, best_so_far, "best_so_far")?;
+        let it = row.iteration as f64;
         let run = &mut runs[i];
         run.max_iteration = Some(run.max_iteration.map_or(it, |m: f64| m.max(it)));
-        match bsf {
+        match row.best_so_far {
             None => run.missing += 1,
-            Some(b) => {
+            Some(Num(b)) => {
                 let gap = (b - run.optimum) / run.optimum;
                 run.gap_sum += gap;
                 run.gap_max = Some(run.gap_max.map_or(gap, |m: f64| m.max(gap)));
@@ -642,8 +538,8 @@ fn read_convergence(path: &Path, runs: &mut [Run]) -> Result<()> {
                 }
             }
         }
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Groups by (scenario, variant, cell) in order of first appearance; runs in run-id order.
@@ -682,8 +578,7 @@ fn same_value(a: &str, b: &str) -> bool {
 }
 
 fn cell_has_key(cell: &str, key: &str) -> bool {
-    cell.split(';')
-        .any(|kv| kv.split('=').next().is_some_and(|k| k.trim() == key))
+    cell.parse::<CellKey>().is_ok_and(|c| c.has(key))
 }
 
 /// Whether a variant group (parameters `vp`, cell `variant_cell`) matches a baseline group
@@ -996,29 +891,6 @@ fn render_markdown(
         }
     }
     out
-}
-
-/// Writes `bytes` to a temporary file next to `path`, syncs it and renames it over `path`.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().unwrap_or_else(|| Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| -> Result<()> {
-        let mut f =
-            File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
-        f.write_all(bytes)
-            .and_then(|()| f.sync_all())
-            .with_context(|| format!("{}: cannot write", tmp.display()))?;
-        std::fs::rename(&tmp, path)
-            .with_context(|| format!("{}: cannot rename to {}", tmp.display(), path.display()))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }
 
 #[cfg(test)]

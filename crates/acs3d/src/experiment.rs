@@ -36,6 +36,7 @@ use sha2::{Digest, Sha256};
 use crate::error::{input, toml_error};
 pub use crate::registry::GridAxes;
 use crate::registry::{FixedValues, toml_text};
+use crate::rows::CellKey;
 use crate::scenario_file::{self, check_name, hex};
 
 /// The master seed when the file gives none.
@@ -144,7 +145,7 @@ pub struct ScenarioEntry {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cell {
     /// `key=value;…` of the axes that apply, or `default`.
-    pub key: String,
+    pub key: CellKey,
     pub params: ColonyParams,
 }
 
@@ -601,30 +602,25 @@ pub fn expand_cells(algorithm: &Algorithm, fixed: &ColonyParams, g: &GridAxes) -
             .collect();
     if axes.is_empty() {
         return vec![Cell {
-            key: "default".into(),
+            key: CellKey::default_cell(),
             params: fixed.clone(),
         }];
     }
-    let mut cells: Vec<(Vec<String>, ColonyParams)> = vec![(Vec::new(), fixed.clone())];
+    let mut cells: Vec<(CellKey, ColonyParams)> = vec![(CellKey::default_cell(), fixed.clone())];
     for axis in axes {
         let mut next = Vec::with_capacity(cells.len() * axis.values.len());
         for (keys, params) in &cells {
             for &value in &axis.values {
                 let mut p = params.clone();
                 (axis.param.set)(&mut p, value);
-                let mut k = keys.clone();
-                k.push(format!("{}={value}", axis.param.name));
-                next.push((k, p));
+                next.push((keys.with(axis.param.name, value), p));
             }
         }
         cells = next;
     }
     cells
         .into_iter()
-        .map(|(keys, params)| Cell {
-            key: keys.join(";"),
-            params,
-        })
+        .map(|(key, params)| Cell { key, params })
         .collect()
 }
 
@@ -662,12 +658,12 @@ mod tests {
         );
         assert_eq!(basic.len(), 2);
         assert_eq!(improved.len(), 6);
-        assert_eq!(basic[1].key, "q0=0.9");
-        assert_eq!(improved[1].key, "q0=0.5;critical_t=100");
+        assert_eq!(basic[1].key.to_string(), "q0=0.9");
+        assert_eq!(improved[1].key.to_string(), "q0=0.5;critical_t=100");
         assert_eq!(improved[1].params.critical_t, 100);
         let book = expand_cells(&Algorithm::Book, &ColonyParams::default(), &g);
         assert_eq!(book.len(), 1);
-        assert_eq!(book[0].key, "default");
+        assert_eq!(book[0].key.to_string(), "default");
     }
 
     #[test]
@@ -688,10 +684,10 @@ mod tests {
             &ColonyParams::default(),
             &g,
         );
-        let keys = |cells: &[Cell]| cells.iter().map(|c| c.key.clone()).collect::<Vec<_>>();
+        let keys = |cells: &[Cell]| cells.iter().map(|c| c.key.to_string()).collect::<Vec<_>>();
         assert_eq!(keys(&basic), ["tau0=auto", "tau0=0.01"]);
         assert_eq!(improved.len(), 4);
-        assert_eq!(improved[3].key, "tau0=0.01;backward_share=0.5");
+        assert_eq!(improved[3].key.to_string(), "tau0=0.01;backward_share=0.5");
         assert_eq!(improved[3].params.tau0, Some(0.01));
         assert_eq!(improved[3].params.backward_share, 0.5);
     }

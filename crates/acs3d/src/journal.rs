@@ -28,8 +28,9 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::fsutil::{write_atomic, write_atomic_unsynced};
+use crate::rows::{self, RunRow};
 use crate::scenario_file::hex;
-use crate::tables::RunRows;
+use crate::tables::{CONVERGENCE_HEADER, PATHS_HEADER, RunRows, TIMINGS_HEADER};
 
 pub const JOURNAL_DIR: &str = ".journal";
 pub const META_FILE: &str = "meta.toml";
@@ -96,18 +97,18 @@ pub const FORMAT: u32 = 2;
 pub fn encode(id: usize, spec_hash: &str, rows: &RunRows) -> String {
     let mut s = String::with_capacity(64 * (rows.convergence.len() + rows.paths.len() + 4));
     let _ = writeln!(s, "acs3d-journal {FORMAT} run {id} spec {spec_hash}");
-    let _ = writeln!(s, "runs 1\n{}", rows.runs);
+    let _ = writeln!(s, "runs 1\n{}", rows.runs.line());
     let _ = writeln!(s, "convergence {}", rows.convergence.len());
-    for line in &rows.convergence {
-        s.push_str(line);
+    for row in &rows.convergence {
+        s.push_str(&rows::line(row));
         s.push('\n');
     }
     let _ = writeln!(s, "paths {}", rows.paths.len());
-    for line in &rows.paths {
-        s.push_str(line);
+    for row in &rows.paths {
+        s.push_str(&rows::line(row));
         s.push('\n');
     }
-    let _ = writeln!(s, "timings 1\n{}", rows.timing);
+    let _ = writeln!(s, "timings 1\n{}", rows::line(&rows.timing));
     let digest = hex(&Sha256::digest(s.as_bytes()));
     let _ = writeln!(s, "sha256 {digest}");
     s
@@ -149,7 +150,7 @@ pub fn decode(id: usize, spec_hash: &str, text: &str) -> Result<RunRows> {
         }
         _ => bail!("not an acs3d journal entry"),
     }
-    let mut section = |name: &str| -> Result<Vec<String>> {
+    let mut section = |name: &str| -> Result<Vec<&str>> {
         let head = lines
             .next()
             .ok_or_else(|| anyhow!("missing section {name}"))?;
@@ -161,27 +162,31 @@ pub fn decode(id: usize, spec_hash: &str, text: &str) -> Result<RunRows> {
             .map(|_| {
                 lines
                     .next()
-                    .map(str::to_string)
                     .ok_or_else(|| anyhow!("section {name} is short"))
             })
             .collect()
     };
-    let mut runs = section("runs")?;
-    if runs
-        .first()
-        .and_then(|r| r.split(',').next())
-        .is_none_or(|r| r != id.to_string())
-    {
+    let runs = section("runs")?;
+    let runs = match runs[..] {
+        [line] => RunRow::parse_line(line).context("section runs")?,
+        _ => bail!("section runs must hold one row"),
+    };
+    if runs.run_id != id as u64 {
         bail!("its runs row is not run {id}");
     }
-    let convergence = section("convergence")?;
-    let paths = section("paths")?;
-    let mut timing = section("timings")?;
+    let convergence = rows::parse_lines(section("convergence")?, CONVERGENCE_HEADER)
+        .context("section convergence")?;
+    let paths = rows::parse_lines(section("paths")?, PATHS_HEADER).context("section paths")?;
+    let timing = section("timings")?;
+    let timing = match timing[..] {
+        [line] => rows::parse_line(line, TIMINGS_HEADER).context("section timings")?,
+        _ => bail!("section timings must hold one row"),
+    };
     Ok(RunRows {
-        runs: runs.pop().unwrap_or_default(),
+        runs,
         convergence,
         paths,
-        timing: timing.pop().unwrap_or_default(),
+        timing,
     })
 }
 
@@ -234,14 +239,51 @@ pub fn remove_temp_files(dir: &Path) {
 mod tests {
     use super::*;
 
+    use crate::rows::{ConvergenceRow, Num, TimingRow};
+
+    fn sample(id: u64, iterations: &[f64]) -> RunRows {
+        RunRows {
+            runs: RunRow {
+                run_id: id,
+                scenario: "a".into(),
+                variant: "b".into(),
+                cell: Default::default(),
+                params: vec![String::new(); crate::registry::axis_names().len()],
+                global_rule: String::new(),
+                seed_index: 0,
+                seed: 1,
+                best: iterations.last().copied(),
+                best_iteration: None,
+                optimum: Some(1.0),
+                gap: None,
+                dead_ants: Some(0),
+                status: "ok".into(),
+            },
+            convergence: iterations
+                .iter()
+                .enumerate()
+                .map(|(it, &b)| ConvergenceRow {
+                    run_id: id,
+                    iteration: it as u64,
+                    best_so_far: Some(Num(b)),
+                    iteration_best: None,
+                    iteration_mean: None,
+                    ants_finished: 1,
+                    beta: Num(2.0),
+                    join_best: 0,
+                })
+                .collect(),
+            paths: vec![],
+            timing: TimingRow {
+                run_id: id,
+                wall_seconds: Num(0.25),
+            },
+        }
+    }
+
     #[test]
     fn entries_round_trip_and_detect_damage() {
-        let rows = RunRows {
-            runs: "3,a,b,default".into(),
-            convergence: vec!["3,0,1.5".into(), "3,1,1.25".into()],
-            paths: vec![],
-            timing: "3,0.25".into(),
-        };
+        let rows = sample(3, &[1.5, 1.25]);
         let text = encode(3, "abc", &rows);
         assert_eq!(decode(3, "abc", &text).unwrap(), rows);
         assert!(decode(4, "abc", &text).is_err());
@@ -252,12 +294,7 @@ mod tests {
 
     #[test]
     fn an_entry_of_another_experiment_or_run_is_refused_even_with_a_valid_checksum() {
-        let rows = RunRows {
-            runs: "3,a,b,default".into(),
-            convergence: vec![],
-            paths: vec![],
-            timing: "3,0.25".into(),
-        };
+        let rows = sample(3, &[]);
         let text = encode(3, "abc", &rows);
         let err = decode(3, "def", &text).unwrap_err().to_string();
         assert!(err.contains("another experiment"), "{err}");
@@ -266,7 +303,7 @@ mod tests {
         assert!(err.contains("holds run 3"), "{err}");
         // a runs row of another run inside a consistent header and checksum
         let foreign = RunRows {
-            runs: "9,a,b,default".into(),
+            runs: sample(9, &[]).runs,
             ..rows.clone()
         };
         assert!(decode(3, "abc", &encode(3, "abc", &foreign)).is_err());

@@ -15,6 +15,7 @@ pub mod merge;
 pub mod plot;
 pub mod progress;
 pub mod registry;
+pub mod rows;
 pub mod scenario_file;
 pub mod signals;
 pub mod sweep;

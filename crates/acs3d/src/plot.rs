@@ -28,12 +28,13 @@ mod legend;
 mod paths;
 
 use std::collections::{BTreeMap, HashMap};
-use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use acs3d_engine::Scenario;
 use anyhow::{Context, Result, anyhow, bail};
+
+use crate::rows::CellKey;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
@@ -143,180 +144,67 @@ pub(crate) fn write_figure(
     Ok(())
 }
 
-/// Column lookup by header name for one CSV file.
-struct Table {
-    path: PathBuf,
-    reader: csv::Reader<File>,
-    columns: HashMap<String, usize>,
-}
-
-impl Table {
-    fn open(path: PathBuf) -> Result<Self> {
-        if !path.is_file() {
-            bail!(
-                "{} not found: a sweep folder must hold it (see docs/tables.md)",
-                path.display()
-            );
-        }
-        let mut reader = csv::ReaderBuilder::new()
-            .from_path(&path)
-            .with_context(|| format!("opening {}", path.display()))?;
-        let headers = reader
-            .headers()
-            .with_context(|| format!("reading the header of {}", path.display()))?;
-        let columns = headers
-            .iter()
-            .enumerate()
-            .map(|(i, h)| (h.trim().to_string(), i))
-            .collect();
-        Ok(Self {
-            path,
-            reader,
-            columns,
-        })
-    }
-
-    fn column(&self, name: &str) -> Result<usize> {
-        self.columns
-            .get(name)
-            .copied()
-            .ok_or_else(|| anyhow!("{} has no column '{name}'", self.path.display()))
-    }
-
-    /// Every record with its line number.
-    fn records(&mut self) -> Result<Vec<(u64, csv::StringRecord)>> {
-        let mut out = Vec::new();
-        for rec in self.reader.records() {
-            let rec = rec.with_context(|| format!("reading {}", self.path.display()))?;
-            let line = rec.position().map_or(0, |p| p.line());
-            out.push((line, rec));
-        }
-        Ok(out)
-    }
-
-    fn text(rec: &csv::StringRecord, col: usize) -> &str {
-        rec.get(col).unwrap_or("").trim()
-    }
-
-    fn number(&self, line: u64, rec: &csv::StringRecord, col: usize) -> Result<Option<f64>> {
-        let text = Self::text(rec, col);
-        if text.is_empty() {
-            return Ok(None);
-        }
-        let value: f64 = text.parse().map_err(|_| {
-            anyhow!(
-                "{} line {line}: '{text}' in column {} is not a number",
-                self.path.display(),
-                col + 1
-            )
-        })?;
-        Ok(Some(value).filter(|v| v.is_finite()))
-    }
-
-    fn required<T: std::str::FromStr>(
-        &self,
-        line: u64,
-        rec: &csv::StringRecord,
-        col: usize,
-        name: &str,
-    ) -> Result<T> {
-        let text = Self::text(rec, col);
-        text.parse().map_err(|_| {
-            anyhow!(
-                "{} line {line}: '{text}' in column '{name}' is not a valid value",
-                self.path.display()
-            )
-        })
-    }
-}
-
 /// Summary rows grouped by scenario, in the order the file lists scenarios.
 type Summary = Vec<(String, Vec<SummaryRow>)>;
 
+/// A value the figures can draw: finite, else absent.
+fn finite(x: Option<crate::rows::Num>) -> Option<f64> {
+    crate::rows::value(x).filter(|v| v.is_finite())
+}
+
 fn read_summary(path: PathBuf) -> Result<Summary> {
-    let mut t = Table::open(path)?;
-    let c_scenario = t.column("scenario")?;
-    let c_variant = t.column("variant")?;
-    let c_cell = t.column("cell")?;
-    let c_iteration = t.column("iteration")?;
-    let c_n = t.column("n")?;
-    let c_median = t.column("best_median")?;
-    let c_q1 = t.column("best_q1")?;
-    let c_q3 = t.column("best_q3")?;
     let mut out: Summary = Vec::new();
-    for (line, rec) in t.records()? {
-        let scenario = Table::text(&rec, c_scenario).to_string();
+    crate::rows::read_each(&path, |_, r: crate::rows::SummaryRow| {
         let row = SummaryRow {
-            variant: Table::text(&rec, c_variant).to_string(),
-            cell: Table::text(&rec, c_cell).to_string(),
-            iteration: t.required::<u64>(line, &rec, c_iteration, "iteration")? as f64,
-            n: t.required(line, &rec, c_n, "n")?,
-            median: t.number(line, &rec, c_median)?,
-            q1: t.number(line, &rec, c_q1)?,
-            q3: t.number(line, &rec, c_q3)?,
+            variant: r.variant,
+            cell: r.cell.to_string(),
+            iteration: r.iteration as f64,
+            n: r.n,
+            median: finite(r.best_median),
+            q1: finite(r.best_q1),
+            q3: finite(r.best_q3),
         };
-        match out.iter_mut().find(|(s, _)| *s == scenario) {
+        match out.iter_mut().find(|(s, _)| *s == r.scenario) {
             Some((_, rows)) => rows.push(row),
-            None => out.push((scenario, vec![row])),
+            None => out.push((r.scenario, vec![row])),
         }
-    }
+        Ok(())
+    })?;
     Ok(out)
 }
 
 fn read_runs(path: PathBuf) -> Result<Vec<RunRow>> {
-    let mut t = Table::open(path)?;
-    let c_id = t.column("run_id")?;
-    let c_scenario = t.column("scenario")?;
-    let c_variant = t.column("variant")?;
-    let c_cell = t.column("cell")?;
-    let c_seed = t.column("seed_index")?;
-    let c_best = t.column("best")?;
-    let c_optimum = t.column("optimum")?;
-    let c_status = t.column("status")?;
-    let mut out = Vec::new();
-    for (line, rec) in t.records()? {
-        let ok = Table::text(&rec, c_status) == "ok";
-        out.push(RunRow {
-            run_id: t.required(line, &rec, c_id, "run_id")?,
-            scenario: Table::text(&rec, c_scenario).to_string(),
-            variant: Table::text(&rec, c_variant).to_string(),
-            cell: Table::text(&rec, c_cell).to_string(),
-            seed_index: Table::text(&rec, c_seed).to_string(),
-            best: if ok {
-                t.number(line, &rec, c_best)?
-            } else {
-                None
-            },
-            optimum: t.number(line, &rec, c_optimum)?,
-        });
-    }
-    Ok(out)
+    Ok(crate::rows::read_runs(&path)?
+        .into_iter()
+        .map(|r| RunRow {
+            best: r.best.filter(|v| v.is_finite() && r.status == "ok"),
+            optimum: r.optimum.filter(|v| v.is_finite()),
+            run_id: r.run_id,
+            scenario: r.scenario,
+            variant: r.variant,
+            cell: r.cell.to_string(),
+            seed_index: r.seed_index.to_string(),
+        })
+        .collect())
 }
 
 /// Path points of every run: run id → points (x, y, z) ordered by `position`.
 type Paths = BTreeMap<u64, Vec<[f64; 3]>>;
 
 fn read_paths(path: PathBuf) -> Result<Paths> {
-    let mut t = Table::open(path)?;
-    let c_id = t.column("run_id")?;
-    let c_pos = t.column("position")?;
-    let c = [t.column("x")?, t.column("y")?, t.column("z")?];
     let mut raw: BTreeMap<u64, Vec<(u64, [f64; 3])>> = BTreeMap::new();
-    for (line, rec) in t.records()? {
-        let id: u64 = t.required(line, &rec, c_id, "run_id")?;
-        let pos: u64 = t.required(line, &rec, c_pos, "position")?;
-        let mut p = [0.0; 3];
-        for (axis, &col) in c.iter().enumerate() {
-            p[axis] = t.number(line, &rec, col)?.ok_or_else(|| {
-                anyhow!(
-                    "{} line {line}: coordinate '{}' is missing",
-                    t.path.display(),
-                    ["x", "y", "z"][axis]
-                )
-            })?;
+    crate::rows::read_each(&path, |line, r: crate::rows::PathRow| {
+        let p = [r.x.0, r.y.0, r.z.0];
+        if let Some(axis) = p.iter().position(|v| !v.is_finite()) {
+            bail!(
+                "{} line {line}: coordinate '{}' is missing",
+                path.display(),
+                ["x", "y", "z"][axis]
+            );
         }
-        raw.entry(id).or_default().push((pos, p));
-    }
+        raw.entry(r.run_id).or_default().push((r.position, p));
+        Ok(())
+    })?;
     Ok(raw
         .into_iter()
         .map(|(id, mut pts)| {
@@ -326,34 +214,27 @@ fn read_paths(path: PathBuf) -> Result<Paths> {
         .collect())
 }
 
-/// The `key=value` pairs of a cell (`default` has none).
-pub(crate) fn cell_pairs(cell: &str) -> Vec<&str> {
-    if cell == "default" || cell.is_empty() {
-        Vec::new()
-    } else {
-        cell.split(';').filter(|p| !p.is_empty()).collect()
-    }
-}
-
+/// Whether every `key=value` pair of cell `small` is one of cell `big`.
 fn cell_subset(small: &str, big: &str) -> bool {
-    let big = cell_pairs(big);
-    cell_pairs(small).iter().all(|p| big.contains(p))
+    match (small.parse::<CellKey>(), big.parse::<CellKey>()) {
+        (Ok(small), Ok(big)) => small.is_subset_of(&big),
+        _ => false,
+    }
 }
 
 /// The cell as a title fragment: `q0 = 0.9, ρ = 0.1`, or "default parameters".
 pub(crate) fn cell_title(cell: &str) -> String {
-    let pairs = cell_pairs(cell);
-    if pairs.is_empty() {
+    let Ok(key) = cell.parse::<CellKey>() else {
+        return cell.to_string();
+    };
+    if key.pairs().is_empty() {
         return "default parameters".into();
     }
-    pairs
+    key.pairs()
         .iter()
-        .map(|p| match p.split_once('=') {
-            Some((k, v)) => {
-                let symbol = acs3d_engine::params::param(k).map_or(k, |p| p.symbol);
-                format!("{symbol} = {v}")
-            }
-            None => (*p).to_string(),
+        .map(|(k, v)| {
+            let symbol = acs3d_engine::params::param(k).map_or(k.as_str(), |p| p.symbol);
+            format!("{symbol} = {v}")
         })
         .collect::<Vec<_>>()
         .join(", ")

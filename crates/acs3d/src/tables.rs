@@ -1,11 +1,11 @@
 //! The pinned CSV tables (`docs/tables.md`): headers and the rows of one run.
 //!
-//! Names are restricted to characters that never need CSV quoting, so a row is its fields joined
-//! by commas; floats use Rust's shortest round-trip `{}`.
+//! The row types, their writer and reader are in [`crate::rows`].
 
 use acs3d_engine::{Algorithm, EngineError, RunRecord, Scenario};
 
 use crate::experiment::Cell;
+use crate::rows::{ConvergenceRow, Num, PathRow, RunRow, TimingRow, num};
 
 /// The columns of `runs.csv` before the parameter columns (one per registry parameter, in
 /// [`crate::registry::axes`] order) and after them.
@@ -45,26 +45,13 @@ pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,be
 pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z";
 pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
 
-/// Column of `best_so_far` in a convergence row.
-pub const CONVERGENCE_BEST: usize = 2;
-
-/// A float as written in the tables.
-pub fn num(x: f64) -> String {
-    format!("{x}")
-}
-
-/// An optional float; empty when missing.
-pub fn opt(x: Option<f64>) -> String {
-    x.map(num).unwrap_or_default()
-}
-
-/// The rows one run contributes to each table (lines without their `\n`).
+/// The rows one run contributes to each table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunRows {
-    pub runs: String,
-    pub convergence: Vec<String>,
-    pub paths: Vec<String>,
-    pub timing: String,
+    pub runs: RunRow,
+    pub convergence: Vec<ConvergenceRow>,
+    pub paths: Vec<PathRow>,
+    pub timing: TimingRow,
 }
 
 /// A run's identity and settings, for its `runs.csv` row.
@@ -112,51 +99,49 @@ pub fn run_rows(
     let optimum = record
         .map(|r| r.optimum)
         .or_else(|| scenario.optimum().map(|o| o.cost));
-    let mut fields = vec![
-        label.run_id.to_string(),
-        label.scenario.to_string(),
-        label.variant.to_string(),
-        label.cell.key.clone(),
-    ];
     // A parameter that does not apply to the variant is an empty field.
-    fields.extend(crate::registry::axes().map(|param| {
-        if param.applies.to(label.algorithm) {
-            (param.get)(p).to_string()
-        } else {
-            String::new()
-        }
-    }));
-    fields.extend([
-        global.to_string(),
-        label.seed_index.to_string(),
-        label.seed.to_string(),
-        opt(best.map(|b| b.cost)),
-        record
+    let params = crate::registry::axes()
+        .map(|param| {
+            if param.applies.to(label.algorithm) {
+                (param.get)(p).to_string()
+            } else {
+                String::new()
+            }
+        })
+        .collect();
+    let runs = RunRow {
+        run_id: label.run_id as u64,
+        scenario: label.scenario.to_string(),
+        variant: label.variant.to_string(),
+        cell: label.cell.key.clone(),
+        params,
+        global_rule: global.to_string(),
+        seed_index: label.seed_index,
+        seed: label.seed,
+        best: best.map(|b| b.cost),
+        best_iteration: record
             .and_then(|r| r.best_iteration)
             .filter(|_| best.is_some())
-            .map(|i| i.to_string())
-            .unwrap_or_default(),
-        opt(optimum),
-        opt(record.and_then(RunRecord::gap)),
-        record.map(|r| r.dead_ants.to_string()).unwrap_or_default(),
-        status.to_string(),
-    ]);
+            .map(|i| i as u64),
+        optimum,
+        gap: record.and_then(RunRecord::gap),
+        dead_ants: record.map(|r| r.dead_ants),
+        status: status.to_string(),
+    };
     let convergence = record
         .map(|r| {
             r.iterations
                 .iter()
                 .enumerate()
-                .map(|(it, rec)| {
-                    format!(
-                        "{},{it},{},{},{},{},{},{}",
-                        label.run_id,
-                        opt(rec.best_so_far),
-                        opt(rec.iteration_best),
-                        opt(rec.iteration_mean),
-                        rec.ants_finished,
-                        num(rec.beta),
-                        u8::from(rec.join_best)
-                    )
+                .map(|(it, rec)| ConvergenceRow {
+                    run_id: label.run_id as u64,
+                    iteration: it as u64,
+                    best_so_far: num(rec.best_so_far),
+                    iteration_best: num(rec.iteration_best),
+                    iteration_mean: num(rec.iteration_mean),
+                    ants_finished: rec.ants_finished as u64,
+                    beta: Num(rec.beta),
+                    join_best: u8::from(rec.join_best),
                 })
                 .collect()
         })
@@ -165,10 +150,13 @@ pub fn run_rows(
         .map(|b| path_rows(label.run_id, scenario, &b.slots))
         .unwrap_or_default();
     RunRows {
-        runs: fields.join(","),
+        runs,
         convergence,
         paths,
-        timing: format!("{},{}", label.run_id, num(wall_seconds)),
+        timing: TimingRow {
+            run_id: label.run_id as u64,
+            wall_seconds: Num(wall_seconds),
+        },
     }
 }
 
@@ -204,20 +192,19 @@ pub fn nodes(scenario: &Scenario, slots: &[u32]) -> Vec<Node> {
 }
 
 /// `paths.csv` rows of a path.
-pub fn path_rows(run_id: usize, scenario: &Scenario, slots: &[u32]) -> Vec<String> {
+pub fn path_rows(run_id: usize, scenario: &Scenario, slots: &[u32]) -> Vec<PathRow> {
     nodes(scenario, slots)
         .iter()
         .enumerate()
-        .map(|(position, n)| {
-            format!(
-                "{run_id},{position},{},{},{},{},{},{}",
-                n.plane,
-                n.i,
-                n.k,
-                num(n.x),
-                num(n.y),
-                num(n.z)
-            )
+        .map(|(position, n)| PathRow {
+            run_id: run_id as u64,
+            position: position as u64,
+            plane: n.plane as u64,
+            i: n.i as u64,
+            k: n.k as u64,
+            x: Num(n.x),
+            y: Num(n.y),
+            z: Num(n.z),
         })
         .collect()
 }
