@@ -30,7 +30,7 @@ use sha2::{Digest, Sha256};
 use crate::fsutil::{write_atomic, write_atomic_unsynced};
 use crate::rows::{self, RunRow};
 use crate::scenario_file::hex;
-use crate::tables::{CONVERGENCE_HEADER, PATHS_HEADER, RunRows, TIMINGS_HEADER};
+use crate::tables::RunRows;
 
 pub const JOURNAL_DIR: &str = ".journal";
 pub const META_FILE: &str = "meta.toml";
@@ -174,12 +174,11 @@ pub fn decode(id: usize, spec_hash: &str, text: &str) -> Result<RunRows> {
     if runs.run_id != id as u64 {
         bail!("its runs row is not run {id}");
     }
-    let convergence = rows::parse_lines(section("convergence")?, CONVERGENCE_HEADER)
-        .context("section convergence")?;
-    let paths = rows::parse_lines(section("paths")?, PATHS_HEADER).context("section paths")?;
+    let convergence = rows::parse_lines(section("convergence")?).context("section convergence")?;
+    let paths = rows::parse_lines(section("paths")?).context("section paths")?;
     let timing = section("timings")?;
     let timing = match timing[..] {
-        [line] => rows::parse_line(line, TIMINGS_HEADER).context("section timings")?,
+        [line] => rows::parse_line(line).context("section timings")?,
         _ => bail!("section timings must hold one row"),
     };
     Ok(RunRows {

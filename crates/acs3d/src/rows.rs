@@ -133,6 +133,28 @@ impl<'de> Deserialize<'de> for CellKey {
     }
 }
 
+/// A row type with its pinned header (`docs/tables.md`): every column must be in a table that
+/// is read as rows of this type (extra columns are ignored).
+pub trait Pinned {
+    const HEADER: &'static str;
+}
+
+impl Pinned for ConvergenceRow {
+    const HEADER: &'static str = crate::tables::CONVERGENCE_HEADER;
+}
+
+impl Pinned for PathRow {
+    const HEADER: &'static str = crate::tables::PATHS_HEADER;
+}
+
+impl Pinned for TimingRow {
+    const HEADER: &'static str = crate::tables::TIMINGS_HEADER;
+}
+
+impl Pinned for SummaryRow {
+    const HEADER: &'static str = crate::tables::SUMMARY_HEADER;
+}
+
 /// One row of `convergence.csv`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConvergenceRow {
@@ -374,19 +396,18 @@ fn record_of_line(line: &str) -> Result<csv::StringRecord> {
 }
 
 /// Parses one line of a derived table as [`line`] writes it.
-pub fn parse_line<T: DeserializeOwned>(line: &str, columns: &str) -> Result<T> {
-    let header = csv::StringRecord::from(columns.split(',').collect::<Vec<_>>());
+pub fn parse_line<T: DeserializeOwned + Pinned>(line: &str) -> Result<T> {
+    let header = csv::StringRecord::from(T::HEADER.split(',').collect::<Vec<_>>());
     record_of_line(line)?
         .deserialize(Some(&header))
         .map_err(|e| anyhow!("row '{line}': {}", csv_message(&e)))
 }
 
 /// Parses lines of a derived table as [`line`] writes them, one reader for all of them.
-pub fn parse_lines<'a, T: DeserializeOwned>(
+pub fn parse_lines<'a, T: DeserializeOwned + Pinned>(
     lines: impl IntoIterator<Item = &'a str>,
-    columns: &str,
 ) -> Result<Vec<T>> {
-    let header = csv::StringRecord::from(columns.split(',').collect::<Vec<_>>());
+    let header = csv::StringRecord::from(T::HEADER.split(',').collect::<Vec<_>>());
     let mut text = String::new();
     for l in lines {
         text.push_str(l);
@@ -518,7 +539,7 @@ pub fn read_runs(path: &Path) -> Result<Vec<RunRow>> {
 
 /// Every row of a derived table (`convergence.csv`, `paths.csv`, …), streamed to `each` with its
 /// line number; columns by header name, so extra columns are ignored.
-pub fn read_each<T: DeserializeOwned>(
+pub fn read_each<T: DeserializeOwned + Pinned>(
     path: &Path,
     mut each: impl FnMut(u64, T) -> Result<()>,
 ) -> Result<()> {
@@ -527,6 +548,15 @@ pub fn read_each<T: DeserializeOwned>(
         .headers()
         .with_context(|| format!("{}: cannot read the header", path.display()))?
         .clone();
+    if let Some(missing) = T::HEADER
+        .split(',')
+        .find(|c| !headers.iter().any(|h| h == *c))
+    {
+        bail!(
+            "{}: line 1: missing column `{missing}` in the header",
+            path.display()
+        );
+    }
     let mut rec = csv::StringRecord::new();
     loop {
         let more = reader
@@ -541,16 +571,6 @@ pub fn read_each<T: DeserializeOwned>(
             .map_err(|e| anyhow!("{}: line {line}: {}", path.display(), csv_message(&e)))?;
         each(line, row)?;
     }
-}
-
-/// Every row of a derived table, in file order.
-pub fn read_all<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
-    let mut rows = Vec::new();
-    read_each(path, |_, row| {
-        rows.push(row);
-        Ok(())
-    })?;
-    Ok(rows)
 }
 
 #[cfg(test)]
@@ -596,7 +616,7 @@ mod tests {
         };
         let text = line(&row);
         assert_eq!(text, "3,0,,24,0.30000000000000004,7,2,1");
-        let back: ConvergenceRow = parse_line(&text, crate::tables::CONVERGENCE_HEADER).unwrap();
+        let back: ConvergenceRow = parse_line(&text).unwrap();
         assert_eq!(back, row);
         assert_eq!(line(&Num(1e21)), format!("{}", 1e21));
     }

@@ -1,0 +1,424 @@
+//! `acs3d compare`: every variant against the baseline, per scenario × cell, over the seeds.
+//!
+//! The parts: [`load`] (the tables into runs), [`metrics`] (a run's value of a metric),
+//! [`matching`] (run groups and which baseline cells a variant cell is compared with), [`stats`]
+//! (one comparison, Holm and the verdicts), [`render`] (one column table for CSV and Markdown).
+//!
+//! [`compare`] reads `DIR/runs.csv` and `DIR/convergence.csv` (schema in `docs/tables.md`; columns
+//! are found by header name, so extra columns are ignored) and writes `DIR/comparison.csv` and
+//! `DIR/comparison.md`, each atomically (a temporary file in `DIR`, then a rename).
+//!
+//! # Matching cells
+//! A variant's run group (scenario, variant, cell) is compared with each baseline run group of the
+//! same scenario whose parameters agree on every column of [`match_columns`] for which **both**
+//! have a value: a baseline with an empty `critical_t` matches variant cells with any
+//! `critical_t`, and the book program (no ACS parameters) matches on ants and iterations. Values are compared as numbers when both parse as numbers, else as strings. One
+//! exception: a variant with a β schedule (non-empty `critical_t`) whose cell has no `beta=` key
+//! reports the schedule's final β in `beta`, which is not a setting, so `beta` is not compared for
+//! it. `global_rule` is not compared (it is part of what makes a variant). When a variant cell
+//! matches several baseline cells, there is one comparison for each and the `baseline` column reads
+//! `basic@<baseline cell>`; otherwise it is the baseline's name. Variant cells that match no
+//! baseline cell are listed in [`CompareReport::unmatched`].
+//!
+//! # Metrics (smaller is better for all three)
+//! * `final`: `best` of `runs.csv`; a run without a path (`status = no_path`) counts as `+∞`.
+//! * `hit1`: the first `iteration` at which `best_so_far ≤ 1.01 × optimum`. A run that never gets
+//!   there is censored and counts as its `iterations` budget, one more than the last possible
+//!   iteration index: censored runs tie with each other and rank after every run that hit.
+//! * `auc`: `Σ_t (best_so_far_t − optimum) / optimum` over the run's rows of `convergence.csv`;
+//!   an iteration with no best-so-far yet counts as the largest gap seen in that run (the first
+//!   one, since the best-so-far only improves); a run that never has a best-so-far counts as `+∞`.
+//!
+//! # Statistics of one comparison
+//! `n`, median and IQR of each side (numpy's linear quartiles); the Mann-Whitney U of the variant
+//! (scipy's `U1`, variant first) with the two-sided p and the one-sided p for "variant smaller";
+//! A12 as the probability that the variant is better (smaller) than the baseline, ties counting
+//! one half; a seeded percentile bootstrap 95 % interval (2000 resamples) of
+//! `median(variant) − median(baseline)`, its seed derived from [`CompareOptions::bootstrap_seed`]
+//! and the comparison's names so it does not depend on the other rows.
+//!
+//! Holm's correction runs over **every** comparison in the report (all scenarios, cells, variants
+//! and metrics), on the one-sided "smaller" p-values (`p_holm`), and separately on the one-sided
+//! "larger" p-values. The verdict is `better` when `p_holm < α` and
+//! `median_variant < median_baseline`; `worse` when the Holm-adjusted "larger" p is `< α` and
+//! `median_variant > median_baseline`; else `no significant difference`.
+
+use std::fmt;
+use std::path::Path;
+use std::str::FromStr;
+
+use anyhow::{Result, anyhow, bail};
+
+use crate::fsutil::write_atomic;
+
+mod load;
+mod matching;
+mod metrics;
+mod render;
+mod stats;
+
+pub use render::COMPARISON_COLUMNS;
+
+/// The parameter columns of `runs.csv` that a variant cell must share with its baseline cell
+/// (those for which both have a value): the sweep's grid axes.
+pub fn match_columns() -> Vec<&'static str> {
+    crate::registry::axis_names()
+}
+
+/// Default seed of the bootstrap intervals.
+pub const DEFAULT_BOOTSTRAP_SEED: u64 = 0x5EED_AC53_D000_0001;
+
+/// The A12 (probability that the variant is better) that `--require-improvement` asks for:
+/// Vargha & Delaney's "large" effect.
+pub const REQUIRED_A12: f64 = 0.71;
+
+/// Relative distance to the optimum that counts as a hit for [`Metric::Hit1`].
+pub const HIT_TOLERANCE: f64 = 0.01;
+
+/// A per-run quantity to compare; smaller is better for all of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Metric {
+    /// Final best cost (`best` of `runs.csv`).
+    #[value(name = "final")]
+    Final,
+    /// First iteration within 1 % of the optimum (censored runs rank last).
+    #[value(name = "hit1")]
+    Hit1,
+    /// Area under the relative gap curve.
+    #[value(name = "auc")]
+    Auc,
+}
+
+impl Metric {
+    /// All metrics, in report order.
+    pub const ALL: [Metric; 3] = [Metric::Final, Metric::Hit1, Metric::Auc];
+
+    /// The name used on the command line and in the tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::Final => "final",
+            Metric::Hit1 => "hit1",
+            Metric::Auc => "auc",
+        }
+    }
+}
+
+impl fmt::Display for Metric {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Metric {
+    type Err = anyhow::Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Metric::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| anyhow!("unknown metric `{s}` (expected final, hit1 or auc)"))
+    }
+}
+
+/// Settings of [`compare`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompareOptions {
+    /// The variant every other variant is compared with (default `basic`).
+    pub baseline: String,
+    /// Metrics to compare (default all three; an empty list means all three).
+    pub metrics: Vec<Metric>,
+    /// Significance level for the Holm-adjusted p-values (default 0.05).
+    pub alpha: f64,
+    /// Whether the caller wants [`CompareReport::enforce`] to apply the improvement rule.
+    pub require_improvement: bool,
+    /// Seed of the bootstrap intervals.
+    pub bootstrap_seed: u64,
+}
+
+impl Default for CompareOptions {
+    fn default() -> Self {
+        Self {
+            baseline: "basic".to_owned(),
+            metrics: Metric::ALL.to_vec(),
+            alpha: 0.05,
+            require_improvement: false,
+            bootstrap_seed: DEFAULT_BOOTSTRAP_SEED,
+        }
+    }
+}
+
+/// Outcome of one comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Verdict {
+    /// Holm-adjusted one-sided p < α and the variant's median is smaller.
+    Better,
+    /// Holm-adjusted p of the opposite one-sided test < α and the variant's median is larger.
+    Worse,
+    /// Neither.
+    NoSignificantDifference,
+}
+
+impl Verdict {
+    /// The text written to the tables.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Better => "better",
+            Verdict::Worse => "worse",
+            Verdict::NoSignificantDifference => "no significant difference",
+        }
+    }
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One comparison: a variant's cell against a baseline cell on one metric.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparisonRow {
+    /// Scenario name.
+    pub scenario: String,
+    /// The variant's cell.
+    pub cell: String,
+    /// The metric.
+    pub metric: Metric,
+    /// The variant's name.
+    pub variant: String,
+    /// The baseline's name, or `name@cell` when the variant cell matched several baseline cells.
+    pub baseline: String,
+    /// The baseline's cell.
+    pub baseline_cell: String,
+    /// Runs (seeds) of the variant.
+    pub n_variant: usize,
+    /// Runs (seeds) of the baseline.
+    pub n_baseline: usize,
+    /// Median of the variant.
+    pub median_variant: f64,
+    /// Median of the baseline.
+    pub median_baseline: f64,
+    /// Interquartile range of the variant.
+    pub iqr_variant: f64,
+    /// Interquartile range of the baseline.
+    pub iqr_baseline: f64,
+    /// Censored runs of the variant (no hit for `hit1`, no path / no curve otherwise).
+    pub censored_variant: usize,
+    /// Censored runs of the baseline.
+    pub censored_baseline: usize,
+    /// Mann-Whitney U of the variant (scipy's `U1` with the variant as the first sample).
+    pub u: f64,
+    /// Two-sided Mann-Whitney p.
+    pub p_two_sided: f64,
+    /// One-sided p for "the variant is smaller (better)".
+    pub p_one_sided: f64,
+    /// Holm-adjusted `p_one_sided` over every comparison of the report.
+    pub p_holm: f64,
+    /// One-sided p for "the variant is larger (worse)".
+    pub p_one_sided_worse: f64,
+    /// Holm-adjusted `p_one_sided_worse` over every comparison of the report.
+    pub p_holm_worse: f64,
+    /// Probability that the variant is better (smaller) than the baseline, ties counting 1/2.
+    pub a12: f64,
+    /// Lower end of the bootstrap 95 % interval of `median_variant − median_baseline`.
+    pub ci_low: f64,
+    /// Upper end of that interval.
+    pub ci_high: f64,
+    /// The verdict.
+    pub verdict: Verdict,
+}
+
+/// A variant cell without a matching baseline cell.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnmatchedCell {
+    /// Scenario name.
+    pub scenario: String,
+    /// Variant name.
+    pub variant: String,
+    /// The variant's cell.
+    pub cell: String,
+}
+
+/// Why `--require-improvement` failed: the failing cells, by name, each with its reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "--require-improvement failed: not every variant is better than the baseline on `final` \
+     (Holm-adjusted one-sided p < {alpha}, A12 >= {REQUIRED_A12}) in {} cell(s):\n  {}",
+    failures.len(),
+    failures.join("\n  ")
+)]
+pub struct RequireImprovementError {
+    /// The significance level used.
+    pub alpha: f64,
+    /// One line per failing cell: `scenario / variant / cell: reason`.
+    pub failures: Vec<String>,
+}
+
+/// Everything [`compare`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompareReport {
+    /// The comparisons, in run order of the variant cells, metrics in option order.
+    pub rows: Vec<ComparisonRow>,
+    /// Variant cells that match no baseline cell.
+    pub unmatched: Vec<UnmatchedCell>,
+    /// The Markdown table also written to `comparison.md`.
+    pub markdown: String,
+    /// The options the report was made with.
+    pub options: CompareOptions,
+}
+
+impl CompareReport {
+    /// The `--require-improvement` rule, whatever `options.require_improvement` says: in every
+    /// cell, every variant must be `better` than the baseline on `final` (Holm-adjusted one-sided
+    /// p < α and smaller median) with A12 ≥ 0.71. Unmatched variant cells fail, and so does a
+    /// report without any `final` comparison.
+    pub fn check_require_improvement(&self) -> std::result::Result<(), RequireImprovementError> {
+        let alpha = self.options.alpha;
+        let mut failures = Vec::new();
+        let finals: Vec<&ComparisonRow> = self
+            .rows
+            .iter()
+            .filter(|r| r.metric == Metric::Final)
+            .collect();
+        if finals.is_empty() {
+            failures.push("no comparison on the metric `final` in the report".to_owned());
+        }
+        for r in finals {
+            let mut reasons = Vec::new();
+            if r.verdict != Verdict::Better {
+                reasons.push(format!(
+                    "verdict {} (p_holm = {}, median {} vs {})",
+                    r.verdict,
+                    render::fmt_p(r.p_holm),
+                    render::fmt_num(r.median_variant),
+                    render::fmt_num(r.median_baseline)
+                ));
+            }
+            if r.a12.is_nan() || r.a12 < REQUIRED_A12 {
+                reasons.push(format!("A12 = {:.3} < {REQUIRED_A12}", r.a12));
+            }
+            if !reasons.is_empty() {
+                failures.push(format!(
+                    "{} / {} / {} vs {}: {}",
+                    r.scenario,
+                    r.variant,
+                    r.cell,
+                    r.baseline,
+                    reasons.join("; ")
+                ));
+            }
+        }
+        for u in &self.unmatched {
+            failures.push(format!(
+                "{} / {} / {}: no matching `{}` cell",
+                u.scenario, u.variant, u.cell, self.options.baseline
+            ));
+        }
+        if failures.is_empty() {
+            Ok(())
+        } else {
+            Err(RequireImprovementError { alpha, failures })
+        }
+    }
+
+    /// [`Self::check_require_improvement`] if `options.require_improvement` is set, else `Ok`.
+    /// [`compare`] never fails on the rule itself, so the caller can print the table first.
+    pub fn enforce(&self) -> std::result::Result<(), RequireImprovementError> {
+        if self.options.require_improvement {
+            self.check_require_improvement()
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// Compares every variant with the baseline in the sweep folder `dir`; see the module docs.
+/// Writes `dir/comparison.csv` and `dir/comparison.md` and returns the report.
+pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
+    if !(options.alpha > 0.0 && options.alpha < 1.0) {
+        bail!(
+            "alpha must be strictly between 0 and 1, got {}",
+            options.alpha
+        );
+    }
+    let mut options = options.clone();
+    if options.metrics.is_empty() {
+        options.metrics = Metric::ALL.to_vec();
+    }
+    let mut metrics = Vec::new();
+    for m in &options.metrics {
+        if !metrics.contains(m) {
+            metrics.push(*m);
+        }
+    }
+    options.metrics = metrics;
+
+    let mut runs = load::read_runs(&dir.join("runs.csv"))?;
+    if options
+        .metrics
+        .iter()
+        .any(|m| matches!(m, Metric::Hit1 | Metric::Auc))
+    {
+        load::read_convergence(&dir.join("convergence.csv"), &mut runs)?;
+    }
+    let groups = matching::group_runs(&runs);
+    if !groups.iter().any(|g| g.variant == options.baseline) {
+        return Err(crate::error::input(format!(
+            "{}: no run of the baseline variant `{}`",
+            dir.join("runs.csv").display(),
+            options.baseline
+        )));
+    }
+
+    let mut rows = Vec::new();
+    let mut unmatched = Vec::new();
+    for g in groups.iter().filter(|g| g.variant != options.baseline) {
+        let matches: Vec<&matching::Group> = groups
+            .iter()
+            .filter(|b| b.variant == options.baseline && b.scenario == g.scenario)
+            .filter(|b| {
+                matching::parameters_match_with(
+                    matching::group_params(&runs, g),
+                    &g.cell,
+                    matching::group_params(&runs, b),
+                )
+            })
+            .collect();
+        if matches.is_empty() {
+            unmatched.push(UnmatchedCell {
+                scenario: g.scenario.clone(),
+                variant: g.variant.clone(),
+                cell: g.cell.clone(),
+            });
+            continue;
+        }
+        for b in &matches {
+            let baseline = if matches.len() == 1 {
+                options.baseline.clone()
+            } else {
+                format!("{}@{}", options.baseline, b.cell)
+            };
+            for &metric in &options.metrics {
+                rows.push(stats::compare_groups(
+                    &runs,
+                    g,
+                    b,
+                    baseline.clone(),
+                    metric,
+                    &options,
+                )?);
+            }
+        }
+    }
+
+    stats::apply_holm(&mut rows, options.alpha)?;
+
+    let markdown = render::markdown(&rows, &unmatched, &options);
+    write_atomic(&dir.join("comparison.csv"), &render::csv(&rows)?)?;
+    write_atomic(&dir.join("comparison.md"), markdown.as_bytes())?;
+    Ok(CompareReport {
+        rows,
+        unmatched,
+        markdown,
+        options,
+    })
+}

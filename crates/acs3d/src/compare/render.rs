@@ -1,0 +1,257 @@
+//! `comparison.csv` and `comparison.md` from one column table.
+
+use std::fmt::Write as _;
+
+use anyhow::{Result, anyhow};
+
+use super::{CompareOptions, ComparisonRow, UnmatchedCell};
+
+/// The text of one cell of a row.
+type Text = fn(&ComparisonRow) -> String;
+
+/// A column of `comparison.md`: header, right-aligned (numbers), cell text.
+#[derive(Clone, Copy)]
+struct Shown(&'static str, bool, Text);
+
+/// One column of `comparison.csv`, and the Markdown column it is shown in, if any (several CSV
+/// columns share one Markdown column: `n`, `median (IQR)`, the interval).
+pub struct Column {
+    /// The CSV header.
+    pub name: &'static str,
+    csv: Text,
+    markdown: Option<Shown>,
+}
+
+const fn col(name: &'static str, csv: Text, markdown: Option<Shown>) -> Column {
+    Column {
+        name,
+        csv,
+        markdown,
+    }
+}
+
+/// The report's columns, in order: both files are rendered from this table.
+pub const COLUMNS: [Column; 17] = [
+    col(
+        "scenario",
+        |r| r.scenario.clone(),
+        Some(Shown("scenario", false, |r| r.scenario.clone())),
+    ),
+    col(
+        "cell",
+        |r| r.cell.clone(),
+        Some(Shown("cell", false, |r| r.cell.clone())),
+    ),
+    col(
+        "metric",
+        |r| r.metric.name().to_owned(),
+        Some(Shown("metric", false, |r| r.metric.name().to_owned())),
+    ),
+    col(
+        "variant",
+        |r| r.variant.clone(),
+        Some(Shown("variant", false, |r| r.variant.clone())),
+    ),
+    col(
+        "baseline",
+        |r| r.baseline.clone(),
+        Some(Shown("baseline", false, |r| r.baseline.clone())),
+    ),
+    col(
+        "n_variant",
+        |r| r.n_variant.to_string(),
+        Some(Shown("n", true, |r| {
+            format!("{}/{}", r.n_variant, r.n_baseline)
+        })),
+    ),
+    col("n_baseline", |r| r.n_baseline.to_string(), None),
+    col(
+        "median_variant",
+        |r| r.median_variant.to_string(),
+        Some(Shown("median (IQR) variant", true, |r| {
+            format!("{} ({})", fmt_num(r.median_variant), fmt_num(r.iqr_variant))
+        })),
+    ),
+    col(
+        "median_baseline",
+        |r| r.median_baseline.to_string(),
+        Some(Shown("median (IQR) baseline", true, |r| {
+            format!(
+                "{} ({})",
+                fmt_num(r.median_baseline),
+                fmt_num(r.iqr_baseline)
+            )
+        })),
+    ),
+    col(
+        "u",
+        |r| r.u.to_string(),
+        Some(Shown("U", true, |r| fmt_num(r.u))),
+    ),
+    col(
+        "p_two_sided",
+        |r| r.p_two_sided.to_string(),
+        Some(Shown("p two-sided", true, |r| fmt_p(r.p_two_sided))),
+    ),
+    col(
+        "p_one_sided",
+        |r| r.p_one_sided.to_string(),
+        Some(Shown("p one-sided", true, |r| fmt_p(r.p_one_sided))),
+    ),
+    col(
+        "p_holm",
+        |r| r.p_holm.to_string(),
+        Some(Shown("p Holm", true, |r| fmt_p(r.p_holm))),
+    ),
+    col(
+        "a12",
+        |r| r.a12.to_string(),
+        Some(Shown("A12", true, |r| format!("{:.3}", r.a12))),
+    ),
+    col(
+        "ci_low",
+        |r| r.ci_low.to_string(),
+        Some(Shown("95% CI of median diff", true, |r| {
+            format!("[{}, {}]", fmt_num(r.ci_low), fmt_num(r.ci_high))
+        })),
+    ),
+    col("ci_high", |r| r.ci_high.to_string(), None),
+    col(
+        "verdict",
+        |r| r.verdict.as_str().to_owned(),
+        Some(Shown("verdict", false, |r| r.verdict.as_str().to_owned())),
+    ),
+];
+
+/// The columns of `comparison.csv`, in order.
+pub const COMPARISON_COLUMNS: [&str; COLUMNS.len()] = {
+    let mut names = [""; COLUMNS.len()];
+    let mut i = 0;
+    while i < COLUMNS.len() {
+        names[i] = COLUMNS[i].name;
+        i += 1;
+    }
+    names
+};
+
+/// `comparison.csv`.
+pub(super) fn csv(rows: &[ComparisonRow]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(COMPARISON_COLUMNS)?;
+    for r in rows {
+        w.write_record(COLUMNS.iter().map(|c| (c.csv)(r)))?;
+    }
+    w.into_inner().map_err(|e| anyhow!("cannot write CSV: {e}"))
+}
+
+/// p-values: scientific notation, 3 significant digits.
+pub(super) fn fmt_p(p: f64) -> String {
+    if p.is_finite() {
+        format!("{p:.2e}")
+    } else {
+        p.to_string()
+    }
+}
+
+/// Other numbers: 4 significant digits, trailing zeros dropped; scientific when very large or small.
+pub(super) fn fmt_num(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    if x == 0.0 {
+        return "0".to_owned();
+    }
+    let e = x.abs().log10().floor() as i32;
+    if !(-3..6).contains(&e) {
+        return format!("{x:.3e}");
+    }
+    let decimals = (3 - e).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
+}
+
+/// `comparison.md`.
+pub(super) fn markdown(
+    rows: &[ComparisonRow],
+    unmatched: &[UnmatchedCell],
+    options: &CompareOptions,
+) -> String {
+    let shown: Vec<_> = COLUMNS.iter().filter_map(|c| c.markdown).collect();
+    let header: Vec<&str> = shown.iter().map(|c| c.0).collect();
+    let right: Vec<bool> = shown.iter().map(|c| c.1).collect();
+    let table: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| shown.iter().map(|c| (c.2)(r)).collect())
+        .collect();
+    let widths: Vec<usize> = (0..header.len())
+        .map(|c| {
+            table
+                .iter()
+                .map(|row| row[c].chars().count())
+                .chain(std::iter::once(header[c].chars().count()))
+                .max()
+                .unwrap_or(3)
+                .max(3)
+        })
+        .collect();
+    let fmt_row = |cells: &[String]| {
+        let mut s = String::from("|");
+        for (c, cell) in cells.iter().enumerate() {
+            let pad = widths[c] - cell.chars().count();
+            if right[c] {
+                let _ = write!(s, " {}{} |", " ".repeat(pad), cell);
+            } else {
+                let _ = write!(s, " {}{} |", cell, " ".repeat(pad));
+            }
+        }
+        s.push('\n');
+        s
+    };
+    let mut out = format!(
+        "# Comparison with `{}`\n\nMann-Whitney U (variant first), one-sided: variant smaller. \
+         Holm over all {} comparisons, α = {}. A12 = P(variant better than baseline). \
+         Smaller is better for every metric.\n\n",
+        options.baseline,
+        rows.len(),
+        options.alpha
+    );
+    out.push_str(&fmt_row(
+        &header.iter().map(|h| (*h).to_owned()).collect::<Vec<_>>(),
+    ));
+    let mut rule = String::from("|");
+    for (c, w) in widths.iter().enumerate() {
+        if right[c] {
+            let _ = write!(rule, " {}: |", "-".repeat(w - 1));
+        } else {
+            let _ = write!(rule, " {} |", "-".repeat(*w));
+        }
+    }
+    rule.push('\n');
+    out.push_str(&rule);
+    for row in &table {
+        out.push_str(&fmt_row(row));
+    }
+    out.push_str(
+        "\n`final`: final best cost (no path = inf). `hit1`: first iteration within 1 % of the \
+         optimum; runs that never get there count as the iteration budget. `auc`: sum over \
+         iterations of the relative gap.\n",
+    );
+    let censored: usize = rows
+        .iter()
+        .map(|r| r.censored_variant + r.censored_baseline)
+        .sum();
+    if censored > 0 {
+        let _ = writeln!(out, "Censored run values in the table: {censored}.");
+    }
+    if !unmatched.is_empty() {
+        let _ = writeln!(out, "\nNo matching `{}` cell for:", options.baseline);
+        for u in unmatched {
+            let _ = writeln!(out, "- {} / {} / {}", u.scenario, u.variant, u.cell);
+        }
+    }
+    out
+}
