@@ -12,7 +12,7 @@ use anyhow::{Context, Result};
 use clap::Parser;
 
 use crate::cli::{Cli, Command, CompareArgs, OptimumArgs, RunArgs, ScenarioArgs};
-use crate::error::{NotImproved, exit_status, input, is_broken_pipe, one_line, report, status};
+use crate::error::{NotImproved, exit_status, input, is_broken_pipe, report, status};
 use crate::experiment::Cell;
 use crate::export::{OptimumReport, RunReport, exporter};
 use crate::fsutil::write_atomic;
@@ -154,7 +154,12 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
     };
     write!(std::io::stdout().lock(), "{}", report.markdown)?;
     if let Err(e) = report.enforce() {
-        return Err(NotImproved(one_line(&e.to_string())).into());
+        // One line per failing cell, then the summary (the error itself) as the last line.
+        let mut err = std::io::stderr().lock();
+        for failure in &e.failures {
+            writeln!(err, "acs3d: not improved: {failure}")?;
+        }
+        return Err(NotImproved(e.summary()).into());
     }
     Ok(ExitCode::from(status::SUCCESS))
 }
@@ -227,6 +232,37 @@ fn optimum(args: &OptimumArgs) -> Result<()> {
     Ok(())
 }
 
+/// The tables `run --out` writes (the sweep's `convergence.csv` and `paths.csv` columns).
+const RUN_CONVERGENCE: &str = "convergence.csv";
+const RUN_PATHS: &str = "paths.csv";
+
+/// Files that only a sweep, merge or compare writes: `run --out` refuses a folder holding one of
+/// them unless `--force` (a `run` over a sweep folder once cut its 54 MB convergence.csv).
+const NOT_RUN_OUTPUT: [&str; 6] = [
+    "runs.csv",
+    "experiment.toml",
+    "convergence_summary.csv",
+    "comparison.csv",
+    "comparison.md",
+    crate::journal::JOURNAL_DIR,
+];
+
+fn check_run_out(dir: &Path, force: bool) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(input(format!("--out {}: not a folder", dir.display())));
+    }
+    if force {
+        return Ok(());
+    }
+    if let Some(found) = NOT_RUN_OUTPUT.iter().find(|name| dir.join(name).exists()) {
+        return Err(input(format!(
+            "--out {}: holds {found}, the output of a sweep or compare; choose another folder, or --force to replace only {RUN_CONVERGENCE} and {RUN_PATHS}",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
 fn run(args: &RunArgs) -> Result<()> {
     let algorithm = Algorithm::preset(&args.variant).map_err(|e| input(e.to_string()))?;
     let params = args
@@ -237,11 +273,8 @@ fn run(args: &RunArgs) -> Result<()> {
     let scenario = build(&loaded)?;
     acs3d_engine::colony::check_supported(&scenario, &algorithm)
         .map_err(|e| input(e.to_string()))?;
-    if let Some(dir) = &args.out
-        && dir.exists()
-        && !dir.is_dir()
-    {
-        return Err(input(format!("--out {}: not a folder", dir.display())));
+    if let Some(dir) = &args.out {
+        check_run_out(dir, args.force)?;
     }
     let cell = Cell {
         key: crate::rows::CellKey::default_cell(),
@@ -272,11 +305,11 @@ fn run(args: &RunArgs) -> Result<()> {
         let rows = run_rows(&label, &scenario, record.as_ref(), wall);
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         write_atomic(
-            &dir.join("convergence.csv"),
+            &dir.join(RUN_CONVERGENCE),
             crate::rows::table(CONVERGENCE_HEADER, &rows.convergence).as_bytes(),
         )?;
         write_atomic(
-            &dir.join("path.csv"),
+            &dir.join(RUN_PATHS),
             crate::rows::table(PATHS_HEADER, &rows.paths).as_bytes(),
         )?;
     }

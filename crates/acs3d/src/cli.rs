@@ -68,9 +68,14 @@ pub struct RunArgs {
     /// The colony parameters, one flag per entry of the parameter registry.
     #[command(flatten)]
     pub params: ParamArgs,
-    /// Write DIR/convergence.csv and DIR/path.csv.
+    /// Write DIR/convergence.csv and DIR/paths.csv (the sweep's columns). A folder holding a
+    /// sweep's or compare's output is refused unless --force.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into an --out folder even if it holds other acs3d output (those files stay; only
+    /// convergence.csv and paths.csv are replaced).
+    #[arg(long, requires = "out")]
+    pub force: bool,
     /// One JSON object instead of text.
     #[arg(long)]
     pub json: bool,

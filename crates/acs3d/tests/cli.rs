@@ -160,7 +160,7 @@ fn run_json_and_out_tables() {
         "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best"
     );
     assert_eq!(conv.lines().count(), 16);
-    let path = std::fs::read_to_string(t.path().join("r/path.csv")).unwrap();
+    let path = std::fs::read_to_string(t.path().join("r/paths.csv")).unwrap();
     assert_eq!(
         path.lines().next().unwrap(),
         "run_id,position,plane,i,k,x,y,z"

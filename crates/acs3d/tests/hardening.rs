@@ -395,7 +395,21 @@ fn bad_input_exits_2_and_a_failed_improvement_check_exits_3() {
     // 3 seeds per cell cannot show a significant improvement
     let o = acs3d(t.path(), &["compare", "o", "--require-improvement"]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--require-improvement failed"));
+    // one line per failing cell, then one summary line naming how many
+    let err = stderr(&o);
+    let lines: Vec<&str> = err.lines().collect();
+    let failing = lines
+        .iter()
+        .filter(|l| l.starts_with("acs3d: not improved: "))
+        .count();
+    assert!(failing >= 2, "{err}");
+    assert_eq!(lines.len(), failing + 1, "{err}");
+    let last = lines.last().copied().unwrap_or_default();
+    assert!(
+        last.contains(&format!("--require-improvement failed in {failing} cells")),
+        "{err}"
+    );
+    assert!(lines.iter().all(|l| l.len() < 400), "{err}");
     let o = acs3d(t.path(), &["compare", "o"]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
@@ -499,4 +513,73 @@ fn counts_are_worded_in_the_singular_when_there_is_one() {
         "{}",
         stderr(&o)
     );
+}
+
+/// `run` with a short budget into `out` (extra flags after).
+fn short_run(cwd: &Path, out: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "run",
+        "--scenario",
+        "paper-spheres",
+        "--ants",
+        "3",
+        "--iterations",
+        "4",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    acs3d(cwd, &args)
+}
+
+#[test]
+fn run_out_refuses_a_folder_of_a_sweep_unless_forced_and_writes_paths_csv() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "s", &["--quiet"]);
+    let before = std::fs::read(t.path().join("s/convergence.csv")).unwrap();
+    assert_bad_input(&short_run(t.path(), "s", &[]), "--force");
+    assert_eq!(
+        std::fs::read(t.path().join("s/convergence.csv")).unwrap(),
+        before
+    );
+    let o = short_run(t.path(), "s", &["--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("s/runs.csv").exists());
+    // a folder of an earlier run is not "other output": a run may replace it
+    let o = short_run(t.path(), "r", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = short_run(t.path(), "r", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("r/paths.csv").exists());
+    assert!(!t.path().join("r/path.csv").exists());
+}
+
+#[test]
+fn compare_refuses_non_finite_values_where_it_needs_finite_ones() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "o", &["--quiet"]);
+    let runs = t.path().join("o/runs.csv");
+    let text = std::fs::read_to_string(&runs).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let optimum = header.iter().position(|c| *c == "optimum").unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut fields: Vec<&str> = lines[1].split(',').collect();
+    fields[optimum] = "inf";
+    lines[1] = fields.join(",");
+    std::fs::write(&runs, lines.join("\n") + "\n").unwrap();
+    assert_bad_input(
+        &acs3d(t.path(), &["compare", "o", "--metric", "final"]),
+        "`optimum`",
+    );
+    std::fs::write(&runs, &text).unwrap();
+    let conv = t.path().join("o/convergence.csv");
+    let c = std::fs::read_to_string(&conv).unwrap();
+    let mut lines: Vec<String> = c.lines().map(str::to_string).collect();
+    let mut fields: Vec<String> = lines[1].split(',').map(str::to_string).collect();
+    fields[2] = "NaN".into();
+    lines[1] = fields.join(",");
+    std::fs::write(&conv, lines.join("\n") + "\n").unwrap();
+    assert_bad_input(&acs3d(t.path(), &["compare", "o"]), "`best_so_far`");
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 use anyhow::{Result, anyhow, bail};
 
 use super::HIT_TOLERANCE;
+use crate::error::input;
 use crate::rows::{ConvergenceRow, Num};
 
 /// One run as compare sees it: its identity, parameters and the raw values of every metric.
@@ -37,6 +38,28 @@ pub(super) fn read_runs(path: &Path) -> Result<Vec<Run>> {
         let optimum = row
             .optimum
             .ok_or_else(|| anyhow!("{}, column `optimum`: empty, a number is needed", at()))?;
+        // Gaps divide by the optimum and medians rank the costs: a non-finite value (a damaged
+        // or overwritten table) would print `inf (NaN)` medians instead of failing.
+        if !(optimum.is_finite() && optimum > 0.0) {
+            return Err(input(format!(
+                "{}, column `optimum`: {optimum}, a finite positive number is needed",
+                at()
+            )));
+        }
+        if !iterations.is_finite() {
+            return Err(input(format!(
+                "{}, column `iterations`: {iterations}, a finite number is needed",
+                at()
+            )));
+        }
+        if let Some(best) = row.best.filter(|b| !b.is_finite())
+            && row.status != "no_path"
+        {
+            return Err(input(format!(
+                "{}, column `best`: {best}, a finite number is needed (a run without a path has status no_path)",
+                at()
+            )));
+        }
         runs.push(Run {
             run_id: row.run_id,
             best: if row.status == "no_path" {
@@ -77,6 +100,14 @@ pub(super) fn read_convergence(path: &Path, runs: &mut [Run]) -> Result<()> {
                 row.run_id
             );
         };
+        if let Some(Num(b)) = row.best_so_far
+            && !b.is_finite()
+        {
+            return Err(input(format!(
+                "{}: line {line}, column `best_so_far`: {b}, a finite number is needed",
+                path.display()
+            )));
+        }
         let it = row.iteration as f64;
         let run = &mut runs[i];
         run.max_iteration = Some(run.max_iteration.map_or(it, |m: f64| m.max(it)));

@@ -266,6 +266,17 @@ pub struct CompareReport {
     pub options: CompareOptions,
 }
 
+impl RequireImprovementError {
+    /// One line: how many cells failed and the rule (the cells are in [`Self::failures`]).
+    pub fn summary(&self) -> String {
+        format!(
+            "--require-improvement failed in {}: not every variant is better than the baseline on `final` (Holm-adjusted one-sided p < {}, A12 >= {REQUIRED_A12})",
+            crate::progress::plural(self.failures.len(), "cell"),
+            self.alpha
+        )
+    }
+}
+
 impl CompareReport {
     /// The `--require-improvement` rule, whatever `options.require_improvement` says: in every
     /// cell, every variant must be `better` than the baseline on `final` (Holm-adjusted one-sided
