@@ -128,7 +128,7 @@ fn require_folder(dir: &Path) -> Result<()> {
 }
 
 fn compare(a: &CompareArgs) -> Result<ExitCode> {
-    use crate::compare::{CompareOptions, Metric};
+    use crate::compare::CompareOptions;
     require_folder(&a.dir)?;
     if !(a.alpha > 0.0 && a.alpha < 1.0) {
         return Err(input(format!(
@@ -136,14 +136,10 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
             a.alpha
         )));
     }
-    let metrics = a.metrics.clone();
     let options = CompareOptions {
         baseline: a.baseline.clone(),
-        metrics: if metrics.is_empty() {
-            Metric::ALL.to_vec()
-        } else {
-            metrics
-        },
+        metrics: a.metrics.clone(),
+        report: a.out.clone(),
         alpha: a.alpha,
         require_improvement: a.require_improvement,
         ..CompareOptions::default()

@@ -123,7 +123,7 @@ pub struct MergeArgs {
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
-    /// A sweep folder (with runs.csv and convergence.csv).
+    /// A sweep folder (runs.csv; convergence.csv for hit1 and auc).
     pub dir: PathBuf,
     /// The baseline variant.
     #[arg(long, default_value = "basic")]
@@ -131,10 +131,16 @@ pub struct CompareArgs {
     /// Significance level of the Holm-adjusted p-values.
     #[arg(long, default_value_t = 0.05)]
     pub alpha: f64,
-    /// Metrics to compare; default all.
+    /// Metrics to compare; default all (only final when convergence.csv is absent, as in a
+    /// committed folder). The report is DIR/comparison.csv|md for the default selection, else
+    /// DIR/comparison-<metrics>.csv|md, so a committed report is not replaced by another one.
     #[arg(long = "metric", value_name = "METRIC", value_enum)]
     pub metrics: Vec<crate::compare::Metric>,
-    /// Exit with status 1 unless every variant beats the baseline on `final` in every cell.
+    /// Write the report to FILE.csv and FILE.md instead.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Exit with status 3 unless, in every cell, every variant is better than the baseline on
+    /// `final` (Holm-adjusted one-sided p < alpha) with A12 >= 0.71.
     #[arg(long)]
     pub require_improvement: bool,
 }

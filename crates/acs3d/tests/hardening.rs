@@ -583,3 +583,38 @@ fn compare_refuses_non_finite_values_where_it_needs_finite_ones() {
     std::fs::write(&conv, lines.join("\n") + "\n").unwrap();
     assert_bad_input(&acs3d(t.path(), &["compare", "o"]), "`best_so_far`");
 }
+
+#[test]
+fn compare_works_from_committed_tables_and_keeps_a_report_of_another_selection_apart() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "o", &["--quiet"]);
+    let o = acs3d(t.path(), &["compare", "o"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let full = std::fs::read(t.path().join("o/comparison.csv")).unwrap();
+    // as committed: no convergence.csv
+    std::fs::remove_file(t.path().join("o/convergence.csv")).unwrap();
+    let o = acs3d(t.path(), &["compare", "o"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("`final` only"), "{}", stderr(&o));
+    assert!(t.path().join("o/comparison-final.csv").exists());
+    assert!(t.path().join("o/comparison-final.md").exists());
+    assert_eq!(
+        std::fs::read(t.path().join("o/comparison.csv")).unwrap(),
+        full
+    );
+    assert_bad_input(
+        &acs3d(t.path(), &["compare", "o", "--metric", "hit1"]),
+        "convergence.csv",
+    );
+    let o = acs3d(
+        t.path(),
+        &["compare", "o", "--metric", "final", "--out", "o/picked"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("o/picked.csv").exists() && t.path().join("o/picked.md").exists());
+    assert_eq!(
+        std::fs::read(t.path().join("o/comparison.csv")).unwrap(),
+        full
+    );
+}

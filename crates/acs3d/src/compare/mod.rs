@@ -44,7 +44,7 @@
 //! `median_variant > median_baseline`; else `no significant difference`.
 
 use std::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use anyhow::{Result, anyhow, bail};
@@ -124,8 +124,11 @@ impl FromStr for Metric {
 pub struct CompareOptions {
     /// The variant every other variant is compared with (default `basic`).
     pub baseline: String,
-    /// Metrics to compare (default all three; an empty list means all three).
+    /// Metrics to compare (default all three). An empty list means all three, or `final` alone
+    /// when the folder has no `convergence.csv` (a committed folder).
     pub metrics: Vec<Metric>,
+    /// Where the report goes: `REPORT.csv` and `REPORT.md`; default [`report_stem`].
+    pub report: Option<PathBuf>,
     /// Significance level for the Holm-adjusted p-values (default 0.05).
     pub alpha: f64,
     /// Whether the caller wants [`CompareReport::enforce`] to apply the improvement rule.
@@ -139,6 +142,7 @@ impl Default for CompareOptions {
         Self {
             baseline: "basic".to_owned(),
             metrics: Metric::ALL.to_vec(),
+            report: None,
             alpha: 0.05,
             require_improvement: false,
             bootstrap_seed: DEFAULT_BOOTSTRAP_SEED,
@@ -342,6 +346,26 @@ impl CompareReport {
     }
 }
 
+/// The report's file name without extension: `comparison` for all three metrics in their order,
+/// else `comparison-<metric>-…`, so that a report of another selection never replaces the
+/// committed `comparison.csv`.
+pub fn report_stem(metrics: &[Metric]) -> String {
+    if metrics == Metric::ALL {
+        "comparison".to_string()
+    } else {
+        let names: Vec<&str> = metrics.iter().map(|m| m.name()).collect();
+        format!("comparison-{}", names.join("-"))
+    }
+}
+
+/// `stem.extension`, keeping any dots of the stem (`out/report.v2` → `out/report.v2.csv`).
+fn with_suffix(stem: &Path, extension: &str) -> PathBuf {
+    let mut name = stem.as_os_str().to_owned();
+    name.push(".");
+    name.push(extension);
+    PathBuf::from(name)
+}
+
 /// Compares every variant with the baseline in the sweep folder `dir`; see the module docs.
 /// Writes `dir/comparison.csv` and `dir/comparison.md` and returns the report.
 pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
@@ -352,8 +376,17 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
         );
     }
     let mut options = options.clone();
+    let convergence = dir.join("convergence.csv");
     if options.metrics.is_empty() {
-        options.metrics = Metric::ALL.to_vec();
+        options.metrics = if convergence.is_file() {
+            Metric::ALL.to_vec()
+        } else {
+            eprintln!(
+                "acs3d: {} is absent (it is not committed): comparing `final` only, from runs.csv",
+                convergence.display()
+            );
+            vec![Metric::Final]
+        };
     }
     let mut metrics = Vec::new();
     for m in &options.metrics {
@@ -369,7 +402,13 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
         .iter()
         .any(|m| matches!(m, Metric::Hit1 | Metric::Auc))
     {
-        load::read_convergence(&dir.join("convergence.csv"), &mut runs)?;
+        if !convergence.is_file() {
+            return Err(crate::error::input(format!(
+                "{}: not found; hit1 and auc need it (it is not committed: re-run the sweep, or --metric final)",
+                convergence.display()
+            )));
+        }
+        load::read_convergence(&convergence, &mut runs)?;
     }
     let groups = matching::group_runs(&runs);
     if !groups.iter().any(|g| g.variant == options.baseline) {
@@ -424,8 +463,12 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     stats::apply_holm(&mut rows, options.alpha)?;
 
     let markdown = render::markdown(&rows, &unmatched, &options);
-    write_atomic(&dir.join("comparison.csv"), &render::csv(&rows)?)?;
-    write_atomic(&dir.join("comparison.md"), markdown.as_bytes())?;
+    let stem = options
+        .report
+        .clone()
+        .unwrap_or_else(|| dir.join(report_stem(&options.metrics)));
+    write_atomic(&with_suffix(&stem, "csv"), &render::csv(&rows)?)?;
+    write_atomic(&with_suffix(&stem, "md"), markdown.as_bytes())?;
     Ok(CompareReport {
         rows,
         unmatched,
