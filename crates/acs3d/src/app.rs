@@ -12,7 +12,9 @@ use anyhow::{Context, Result};
 use clap::Parser;
 
 use crate::cli::{Cli, Command, CompareArgs, OptimumArgs, RunArgs, ScenarioArgs};
-use crate::error::{NotImproved, exit_status, input, is_broken_pipe, report, status};
+use crate::error::{
+    NotImproved, bad_input, bad_input_in, exit_status, input, is_broken_pipe, report, status,
+};
 use crate::experiment::Cell;
 use crate::export::{OptimumReport, RunReport, exporter};
 use crate::fsutil::write_atomic;
@@ -191,7 +193,7 @@ fn resolve_for_plot(dir: &Path, name: &str) -> Result<Scenario> {
         }
     };
     spec.build()
-        .map_err(|e| input(format!("scenario {name}: {e}")))
+        .map_err(bad_input_in(format!("scenario {name}")))
 }
 
 fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
@@ -206,7 +208,7 @@ fn build(loaded: &LoadedScenario) -> Result<Scenario> {
     loaded
         .spec
         .build()
-        .map_err(|e| input(format!("scenario {}: {e}", loaded.spec.name())))
+        .map_err(bad_input_in(format!("scenario {}", loaded.spec.name())))
 }
 
 fn optimum(args: &OptimumArgs) -> Result<()> {
@@ -260,15 +262,14 @@ fn check_run_out(dir: &Path, force: bool) -> Result<()> {
 }
 
 fn run(args: &RunArgs) -> Result<()> {
-    let algorithm = Algorithm::preset(&args.variant).map_err(|e| input(e.to_string()))?;
+    let algorithm = Algorithm::preset(&args.variant).map_err(bad_input)?;
     let params = args
         .params
         .resolve(&algorithm, &args.variant)
         .map_err(input)?;
     let loaded = load_scenario(&args.scenario)?;
     let scenario = build(&loaded)?;
-    acs3d_engine::colony::check_supported(&scenario, &algorithm)
-        .map_err(|e| input(e.to_string()))?;
+    acs3d_engine::colony::check_supported(&scenario, &algorithm).map_err(bad_input)?;
     if let Some(dir) = &args.out {
         check_run_out(dir, args.force)?;
     }
@@ -285,8 +286,7 @@ fn run(args: &RunArgs) -> Result<()> {
         args.seed
     );
     let t = Instant::now();
-    let record =
-        execute(&scenario, &algorithm, &cell, args.seed).map_err(|e| input(e.to_string()))?;
+    let record = execute(&scenario, &algorithm, &cell, args.seed).map_err(bad_input)?;
     let wall = t.elapsed().as_secs_f64();
     if let Some(dir) = &args.out {
         let label = RunLabel {

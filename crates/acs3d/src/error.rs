@@ -8,6 +8,24 @@ use std::path::Path;
 #[error("{0}")]
 pub struct InputError(pub String);
 
+/// Bad input that another error describes (an engine error, a file that cannot be read): the
+/// error and its sources are kept, printed on one line by [`report`], exit status 2.
+#[derive(Debug, thiserror::Error)]
+#[error(transparent)]
+pub struct BadInput(Box<dyn std::error::Error + Send + Sync + 'static>);
+
+/// `err` as bad input, its chain kept.
+pub fn bad_input<E: std::error::Error + Send + Sync + 'static>(err: E) -> anyhow::Error {
+    BadInput(Box::new(err)).into()
+}
+
+/// `err` as bad input found in `place` (a file, a section): `place: err`.
+pub fn bad_input_in<E: std::error::Error + Send + Sync + 'static>(
+    place: String,
+) -> impl FnOnce(E) -> anyhow::Error {
+    move |err| bad_input(err).context(place)
+}
+
 /// The sweep was stopped by Ctrl-C or SIGTERM after the runs in flight finished (exit 130).
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
@@ -71,7 +89,10 @@ pub fn one_line(message: &str) -> String {
 
 /// The exit status for an error (see [`status`]).
 pub fn exit_status(err: &anyhow::Error) -> u8 {
-    if err.chain().any(|e| e.is::<InputError>()) {
+    if err
+        .chain()
+        .any(|e| e.is::<InputError>() || e.is::<BadInput>())
+    {
         status::BAD_INPUT
     } else if err.chain().any(|e| e.is::<NotImproved>()) {
         status::NOT_IMPROVED
@@ -113,6 +134,16 @@ mod tests {
         let err = input("bad").context("while loading");
         assert_eq!(exit_status(&err), 2);
         assert_eq!(exit_status(&anyhow::anyhow!("io")), 1);
+    }
+
+    #[test]
+    fn bad_input_keeps_the_chain_on_one_line_and_exits_2() {
+        #[derive(Debug, thiserror::Error)]
+        #[error("outer")]
+        struct Outer(#[source] std::io::Error);
+        let err = bad_input_in("file.toml".into())(Outer(std::io::Error::other("inner")));
+        assert_eq!(exit_status(&err), 2);
+        assert_eq!(report(&err), "file.toml: outer: inner");
     }
 
     #[test]

@@ -33,7 +33,7 @@ use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use sha2::{Digest, Sha256};
 
-use crate::error::{input, toml_error};
+use crate::error::{bad_input, bad_input_in, input, toml_error};
 pub use crate::registry::GridAxes;
 use crate::registry::{FixedValues, toml_text};
 use crate::rows::CellKey;
@@ -269,7 +269,7 @@ impl Experiment {
         check_axes(g)?;
         fixed
             .validate()
-            .map_err(|e| input(format!("[params]: {e}")))?;
+            .map_err(bad_input_in("[params]".to_string()))?;
         check_size(&variants, &scenarios, g, seed_count)?;
         let cells: Vec<Vec<Cell>> = variants
             .iter()
@@ -277,9 +277,10 @@ impl Experiment {
             .collect();
         for (v, list) in variants.iter().zip(&cells) {
             for cell in list {
-                cell.params
-                    .validate()
-                    .map_err(|e| input(format!("[grid] cell {} of {}: {e}", cell.key, v.name)))?;
+                cell.params.validate().map_err(bad_input_in(format!(
+                    "[grid] cell {} of {}",
+                    cell.key, v.name
+                )))?;
             }
         }
         Ok(Experiment {
@@ -464,7 +465,7 @@ fn resolve_only(
 fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<Variant> {
     match entry {
         VariantEntry::Preset(name) => {
-            let algorithm = Algorithm::preset(&name).map_err(|e| input(e.to_string()))?;
+            let algorithm = Algorithm::preset(&name).map_err(bad_input)?;
             Ok(Variant {
                 name,
                 algorithm,
@@ -476,7 +477,7 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
             let only = resolve_only(&c.name, c.scenarios.clone(), scenarios)?;
             let base = match &c.base {
                 Some(b) => match Algorithm::preset(b)
-                    .map_err(|e| input(format!("variant {}: base: {e}", c.name)))?
+                    .map_err(bad_input_in(format!("variant {}: base", c.name)))?
                 {
                     Algorithm::Acs(sw) => Some(sw),
                     Algorithm::Book => {

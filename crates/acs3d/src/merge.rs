@@ -12,7 +12,7 @@ use anyhow::{Context, Result, anyhow};
 use sha2::{Digest, Sha256};
 
 use crate::assemble::assemble;
-use crate::error::input;
+use crate::error::{bad_input_in, input};
 use crate::fsutil::write_atomic;
 use crate::journal::{self, Meta};
 use crate::lock::FolderLock;
@@ -31,7 +31,7 @@ struct Spec {
 /// Reads `DIR/experiment.toml` and checks that its content hashes to the `spec_hash` it states.
 fn read_spec(dir: &Path) -> Result<Spec> {
     let path = dir.join("experiment.toml");
-    let bytes = std::fs::read(&path).map_err(|e| input(format!("{}: {e}", path.display())))?;
+    let bytes = std::fs::read(&path).map_err(bad_input_in(format!("{}", path.display())))?;
     let text = std::str::from_utf8(&bytes)
         .map_err(|_| input(format!("{}: not UTF-8 text", path.display())))?;
     let edited = || {

@@ -14,7 +14,7 @@ use anyhow::Result;
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
-use crate::error::{input, toml_error};
+use crate::error::{bad_input_in, input, toml_error};
 
 /// A scenario spec and where it came from.
 #[derive(Debug, Clone)]
@@ -55,8 +55,10 @@ pub fn load(arg: &str, base: &Path) -> Result<LoadedScenario> {
 
 /// Reads a scenario file.
 pub fn load_file(path: &Path) -> Result<LoadedScenario> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| input(format!("cannot read scenario file {}: {e}", path.display())))?;
+    let text = std::fs::read_to_string(path).map_err(bad_input_in(format!(
+        "cannot read scenario file {}",
+        path.display()
+    )))?;
     let table: toml::Table = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
     let kind = match table.get("kind") {
         Some(toml::Value::String(kind)) => kind.clone(),
@@ -122,8 +124,10 @@ pub fn hex(bytes: &[u8]) -> String {
 
 /// Reads a terrain table: ESRI ASCII grid for `.asc`, else a CSV matrix. Returns the raw bytes too.
 pub fn read_terrain(path: &Path) -> Result<(Terrain, Vec<u8>)> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| input(format!("cannot read terrain file {}: {e}", path.display())))?;
+    let bytes = std::fs::read(path).map_err(bad_input_in(format!(
+        "cannot read terrain file {}",
+        path.display()
+    )))?;
     let text = std::str::from_utf8(&bytes)
         .map_err(|_| input(format!("terrain file {}: not UTF-8 text", path.display())))?;
     let is_asc = path
@@ -134,7 +138,7 @@ pub fn read_terrain(path: &Path) -> Result<(Terrain, Vec<u8>)> {
     } else {
         parse_csv_matrix(text)
     };
-    let terrain = parsed.map_err(|e| input(format!("terrain file {}: {e}", path.display())))?;
+    let terrain = parsed.map_err(bad_input_in(format!("terrain file {}", path.display())))?;
     Ok((terrain, bytes))
 }
 

@@ -14,7 +14,7 @@ use anyhow::{Context, Result, anyhow};
 use rayon::prelude::*;
 
 use crate::assemble::{TABLES, assemble};
-use crate::error::{Interrupted, input};
+use crate::error::{Interrupted, bad_input, bad_input_in, input};
 use crate::experiment::{Experiment, RunSpec};
 use crate::fsutil::{sync_dir, write_atomic};
 use crate::journal::{self, Meta};
@@ -94,7 +94,7 @@ fn build_scenarios(exp: &Experiment) -> Result<Vec<Scenario>> {
         .map(|s| {
             s.spec
                 .build()
-                .map_err(|e| input(format!("scenario {}: {e}", s.source)))
+                .map_err(bad_input_in(format!("scenario {}", s.source)))
         })
         .collect();
     let scenarios = built.into_iter().collect::<Result<Vec<_>>>()?;
@@ -102,7 +102,7 @@ fn build_scenarios(exp: &Experiment) -> Result<Vec<Scenario>> {
         for (v, variant) in exp.variants.iter().enumerate() {
             if exp.applies(s, v) {
                 acs3d_engine::colony::check_supported(scenario, &variant.algorithm)
-                    .map_err(|e| input(e.to_string()))?;
+                    .map_err(bad_input)?;
             }
         }
     }
