@@ -1,22 +1,26 @@
 //! The acs3d runner as a library: experiment files, sweeps and their tables, comparison, figures.
+//!
+//! Public are only the modules the binary, the integration tests and the benchmarks use, plus
+//! `geojson` and `progress`, whose items are not all used inside the crate yet (path export for
+//! map coordinates, the progress timer).
 
 pub mod app;
-pub mod assemble;
-pub mod cli;
+mod assemble;
+mod cli;
 pub mod compare;
-pub mod error;
+mod error;
 pub mod experiment;
-pub mod export;
-pub mod fsutil;
+mod export;
+mod fsutil;
 pub mod geojson;
-pub mod journal;
+mod journal;
 pub mod lock;
-pub mod merge;
+mod merge;
 pub mod plot;
 pub mod progress;
-pub mod registry;
-pub mod rows;
-pub mod scenario_file;
-pub mod signals;
+mod registry;
+mod rows;
+mod scenario_file;
+mod signals;
 pub mod sweep;
 pub mod tables;
