@@ -153,6 +153,17 @@ pub fn replace_terrain(loaded: &mut LoadedScenario, path: &Path) -> Result<()> {
     };
     let (terrain, bytes) = read_terrain(path)?;
     spec.terrain = terrain;
+    let misfits = fields_off_the_terrain(spec);
+    if !misfits.is_empty() {
+        return Err(input(format!(
+            "--terrain {}: the terrain is {} × {} (rows × columns); these fields of scenario {} do not fit it: {}; give a scenario file written for this terrain (see experiments/scenarios/demo-seabed.toml)",
+            path.display(),
+            spec.terrain.rows(),
+            spec.terrain.cols(),
+            spec.name,
+            misfits.join("; ")
+        )));
+    }
     let mut hasher = Sha256::new();
     hasher.update(
         loaded
@@ -165,6 +176,30 @@ pub fn replace_terrain(loaded: &mut LoadedScenario, path: &Path) -> Result<()> {
     hasher.update(&bytes);
     loaded.digest = Some(hex(&hasher.finalize()));
     Ok(())
+}
+
+/// The fields of a seabed scenario that do not fit its terrain's size (a built-in's fields with a
+/// `--terrain` of another size), each with the range it must lie in.
+fn fields_off_the_terrain(spec: &SeabedSpec) -> Vec<String> {
+    let (travel, lateral) = match spec.orientation {
+        TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
+        TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
+    };
+    let mut misfits = Vec::new();
+    let (lo, hi) = spec.lateral_range;
+    if hi > lateral {
+        misfits.push(format!(
+            "lateral_range = [{lo}, {hi}] (the terrain has {lateral} lateral cells)"
+        ));
+    }
+    for (field, (x, y, h), plane) in [("start", spec.start, 1), ("goal", spec.goal, travel)] {
+        if x != plane || y > lateral {
+            misfits.push(format!(
+                "{field} = [{x}, {y}, {h}] (x must be travel plane {plane} of {travel}, y at most {lateral})"
+            ));
+        }
+    }
+    misfits
 }
 
 #[derive(Debug, Deserialize)]

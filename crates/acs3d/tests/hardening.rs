@@ -618,3 +618,22 @@ fn compare_works_from_committed_tables_and_keeps_a_report_of_another_selection_a
         full
     );
 }
+
+#[test]
+fn a_terrain_of_another_size_names_its_size_and_the_fields_that_do_not_fit() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let o = acs3d(
+        &root,
+        &[
+            "optimum",
+            "--scenario",
+            "paper-seabed",
+            "--terrain",
+            "experiments/scenarios/demo-ridge.asc",
+        ],
+    );
+    assert_bad_input(&o, "the terrain is 12 × 10");
+    let err = stderr(&o);
+    assert!(err.contains("lateral_range = [1, 21]"), "{err}");
+    assert!(err.contains("goal = "), "{err}");
+}
