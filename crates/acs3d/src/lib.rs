@@ -6,6 +6,7 @@
 
 pub mod app;
 mod assemble;
+mod build_progress;
 mod cli;
 pub mod compare;
 mod error;
@@ -24,3 +25,4 @@ mod scenario_file;
 mod signals;
 pub mod sweep;
 pub mod tables;
+pub mod tune;

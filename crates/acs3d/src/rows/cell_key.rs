@@ -11,12 +11,22 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 #[derive(Debug, Clone, Default, PartialEq, Eq, Hash)]
 pub struct CellKey {
     pairs: Vec<(String, String)>,
+    /// A cell named rather than spelled out (a tuning configuration, `improved#3`): no pairs.
+    label: Option<String>,
 }
 
 impl CellKey {
     /// The key of the cell without grid axes.
     pub fn default_cell() -> CellKey {
         CellKey::default()
+    }
+
+    /// A cell known by a name without `=` (`elite`, `improved#3`), not by grid pairs.
+    pub fn label(name: &str) -> CellKey {
+        CellKey {
+            pairs: Vec::new(),
+            label: Some(name.to_string()),
+        }
     }
 
     /// This key with one more pair.
@@ -39,12 +49,18 @@ impl CellKey {
     /// Whether every pair of `self` is also a pair of `other` (the default cell is a subset of
     /// every cell).
     pub fn is_subset_of(&self, other: &CellKey) -> bool {
+        if self.label.is_some() {
+            return self == other;
+        }
         self.pairs.iter().all(|p| other.pairs.contains(p))
     }
 }
 
 impl fmt::Display for CellKey {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(label) = &self.label {
+            return f.write_str(label);
+        }
         if self.pairs.is_empty() {
             return f.write_str("default");
         }
@@ -66,6 +82,9 @@ impl FromStr for CellKey {
         if text.is_empty() || text == "default" {
             return Ok(CellKey::default());
         }
+        if !text.contains('=') && !text.contains(';') {
+            return Ok(CellKey::label(text));
+        }
         let pairs = text
             .split(';')
             .filter(|p| !p.trim().is_empty())
@@ -76,7 +95,7 @@ impl FromStr for CellKey {
                     .ok_or_else(|| format!("cell '{text}': '{pair}' is not name=value"))
             })
             .collect::<Result<_, _>>()?;
-        Ok(CellKey { pairs })
+        Ok(CellKey { pairs, label: None })
     }
 }
 
@@ -119,7 +138,11 @@ mod tests {
                 .to_string(),
             "q0=0.9;rho=0.1"
         );
-        assert!("q0".parse::<CellKey>().is_err());
+        let label: CellKey = "improved#3".parse().unwrap();
+        assert_eq!(label.to_string(), "improved#3");
+        assert!(label.is_subset_of(&label) && !label.is_subset_of(&big));
+        assert!(!CellKey::default_cell().has("improved#3"));
+        assert!("q0;rho=1".parse::<CellKey>().is_err());
         assert!("q0=".parse::<CellKey>().is_err());
     }
 }
