@@ -293,19 +293,19 @@ fn sigterm_stops_scheduling_like_ctrl_c_and_says_how_to_resume() {
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
-#[test]
-fn runs_in_flight_get_a_bounded_time_after_sigterm() {
-    let t = tempfile::tempdir().unwrap();
-    // one run of many iterations: certainly still in flight when the grace of 0 s ends
-    let slow = "name = \"slow\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 2\n[params]\nants = 10\niterations = 200000\n";
-    write(t.path(), "slow.toml", slow);
+/// One attempt of the test below: a sweep of a short run then a long one on one thread; SIGTERM
+/// once the short run is in the journal, when the long run has (almost certainly) begun.
+fn sigterm_a_slow_sweep(cwd: &Path, out: &str) -> (Option<i32>, String) {
+    // 200 000 iterations: certainly still in flight when the grace of 0 s ends
+    let slow = "name = \"slow\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 1\n[params]\nants = 10\n[grid]\niterations = [5, 200000]\n";
+    write(cwd, "slow.toml", slow);
     let child = bin()
-        .current_dir(t.path())
+        .current_dir(cwd)
         .args([
             "sweep",
             "slow.toml",
             "--out",
-            "o",
+            out,
             "--threads",
             "1",
             "--quiet",
@@ -315,20 +315,44 @@ fn runs_in_flight_get_a_bounded_time_after_sigterm() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
+    let journal = cwd.join(out).join(".journal");
     let start = Instant::now();
-    while !t.path().join("o/.journal/meta.toml").exists() {
-        assert!(start.elapsed() < Duration::from_secs(60), "no start");
-        std::thread::sleep(Duration::from_millis(5));
+    while entries(&journal) < 1 {
+        assert!(start.elapsed() < Duration::from_secs(120), "no progress");
+        std::thread::sleep(Duration::from_millis(2));
     }
     signal(&child, "TERM");
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
-    assert!(err.contains("did not finish within 0 s"), "{err}");
-    assert!(
-        err.contains("resume with: acs3d sweep slow.toml --out o --resume"),
-        "{err}"
-    );
+    let output = child.wait_with_output().unwrap();
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn runs_in_flight_get_a_bounded_time_after_sigterm() {
+    let t = tempfile::tempdir().unwrap();
+    // The signal may still arrive between the end of the short run and the start of the long one;
+    // the sweep then stops by itself with no run in flight, which is not what this test is about
+    // (the exit status and the resume line must be right all the same), so it tries again.
+    for attempt in 0..5 {
+        let out = format!("o{attempt}");
+        let (status, err) = sigterm_a_slow_sweep(t.path(), &out);
+        assert_eq!(status, Some(130), "{err}");
+        assert!(
+            err.contains(&format!(
+                "resume with: acs3d sweep slow.toml --out {out} --resume"
+            )),
+            "{err}"
+        );
+        if err.contains("1 of 2 runs done and saved") {
+            assert!(!err.contains("did not finish"), "{err}");
+            continue;
+        }
+        assert!(err.contains("did not finish within 0 s"), "{err}");
+        return;
+    }
+    panic!("in 5 attempts SIGTERM never found a run in flight");
 }
 
 #[test]
@@ -371,7 +395,21 @@ fn bad_input_exits_2_and_a_failed_improvement_check_exits_3() {
     // 3 seeds per cell cannot show a significant improvement
     let o = acs3d(t.path(), &["compare", "o", "--require-improvement"]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--require-improvement failed"));
+    // one line per failing cell, then one summary line naming how many
+    let err = stderr(&o);
+    let lines: Vec<&str> = err.lines().collect();
+    let failing = lines
+        .iter()
+        .filter(|l| l.starts_with("acs3d: not improved: "))
+        .count();
+    assert!(failing >= 2, "{err}");
+    assert_eq!(lines.len(), failing + 1, "{err}");
+    let last = lines.last().copied().unwrap_or_default();
+    assert!(
+        last.contains(&format!("--require-improvement failed in {failing} cells")),
+        "{err}"
+    );
+    assert!(lines.iter().all(|l| l.len() < 400), "{err}");
     let o = acs3d(t.path(), &["compare", "o"]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
@@ -475,4 +513,127 @@ fn counts_are_worded_in_the_singular_when_there_is_one() {
         "{}",
         stderr(&o)
     );
+}
+
+/// `run` with a short budget into `out` (extra flags after).
+fn short_run(cwd: &Path, out: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "run",
+        "--scenario",
+        "paper-spheres",
+        "--ants",
+        "3",
+        "--iterations",
+        "4",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    acs3d(cwd, &args)
+}
+
+#[test]
+fn run_out_refuses_a_folder_of_a_sweep_unless_forced_and_writes_paths_csv() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "s", &["--quiet"]);
+    let before = std::fs::read(t.path().join("s/convergence.csv")).unwrap();
+    assert_bad_input(&short_run(t.path(), "s", &[]), "--force");
+    assert_eq!(
+        std::fs::read(t.path().join("s/convergence.csv")).unwrap(),
+        before
+    );
+    let o = short_run(t.path(), "s", &["--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("s/runs.csv").exists());
+    // a folder of an earlier run is not "other output": a run may replace it
+    let o = short_run(t.path(), "r", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = short_run(t.path(), "r", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("r/paths.csv").exists());
+    assert!(!t.path().join("r/path.csv").exists());
+}
+
+#[test]
+fn compare_refuses_non_finite_values_where_it_needs_finite_ones() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "o", &["--quiet"]);
+    let runs = t.path().join("o/runs.csv");
+    let text = std::fs::read_to_string(&runs).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let optimum = header.iter().position(|c| *c == "optimum").unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut fields: Vec<&str> = lines[1].split(',').collect();
+    fields[optimum] = "inf";
+    lines[1] = fields.join(",");
+    std::fs::write(&runs, lines.join("\n") + "\n").unwrap();
+    assert_bad_input(
+        &acs3d(t.path(), &["compare", "o", "--metric", "final"]),
+        "`optimum`",
+    );
+    std::fs::write(&runs, &text).unwrap();
+    let conv = t.path().join("o/convergence.csv");
+    let c = std::fs::read_to_string(&conv).unwrap();
+    let mut lines: Vec<String> = c.lines().map(str::to_string).collect();
+    let mut fields: Vec<String> = lines[1].split(',').map(str::to_string).collect();
+    fields[2] = "NaN".into();
+    lines[1] = fields.join(",");
+    std::fs::write(&conv, lines.join("\n") + "\n").unwrap();
+    assert_bad_input(&acs3d(t.path(), &["compare", "o"]), "`best_so_far`");
+}
+
+#[test]
+fn compare_works_from_committed_tables_and_keeps_a_report_of_another_selection_apart() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    sweep_ok(t.path(), "tiny.toml", "o", &["--quiet"]);
+    let o = acs3d(t.path(), &["compare", "o"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let full = std::fs::read(t.path().join("o/comparison.csv")).unwrap();
+    // as committed: no convergence.csv
+    std::fs::remove_file(t.path().join("o/convergence.csv")).unwrap();
+    let o = acs3d(t.path(), &["compare", "o"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("`final` only"), "{}", stderr(&o));
+    assert!(t.path().join("o/comparison-final.csv").exists());
+    assert!(t.path().join("o/comparison-final.md").exists());
+    assert_eq!(
+        std::fs::read(t.path().join("o/comparison.csv")).unwrap(),
+        full
+    );
+    assert_bad_input(
+        &acs3d(t.path(), &["compare", "o", "--metric", "hit1"]),
+        "convergence.csv",
+    );
+    let o = acs3d(
+        t.path(),
+        &["compare", "o", "--metric", "final", "--out", "o/picked"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("o/picked.csv").exists() && t.path().join("o/picked.md").exists());
+    assert_eq!(
+        std::fs::read(t.path().join("o/comparison.csv")).unwrap(),
+        full
+    );
+}
+
+#[test]
+fn a_terrain_of_another_size_names_its_size_and_the_fields_that_do_not_fit() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let o = acs3d(
+        &root,
+        &[
+            "optimum",
+            "--scenario",
+            "paper-seabed",
+            "--terrain",
+            "experiments/scenarios/demo-ridge.asc",
+        ],
+    );
+    assert_bad_input(&o, "the terrain is 12 × 10");
+    let err = stderr(&o);
+    assert!(err.contains("lateral_range = [1, 21]"), "{err}");
+    assert!(err.contains("goal = "), "{err}");
 }

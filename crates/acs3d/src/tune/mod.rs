@@ -252,7 +252,7 @@ impl EvalContext<'_> {
         let seed = run_seed(self.spec.master_seed, seed_index);
         if let Ok(Some(rows)) = journal::read_entry(self.dir, id, self.spec_hash) {
             let expected_key = output::configuration_key(self.variant, configuration.id);
-            if is_run_of(&rows.runs, &expected_key, seed) {
+            if rows.runs.cell == expected_key && rows.runs.seed == seed {
                 return Ok(cost_of(&rows.runs));
             }
         }
@@ -282,27 +282,9 @@ impl EvalContext<'_> {
     }
 }
 
-/// Whether a journalled `runs.csv` row is the run of configuration `key` at `seed` (columns
-/// looked up by name: the layout follows the parameter registry, so fixed positions go stale).
-fn is_run_of(runs_row: &str, key: &str, seed: u64) -> bool {
-    let fields: Vec<&str> = runs_row.split(',').collect();
-    let field = |name: &str| crate::tables::runs_column(name).and_then(|c| fields.get(c).copied());
-    field("cell") == Some(key) && field("seed") == Some(seed.to_string().as_str())
-}
-
-/// The cost of a run from its `runs.csv` row: the relative gap to the optimum (the column named
-/// `gap` in the runs header, whose layout follows the parameter registry).
-fn cost_of(runs_row: &str) -> f64 {
-    static GAP_COLUMN: std::sync::OnceLock<Option<usize>> = std::sync::OnceLock::new();
-    let column = GAP_COLUMN.get_or_init(|| {
-        crate::tables::runs_header()
-            .split(',')
-            .position(|name| name == "gap")
-    });
-    column
-        .and_then(|c| runs_row.split(',').nth(c))
-        .and_then(|g| g.parse::<f64>().ok())
-        .unwrap_or(NO_PATH_COST)
+/// The cost of a run from its `runs.csv` row: the relative gap to the optimum.
+fn cost_of(runs_row: &crate::rows::RunRow) -> f64 {
+    runs_row.gap.unwrap_or(NO_PATH_COST)
 }
 
 /// What the tuning produced for each variant, for the writers.
@@ -323,33 +305,7 @@ mod tests {
                 }
             })
             .collect();
-        assert_eq!(super::cost_of(&row.join(",")), 0.25);
-    }
-
-    #[test]
-    fn journal_entry_is_matched_by_the_cell_and_seed_columns_of_the_runs_header() {
-        let header = crate::tables::runs_header();
-        let row = |cell: &str, seed: &str| -> String {
-            header
-                .split(',')
-                .map(|h| match h {
-                    "cell" => cell.to_string(),
-                    "seed" => seed.to_string(),
-                    _ => "7".to_string(),
-                })
-                .collect::<Vec<_>>()
-                .join(",")
-        };
-        assert!(super::is_run_of(&row("improved-3", "42"), "improved-3", 42));
-        assert!(!super::is_run_of(
-            &row("improved-4", "42"),
-            "improved-3",
-            42
-        ));
-        assert!(!super::is_run_of(
-            &row("improved-3", "43"),
-            "improved-3",
-            42
-        ));
+        let row = crate::rows::RunRow::parse_line(&row.join(",")).unwrap();
+        assert_eq!(super::cost_of(&row), 0.25);
     }
 }
