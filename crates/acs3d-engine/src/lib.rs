@@ -23,6 +23,7 @@ pub mod model;
 pub mod optimum;
 pub mod profile;
 pub mod scenario;
+pub mod sea;
 pub mod terrain;
 
 pub use colony::{Algorithm, ColonyParams, Heuristic, IterationRecord, RunRecord, run};
