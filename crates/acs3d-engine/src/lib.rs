@@ -31,4 +31,4 @@ pub use env::{Environment, Layer, VehicleLimits};
 pub use error::{EngineError, TerrainError};
 pub use graph::{BuildOptions, BuildProgress, DEFAULT_MAX_MEMORY_BYTES};
 pub use model::{Objective, Path, Scenario, TableOrientation};
-pub use scenario::{BUILTIN, ScenarioSpec, SeabedSpec, SphereSpec, builtin};
+pub use scenario::{BUILTIN, ScenarioSpec, SeaSpec, SeabedSpec, SphereSpec, builtin};

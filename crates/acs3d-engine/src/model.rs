@@ -382,6 +382,15 @@ impl Scenario {
         out
     }
 
+    /// Map coordinates of a node: (east, north, elevation in metres) for a sea-level seabed,
+    /// the environment's own map form where it has one, else [`Scenario::position`].
+    pub fn map_position(&self, plane: usize, slot: usize) -> [f64; 3] {
+        let (i, k) = self.grid_index(slot);
+        self.env
+            .map_position(plane, i, k)
+            .unwrap_or_else(|| self.position(plane, slot))
+    }
+
     /// Grid numbers of a node as the scenario's source counts them: (plane, lateral, vertical).
     #[inline]
     pub fn labels(&self, plane: usize, slot: usize) -> [f64; 3] {

@@ -7,7 +7,8 @@ use crate::error::EngineError;
 use crate::geometry::Sphere;
 use crate::graph::BuildOptions;
 use crate::model::{Objective, Scenario, TableOrientation};
-use crate::terrain::{Terrain, book_terrain};
+use crate::sea::{CellUnits, FrameSpec};
+use crate::terrain::{GeoGrid, Terrain, book_terrain};
 
 /// The built-in scenarios: name and one-line description.
 pub const BUILTIN: &[(&str, &str)] = &[
@@ -30,6 +31,19 @@ pub const BUILTIN: &[(&str, &str)] = &[
 pub enum ScenarioSpec {
     Spheres(SphereSpec),
     Seabed(SeabedSpec),
+    /// A sea-level seabed (`datum = "sea-level"`) with planes along its start→goal line.
+    Sea(SeaSpec),
+}
+
+/// A sea-level seabed: a georeferenced grid of elevations in metres (negative below the sea
+/// surface), the frame along its start→goal line, and vehicle limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeaSpec {
+    pub name: String,
+    pub grid: GeoGrid,
+    pub cell_units: CellUnits,
+    pub frame: FrameSpec,
+    pub limits: VehicleLimits,
 }
 
 /// Spherical obstacles in the paper's cube (§2, eq. (2.1)).
@@ -205,6 +219,7 @@ impl ScenarioSpec {
         match self {
             ScenarioSpec::Spheres(s) => &s.name,
             ScenarioSpec::Seabed(s) => &s.name,
+            ScenarioSpec::Sea(s) => &s.name,
         }
     }
 
@@ -218,6 +233,7 @@ impl ScenarioSpec {
         match self {
             ScenarioSpec::Spheres(spec) => crate::env::spheres::build(spec, options),
             ScenarioSpec::Seabed(spec) => crate::env::seabed::build(spec, options),
+            ScenarioSpec::Sea(spec) => crate::env::sea::build(spec, options),
         }
     }
 }

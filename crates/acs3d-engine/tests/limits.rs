@@ -195,6 +195,7 @@ fn limits_of_89_999_degrees_give_the_dense_optimum_on_the_paper_scenarios() {
         let limited = match spec {
             ScenarioSpec::Seabed(s) => ScenarioSpec::Seabed(SeabedSpec { limits: near, ..s }),
             ScenarioSpec::Spheres(s) => ScenarioSpec::Spheres(SphereSpec { limits: near, ..s }),
+            ScenarioSpec::Sea(s) => ScenarioSpec::Sea(acs3d_engine::SeaSpec { limits: near, ..s }),
         }
         .build()
         .unwrap();

@@ -1,4 +1,5 @@
-//! Scenarios by name or from a TOML file (`kind = "spheres"` or `"seabed"`), and terrain files.
+//! Scenarios by name or from a TOML file (`kind = "spheres"` or `"seabed"`, a seabed optionally
+//! with `datum = "sea-level"`: map-coordinate endpoints and planes along start→goal), and terrain files.
 //!
 //! Every field of a scenario file is optional and defaults to the paper's value
 //! ([`SphereSpec::paper`], [`SeabedSpec::paper`]); unknown keys are refused with file, line and
@@ -8,9 +9,13 @@
 use std::path::Path;
 
 use acs3d_engine::geometry::Sphere;
-use acs3d_engine::terrain::{Terrain, parse_csv_matrix, parse_esri_ascii};
+use acs3d_engine::sea::{CellUnits, FrameSpec, SeaPoint};
+use acs3d_engine::terrain::{
+    GeoGrid, Terrain, parse_csv_matrix, parse_esri_ascii, parse_esri_ascii_georeferenced,
+};
 use acs3d_engine::{
-    Objective, ScenarioSpec, SeabedSpec, SphereSpec, TableOrientation, VehicleLimits, builtin,
+    Objective, ScenarioSpec, SeaSpec, SeabedSpec, SphereSpec, TableOrientation, VehicleLimits,
+    builtin,
 };
 use anyhow::Result;
 use serde::Deserialize;
@@ -87,6 +92,20 @@ pub fn load_file(path: &Path) -> Result<LoadedScenario> {
                 toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
             ScenarioSpec::Spheres(file.into_spec(stem))
         }
+        "seabed" if sea_level_datum(path, &table)? => {
+            let file: SeaFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
+            let rel = file.terrain.as_deref().ok_or_else(|| {
+                input(format!(
+                    "{}: datum = \"sea-level\" needs terrain = \"FILE.asc\" (an ESRI ASCII grid)",
+                    path.display()
+                ))
+            })?;
+            let terrain_path = path.parent().unwrap_or(Path::new(".")).join(rel);
+            let (grid, bytes) = read_geo_grid(&terrain_path)?;
+            hasher.update(b"\0terrain\0");
+            hasher.update(&bytes);
+            ScenarioSpec::Sea(file.into_spec(path, stem, grid)?)
+        }
         "seabed" => {
             let file: SeabedFile =
                 toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
@@ -117,6 +136,42 @@ pub fn load_file(path: &Path) -> Result<LoadedScenario> {
     })
 }
 
+/// Whether a seabed file uses `datum = "sea-level"`; map-coordinate endpoints need it.
+fn sea_level_datum(path: &Path, table: &toml::Table) -> Result<bool> {
+    let sea = match table.get("datum") {
+        None => false,
+        Some(toml::Value::String(d)) if d == "sea-level" => true,
+        Some(other) => {
+            return Err(input(format!(
+                "{}: datum = {other} must be \"sea-level\" (or absent: heights above the deepest cell)",
+                path.display()
+            )));
+        }
+    };
+    if !sea {
+        for key in ["start", "goal"] {
+            if matches!(table.get(key), Some(toml::Value::Table(_))) {
+                return Err(input(format!(
+                    "{}: {key} = {{ east, north, depth_m }} needs datum = \"sea-level\"",
+                    path.display()
+                )));
+            }
+        }
+    }
+    Ok(sea)
+}
+
+/// Reads a georeferenced ESRI ASCII grid (NODATA kept) for a sea-level seabed, with its bytes.
+fn read_geo_grid(path: &Path) -> Result<(GeoGrid, Vec<u8>)> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| input(format!("cannot read terrain file {}: {e}", path.display())))?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|_| input(format!("terrain file {}: not UTF-8 text", path.display())))?;
+    let grid = parse_esri_ascii_georeferenced(text)
+        .map_err(|e| input(format!("terrain file {}: {e}", path.display())))?;
+    Ok((grid, bytes))
+}
+
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
@@ -144,7 +199,7 @@ pub fn read_terrain(path: &Path) -> Result<(Terrain, Vec<u8>)> {
 pub fn replace_terrain(loaded: &mut LoadedScenario, path: &Path) -> Result<()> {
     let ScenarioSpec::Seabed(spec) = &mut loaded.spec else {
         return Err(input(format!(
-            "--terrain {}: scenario {} has spheres, not a seabed",
+            "--terrain {}: scenario {} is not a seabed read from a table (spheres, or datum = \"sea-level\": set its terrain key)",
             path.display(),
             loaded.spec.name()
         )));
@@ -271,5 +326,115 @@ impl SeabedFile {
                 max_pitch_deg: self.max_pitch_deg,
             },
         }
+    }
+}
+
+/// A start or goal of a sea-level seabed, in the grid's map coordinates.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MapPoint {
+    east: f64,
+    north: f64,
+    depth_m: f64,
+}
+
+impl From<MapPoint> for SeaPoint {
+    fn from(p: MapPoint) -> Self {
+        SeaPoint {
+            east: p.east,
+            north: p.north,
+            depth_m: p.depth_m,
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum CellUnitsKey {
+    Metres,
+    Degrees,
+}
+
+/// A seabed with `datum = "sea-level"`: elevations in metres, planes along start→goal.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SeaFile {
+    #[allow(dead_code)]
+    kind: String,
+    #[allow(dead_code)]
+    datum: String,
+    name: Option<String>,
+    terrain: Option<String>,
+    cell_units: Option<CellUnitsKey>,
+    start: Option<MapPoint>,
+    goal: Option<MapPoint>,
+    depth_m: Option<[f64; 2]>,
+    level_m: Option<f64>,
+    plane_spacing_m: Option<f64>,
+    lateral_spacing_m: Option<f64>,
+    corridor_m: Option<f64>,
+    clearance_m: Option<f64>,
+    max_heading_deg: Option<f64>,
+    max_pitch_deg: Option<f64>,
+}
+
+impl SeaFile {
+    fn into_spec(self, path: &Path, stem: String, grid: GeoGrid) -> Result<SeaSpec> {
+        let missing = |key: &str, form: &str| {
+            input(format!(
+                "{}: datum = \"sea-level\" needs {key} = {form}",
+                path.display()
+            ))
+        };
+        let start = self
+            .start
+            .ok_or_else(|| missing("start", "{ east = E, north = N, depth_m = D }"))?;
+        let goal = self
+            .goal
+            .ok_or_else(|| missing("goal", "{ east = E, north = N, depth_m = D }"))?;
+        let depth_m = self
+            .depth_m
+            .ok_or_else(|| missing("depth_m", "[min, max]"))?;
+        let level_m = self.level_m.ok_or_else(|| missing("level_m", "metres"))?;
+        let corridor_m = self
+            .corridor_m
+            .ok_or_else(|| missing("corridor_m", "metres"))?;
+        let cell_units = match self.cell_units {
+            Some(CellUnitsKey::Degrees) => CellUnits::Degrees,
+            Some(CellUnitsKey::Metres) | None => CellUnits::Metres,
+        };
+        let lateral_spacing_m = match self.lateral_spacing_m {
+            Some(v) => v,
+            None => {
+                let p = grid.placement;
+                let (east, north) = match cell_units {
+                    CellUnits::Metres => (p.dx, p.dy),
+                    // The mean cell size: the frame's default plane spacing too.
+                    CellUnits::Degrees => acs3d_engine::sea::SeaGrid::new(&grid, cell_units)
+                        .map(|g| g.spacing_m())
+                        .map_err(|e| input(format!("{}: {e}", path.display())))?,
+                };
+                0.5 * (east + north)
+            }
+        };
+        Ok(SeaSpec {
+            name: self.name.unwrap_or(stem),
+            grid,
+            cell_units,
+            frame: FrameSpec {
+                start: start.into(),
+                goal: goal.into(),
+                depth_m,
+                level_m,
+                plane_spacing_m: self.plane_spacing_m,
+                lateral_spacing_m,
+                corridor_m,
+                clearance_m: self.clearance_m.unwrap_or(0.0),
+            },
+            limits: VehicleLimits {
+                max_heading_deg: self.max_heading_deg,
+                max_pitch_deg: self.max_pitch_deg,
+            },
+        })
     }
 }

@@ -6,6 +6,7 @@
 //! are the two kinds today; a new kind is one more implementation of [`Environment`].
 
 pub mod limits;
+pub mod sea;
 pub mod seabed;
 pub mod spheres;
 
@@ -84,6 +85,12 @@ pub trait Environment: fmt::Debug + Send + Sync {
 
     /// What the figures draw besides the path, as plain data in model coordinates.
     fn layers(&self) -> Vec<Layer>;
+
+    /// Map coordinates of a node for GIS tools: (east, north) in the grid's own map units and
+    /// the elevation in metres. `None`: the scenario's own (x, y, z) serve.
+    fn map_position(&self, _plane: usize, _i: usize, _k: usize) -> Option<[f64; 3]> {
+        None
+    }
 }
 
 /// A drawing layer of a scenario, in model coordinates (travel, lateral, vertical).
@@ -123,6 +130,8 @@ pub enum Obstacles {
         cell_km: f64,
         clearance_m: f64,
     },
+    /// A sea-level seabed: figures draw it from [`Environment::layers`].
+    Sea,
 }
 
 /// Euclidean distance between two model positions (eq. (2.2)); one formula for every caller so

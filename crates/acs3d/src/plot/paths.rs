@@ -169,7 +169,7 @@ pub(super) fn write(
             orientation: *orientation,
             cell_km: *cell_km,
         }),
-        Obstacles::Spheres { .. } => None,
+        Obstacles::Spheres { .. } | Obstacles::Sea => None,
     };
     let coord_unit = if seabed.is_some() { "km" } else { unit }.to_string();
 
