@@ -10,12 +10,13 @@
 #   make lint       rustfmt check + clippy -D warnings
 #   make paper      the paper's experiment, comparison and figures -> results/paper/
 #   make ablation   the ablation of the paper's four changes -> results/ablation/
+#   make real       basic vs improved on the real Salish Sea example -> results/real/
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
 
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: build sweep sweep-full run test bench lint paper ablation
+.PHONY: build sweep sweep-full run test bench lint paper ablation real
 
 # Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
 build:
@@ -54,5 +55,9 @@ paper: build
 ablation: build
 	$(ACS3D) sweep experiments/ablation.toml --out results/ablation --force
 	$(ACS3D) compare results/ablation
+
+real: build
+	$(ACS3D) sweep experiments/real.toml --out results/real --force
+	$(ACS3D) compare results/real
 
 include scripts/slurm/slurm.mk
