@@ -298,12 +298,21 @@ struct SeabedFile {
     final_jump_unchecked: Option<bool>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    /// `[planes, lateral, levels]`: the smooth synthetic seabed of the size benchmarks
+    /// ([`SeabedSpec::synthetic`]) replaces the book terrain and its defaults.
+    synthetic: Option<(usize, usize, usize)>,
 }
 
 impl SeabedFile {
     fn into_spec(self, stem: String, terrain: Option<Terrain>) -> SeabedSpec {
         let orientation = self.orientation.unwrap_or(TableOrientation::RowIsTravel);
-        let paper = SeabedSpec::paper(orientation);
+        let paper = match self.synthetic {
+            Some((planes, lateral, levels)) => SeabedSpec {
+                orientation,
+                ..SeabedSpec::synthetic(planes, lateral, levels, VehicleLimits::NONE)
+            },
+            None => SeabedSpec::paper(orientation),
+        };
         SeabedSpec {
             name: self.name.unwrap_or(stem),
             terrain: terrain.unwrap_or(paper.terrain),
