@@ -184,7 +184,7 @@ fn csv_headers_are_pinned() {
     };
     assert_eq!(
         header("runs.csv"),
-        "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status"
+        "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,tau0,backward_share,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status"
     );
     assert_eq!(
         header("convergence.csv"),
@@ -201,7 +201,7 @@ fn csv_headers_are_pinned() {
     // cells: critical_t only for the schedule variants; runs rows have the documented shape
     let runs = std::fs::read_to_string(t.path().join("out/runs.csv")).unwrap();
     let row1: Vec<&str> = runs.lines().nth(1).unwrap().split(',').collect();
-    assert_eq!(row1.len(), 21);
+    assert_eq!(row1.len(), 23);
     assert_eq!(&row1[..4], ["0", "paper-spheres", "basic", "q0=0.5"]);
     assert_eq!(row1[10], "", "critical_t is empty for basic");
     assert!(runs.contains(",improved,q0=0.9;critical_t=8,"));
@@ -369,6 +369,59 @@ fn bad_experiment_files_are_refused_on_one_line_and_write_nothing() {
         assert!(!t.path().join("out").exists());
     }
     assert!(!t.path().join("results").exists());
+}
+
+#[test]
+fn huge_experiments_are_refused_before_anything_is_expanded() {
+    let t = tempfile::tempdir().unwrap();
+    let values = |scale: f64| {
+        (1..=1000)
+            .map(|i| format!("{}", i as f64 / scale))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let head = "name = \"x\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\n";
+    let seed_list = (0..1_000_001)
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    let cases = [
+        (
+            "a 10^9-cell grid, even with --dry-run",
+            format!(
+                "{head}seeds = 2\n[grid]\nq0 = [{}]\nrho = [{}]\nmu = [{}]\n",
+                values(1000.0),
+                values(1000.0),
+                values(1000.0)
+            ),
+            "1000000000 cells",
+        ),
+        (
+            "too many iterations",
+            format!("{head}seeds = 2\n[params]\niterations = 1000000000000\n"),
+            "iterations = 1000000000000",
+        ),
+        (
+            "a seed count above the limit",
+            format!("{head}seeds = 1000001\n"),
+            "1000001 seeds",
+        ),
+        (
+            "a seed list above the same limit",
+            format!("{head}seeds = [{seed_list}]\n"),
+            "1000001 seeds",
+        ),
+    ];
+    for (what, text, needle) in cases {
+        write(t.path(), "big.toml", &text);
+        let o = acs3d(
+            t.path(),
+            &["sweep", "big.toml", "--out", "out", "--dry-run"],
+        );
+        eprintln!("{what}: {}", stderr(&o).trim());
+        assert_bad_input(&o, needle);
+        assert!(!t.path().join("out").exists(), "{what}: nothing written");
+    }
 }
 
 #[test]
