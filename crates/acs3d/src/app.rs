@@ -206,7 +206,39 @@ fn build(loaded: &LoadedScenario) -> Result<Scenario> {
         .map_err(|e| input(format!("scenario {}: {e}", loaded.spec.name())))
 }
 
+/// Refuses a `--geojson` file whose folder does not exist, before anything runs.
+fn check_geojson_target(file: Option<&std::path::Path>) -> Result<()> {
+    if let Some(file) = file {
+        let parent = file
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        if !parent.is_dir() || file.is_dir() {
+            return Err(input(format!(
+                "--geojson {}: its folder does not exist or it is a folder",
+                file.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Writes a path (nodes with map coordinates) as a GeoJSON LineString Feature.
+fn write_geojson(
+    file: &std::path::Path,
+    path: &[crate::tables::Node],
+    properties: &crate::geojson::PathProperties,
+) -> Result<()> {
+    let points: Vec<[f64; 3]> = path
+        .iter()
+        .map(|n| [n.east, n.north, n.elevation_m])
+        .collect();
+    let text = crate::geojson::path_geojson(&points, properties)?;
+    write_atomic(file, text.as_bytes())
+}
+
 fn optimum(args: &OptimumArgs) -> Result<()> {
+    check_geojson_target(args.geojson.as_deref())?;
     let loaded = load_scenario(&args.scenario)?;
     let scenario = build(&loaded)?;
     let best = scenario.optimum().ok_or_else(|| {
@@ -221,11 +253,22 @@ fn optimum(args: &OptimumArgs) -> Result<()> {
         optimum: best.cost,
         path: nodes(&scenario, &best.slots),
     };
+    if let Some(file) = &args.geojson {
+        let properties = crate::geojson::PathProperties {
+            scenario: report.scenario.clone(),
+            variant: "optimum".into(),
+            seed: None,
+            cost: report.optimum,
+            extra: vec![("unit".into(), report.unit.clone().into())],
+        };
+        write_geojson(file, &report.path, &properties)?;
+    }
     exporter(args.json).optimum(&report, &mut std::io::stdout().lock())?;
     Ok(())
 }
 
 fn run(args: &RunArgs) -> Result<()> {
+    check_geojson_target(args.geojson.as_deref())?;
     let algorithm = Algorithm::preset(&args.variant).map_err(|e| input(e.to_string()))?;
     let params = args
         .params
@@ -312,6 +355,24 @@ fn run(args: &RunArgs) -> Result<()> {
         wall_seconds: wall,
         path: best.map(|b| nodes(&scenario, &b.slots)).unwrap_or_default(),
     };
+    if let Some(file) = &args.geojson {
+        match report.best {
+            Some(cost) => {
+                let properties = crate::geojson::PathProperties {
+                    scenario: report.scenario.clone(),
+                    variant: report.variant.clone(),
+                    seed: Some(report.seed),
+                    cost,
+                    extra: vec![("unit".into(), report.unit.clone().into())],
+                };
+                write_geojson(file, &report.path, &properties)?;
+            }
+            None => eprintln!(
+                "acs3d: no ant finished, so --geojson {} is not written",
+                file.display()
+            ),
+        }
+    }
     exporter(args.json).run(&report, &mut std::io::stdout().lock())?;
     Ok(())
 }

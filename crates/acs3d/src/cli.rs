@@ -53,6 +53,9 @@ pub struct OptimumArgs {
     /// One JSON object instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Also write the optimal path as a GeoJSON LineString Feature (map coordinates).
+    #[arg(long, value_name = "FILE")]
+    pub geojson: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -74,6 +77,9 @@ pub struct RunArgs {
     /// One JSON object instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Also write the best path as a GeoJSON LineString Feature (map coordinates).
+    #[arg(long, value_name = "FILE")]
+    pub geojson: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

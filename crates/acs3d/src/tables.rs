@@ -42,7 +42,7 @@ pub fn runs_column(name: &str) -> Option<usize> {
 pub const CONVERGENCE_HEADER: &str =
     "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best";
 pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
-pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z";
+pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z,east,north,elevation_m";
 pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
 
 /// Column of `best_so_far` in a convergence row.
@@ -172,7 +172,9 @@ pub fn run_rows(
     }
 }
 
-/// One node of a path: plane, grid indices and physical coordinates.
+/// One node of a path: plane, grid indices, model coordinates and map coordinates
+/// ([`Scenario::map_position`]: east, north in the grid's map units and the elevation in metres
+/// for a sea-level seabed; metres for a table seabed; the scenario's own x, y, z for spheres).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Node {
     pub plane: usize,
@@ -181,6 +183,9 @@ pub struct Node {
     pub x: f64,
     pub y: f64,
     pub z: f64,
+    pub east: f64,
+    pub north: f64,
+    pub elevation_m: f64,
 }
 
 /// The nodes of a path given as one slot per plane.
@@ -191,6 +196,7 @@ pub fn nodes(scenario: &Scenario, slots: &[u32]) -> Vec<Node> {
         .map(|(plane, &slot)| {
             let (i, k) = scenario.grid_index(slot as usize);
             let [x, y, z] = scenario.position(plane, slot as usize);
+            let [east, north, elevation_m] = scenario.map_position(plane, slot as usize);
             Node {
                 plane,
                 i,
@@ -198,6 +204,9 @@ pub fn nodes(scenario: &Scenario, slots: &[u32]) -> Vec<Node> {
                 x,
                 y,
                 z,
+                east,
+                north,
+                elevation_m,
             }
         })
         .collect()
@@ -210,13 +219,16 @@ pub fn path_rows(run_id: usize, scenario: &Scenario, slots: &[u32]) -> Vec<Strin
         .enumerate()
         .map(|(position, n)| {
             format!(
-                "{run_id},{position},{},{},{},{},{},{}",
+                "{run_id},{position},{},{},{},{},{},{},{},{},{}",
                 n.plane,
                 n.i,
                 n.k,
                 num(n.x),
                 num(n.y),
-                num(n.z)
+                num(n.z),
+                num(n.east),
+                num(n.north),
+                num(n.elevation_m)
             )
         })
         .collect()

@@ -106,3 +106,136 @@ fn a_small_sea_file_builds_and_bad_sea_input_is_one_line_exit_2() {
         assert!(!d.join("out").exists(), "{name}: nothing may be written");
     }
 }
+
+#[test]
+fn paths_carry_map_coordinates_and_geojson_is_written_for_gis_tools() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/scenarios");
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let p = format!("{root}/salish-sea.toml");
+    let o = acs3d(
+        d,
+        &[
+            "optimum",
+            "--scenario",
+            &p,
+            "--json",
+            "--geojson",
+            "best.geojson",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let path = report["path"].as_array().unwrap();
+    let first = &path[0];
+    assert!((first["east"].as_f64().unwrap() - -124.916640129).abs() < 1e-9);
+    assert!((first["north"].as_f64().unwrap() - 48.435719918).abs() < 1e-9);
+    assert_eq!(first["elevation_m"].as_f64().unwrap(), -20.0);
+    let feature: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("best.geojson")).unwrap()).unwrap();
+    assert_eq!(feature["geometry"]["type"], "LineString");
+    let coordinates = feature["geometry"]["coordinates"].as_array().unwrap();
+    assert_eq!(coordinates.len(), path.len());
+    for (c, n) in coordinates.iter().zip(path) {
+        let c: Vec<f64> = c
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(
+            c,
+            [
+                n["east"].as_f64().unwrap(),
+                n["north"].as_f64().unwrap(),
+                n["elevation_m"].as_f64().unwrap()
+            ]
+        );
+        assert!(c[2] < 0.0, "every node under the surface: {c:?}");
+    }
+    assert_eq!(feature["properties"]["cost"], report["optimum"]);
+    // A run: path.csv and --json carry the columns; spheres keep their own x, y, z.
+    let o = acs3d(
+        d,
+        &[
+            "run",
+            "--scenario",
+            "paper-spheres",
+            "--iterations",
+            "5",
+            "--json",
+            "--out",
+            "out",
+            "--geojson",
+            "run.geojson",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(d.join("out/path.csv")).unwrap();
+    assert!(
+        csv.starts_with("run_id,position,plane,i,k,x,y,z,east,north,elevation_m\n"),
+        "{csv}"
+    );
+    let run: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for n in run["path"].as_array().unwrap() {
+        assert_eq!(
+            (&n["x"], &n["y"], &n["z"]),
+            (&n["east"], &n["north"], &n["elevation_m"])
+        );
+    }
+    assert!(d.join("run.geojson").is_file());
+    // A seabed read from a table: metres, heights above the deepest cell.
+    let o = acs3d(d, &["optimum", "--scenario", "paper-seabed", "--json"]);
+    let report: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let start = &report["path"][0];
+    assert_eq!(
+        (
+            start["east"].as_f64(),
+            start["north"].as_f64(),
+            start["elevation_m"].as_f64()
+        ),
+        (Some(1000.0), Some(10_000.0), Some(800.0))
+    );
+    // A --geojson file in a missing folder is refused before anything runs.
+    let o = acs3d(
+        d,
+        &[
+            "optimum",
+            "--scenario",
+            "paper-seabed",
+            "--geojson",
+            "no/such/x.geojson",
+        ],
+    );
+    assert_bad_input(&o, "--geojson no/such/x.geojson");
+}
+
+/// The benchmark suite parses, has at least 8 scenarios, and every one but the 2.06-million-node
+/// synthetic seabed builds with a feasible exact optimum (that one is checked by its spec only).
+#[test]
+fn the_benchmark_suite_parses_and_its_scenarios_build() {
+    use acs3d_engine::{ScenarioSpec, VehicleLimits};
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/suite.toml");
+    let suite = acs3d::experiment::Experiment::load(std::path::Path::new(file)).unwrap();
+    assert!(suite.scenarios.len() >= 8, "{}", suite.scenarios.len());
+    assert_eq!((suite.fixed.ants, suite.fixed.iterations), (20, 400));
+    let mut real = 0;
+    for entry in &suite.scenarios {
+        if let ScenarioSpec::Seabed(spec) = &entry.spec
+            && spec.name == "synthetic-201x201x51"
+        {
+            assert_eq!((spec.terrain.rows(), spec.terrain.cols()), (201, 201));
+            assert_eq!((spec.lateral_range, spec.level_range), ((1, 201), (1, 51)));
+            let limits = VehicleLimits {
+                max_heading_deg: Some(45.0),
+                max_pitch_deg: Some(30.0),
+            };
+            assert_eq!(spec.limits, limits);
+            continue;
+        }
+        real += usize::from(matches!(entry.spec, ScenarioSpec::Sea(_)));
+        let sc = entry.spec.build().unwrap();
+        assert!(sc.optimum().is_some(), "{} has an optimum", sc.name());
+    }
+    assert!(real >= 2, "{real} real-data scenarios");
+}

@@ -194,7 +194,10 @@ fn csv_headers_are_pinned() {
         header("convergence_summary.csv"),
         "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max"
     );
-    assert_eq!(header("paths.csv"), "run_id,position,plane,i,k,x,y,z");
+    assert_eq!(
+        header("paths.csv"),
+        "run_id,position,plane,i,k,x,y,z,east,north,elevation_m"
+    );
     assert_eq!(header("timings.csv"), "run_id,wall_seconds");
     let exp = std::fs::read_to_string(t.path().join("out/experiment.toml")).unwrap();
     assert!(exp.contains("spec_hash = \""), "{exp}");

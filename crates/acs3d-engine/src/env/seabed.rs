@@ -254,6 +254,17 @@ impl Environment for SeabedEnv {
         }
     }
 
+    /// A table seabed has no georeference: its (x, y, z) in metres, heights above the deepest cell.
+    /// Computed from the grid numbers so that whole cells give whole metres.
+    fn map_position(&self, plane: usize, i: usize, k: usize) -> Option<[f64; 3]> {
+        let cell_m = self.travel[0] * 1000.0;
+        Some([
+            (plane + 1) as f64 * cell_m,
+            self.lateral_numbers[i] as f64 * cell_m,
+            self.level_numbers[k] as f64 * self.level_m,
+        ])
+    }
+
     fn offset_costs(&self) -> Option<Vec<f64>> {
         match self.objective {
             Objective::Length => {
