@@ -341,3 +341,40 @@ fn sea_bad_input_names_what_is_wrong() {
         assert!(!err.contains('\n'), "{err}");
     }
 }
+
+/// Every colony path on a limited sea scenario is feasible (allowed segment by segment under the
+/// limits and the exact seabed test) and no shorter than the exact optimum.
+#[test]
+fn colony_paths_on_the_real_example_are_feasible_and_no_shorter_than_the_optimum() {
+    use crate::{Algorithm, ColonyParams, run};
+    let sc = ScenarioSpec::Sea(salish_spec()).build().unwrap();
+    let optimum = sc.optimum().expect("feasible").cost;
+    let env = sc.environment();
+    let params = ColonyParams {
+        ants: 10,
+        iterations: 30,
+        ..ColonyParams::default()
+    };
+    let mut checked = 0;
+    for variant in ["basic", "improved"] {
+        for seed in [3, 4] {
+            let record = run(&sc, &Algorithm::preset(variant).unwrap(), &params, seed).unwrap();
+            let Some(best) = record.best else { continue };
+            checked += 1;
+            assert_eq!(sc.path_cost(&best.slots), Some(best.cost));
+            assert!(
+                best.cost >= optimum - 1e-9,
+                "{variant} {seed}: {}",
+                best.cost
+            );
+            for (a, w) in best.slots.windows(2).enumerate() {
+                let (from, to) = (sc.grid_index(w[0] as usize), sc.grid_index(w[1] as usize));
+                assert!(
+                    env.segment_allowed(a, from, to),
+                    "{variant} {seed} plane {a}"
+                );
+            }
+        }
+    }
+    assert!(checked >= 2, "only {checked} runs found a path");
+}
