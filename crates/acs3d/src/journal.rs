@@ -6,7 +6,7 @@
 //! copied from another experiment or renamed to another run is detected and redone:
 //!
 //! ```text
-//! acs3d-journal 2 run 17 spec <spec_hash>
+//! acs3d-journal 3 run 17 spec <spec_hash>
 //! runs 1
 //! <runs.csv row>
 //! convergence 400
@@ -89,8 +89,9 @@ pub fn write_meta(dir: &Path, meta: &Meta) -> Result<()> {
     write_atomic(&journal_dir(dir).join(META_FILE), text.as_bytes())
 }
 
-/// The format version written in the first line of every entry.
-pub const FORMAT: u32 = 2;
+/// The format version written in the first line of every entry; entries of another version are
+/// redone. 3: paths rows carry `east,north,elevation_m`.
+pub const FORMAT: u32 = 3;
 
 /// The bytes of run `id`'s journal entry, for the experiment with this spec hash.
 pub fn encode(id: usize, spec_hash: &str, rows: &RunRows) -> String {
