@@ -154,7 +154,7 @@ fn paths_carry_map_coordinates_and_geojson_is_written_for_gis_tools() {
         assert!(c[2] < 0.0, "every node under the surface: {c:?}");
     }
     assert_eq!(feature["properties"]["cost"], report["optimum"]);
-    // A run: path.csv and --json carry the columns; spheres keep their own x, y, z.
+    // A run: paths.csv and --json carry the columns; spheres keep their own x, y, z.
     let o = acs3d(
         d,
         &[
@@ -171,7 +171,7 @@ fn paths_carry_map_coordinates_and_geojson_is_written_for_gis_tools() {
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let csv = std::fs::read_to_string(d.join("out/path.csv")).unwrap();
+    let csv = std::fs::read_to_string(d.join("out/paths.csv")).unwrap();
     assert!(
         csv.starts_with("run_id,position,plane,i,k,x,y,z,east,north,elevation_m\n"),
         "{csv}"

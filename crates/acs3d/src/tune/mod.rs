@@ -252,10 +252,7 @@ impl EvalContext<'_> {
         let seed = run_seed(self.spec.master_seed, seed_index);
         if let Ok(Some(rows)) = journal::read_entry(self.dir, id, self.spec_hash) {
             let expected_key = output::configuration_key(self.variant, configuration.id);
-            let fields: Vec<&str> = rows.runs.split(',').collect();
-            if fields.get(3) == Some(&expected_key.as_str())
-                && fields.get(14) == Some(&seed.to_string().as_str())
-            {
+            if rows.runs.cell == expected_key && rows.runs.seed == seed {
                 return Ok(cost_of(&rows.runs));
             }
         }
@@ -285,19 +282,9 @@ impl EvalContext<'_> {
     }
 }
 
-/// The cost of a run from its `runs.csv` row: the relative gap to the optimum (the column named
-/// `gap` in the runs header, whose layout follows the parameter registry).
-fn cost_of(runs_row: &str) -> f64 {
-    static GAP_COLUMN: std::sync::OnceLock<Option<usize>> = std::sync::OnceLock::new();
-    let column = GAP_COLUMN.get_or_init(|| {
-        crate::tables::runs_header()
-            .split(',')
-            .position(|name| name == "gap")
-    });
-    column
-        .and_then(|c| runs_row.split(',').nth(c))
-        .and_then(|g| g.parse::<f64>().ok())
-        .unwrap_or(NO_PATH_COST)
+/// The cost of a run from its `runs.csv` row: the relative gap to the optimum.
+fn cost_of(runs_row: &crate::rows::RunRow) -> f64 {
+    runs_row.gap.unwrap_or(NO_PATH_COST)
 }
 
 /// What the tuning produced for each variant, for the writers.
@@ -318,6 +305,7 @@ mod tests {
                 }
             })
             .collect();
-        assert_eq!(super::cost_of(&row.join(",")), 0.25);
+        let row = crate::rows::RunRow::parse_line(&row.join(",")).unwrap();
+        assert_eq!(super::cost_of(&row), 0.25);
     }
 }

@@ -15,8 +15,8 @@ use crate::experiment::run_seed;
 use crate::fsutil::write_atomic;
 
 /// The cell key of a configuration in the journal and in `evaluations.csv`.
-pub fn configuration_key(variant: &str, id: usize) -> String {
-    format!("{variant}#{id}")
+pub fn configuration_key(variant: &str, id: usize) -> crate::rows::CellKey {
+    crate::rows::CellKey::label(&format!("{variant}#{id}"))
 }
 
 /// Writes every table; each file is written atomically, after all runs are done.
