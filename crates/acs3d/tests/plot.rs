@@ -29,7 +29,7 @@ fn write_sweep(dir: &Path) -> Result<()> {
     let mut summary = String::from(
         "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max\n",
     );
-    let mut paths = String::from("run_id,position,plane,i,k,x,y,z\n");
+    let mut paths = String::from("run_id,position,plane,i,k,x,y,z,east,north,elevation_m\n");
     let mut run_id = 0;
     for name in SCENARIOS {
         let scenario = build(name)?;
@@ -58,8 +58,8 @@ fn write_sweep(dir: &Path) -> Result<()> {
                     p[lateral] += amplitude * (std::f64::consts::PI * f).sin();
                     writeln!(
                         paths,
-                        "{run_id},{plane},{plane},{i},{k},{},{},{}",
-                        p[0], p[1], p[2]
+                        "{run_id},{plane},{plane},{i},{k},{},{},{},{},{},{}",
+                        p[0], p[1], p[2], p[0], p[1], p[2]
                     )?;
                 }
                 run_id += 1;
