@@ -1,0 +1,415 @@
+//! The seabed layer of the path figures: shaded surface and contours from above, silhouette and
+//! the ground under the optimum from the side, a shaded mesh in 3-D, and its colour scale.
+
+use acs3d_engine::TableOrientation;
+use acs3d_engine::terrain::Terrain;
+use anyhow::Result;
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+
+use super::{Cartesian3dF64, Scene, View};
+use crate::plot::legend::{Entry, Swatch};
+use crate::plot::{FONT, draw_err};
+
+const TERRAIN_LOW: RGBColor = RGBColor(247, 247, 245);
+pub(super) const TERRAIN_HIGH: RGBColor = RGBColor(128, 126, 120);
+
+/// The seabed in (travel, lateral) kilometres.
+pub(super) struct Seabed<'a> {
+    pub terrain: &'a Terrain,
+    pub orientation: TableOrientation,
+    pub cell_km: f64,
+}
+
+impl Seabed<'_> {
+    /// Table cells along (travel, lateral).
+    pub fn extent(&self) -> (usize, usize) {
+        match self.orientation {
+            TableOrientation::RowIsTravel => (self.terrain.rows(), self.terrain.cols()),
+            TableOrientation::RowIsLateral => (self.terrain.cols(), self.terrain.rows()),
+        }
+    }
+
+    /// Seabed height in km at (travel, lateral) km: table cell n (0-based) lies at (n + 1)·cell_km.
+    pub fn height_km(&self, travel: f64, lateral: f64) -> f64 {
+        let a = travel / self.cell_km - 1.0;
+        let b = lateral / self.cell_km - 1.0;
+        let (r, c) = match self.orientation {
+            TableOrientation::RowIsTravel => (a, b),
+            TableOrientation::RowIsLateral => (b, a),
+        };
+        self.terrain.bilinear(r, c) / 1000.0
+    }
+
+    /// Height in km of table node (travel index, lateral index).
+    fn node_km(&self, ti: usize, li: usize) -> f64 {
+        let h = match self.orientation {
+            TableOrientation::RowIsTravel => self.terrain.height(ti, li),
+            TableOrientation::RowIsLateral => self.terrain.height(li, ti),
+        };
+        h / 1000.0
+    }
+
+    pub fn max_km(&self) -> f64 {
+        self.terrain.max_height() / 1000.0
+    }
+
+    /// Widens (travel, lateral, vertical) bounds to the whole table, from the floor up.
+    pub fn extend_bounds(&self, bounds: &mut [(f64, f64); 3]) {
+        let (nt, nl) = self.extent();
+        bounds[0] = (
+            bounds[0].0.min(self.cell_km),
+            bounds[0].1.max(nt as f64 * self.cell_km),
+        );
+        bounds[1] = (
+            bounds[1].0.min(self.cell_km),
+            bounds[1].1.max(nl as f64 * self.cell_km),
+        );
+        bounds[2] = (0.0_f64.min(bounds[2].0), bounds[2].1.max(self.max_km()));
+    }
+
+    pub fn legend_entries(&self, scene: &Scene<'_>, view: View, entries: &mut Vec<Entry>) {
+        match view {
+            View::Side => {
+                let (lo, hi) = scene.grid_lateral;
+                entries.push(Entry {
+                    label: "seabed, highest point across".into(),
+                    detail: Some(format!(
+                        "{} = {lo} … {hi} {}",
+                        super::AXIS_NAMES[scene.axes[1]],
+                        scene.coord_unit
+                    )),
+                    swatch: Swatch::Fill(terrain_colour(0.35, 1.0), 1.0),
+                });
+                if scene.optimum.is_some() {
+                    entries.push(Entry {
+                        label: "seabed beneath the optimum".into(),
+                        detail: None,
+                        swatch: Swatch::Fill(TERRAIN_HIGH, 0.75),
+                    });
+                }
+            }
+            View::Top => entries.push(Entry {
+                label: "seabed".into(),
+                detail: Some(format!(
+                    "shade = height, contours every {} m",
+                    contour_step(self.max_km() * 1000.0, 8.0)
+                )),
+                swatch: Swatch::Fill(TERRAIN_HIGH, 0.6),
+            }),
+            View::ThreeD => entries.push(Entry {
+                label: "seabed".into(),
+                detail: Some("shade = height, see the scale".into()),
+                swatch: Swatch::Fill(TERRAIN_HIGH, 0.6),
+            }),
+        }
+    }
+
+    /// Shaded bilinear surface and contours (top view, x = travel, y = lateral).
+    pub fn draw_top<DB: DrawingBackend>(
+        &self,
+        chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        (h_lo, h_hi): (f64, f64),
+        (v_lo, v_hi): (f64, f64),
+    ) -> Result<()> {
+        let max = self.max_km();
+        let steps_t = ((h_hi - h_lo) / self.cell_km * 3.0)
+            .ceil()
+            .clamp(10.0, 240.0) as usize;
+        let steps_l = ((v_hi - v_lo) / self.cell_km * 3.0)
+            .ceil()
+            .clamp(10.0, 240.0) as usize;
+        let dt = (h_hi - h_lo) / steps_t as f64;
+        let dl = (v_hi - v_lo) / steps_l as f64;
+        let mut cells = Vec::with_capacity(steps_t * steps_l);
+        for a in 0..steps_t {
+            for c in 0..steps_l {
+                let (t0, l0) = (h_lo + a as f64 * dt, v_lo + c as f64 * dl);
+                let h = self.height_km(t0 + dt / 2.0, l0 + dl / 2.0);
+                cells.push(Rectangle::new(
+                    [(t0, l0), (t0 + dt, l0 + dl)],
+                    terrain_colour(h, max).filled(),
+                ));
+            }
+        }
+        chart.draw_series(cells).map_err(draw_err)?;
+        let step_m = contour_step(max * 1000.0, 8.0);
+        let mut level = step_m;
+        while level < max * 1000.0 {
+            let segs = contour_segments(self, level / 1000.0);
+            chart
+                .draw_series(segs.into_iter().map(|[a, b]| {
+                    PathElement::new(vec![a, b], RGBColor(90, 90, 90).mix(0.55).stroke_width(1))
+                }))
+                .map_err(draw_err)?;
+            level += step_m;
+        }
+        Ok(())
+    }
+
+    /// The highest seabed across the lateral grid, and the seabed under the optimum (side view,
+    /// x = travel, y = vertical; `v_lo` is the bottom of the chart).
+    pub fn draw_side<DB: DrawingBackend>(
+        &self,
+        scene: &Scene<'_>,
+        chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        v_lo: f64,
+    ) -> Result<()> {
+        let max = self.max_km();
+        let (l_lo, l_hi) = scene.grid_lateral;
+        let travel = scene.bounds[0];
+        let steps = ((travel.1 - travel.0) / self.cell_km * 8.0)
+            .ceil()
+            .max(16.0) as usize;
+        let lat_steps = ((l_hi - l_lo) / self.cell_km * 4.0).ceil().max(4.0) as usize;
+        let mut top: Vec<(f64, f64)> = (0..=steps)
+            .map(|k| {
+                let t = travel.0 + (travel.1 - travel.0) * k as f64 / steps as f64;
+                let h = (0..=lat_steps)
+                    .map(|j| self.height_km(t, l_lo + (l_hi - l_lo) * j as f64 / lat_steps as f64))
+                    .fold(0.0, f64::max);
+                (t, h)
+            })
+            .collect();
+        let silhouette_colour = terrain_colour(0.35 * max, max);
+        top.push((travel.1, v_lo));
+        top.push((travel.0, v_lo));
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                top,
+                silhouette_colour.filled(),
+            )))
+            .map_err(draw_err)?;
+        if let Some(o) = &scene.optimum {
+            let mut under = Vec::new();
+            for w in o.points.windows(2) {
+                let (a, b) = (scene.model(&w[0]), scene.model(&w[1]));
+                for k in 0..8 {
+                    let f = k as f64 / 8.0;
+                    let t = a[0] + f * (b[0] - a[0]);
+                    let l = a[1] + f * (b[1] - a[1]);
+                    under.push((t, self.height_km(t, l)));
+                }
+            }
+            if let Some(last) = o.points.last() {
+                let m = scene.model(last);
+                under.push((m[0], self.height_km(m[0], m[1])));
+            }
+            if let (Some(first), Some(last)) = (under.first().copied(), under.last().copied()) {
+                under.push((last.0, v_lo));
+                under.push((first.0, v_lo));
+            }
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    under,
+                    TERRAIN_HIGH.mix(0.75).filled(),
+                )))
+                .map_err(draw_err)?;
+        }
+        Ok(())
+    }
+
+    /// The table as shaded quads, far ones first (3-D view: x = travel, y = vertical, z = lateral).
+    pub fn draw_3d<DB: DrawingBackend>(
+        &self,
+        chart: &mut ChartContext<'_, DB, Cartesian3dF64>,
+    ) -> Result<()> {
+        let max = self.max_km();
+        let (nt, nl) = self.extent();
+        let mut quads = Vec::new();
+        for ti in 0..nt.saturating_sub(1) {
+            for li in 0..nl.saturating_sub(1) {
+                let corner = |a: usize, c: usize| {
+                    (
+                        (a + 1) as f64 * self.cell_km,
+                        self.node_km(a, c),
+                        (c + 1) as f64 * self.cell_km,
+                    )
+                };
+                let pts = vec![
+                    corner(ti, li),
+                    corner(ti + 1, li),
+                    corner(ti + 1, li + 1),
+                    corner(ti, li + 1),
+                ];
+                let mean = pts.iter().map(|p| p.1).sum::<f64>() / 4.0;
+                let centre = (
+                    (ti + 1) as f64 * self.cell_km + self.cell_km / 2.0,
+                    mean,
+                    (li + 1) as f64 * self.cell_km + self.cell_km / 2.0,
+                );
+                let depth = chart
+                    .as_coord_spec()
+                    .projected_depth(&centre.0, &centre.1, &centre.2);
+                quads.push((depth, pts, mean));
+            }
+        }
+        // Far quads first (larger depth is farther from the viewer).
+        quads.sort_by_key(|q| std::cmp::Reverse(q.0));
+        for (_, pts, mean) in quads {
+            let mut closed = pts.clone();
+            closed.push(pts[0]);
+            chart
+                .draw_series([Polygon::new(pts, terrain_colour(mean, max).filled())])
+                .map_err(draw_err)?;
+            chart
+                .draw_series([PathElement::new(
+                    closed,
+                    RGBColor(80, 80, 80).mix(0.45).stroke_width(1),
+                )])
+                .map_err(draw_err)?;
+        }
+        Ok(())
+    }
+
+    /// A vertical colour scale of the seabed height (m) in the legend panel, from `top` down.
+    pub fn draw_colour_scale<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        top: i32,
+    ) -> Result<()> {
+        let max_m = self.max_km() * 1000.0;
+        let (w, h) = area.dim_in_pixel();
+        let bottom = (h as i32 - 20).max(top + 120);
+        let height = (bottom - top).min(380);
+        let sub = area.margin(
+            top as u32,
+            (h as i32 - top - height).max(0) as u32,
+            10,
+            (w as i32 - 260).max(0) as u32,
+        );
+        let max = if max_m > 0.0 { max_m } else { 1.0 };
+        let mut chart = ChartBuilder::on(&sub)
+            .margin(8)
+            .y_label_area_size(90)
+            .caption("seabed height (m)", (FONT, 19))
+            .build_cartesian_2d(0.0..1.0, 0.0..max)
+            .map_err(draw_err)?;
+        let fmt = |v: &f64| format!("{v:.0}");
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .disable_y_mesh()
+            .disable_x_axis()
+            .y_labels(6)
+            .y_label_formatter(&fmt)
+            .label_style((FONT, 17))
+            .draw()
+            .map_err(draw_err)?;
+        let steps = 60;
+        chart
+            .draw_series((0..steps).map(|k| {
+                let a = max * k as f64 / steps as f64;
+                let b = max * (k + 1) as f64 / steps as f64;
+                Rectangle::new(
+                    [(0.0, a), (1.0, b)],
+                    terrain_colour((a + b) / 2.0, max).filled(),
+                )
+            }))
+            .map_err(draw_err)?;
+        Ok(())
+    }
+}
+
+fn lerp(a: RGBColor, b: RGBColor, t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let mix = |x: u8, y: u8| (x as f64 + (y as f64 - x as f64) * t).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Seabed shade of a height in km.
+fn terrain_colour(h: f64, max: f64) -> RGBColor {
+    lerp(
+        TERRAIN_LOW,
+        TERRAIN_HIGH,
+        if max > 0.0 { h / max } else { 0.0 },
+    )
+}
+
+/// A "nice" contour step for heights in metres: about `target` levels up to `max`.
+fn contour_step(max: f64, target: f64) -> f64 {
+    if max <= 0.0 {
+        return 1.0;
+    }
+    let raw = max / target;
+    let p = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * p)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * p)
+}
+
+/// Marching squares over the table in (travel, lateral) km: segments of the contour `level_km`.
+fn contour_segments(s: &Seabed<'_>, level_km: f64) -> Vec<[(f64, f64); 2]> {
+    let (nt, nl) = s.extent();
+    let mut out = Vec::new();
+    let at = |ti: usize, li: usize| ((ti + 1) as f64 * s.cell_km, (li + 1) as f64 * s.cell_km);
+    for ti in 0..nt.saturating_sub(1) {
+        for li in 0..nl.saturating_sub(1) {
+            let corners = [(ti, li), (ti + 1, li), (ti + 1, li + 1), (ti, li + 1)];
+            let mut cross = Vec::new();
+            for e in 0..4 {
+                let (a, b) = (corners[e], corners[(e + 1) % 4]);
+                let (ha, hb) = (s.node_km(a.0, a.1), s.node_km(b.0, b.1));
+                if (ha < level_km) != (hb < level_km) {
+                    let t = (level_km - ha) / (hb - ha);
+                    let (pa, pb) = (at(a.0, a.1), at(b.0, b.1));
+                    cross.push((pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1)));
+                }
+            }
+            for pair in cross.chunks_exact(2) {
+                out.push([pair[0], pair[1]]);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use acs3d_engine::model::Obstacles;
+
+    /// The optimum's nodes lie on or above the seabed as drawn: the table is mapped onto
+    /// (travel, lateral) the way the scenario reads it, for both orientations.
+    #[test]
+    fn seabed_mapping_follows_the_orientation() {
+        for name in ["book-case", "paper-seabed"] {
+            let scenario = acs3d_engine::builtin(name).unwrap().build().unwrap();
+            let Obstacles::Seabed {
+                terrain,
+                orientation,
+                cell_km,
+                ..
+            } = scenario.obstacles()
+            else {
+                panic!("{name} is a seabed");
+            };
+            let sb = Seabed {
+                terrain,
+                orientation: *orientation,
+                cell_km: *cell_km,
+            };
+            let axes = scenario.axes();
+            let opt = scenario.optimum().unwrap();
+            let mut closest = f64::INFINITY;
+            for (plane, &slot) in opt.slots.iter().enumerate() {
+                let p = scenario.position(plane, slot as usize);
+                let ground = sb.height_km(p[axes.travel], p[axes.lateral]);
+                assert!(p[axes.vertical] >= ground - 1e-9, "{name} plane {plane}");
+                closest = closest.min(p[axes.vertical] - ground);
+            }
+            // The optimum hugs the seabed somewhere, so a transposed table would show.
+            assert!(closest < 0.2, "{name}: closest {closest}");
+        }
+    }
+
+    #[test]
+    fn contour_steps_are_nice_numbers_covering_about_eight_levels() {
+        assert_eq!(contour_step(800.0, 8.0), 100.0);
+        assert_eq!(contour_step(900.0, 8.0), 200.0);
+        assert_eq!(contour_step(0.0, 8.0), 1.0);
+    }
+}
