@@ -106,11 +106,15 @@ fn dispatch(command: Command) -> Result<ExitCode> {
         Command::Compare(a) => return compare(&a),
         Command::Plot(a) => {
             require_folder(&a.dir)?;
-            let written = crate::plot::plot(&a.dir, &|name: &str| resolve_for_plot(&a.dir, name))?;
-            let mut out = stdout.lock();
-            for f in written {
-                writeln!(out, "{}", f.display())?;
-            }
+            let options = crate::plot::PlotOptions {
+                per_cell: a.per_cell,
+            };
+            let report = crate::plot::plot(
+                &a.dir,
+                &|name: &str| resolve_for_plot(&a.dir, name),
+                &options,
+            )?;
+            writeln!(stdout.lock(), "{}", report.summary())?;
         }
     }
     Ok(ExitCode::SUCCESS)

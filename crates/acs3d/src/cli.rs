@@ -138,4 +138,8 @@ pub struct CompareArgs {
 pub struct PlotArgs {
     /// A sweep folder.
     pub dir: PathBuf,
+    /// Also draw the convergence and path figures of every cell (by default only when no
+    /// scenario has more than 4 cells; they need convergence_summary.csv and paths.csv).
+    #[arg(long)]
+    pub per_cell: bool,
 }

@@ -1,16 +1,20 @@
-//! `acs3d plot`: the paper's figures (Fig. 6 convergence, Figs. 7–8 paths) from a sweep folder.
+//! `acs3d plot`: a sweep folder's figures, each written as SVG and PNG into `DIR/figures/`, and an
+//! index page `DIR/figures/index.md` linking every one.
 //!
-//! [`plot`] reads `DIR/convergence_summary.csv`, `DIR/runs.csv` and `DIR/paths.csv` (schema in
-//! `docs/tables.md`; columns are found by header name) and writes every figure twice, as SVG and
-//! as PNG, into `DIR/figures/`:
+//! * `sweep_<scenario>_a12_<variant>`, `sweep_<scenario>_gap_<variant>` (a grid sweep, from the
+//!   committed `runs.csv` and `comparison.csv`; [`sweep`]): heat maps over the grid axes of A12 of
+//!   each variant against the baseline (final cost) and of each variant's median gap.
+//! * `convergence_<scenario>_<cell>`: per scenario × cell, the median best-so-far cost per
+//!   iteration of each variant with its inter-quartile band (q1–q3), and the exact optimum as a
+//!   dashed line; a right-hand axis reads the gap to the optimum in per cent.
+//! * `paths_<scenario>_<cell>_{3d,top,side}`: per scenario × cell, the path of each variant's
+//!   **median run** (the run with the median final cost among the variant's seeds; with an even
+//!   count the lower of the two middle runs; ties broken by run id), and the exact optimum path,
+//!   over the seabed or among the spheres: in 3-D, from above and from the side.
 //!
-//! * `convergence_<scenario>_<cell>.{svg,png}`: per scenario × cell, the median best-so-far cost
-//!   per iteration of each variant with its inter-quartile band (q1–q3), and the exact optimum as
-//!   a dashed line; a right-hand axis reads the gap to the optimum in per cent.
-//! * `paths_<scenario>_<cell>_{3d,top,side}.{svg,png}`: per scenario × cell, the path of each
-//!   variant's **median run** (the run with the median final cost among the variant's seeds; with
-//!   an even count the lower of the two middle runs; ties broken by run id), and the exact optimum
-//!   path, over the seabed or among the spheres: in 3-D, from above and from the side.
+//! The per-cell figures need `convergence_summary.csv` and `paths.csv` (schema in
+//! `docs/tables.md`; columns are found by header name, [`read`]); they are drawn when asked for
+//! (`--per-cell`) or when no scenario has more than [`PER_CELL_DEFAULT_MAX`] cells.
 //!
 //! # Cells
 //! A variant's cell lists only the grid axes that apply to it (`critical_t` only for a β
@@ -21,19 +25,28 @@
 //! # Determinism
 //! Figures are drawn in the order the tables list scenarios, cells and variants, with a bundled
 //! font (DejaVu Sans, registered once as `sans-serif`); the SVG text is a pure function of the
-//! three tables and the scenarios, with no timestamps.
+//! tables and the scenarios, with no timestamps.
 
 mod convergence;
+mod grid;
+mod heatmap;
+mod index;
 mod legend;
 mod paths;
+mod read;
+mod sweep;
 
-use std::collections::{BTreeMap, HashMap};
-use std::fs::File;
+pub(crate) use read::{Paths, RunRow, SummaryRow};
+use read::{read_paths, read_runs, read_summary};
+
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use acs3d_engine::Scenario;
 use anyhow::{Context, Result, anyhow, bail};
+
+use crate::progress::plural;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
@@ -75,30 +88,6 @@ fn ensure_font() -> Result<()> {
 /// Turns a plotters drawing error (whose types differ by backend) into an anyhow error.
 pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e}")
-}
-
-/// One row of `convergence_summary.csv` (the columns the figures use).
-#[derive(Debug, Clone)]
-pub(crate) struct SummaryRow {
-    pub variant: String,
-    pub cell: String,
-    pub iteration: f64,
-    pub n: u64,
-    pub median: Option<f64>,
-    pub q1: Option<f64>,
-    pub q3: Option<f64>,
-}
-
-/// One row of `runs.csv` (the columns the figures use).
-#[derive(Debug, Clone)]
-pub(crate) struct RunRow {
-    pub run_id: u64,
-    pub scenario: String,
-    pub variant: String,
-    pub cell: String,
-    pub seed_index: String,
-    pub best: Option<f64>,
-    pub optimum: Option<f64>,
 }
 
 /// A figure drawn identically on any backend.
@@ -143,189 +132,6 @@ pub(crate) fn write_figure(
     Ok(())
 }
 
-/// Column lookup by header name for one CSV file.
-struct Table {
-    path: PathBuf,
-    reader: csv::Reader<File>,
-    columns: HashMap<String, usize>,
-}
-
-impl Table {
-    fn open(path: PathBuf) -> Result<Self> {
-        if !path.is_file() {
-            bail!(
-                "{} not found: a sweep folder must hold it (see docs/tables.md)",
-                path.display()
-            );
-        }
-        let mut reader = csv::ReaderBuilder::new()
-            .from_path(&path)
-            .with_context(|| format!("opening {}", path.display()))?;
-        let headers = reader
-            .headers()
-            .with_context(|| format!("reading the header of {}", path.display()))?;
-        let columns = headers
-            .iter()
-            .enumerate()
-            .map(|(i, h)| (h.trim().to_string(), i))
-            .collect();
-        Ok(Self {
-            path,
-            reader,
-            columns,
-        })
-    }
-
-    fn column(&self, name: &str) -> Result<usize> {
-        self.columns
-            .get(name)
-            .copied()
-            .ok_or_else(|| anyhow!("{} has no column '{name}'", self.path.display()))
-    }
-
-    /// Every record with its line number.
-    fn records(&mut self) -> Result<Vec<(u64, csv::StringRecord)>> {
-        let mut out = Vec::new();
-        for rec in self.reader.records() {
-            let rec = rec.with_context(|| format!("reading {}", self.path.display()))?;
-            let line = rec.position().map_or(0, |p| p.line());
-            out.push((line, rec));
-        }
-        Ok(out)
-    }
-
-    fn text(rec: &csv::StringRecord, col: usize) -> &str {
-        rec.get(col).unwrap_or("").trim()
-    }
-
-    fn number(&self, line: u64, rec: &csv::StringRecord, col: usize) -> Result<Option<f64>> {
-        let text = Self::text(rec, col);
-        if text.is_empty() {
-            return Ok(None);
-        }
-        let value: f64 = text.parse().map_err(|_| {
-            anyhow!(
-                "{} line {line}: '{text}' in column {} is not a number",
-                self.path.display(),
-                col + 1
-            )
-        })?;
-        Ok(Some(value).filter(|v| v.is_finite()))
-    }
-
-    fn required<T: std::str::FromStr>(
-        &self,
-        line: u64,
-        rec: &csv::StringRecord,
-        col: usize,
-        name: &str,
-    ) -> Result<T> {
-        let text = Self::text(rec, col);
-        text.parse().map_err(|_| {
-            anyhow!(
-                "{} line {line}: '{text}' in column '{name}' is not a valid value",
-                self.path.display()
-            )
-        })
-    }
-}
-
-/// Summary rows grouped by scenario, in the order the file lists scenarios.
-type Summary = Vec<(String, Vec<SummaryRow>)>;
-
-fn read_summary(path: PathBuf) -> Result<Summary> {
-    let mut t = Table::open(path)?;
-    let c_scenario = t.column("scenario")?;
-    let c_variant = t.column("variant")?;
-    let c_cell = t.column("cell")?;
-    let c_iteration = t.column("iteration")?;
-    let c_n = t.column("n")?;
-    let c_median = t.column("best_median")?;
-    let c_q1 = t.column("best_q1")?;
-    let c_q3 = t.column("best_q3")?;
-    let mut out: Summary = Vec::new();
-    for (line, rec) in t.records()? {
-        let scenario = Table::text(&rec, c_scenario).to_string();
-        let row = SummaryRow {
-            variant: Table::text(&rec, c_variant).to_string(),
-            cell: Table::text(&rec, c_cell).to_string(),
-            iteration: t.required::<u64>(line, &rec, c_iteration, "iteration")? as f64,
-            n: t.required(line, &rec, c_n, "n")?,
-            median: t.number(line, &rec, c_median)?,
-            q1: t.number(line, &rec, c_q1)?,
-            q3: t.number(line, &rec, c_q3)?,
-        };
-        match out.iter_mut().find(|(s, _)| *s == scenario) {
-            Some((_, rows)) => rows.push(row),
-            None => out.push((scenario, vec![row])),
-        }
-    }
-    Ok(out)
-}
-
-fn read_runs(path: PathBuf) -> Result<Vec<RunRow>> {
-    let mut t = Table::open(path)?;
-    let c_id = t.column("run_id")?;
-    let c_scenario = t.column("scenario")?;
-    let c_variant = t.column("variant")?;
-    let c_cell = t.column("cell")?;
-    let c_seed = t.column("seed_index")?;
-    let c_best = t.column("best")?;
-    let c_optimum = t.column("optimum")?;
-    let c_status = t.column("status")?;
-    let mut out = Vec::new();
-    for (line, rec) in t.records()? {
-        let ok = Table::text(&rec, c_status) == "ok";
-        out.push(RunRow {
-            run_id: t.required(line, &rec, c_id, "run_id")?,
-            scenario: Table::text(&rec, c_scenario).to_string(),
-            variant: Table::text(&rec, c_variant).to_string(),
-            cell: Table::text(&rec, c_cell).to_string(),
-            seed_index: Table::text(&rec, c_seed).to_string(),
-            best: if ok {
-                t.number(line, &rec, c_best)?
-            } else {
-                None
-            },
-            optimum: t.number(line, &rec, c_optimum)?,
-        });
-    }
-    Ok(out)
-}
-
-/// Path points of every run: run id → points (x, y, z) ordered by `position`.
-type Paths = BTreeMap<u64, Vec<[f64; 3]>>;
-
-fn read_paths(path: PathBuf) -> Result<Paths> {
-    let mut t = Table::open(path)?;
-    let c_id = t.column("run_id")?;
-    let c_pos = t.column("position")?;
-    let c = [t.column("x")?, t.column("y")?, t.column("z")?];
-    let mut raw: BTreeMap<u64, Vec<(u64, [f64; 3])>> = BTreeMap::new();
-    for (line, rec) in t.records()? {
-        let id: u64 = t.required(line, &rec, c_id, "run_id")?;
-        let pos: u64 = t.required(line, &rec, c_pos, "position")?;
-        let mut p = [0.0; 3];
-        for (axis, &col) in c.iter().enumerate() {
-            p[axis] = t.number(line, &rec, col)?.ok_or_else(|| {
-                anyhow!(
-                    "{} line {line}: coordinate '{}' is missing",
-                    t.path.display(),
-                    ["x", "y", "z"][axis]
-                )
-            })?;
-        }
-        raw.entry(id).or_default().push((pos, p));
-    }
-    Ok(raw
-        .into_iter()
-        .map(|(id, mut pts)| {
-            pts.sort_by_key(|&(pos, _)| pos);
-            (id, pts.into_iter().map(|(_, p)| p).collect())
-        })
-        .collect())
-}
-
 /// The `key=value` pairs of a cell (`default` has none).
 pub(crate) fn cell_pairs(cell: &str) -> Vec<&str> {
     if cell == "default" || cell.is_empty() {
@@ -349,10 +155,7 @@ pub(crate) fn cell_title(cell: &str) -> String {
     pairs
         .iter()
         .map(|p| match p.split_once('=') {
-            Some((k, v)) => {
-                let symbol = acs3d_engine::params::param(k).map_or(k, |p| p.symbol);
-                format!("{symbol} = {v}")
-            }
+            Some((k, v)) => format!("{} = {v}", symbol(k)),
             None => (*p).to_string(),
         })
         .collect::<Vec<_>>()
@@ -396,16 +199,158 @@ pub(crate) struct Group<'a> {
     pub stem: String,
 }
 
-/// Builds the figures of a sweep folder into `DIR/figures/` and returns the files written, in the
-/// order they were written (see the module documentation for the file names).
+/// Per-cell figures are drawn by default only when no scenario has more maximal cells than this.
+pub const PER_CELL_DEFAULT_MAX: usize = 4;
+
+/// What `acs3d plot` draws.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PlotOptions {
+    /// Draw the convergence and path figures of every cell, however many cells there are.
+    pub per_cell: bool,
+}
+
+/// What [`plot`] wrote.
+#[derive(Debug, Clone)]
+pub struct PlotReport {
+    /// Every file written (SVG and PNG of each figure, then the index), in order.
+    pub files: Vec<PathBuf>,
+    /// Number of figures (each written as SVG and PNG).
+    pub figures: usize,
+    /// The index page linking every figure.
+    pub index: PathBuf,
+    /// Why per-cell figures were not drawn, if they were not.
+    pub per_cell_skipped: Option<String>,
+}
+
+impl PlotReport {
+    /// The one line `acs3d plot` prints.
+    pub fn summary(&self) -> String {
+        let mut line = format!(
+            "plot: {} ({} files) -> {}",
+            crate::progress::plural(self.figures, "figure"),
+            self.files.len(),
+            self.index.display()
+        );
+        if let Some(why) = &self.per_cell_skipped {
+            line.push_str(&format!("; {why}"));
+        }
+        line
+    }
+}
+
+/// Cells of one scenario: the (variant, cell) pairs in sweep order and the maximal cells.
+struct ScenarioCells {
+    pairs: Vec<(String, String)>,
+    maximal: Vec<String>,
+}
+
+fn scenario_cells<'r>(listed: impl Iterator<Item = (&'r String, &'r String)>) -> ScenarioCells {
+    let mut pairs: Vec<(String, String)> = Vec::new();
+    for (v, c) in listed {
+        if !pairs.iter().any(|(pv, pc)| pv == v && pc == c) {
+            pairs.push((v.clone(), c.clone()));
+        }
+    }
+    let mut cells: Vec<&String> = Vec::new();
+    for (_, c) in &pairs {
+        if !cells.contains(&c) {
+            cells.push(c);
+        }
+    }
+    let maximal = cells
+        .iter()
+        .filter(|c| {
+            !cells
+                .iter()
+                .any(|o| o != *c && cell_subset(c, o) && !cell_subset(o, c))
+        })
+        .map(|c| (*c).clone())
+        .collect();
+    ScenarioCells { pairs, maximal }
+}
+
+/// Builds the figures of a sweep folder into `DIR/figures/` (see the module documentation for
+/// the file names) and an index page `DIR/figures/index.md` linking every one.
 ///
 /// `scenarios` resolves a `scenario` field of the tables (a built-in name or a scenario file) to
-/// the built scenario; each name is resolved once.
-pub fn plot(dir: &Path, scenarios: &dyn Fn(&str) -> Result<Scenario>) -> Result<Vec<PathBuf>> {
+/// the built scenario; each name is resolved once, and only when per-cell figures are drawn.
+pub fn plot(
+    dir: &Path,
+    scenarios: &dyn Fn(&str) -> Result<Scenario>,
+    options: &PlotOptions,
+) -> Result<PlotReport> {
     ensure_font()?;
-    let summary = read_summary(dir.join("convergence_summary.csv"))?;
+    let summary_path = dir.join("convergence_summary.csv");
+    let paths_path = dir.join("paths.csv");
+    let mut required = vec![dir.join("runs.csv")];
+    if options.per_cell {
+        required.extend([summary_path.clone(), paths_path.clone()]);
+    }
+    if let Some(missing) = required.iter().find(|p| !p.is_file()) {
+        return Err(crate::error::input(format!(
+            "{} not found: a sweep folder must hold it (see docs/tables.md)",
+            missing.display()
+        )));
+    }
     let runs = read_runs(dir.join("runs.csv"))?;
-    let paths = read_paths(dir.join("paths.csv"))?;
+    let comparison_path = dir.join("comparison.csv");
+    let comparison = if comparison_path.is_file() {
+        read::read_comparison(comparison_path)?
+    } else {
+        Vec::new()
+    };
+
+    // Scenario order: runs.csv (convergence_summary.csv lists the same scenarios).
+    let mut scenario_order: Vec<String> = Vec::new();
+    for r in &runs {
+        if !scenario_order.contains(&r.scenario) {
+            scenario_order.push(r.scenario.clone());
+        }
+    }
+    let most_cells = scenario_order
+        .iter()
+        .map(|name| {
+            scenario_cells(
+                runs.iter()
+                    .filter(|r| &r.scenario == name)
+                    .map(|r| (&r.variant, &r.cell)),
+            )
+            .maximal
+            .len()
+        })
+        .max()
+        .unwrap_or(0);
+
+    // Per-cell figures need the convergence summary and the paths, which a committed sweep may
+    // lack; asked for explicitly, their absence is an error (above), by default a note.
+    let mut per_cell_skipped = None;
+    let per_cell = if options.per_cell {
+        true
+    } else if most_cells > PER_CELL_DEFAULT_MAX {
+        per_cell_skipped = Some(format!(
+            "per-cell figures of {} not drawn (--per-cell draws them)",
+            plural(most_cells, "cell")
+        ));
+        false
+    } else if let Some(missing) = [&summary_path, &paths_path]
+        .into_iter()
+        .find(|p| !p.is_file())
+    {
+        per_cell_skipped = Some(format!(
+            "per-cell figures not drawn: no {}",
+            missing
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        ));
+        false
+    } else {
+        true
+    };
+    let (summary, paths) = if per_cell {
+        (read_summary(summary_path)?, read_paths(paths_path)?)
+    } else {
+        (Vec::new(), Paths::new())
+    };
     let out = dir.join("figures");
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
 
@@ -421,59 +366,55 @@ pub fn plot(dir: &Path, scenarios: &dyn Fn(&str) -> Result<Scenario>) -> Result<
             variant_order.push(v.clone());
         }
     }
-    // Scenario order: convergence_summary.csv, then any left in runs.csv.
-    let mut scenario_order: Vec<String> = summary.iter().map(|(s, _)| s.clone()).collect();
-    for r in &runs {
-        if !scenario_order.contains(&r.scenario) {
-            scenario_order.push(r.scenario.clone());
+    for (s, _) in &summary {
+        if !scenario_order.contains(s) {
+            scenario_order.push(s.clone());
         }
     }
 
     let mut cache: HashMap<String, Scenario> = HashMap::new();
     let mut used_stems: Vec<String> = Vec::new();
     let mut written = Vec::new();
+    let mut sections = Vec::new();
     let no_rows = Vec::new();
     for name in &scenario_order {
-        if !cache.contains_key(name) {
-            let built = scenarios(name).with_context(|| format!("resolving scenario '{name}'"))?;
-            cache.insert(name.clone(), built);
-        }
-        let scenario = &cache[name];
         let rows = summary
             .iter()
             .find(|(s, _)| s == name)
             .map_or(&no_rows, |(_, r)| r);
         let scenario_runs: Vec<&RunRow> = runs.iter().filter(|r| &r.scenario == name).collect();
-
-        // (variant, cell) pairs of this scenario in sweep order.
-        let mut pairs: Vec<(String, String)> = Vec::new();
-        let listed = scenario_runs
-            .iter()
-            .map(|r| (&r.variant, &r.cell))
-            .chain(rows.iter().map(|r| (&r.variant, &r.cell)));
-        for (v, c) in listed {
-            if !pairs.iter().any(|(pv, pc)| pv == v && pc == c) {
-                pairs.push((v.clone(), c.clone()));
-            }
+        let cells = scenario_cells(
+            scenario_runs
+                .iter()
+                .map(|r| (&r.variant, &r.cell))
+                .chain(rows.iter().map(|r| (&r.variant, &r.cell))),
+        );
+        let mut section = index::Section {
+            scenario: name.clone(),
+            heatmaps: sweep::write_heatmaps(
+                &out,
+                name,
+                &scenario_slug(name),
+                &cells.maximal,
+                &variant_order,
+                &scenario_runs,
+                &comparison,
+                &mut written,
+            )?,
+            cells: Vec::new(),
+        };
+        if !per_cell {
+            sections.push(section);
+            continue;
         }
-        let mut cells: Vec<&String> = Vec::new();
-        for (_, c) in &pairs {
-            if !cells.contains(&c) {
-                cells.push(c);
-            }
+        if !cache.contains_key(name) {
+            let built = scenarios(name).with_context(|| format!("resolving scenario '{name}'"))?;
+            cache.insert(name.clone(), built);
         }
-        let maximal: Vec<&String> = cells
-            .iter()
-            .copied()
-            .filter(|c| {
-                !cells
-                    .iter()
-                    .any(|o| o != c && cell_subset(c, o) && !cell_subset(o, c))
-            })
-            .collect();
-
-        for cell in maximal {
-            let mut variants: Vec<(String, String, usize)> = pairs
+        let scenario = &cache[name];
+        for cell in &cells.maximal {
+            let mut variants: Vec<(String, String, usize)> = cells
+                .pairs
                 .iter()
                 .filter(|(_, c)| cell_subset(c, cell))
                 .map(|(v, c)| {
@@ -501,11 +442,31 @@ pub fn plot(dir: &Path, scenarios: &dyn Fn(&str) -> Result<Scenario>) -> Result<
                 .optimum()
                 .map(|p| p.cost)
                 .or_else(|| scenario_runs.iter().find_map(|r| r.optimum));
+            let first = written.len();
             convergence::write(&out, &group, rows, optimum, &mut written)?;
             paths::write(&out, &group, &scenario_runs, &paths, &mut written)?;
+            section
+                .cells
+                .push((cell_title(cell), index::svgs(&written[first..])));
         }
+        sections.push(section);
     }
-    Ok(written)
+    let figures = written.len() / 2;
+    let index = out.join("index.md");
+    let page = index::render(dir, &sections, figures, per_cell_skipped.as_deref());
+    std::fs::write(&index, page).with_context(|| format!("writing {}", index.display()))?;
+    written.push(index.clone());
+    Ok(PlotReport {
+        files: written,
+        figures,
+        index,
+        per_cell_skipped,
+    })
+}
+
+/// The symbol of a cell key for figure labels (`q₀`, `ρ`, `t`), or the key itself.
+pub(crate) fn symbol(key: &str) -> &str {
+    acs3d_engine::params::param(key).map_or(key, |p| p.symbol)
 }
 
 /// Splits `root` into a header strip (for [`draw_header`]) and the rest.

@@ -1,10 +1,11 @@
-//! `acs3d::plot::plot` on a small hand-written sweep folder: files, sizes, text, determinism, errors.
+//! `acs3d::plot::plot` on small hand-written sweep folders: per-cell figures (files, sizes, text,
+//! determinism), a grid sweep's heat maps and index page, and errors.
 
 use std::cell::RefCell;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use acs3d::plot::plot;
+use acs3d::plot::{PER_CELL_DEFAULT_MAX, PlotOptions, PlotReport, plot};
 use acs3d_engine::{Scenario, builtin};
 use anyhow::Result;
 
@@ -118,8 +119,16 @@ fn plot_writes_convergence_and_path_figures() -> Result<()> {
         calls.borrow_mut().push(name.to_string());
         build(name)
     };
-    let written = plot(dir, &resolver)?;
+    let report = plot(dir, &resolver, &PlotOptions::default())?;
     assert_eq!(*calls.borrow(), SCENARIOS, "each scenario is resolved once");
+    assert_eq!(report.figures, 8);
+    assert!(
+        report.per_cell_skipped.is_none(),
+        "two cells: drawn by default"
+    );
+    let written = &report.files[..report.files.len() - 1];
+    assert_eq!(report.files.last(), Some(&report.index));
+    check_index(&report);
 
     let cell = "q0-0.9_rho-0.1_critical_t-100";
     let mut expected = Vec::new();
@@ -208,7 +217,7 @@ fn plot_writes_convergence_and_path_figures() -> Result<()> {
         .iter()
         .map(|s| read(s))
         .collect::<std::io::Result<_>>()?;
-    plot(dir, &resolver)?;
+    plot(dir, &resolver, &PlotOptions::default())?;
     let after: Vec<String> = expected
         .iter()
         .map(|s| read(s))
@@ -217,17 +226,216 @@ fn plot_writes_convergence_and_path_figures() -> Result<()> {
     Ok(())
 }
 
+/// Every link of the index page names a file that exists, and every figure written is linked.
+fn check_index(report: &PlotReport) {
+    let page = std::fs::read_to_string(&report.index).unwrap();
+    let folder = report.index.parent().unwrap();
+    let mut linked = Vec::new();
+    for piece in page.split("](").skip(1) {
+        let target = &piece[..piece.find(')').expect("closed link")];
+        assert!(
+            folder.join(target).is_file(),
+            "index links to missing {target}"
+        );
+        linked.push(target.to_string());
+    }
+    for f in &report.files[..report.files.len() - 1] {
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(
+            linked.contains(&name),
+            "{name} is not linked from the index"
+        );
+    }
+    assert_eq!(linked.len(), report.files.len() - 1);
+}
+
+/// A grid sweep of paper-spheres as committed: runs.csv and comparison.csv only. The improved
+/// variant's cells are q0 × critical_t (3 × 2, more than the per-cell default), the basic
+/// variant's q0 only (β constant: no critical_t).
+fn write_grid_sweep(dir: &Path) -> Result<()> {
+    let mut runs = String::from(
+        "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,tau0,backward_share,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status\n",
+    );
+    let mut comparison = String::from(
+        "scenario,cell,metric,variant,baseline,n_variant,n_baseline,median_variant,median_baseline,u,p_two_sided,p_one_sided,p_holm,a12,ci_low,ci_high,verdict\n",
+    );
+    let opt = 20.0;
+    let mut id = 0;
+    for q0 in ["0.5", "0.7", "0.9"] {
+        for seed in 0..3 {
+            let gap = 0.05 + 0.01 * seed as f64;
+            writeln!(
+                runs,
+                "{id},paper-spheres,basic,q0={q0};rho=0.1,20,50,{q0},0.1,0.1,2,,segment,auto,,best-tour,{seed},{},{},10,{opt},{gap},0,ok",
+                100 + seed,
+                opt * (1.0 + gap)
+            )?;
+            id += 1;
+        }
+        for t in ["100", "50"] {
+            let cell = format!("q0={q0};rho=0.1;critical_t={t}");
+            for seed in 0..3 {
+                let gap = 0.01 * (1 + seed) as f64;
+                writeln!(
+                    runs,
+                    "{id},paper-spheres,improved,{cell},20,50,{q0},0.1,0.1,2,{t},segment,auto,0.5,best-tour,{seed},{},{},10,{opt},{gap},0,ok",
+                    100 + seed,
+                    opt * (1.0 + gap)
+                )?;
+                id += 1;
+            }
+            for (metric, a12) in [("final", 0.87), ("hit1", 0.5)] {
+                writeln!(
+                    comparison,
+                    "paper-spheres,{cell},{metric},improved,basic,3,3,20.2,21.2,1,0.1,0.05,0.1,{a12},-1,-0.5,better"
+                )?;
+            }
+        }
+    }
+    std::fs::write(dir.join("runs.csv"), runs)?;
+    std::fs::write(dir.join("comparison.csv"), comparison)?;
+    Ok(())
+}
+
+/// The text elements of an SVG, trimmed.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim().to_string())
+        })
+        .collect()
+}
+
+fn count(texts: &[String], text: &str) -> usize {
+    texts.iter().filter(|t| *t == text).count()
+}
+
 #[test]
-fn missing_summary_is_an_error_naming_the_file() -> Result<()> {
+fn a_grid_sweep_gets_heat_maps_and_an_index_not_per_cell_figures() -> Result<()> {
     let tmp = tempfile::tempdir()?;
-    write_sweep(tmp.path())?;
-    std::fs::remove_file(tmp.path().join("convergence_summary.csv"))?;
-    let err = plot(tmp.path(), &build).expect_err("no convergence_summary.csv");
+    write_grid_sweep(tmp.path())?;
+    let resolver =
+        |name: &str| -> Result<Scenario> { panic!("{name} resolved without per-cell figures") };
+    let report = plot(tmp.path(), &resolver, &PlotOptions::default())?;
+    let mut names: Vec<String> = report
+        .files
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut want = vec!["index.md".to_string()];
+    for stem in [
+        "sweep_paper-spheres_a12_improved",
+        "sweep_paper-spheres_gap_basic",
+        "sweep_paper-spheres_gap_improved",
+    ] {
+        want.extend([format!("{stem}.png"), format!("{stem}.svg")]);
+    }
+    want.sort();
+    assert_eq!(
+        names, want,
+        "three heat maps and the index, nothing per cell"
+    );
+    assert_eq!(report.figures, 3);
+    let on_disk = std::fs::read_dir(tmp.path().join("figures"))?.count();
+    assert_eq!(on_disk, 7, "no other file in figures/");
+    check_index(&report);
+    let skipped = report
+        .per_cell_skipped
+        .as_deref()
+        .expect("6 cells > the default");
+    assert!(
+        skipped.contains("6 cells") && skipped.contains("--per-cell"),
+        "{skipped}"
+    );
+    const { assert!(6 > PER_CELL_DEFAULT_MAX) };
+    assert!(
+        report
+            .summary()
+            .starts_with("plot: 3 figures (7 files) -> "),
+        "{}",
+        report.summary()
+    );
+    assert_eq!(report.summary().lines().count(), 1);
+
+    let read = |stem: &str| {
+        std::fs::read_to_string(tmp.path().join("figures").join(format!("{stem}.svg")))
+    };
+    let a12 = read("sweep_paper-spheres_a12_improved")?;
+    // One value per cell, only from the final-cost rows (hit1's 0.50 is another metric).
+    let texts = svg_texts(&a12);
+    assert_eq!(count(&texts, "0.87"), 6, "six A12 cells");
+    assert_eq!(count(&texts, "better"), 6);
+    assert_eq!(count(&texts, "0.50"), 0);
+    for tick in ["t", "50", "100", "0.5", "0.9"] {
+        assert!(
+            count(&texts, tick) >= 1,
+            "A12 heat map lacks the label '{tick}'"
+        );
+    }
+    for text in ["A12 of improved against basic", "q₀"] {
+        assert!(a12.contains(text), "A12 heat map lacks '{text}'");
+    }
+    let basic = read("sweep_paper-spheres_gap_basic")?;
+    // basic's median gap, 6.00 %, repeated along t (which does not apply to it).
+    assert_eq!(count(&svg_texts(&basic), "6.00 %"), 6);
+    assert!(basic.contains("t does not apply to basic"));
+    let improved = read("sweep_paper-spheres_gap_improved")?;
+    assert_eq!(count(&svg_texts(&improved), "2.00 %"), 6);
+    assert!(!improved.contains("does not apply"));
+    Ok(())
+}
+
+#[test]
+fn per_cell_asked_for_without_the_convergence_summary_is_bad_input() -> Result<()> {
+    let tmp = tempfile::tempdir()?;
+    write_grid_sweep(tmp.path())?;
+    let options = PlotOptions { per_cell: true };
+    let err = plot(tmp.path(), &build, &options).expect_err("no convergence_summary.csv");
     let message = format!("{err:#}");
     assert!(message.contains("convergence_summary.csv"), "{message}");
+    assert!(
+        err.downcast_ref::<acs3d::error::InputError>().is_some(),
+        "exit status 2"
+    );
     assert!(
         !tmp.path().join("figures").exists(),
         "nothing is written on error"
     );
+    Ok(())
+}
+
+#[test]
+fn missing_runs_table_is_an_error_naming_the_file() -> Result<()> {
+    let tmp = tempfile::tempdir()?;
+    write_sweep(tmp.path())?;
+    std::fs::remove_file(tmp.path().join("runs.csv"))?;
+    let err = plot(tmp.path(), &build, &PlotOptions::default()).expect_err("no runs.csv");
+    let message = format!("{err:#}");
+    assert!(message.contains("runs.csv"), "{message}");
+    assert!(
+        !tmp.path().join("figures").exists(),
+        "nothing is written on error"
+    );
+    Ok(())
+}
+
+#[test]
+fn few_cells_without_convergence_tables_get_an_index_and_a_note() -> Result<()> {
+    let tmp = tempfile::tempdir()?;
+    write_sweep(tmp.path())?;
+    std::fs::remove_file(tmp.path().join("convergence_summary.csv"))?;
+    let report = plot(tmp.path(), &build, &PlotOptions::default())?;
+    assert_eq!(
+        (report.figures, report.files.len()),
+        (0, 1),
+        "the index only"
+    );
+    let why = report.per_cell_skipped.as_deref().unwrap_or_default();
+    assert!(why.contains("no convergence_summary.csv"), "{why}");
+    let page = std::fs::read_to_string(&report.index)?;
+    assert!(page.contains("no convergence_summary.csv"), "{page}");
     Ok(())
 }

@@ -50,6 +50,7 @@ mod tests {
             seed_index: run_id.to_string(),
             best,
             optimum: None,
+            gap: None,
         }
     }
 
