@@ -162,6 +162,36 @@ pub(crate) fn cell_title(cell: &str) -> String {
         .join(", ")
 }
 
+impl Group<'_> {
+    /// The cell as a subtitle: each key that some variant of the figure does not use says which
+    /// variants it applies to (`t = 100 (improved only)`), so that no value reads as if it held
+    /// for a constant-β curve.
+    pub fn title(&self) -> String {
+        let pairs = cell_pairs(&self.cell);
+        if pairs.is_empty() {
+            return cell_title(&self.cell);
+        }
+        pairs
+            .iter()
+            .map(|p| {
+                let text = cell_title(p);
+                let users: Vec<&str> = self
+                    .variants
+                    .iter()
+                    .filter(|(_, own, _)| cell_pairs(own).contains(p))
+                    .map(|(v, _, _)| v.as_str())
+                    .collect();
+                if users.len() == self.variants.len() {
+                    text
+                } else {
+                    format!("{text} ({} only)", users.join(", "))
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// A file-name-safe form of `text`: letters, digits, `.`, `-` and `_` only.
 fn slug(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
@@ -568,5 +598,28 @@ mod tests {
         assert!(!cell_subset("q0=0.8", "q0=0.9;critical_t=100"));
         assert!(cell_subset("default", "q0=0.9"));
         assert_eq!(cell_title("q0=0.9;rho=0.1"), "q₀ = 0.9, ρ = 0.1");
+    }
+
+    #[test]
+    fn a_key_some_variants_lack_names_the_variants_it_applies_to() {
+        let scenario = acs3d_engine::builtin("paper-spheres")
+            .unwrap()
+            .build()
+            .unwrap();
+        let group = Group {
+            scenario: &scenario,
+            cell: "q0=0.9;critical_t=50".into(),
+            variants: vec![
+                ("basic".into(), "q0=0.9".into(), 0),
+                ("improved".into(), "q0=0.9;critical_t=50".into(), 1),
+            ],
+            stem: String::new(),
+        };
+        assert_eq!(group.title(), "q₀ = 0.9, t = 50 (improved only)");
+        let default = Group {
+            cell: "default".into(),
+            ..group
+        };
+        assert_eq!(default.title(), "default parameters");
     }
 }

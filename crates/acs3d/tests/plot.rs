@@ -192,13 +192,46 @@ fn plot_writes_convergence_and_path_figures() -> Result<()> {
         read(&format!("convergence_book-case_{cell}"))?.contains("best-so-far cost (grid units)")
     );
     let top = read(&format!("paths_book-case_{cell}_top"))?;
+    // book-case is costed in grid units: its axes and height scale are in them too.
     for text in [
-        "x, travel (km)",
-        "y, lateral (km)",
-        "seabed height (m)",
+        "x, travel (grid units)",
+        "y, lateral (grid units)",
+        "seabed height (grid units)",
         "median-cost path",
     ] {
         assert!(top.contains(text), "book-case top view lacks '{text}'");
+    }
+    assert!(
+        !top.contains("(km)") && !top.contains("(m)"),
+        "one unit in the book-case view"
+    );
+    // Every white halo lies beneath every coloured line (a later line's halo drawn over an
+    // earlier, wider line hid it where their paths coincide). Widths: basic 5, beta-schedule 3.
+    let halos = [
+        "stroke=\"#FFFFFF\" stroke-width=\"9\"",
+        "stroke=\"#FFFFFF\" stroke-width=\"7\"",
+    ];
+    let lines = [
+        "stroke=\"#0072B2\" stroke-width=\"5\"",
+        "stroke=\"#D55E00\" stroke-width=\"3\"",
+    ];
+    for halo in halos {
+        for line in lines {
+            let (h, l) = (top.rfind(halo), top.find(line));
+            assert!(h.is_some() && l.is_some(), "{halo} / {line}");
+            assert!(h < l, "a halo {halo} is drawn after the line {line}");
+        }
+    }
+    // t applies to the β schedule only, and the subtitle says so.
+    for stem in [
+        format!("convergence_book-case_{cell}"),
+        format!("paths_book-case_{cell}_side"),
+    ] {
+        let svg = read(&stem)?;
+        assert!(
+            svg.contains("t = 100 (beta-schedule only)"),
+            "{stem} subtitle"
+        );
     }
     let side = read(&format!("paths_paper-spheres_{cell}_side"))?;
     for text in [

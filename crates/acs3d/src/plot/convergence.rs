@@ -75,7 +75,7 @@ pub(super) fn write(
         title: format!("{} — convergence", group.scenario.name()),
         subtitle: format!(
             "{} · median best-so-far over the seeds, band = inter-quartile range (q1–q3)",
-            super::cell_title(&group.cell)
+            group.title()
         ),
         unit: group.scenario.unit().to_string(),
         curves,

@@ -51,8 +51,8 @@ enum Layer<'a> {
 }
 
 impl<'a> Layer<'a> {
-    /// The layers of a scenario's environment.
-    fn of(scenario: &'a Scenario) -> Vec<Layer<'a>> {
+    /// The layers of a scenario's environment, in the figure's units: `frame`.
+    fn of(scenario: &'a Scenario, frame: &Frame) -> Vec<Layer<'a>> {
         match scenario.obstacles() {
             Obstacles::Seabed {
                 terrain,
@@ -62,13 +62,76 @@ impl<'a> Layer<'a> {
             } => vec![Layer::Seabed(Seabed {
                 terrain,
                 orientation: *orientation,
-                cell_km: *cell_km,
+                cell: *cell_km * frame.scale[0],
+                metres_per_unit: 1000.0 / frame.scale[2],
+                unit: frame.unit,
             })],
             Obstacles::Spheres { spheres, margin } => vec![Layer::Spheres(Spheres {
                 spheres,
                 margin: *margin,
             })],
         }
+    }
+}
+
+/// The figure's length unit and the factors from the scenario's coordinates to it, per model
+/// axis (travel, lateral, vertical).
+struct Frame {
+    unit: &'static str,
+    scale: [f64; 3],
+}
+
+impl Frame {
+    /// Km for a seabed costed in km, the scenario's own unit otherwise. A seabed costed in grid
+    /// units (the book's fitness) is drawn in its grid numbers, so that its axes and costs
+    /// share one unit.
+    fn of(scenario: &Scenario, on_seabed: bool) -> Frame {
+        let unit = scenario.unit();
+        let km = Frame {
+            unit: if on_seabed { "km" } else { unit },
+            scale: [1.0; 3],
+        };
+        if !on_seabed || unit == "km" {
+            return km;
+        }
+        let map = scenario.axes();
+        let axes = [map.travel, map.lateral, map.vertical];
+        let slot =
+            |i: usize, k: usize| (0..scenario.slots()).find(|&s| scenario.grid_index(s) == (i, k));
+        let (Some(origin), Some(side), Some(up)) = (slot(0, 0), slot(1, 0), slot(0, 1)) else {
+            return km;
+        };
+        if scenario.planes() < 4 {
+            return km;
+        }
+        let nodes = [(2, origin), (1, side), (1, up)];
+        let mut scale = [1.0; 3];
+        for (m, &(plane, other)) in nodes.iter().enumerate() {
+            let (p0, p1) = (
+                scenario.position(1, origin),
+                scenario.position(plane, other),
+            );
+            let (l0, l1) = (scenario.labels(1, origin), scenario.labels(plane, other));
+            scale[m] = (l1[m] - l0[m]) / (p1[axes[m]] - p0[axes[m]]);
+            // Grid numbers must be proportional to the coordinates, with one horizontal scale.
+            let offset = l0[m] - scale[m] * p0[axes[m]];
+            if !scale[m].is_finite() || scale[m] <= 0.0 || offset.abs() > 1e-6 {
+                return km;
+            }
+        }
+        if (scale[0] - scale[1]).abs() > 1e-9 * scale[0] {
+            return km;
+        }
+        Frame { unit, scale }
+    }
+
+    /// A point of the scenario's (physical) coordinates in the figure's units.
+    fn apply(&self, axes: [usize; 3], p: [f64; 3]) -> [f64; 3] {
+        let mut out = p;
+        for (m, &a) in axes.iter().enumerate() {
+            out[a] = p[a] * self.scale[m];
+        }
+        out
     }
 }
 
@@ -133,7 +196,7 @@ pub(super) fn write(
             points: points.clone(),
         });
     }
-    let optimum = scenario.optimum().map(|p| Line {
+    let mut optimum = scenario.optimum().map(|p| Line {
         label: "exact optimum".into(),
         detail: format!("(dynamic programme) cost {}", short(p.cost, unit)),
         colour: BLACK,
@@ -148,15 +211,39 @@ pub(super) fn write(
     if lines.is_empty() && optimum.is_none() {
         return Ok(());
     }
+    // Equal paths overlap exactly: say so, or a reader takes the hidden one for missing.
+    let names: Vec<String> = lines.iter().map(|l| l.label.clone()).collect();
+    for index in 0..lines.len() {
+        let same = |other: &Line| same_path(&lines[index].points, &other.points);
+        let twin = if optimum.as_ref().is_some_and(same) {
+            Some("exact optimum".to_string())
+        } else {
+            (0..index)
+                .find(|&o| same(&lines[o]))
+                .map(|o| names[o].clone())
+        };
+        if let Some(twin) = twin {
+            lines[index].label.push_str(&format!(" (path = {twin})"));
+        }
+    }
     let map = scenario.axes();
     let axes = [map.travel, map.lateral, map.vertical];
-    let layers = Layer::of(scenario);
-    let on_seabed = layers.iter().any(|l| matches!(l, Layer::Seabed(_)));
-    let coord_unit = if on_seabed { "km" } else { unit }.to_string();
+    let on_seabed = matches!(scenario.obstacles(), Obstacles::Seabed { .. });
+    let frame = Frame::of(scenario, on_seabed);
+    let layers = Layer::of(scenario, &frame);
+    let coord_unit = frame.unit.to_string();
+    for line in lines.iter_mut().chain(optimum.iter_mut()) {
+        for p in &mut line.points {
+            *p = frame.apply(axes, *p);
+        }
+    }
 
     // Bounds: the node grid, the environment's layers and every drawn point.
-    let lo = scenario.position(0, 0);
-    let hi = scenario.position(scenario.planes() - 1, scenario.slots() - 1);
+    let lo = frame.apply(axes, scenario.position(0, 0));
+    let hi = frame.apply(
+        axes,
+        scenario.position(scenario.planes() - 1, scenario.slots() - 1),
+    );
     let mut bounds = [(0.0, 0.0); 3];
     for (m, &a) in axes.iter().enumerate() {
         bounds[m] = (lo[a].min(hi[a]), lo[a].max(hi[a]));
@@ -180,7 +267,7 @@ pub(super) fn write(
 
     let scene = Scene {
         title: scenario.name().to_string(),
-        cell: super::cell_title(&group.cell),
+        cell: group.title(),
         lines,
         optimum,
         coord_unit,
@@ -205,6 +292,14 @@ pub(super) fn write(
         )?;
     }
     Ok(())
+}
+
+/// Whether two polylines visit the same points (to a nanometre of the model unit).
+fn same_path(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(p, q)| p.iter().zip(q).all(|(x, y)| (x - y).abs() <= 1e-9))
 }
 
 impl Scene<'_> {
@@ -423,14 +518,19 @@ fn draw_2d<DB: DrawingBackend>(
         let m = s.model(p);
         (m[0], m[vertical])
     };
+    // Every halo before any line: a narrower line's halo drawn over a wider line would hide it
+    // wherever the two paths coincide.
     for l in &s.lines {
         let pts: Vec<(f64, f64)> = l.points.iter().map(project).collect();
         chart
             .draw_series(std::iter::once(PathElement::new(
-                pts.clone(),
+                pts,
                 WHITE.stroke_width(l.width + 4),
             )))
             .map_err(draw_err)?;
+    }
+    for l in &s.lines {
+        let pts: Vec<(f64, f64)> = l.points.iter().map(project).collect();
         chart
             .draw_series(std::iter::once(PathElement::new(
                 pts.clone(),
@@ -509,7 +609,17 @@ fn draw_3d<DB: DrawingBackend>(s: &Scene<'_>, area: &DrawingArea<DB, Shift>) -> 
     });
     let t_fmt = tick_format(t_hi - t_lo);
     let v_fmt = tick_format(v_hi - v_lo);
-    let l_fmt = tick_format(l_hi - l_lo);
+    // The lateral and travel axes meet at the front corner (travel high, lateral high): the
+    // lateral label nearest it would run into the travel axis's last label.
+    let l_plain = tick_format(l_hi - l_lo);
+    let corner_gap = 0.06 * (l_hi - l_lo);
+    let l_fmt = move |v: &f64| {
+        if (l_hi - v).abs() < corner_gap {
+            String::new()
+        } else {
+            l_plain(v)
+        }
+    };
     chart
         .configure_axes()
         .label_style((FONT, 17))
@@ -555,11 +665,11 @@ fn draw_3d<DB: DrawingBackend>(s: &Scene<'_>, area: &DrawingArea<DB, Shift>) -> 
     for line in &s.lines {
         let pts: Vec<(f64, f64, f64)> = line.points.iter().map(to3).collect();
         chart
-            .draw_series([PathElement::new(
-                pts.clone(),
-                WHITE.stroke_width(line.width + 3),
-            )])
+            .draw_series([PathElement::new(pts, WHITE.stroke_width(line.width + 3))])
             .map_err(draw_err)?;
+    }
+    for line in &s.lines {
+        let pts: Vec<(f64, f64, f64)> = line.points.iter().map(to3).collect();
         chart
             .draw_series([PathElement::new(
                 pts.clone(),

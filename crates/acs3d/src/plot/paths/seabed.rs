@@ -15,11 +15,16 @@ use crate::plot::{FONT, draw_err};
 const TERRAIN_LOW: RGBColor = RGBColor(247, 247, 245);
 pub(super) const TERRAIN_HIGH: RGBColor = RGBColor(128, 126, 120);
 
-/// The seabed in (travel, lateral) kilometres.
+/// The seabed in the figure's length unit (km, or grid units for a scenario costed in them).
 pub(super) struct Seabed<'a> {
     pub terrain: &'a Terrain,
     pub orientation: TableOrientation,
-    pub cell_km: f64,
+    /// Figure units between table cells, on both horizontal axes.
+    pub cell: f64,
+    /// Metres per figure unit of height (1000 for km).
+    pub metres_per_unit: f64,
+    /// The figure's length unit, for the scale and legend.
+    pub unit: &'static str,
 }
 
 impl Seabed<'_> {
@@ -31,42 +36,42 @@ impl Seabed<'_> {
         }
     }
 
-    /// Seabed height in km at (travel, lateral) km: table cell n (0-based) lies at (n + 1)·cell_km.
-    pub fn height_km(&self, travel: f64, lateral: f64) -> f64 {
-        let a = travel / self.cell_km - 1.0;
-        let b = lateral / self.cell_km - 1.0;
+    /// Seabed height at (travel, lateral), in figure units: table cell n (0-based) lies at (n + 1)·cell.
+    pub fn height(&self, travel: f64, lateral: f64) -> f64 {
+        let a = travel / self.cell - 1.0;
+        let b = lateral / self.cell - 1.0;
         let (r, c) = match self.orientation {
             TableOrientation::RowIsTravel => (a, b),
             TableOrientation::RowIsLateral => (b, a),
         };
-        self.terrain.bilinear(r, c) / 1000.0
+        self.terrain.bilinear(r, c) / self.metres_per_unit
     }
 
-    /// Height in km of table node (travel index, lateral index).
-    fn node_km(&self, ti: usize, li: usize) -> f64 {
+    /// Height in figure units of table node (travel index, lateral index).
+    fn node(&self, ti: usize, li: usize) -> f64 {
         let h = match self.orientation {
             TableOrientation::RowIsTravel => self.terrain.height(ti, li),
             TableOrientation::RowIsLateral => self.terrain.height(li, ti),
         };
-        h / 1000.0
+        h / self.metres_per_unit
     }
 
-    pub fn max_km(&self) -> f64 {
-        self.terrain.max_height() / 1000.0
+    pub fn max_height(&self) -> f64 {
+        self.terrain.max_height() / self.metres_per_unit
     }
 
     /// Widens (travel, lateral, vertical) bounds to the whole table, from the floor up.
     pub fn extend_bounds(&self, bounds: &mut [(f64, f64); 3]) {
         let (nt, nl) = self.extent();
         bounds[0] = (
-            bounds[0].0.min(self.cell_km),
-            bounds[0].1.max(nt as f64 * self.cell_km),
+            bounds[0].0.min(self.cell),
+            bounds[0].1.max(nt as f64 * self.cell),
         );
         bounds[1] = (
-            bounds[1].0.min(self.cell_km),
-            bounds[1].1.max(nl as f64 * self.cell_km),
+            bounds[1].0.min(self.cell),
+            bounds[1].1.max(nl as f64 * self.cell),
         );
-        bounds[2] = (0.0_f64.min(bounds[2].0), bounds[2].1.max(self.max_km()));
+        bounds[2] = (0.0_f64.min(bounds[2].0), bounds[2].1.max(self.max_height()));
     }
 
     pub fn legend_entries(&self, scene: &Scene<'_>, view: View, entries: &mut Vec<Entry>) {
@@ -93,8 +98,10 @@ impl Seabed<'_> {
             View::Top => entries.push(Entry {
                 label: "seabed".into(),
                 detail: Some(format!(
-                    "shade = height, contours every {} m",
-                    contour_step(self.max_km() * 1000.0, 8.0)
+                    "shade = height, contours every {} {}",
+                    contour_step(self.max_height() * self.metres_per_unit, 8.0)
+                        / self.metres_per_unit,
+                    self.unit
                 )),
                 swatch: Swatch::Fill(TERRAIN_HIGH, 0.6),
             }),
@@ -113,20 +120,16 @@ impl Seabed<'_> {
         (h_lo, h_hi): (f64, f64),
         (v_lo, v_hi): (f64, f64),
     ) -> Result<()> {
-        let max = self.max_km();
-        let steps_t = ((h_hi - h_lo) / self.cell_km * 3.0)
-            .ceil()
-            .clamp(10.0, 240.0) as usize;
-        let steps_l = ((v_hi - v_lo) / self.cell_km * 3.0)
-            .ceil()
-            .clamp(10.0, 240.0) as usize;
+        let max = self.max_height();
+        let steps_t = ((h_hi - h_lo) / self.cell * 3.0).ceil().clamp(10.0, 240.0) as usize;
+        let steps_l = ((v_hi - v_lo) / self.cell * 3.0).ceil().clamp(10.0, 240.0) as usize;
         let dt = (h_hi - h_lo) / steps_t as f64;
         let dl = (v_hi - v_lo) / steps_l as f64;
         let mut cells = Vec::with_capacity(steps_t * steps_l);
         for a in 0..steps_t {
             for c in 0..steps_l {
                 let (t0, l0) = (h_lo + a as f64 * dt, v_lo + c as f64 * dl);
-                let h = self.height_km(t0 + dt / 2.0, l0 + dl / 2.0);
+                let h = self.height(t0 + dt / 2.0, l0 + dl / 2.0);
                 cells.push(Rectangle::new(
                     [(t0, l0), (t0 + dt, l0 + dl)],
                     terrain_colour(h, max).filled(),
@@ -134,10 +137,10 @@ impl Seabed<'_> {
             }
         }
         chart.draw_series(cells).map_err(draw_err)?;
-        let step_m = contour_step(max * 1000.0, 8.0);
+        let step_m = contour_step(max * self.metres_per_unit, 8.0);
         let mut level = step_m;
-        while level < max * 1000.0 {
-            let segs = contour_segments(self, level / 1000.0);
+        while level < max * self.metres_per_unit {
+            let segs = contour_segments(self, level / self.metres_per_unit);
             chart
                 .draw_series(segs.into_iter().map(|[a, b]| {
                     PathElement::new(vec![a, b], RGBColor(90, 90, 90).mix(0.55).stroke_width(1))
@@ -156,18 +159,16 @@ impl Seabed<'_> {
         chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
         v_lo: f64,
     ) -> Result<()> {
-        let max = self.max_km();
+        let max = self.max_height();
         let (l_lo, l_hi) = scene.grid_lateral;
         let travel = scene.bounds[0];
-        let steps = ((travel.1 - travel.0) / self.cell_km * 8.0)
-            .ceil()
-            .max(16.0) as usize;
-        let lat_steps = ((l_hi - l_lo) / self.cell_km * 4.0).ceil().max(4.0) as usize;
+        let steps = ((travel.1 - travel.0) / self.cell * 8.0).ceil().max(16.0) as usize;
+        let lat_steps = ((l_hi - l_lo) / self.cell * 4.0).ceil().max(4.0) as usize;
         let mut top: Vec<(f64, f64)> = (0..=steps)
             .map(|k| {
                 let t = travel.0 + (travel.1 - travel.0) * k as f64 / steps as f64;
                 let h = (0..=lat_steps)
-                    .map(|j| self.height_km(t, l_lo + (l_hi - l_lo) * j as f64 / lat_steps as f64))
+                    .map(|j| self.height(t, l_lo + (l_hi - l_lo) * j as f64 / lat_steps as f64))
                     .fold(0.0, f64::max);
                 (t, h)
             })
@@ -189,12 +190,12 @@ impl Seabed<'_> {
                     let f = k as f64 / 8.0;
                     let t = a[0] + f * (b[0] - a[0]);
                     let l = a[1] + f * (b[1] - a[1]);
-                    under.push((t, self.height_km(t, l)));
+                    under.push((t, self.height(t, l)));
                 }
             }
             if let Some(last) = o.points.last() {
                 let m = scene.model(last);
-                under.push((m[0], self.height_km(m[0], m[1])));
+                under.push((m[0], self.height(m[0], m[1])));
             }
             if let (Some(first), Some(last)) = (under.first().copied(), under.last().copied()) {
                 under.push((last.0, v_lo));
@@ -215,16 +216,16 @@ impl Seabed<'_> {
         &self,
         chart: &mut ChartContext<'_, DB, Cartesian3dF64>,
     ) -> Result<()> {
-        let max = self.max_km();
+        let max = self.max_height();
         let (nt, nl) = self.extent();
         let mut quads = Vec::new();
         for ti in 0..nt.saturating_sub(1) {
             for li in 0..nl.saturating_sub(1) {
                 let corner = |a: usize, c: usize| {
                     (
-                        (a + 1) as f64 * self.cell_km,
-                        self.node_km(a, c),
-                        (c + 1) as f64 * self.cell_km,
+                        (a + 1) as f64 * self.cell,
+                        self.node(a, c),
+                        (c + 1) as f64 * self.cell,
                     )
                 };
                 let pts = vec![
@@ -235,9 +236,9 @@ impl Seabed<'_> {
                 ];
                 let mean = pts.iter().map(|p| p.1).sum::<f64>() / 4.0;
                 let centre = (
-                    (ti + 1) as f64 * self.cell_km + self.cell_km / 2.0,
+                    (ti + 1) as f64 * self.cell + self.cell / 2.0,
                     mean,
-                    (li + 1) as f64 * self.cell_km + self.cell_km / 2.0,
+                    (li + 1) as f64 * self.cell + self.cell / 2.0,
                 );
                 let depth = chart
                     .as_coord_spec()
@@ -263,13 +264,15 @@ impl Seabed<'_> {
         Ok(())
     }
 
-    /// A vertical colour scale of the seabed height (m) in the legend panel, from `top` down.
+    /// A vertical colour scale of the seabed height in the legend panel, from `top` down, in the
+    /// vertical axis's unit.
     pub fn draw_colour_scale<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         top: i32,
     ) -> Result<()> {
-        let max_m = self.max_km() * 1000.0;
+        let max_height = self.max_height();
+        let caption = format!("seabed height ({})", self.unit);
         let (w, h) = area.dim_in_pixel();
         let bottom = (h as i32 - 20).max(top + 120);
         let height = (bottom - top).min(380);
@@ -279,14 +282,14 @@ impl Seabed<'_> {
             10,
             (w as i32 - 260).max(0) as u32,
         );
-        let max = if max_m > 0.0 { max_m } else { 1.0 };
+        let max = if max_height > 0.0 { max_height } else { 1.0 };
         let mut chart = ChartBuilder::on(&sub)
             .margin(8)
             .y_label_area_size(90)
-            .caption("seabed height (m)", (FONT, 19))
+            .caption(caption, (FONT, 19))
             .build_cartesian_2d(0.0..1.0, 0.0..max)
             .map_err(draw_err)?;
-        let fmt = |v: &f64| format!("{v:.0}");
+        let fmt = crate::plot::tick_format(max);
         chart
             .configure_mesh()
             .disable_x_mesh()
@@ -341,20 +344,20 @@ fn contour_step(max: f64, target: f64) -> f64 {
         .unwrap_or(10.0 * p)
 }
 
-/// Marching squares over the table in (travel, lateral) km: segments of the contour `level_km`.
-fn contour_segments(s: &Seabed<'_>, level_km: f64) -> Vec<[(f64, f64); 2]> {
+/// Marching squares over the table in (travel, lateral): segments of the contour `level`.
+fn contour_segments(s: &Seabed<'_>, level: f64) -> Vec<[(f64, f64); 2]> {
     let (nt, nl) = s.extent();
     let mut out = Vec::new();
-    let at = |ti: usize, li: usize| ((ti + 1) as f64 * s.cell_km, (li + 1) as f64 * s.cell_km);
+    let at = |ti: usize, li: usize| ((ti + 1) as f64 * s.cell, (li + 1) as f64 * s.cell);
     for ti in 0..nt.saturating_sub(1) {
         for li in 0..nl.saturating_sub(1) {
             let corners = [(ti, li), (ti + 1, li), (ti + 1, li + 1), (ti, li + 1)];
             let mut cross = Vec::new();
             for e in 0..4 {
                 let (a, b) = (corners[e], corners[(e + 1) % 4]);
-                let (ha, hb) = (s.node_km(a.0, a.1), s.node_km(b.0, b.1));
-                if (ha < level_km) != (hb < level_km) {
-                    let t = (level_km - ha) / (hb - ha);
+                let (ha, hb) = (s.node(a.0, a.1), s.node(b.0, b.1));
+                if (ha < level) != (hb < level) {
+                    let t = (level - ha) / (hb - ha);
                     let (pa, pb) = (at(a.0, a.1), at(b.0, b.1));
                     cross.push((pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1)));
                 }
@@ -390,14 +393,16 @@ mod tests {
             let sb = Seabed {
                 terrain,
                 orientation: *orientation,
-                cell_km: *cell_km,
+                cell: *cell_km,
+                metres_per_unit: 1000.0,
+                unit: "km",
             };
             let axes = scenario.axes();
             let opt = scenario.optimum().unwrap();
             let mut closest = f64::INFINITY;
             for (plane, &slot) in opt.slots.iter().enumerate() {
                 let p = scenario.position(plane, slot as usize);
-                let ground = sb.height_km(p[axes.travel], p[axes.lateral]);
+                let ground = sb.height(p[axes.travel], p[axes.lateral]);
                 assert!(p[axes.vertical] >= ground - 1e-9, "{name} plane {plane}");
                 closest = closest.min(p[axes.vertical] - ground);
             }
