@@ -2,9 +2,10 @@
 //! the side.
 //!
 //! [`select`] chooses the run each variant shows (data logic); this module lays out the three
-//! views and draws the paths; the scenario's environment is drawn by one module per layer kind
-//! ([`seabed`], [`spheres`]), each owning its bounds, legend entries and drawing in every view,
-//! so a new environment adds one module and one [`Layer`] arm.
+//! views and draws the paths; the scenario's environment, as the plain-data layers of
+//! [`Scenario::layers`], is drawn by one module per layer kind ([`seabed`] for a surface,
+//! [`spheres`]), each owning its bounds, legend entries and drawing in every view, so a new
+//! layer kind adds one module and one [`Layer`] arm.
 
 mod seabed;
 mod select;
@@ -12,8 +13,8 @@ mod spheres;
 
 use std::path::{Path, PathBuf};
 
+use acs3d_engine::Layer as EnvLayer;
 use acs3d_engine::Scenario;
-use acs3d_engine::model::Obstacles;
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -45,32 +46,29 @@ struct Line {
 }
 
 /// What a scenario's environment contributes to the figures besides the paths.
-enum Layer<'a> {
-    Seabed(Seabed<'a>),
-    Spheres(Spheres<'a>),
+enum Layer {
+    Seabed(Seabed),
+    Spheres(Spheres),
 }
 
-impl<'a> Layer<'a> {
-    /// The layers of a scenario's environment, in the figure's units: `frame`.
-    fn of(scenario: &'a Scenario, frame: &Frame) -> Vec<Layer<'a>> {
-        match scenario.obstacles() {
-            Obstacles::Seabed {
-                terrain,
-                orientation,
-                cell_km,
-                ..
-            } => vec![Layer::Seabed(Seabed {
-                terrain,
-                orientation: *orientation,
-                cell: *cell_km * frame.scale[0],
-                metres_per_unit: 1000.0 / frame.scale[2],
-                unit: frame.unit,
-            })],
-            Obstacles::Spheres { spheres, margin } => vec![Layer::Spheres(Spheres {
-                spheres,
-                margin: *margin,
-            })],
-        }
+impl Layer {
+    /// The environment's drawing layers ([`Scenario::layers`]) in the figure's units: `frame`.
+    /// A layer kind this module cannot draw yet is left out.
+    fn of(scenario: &Scenario, frame: &Frame) -> Vec<Layer> {
+        scenario
+            .layers()
+            .into_iter()
+            .filter_map(|layer| match layer {
+                EnvLayer::Surface {
+                    travel,
+                    lateral,
+                    heights,
+                    ..
+                } => Seabed::new(&travel, &lateral, &heights, frame.scale, frame.unit)
+                    .map(Layer::Seabed),
+                EnvLayer::Spheres(spheres) => Some(Layer::Spheres(Spheres { spheres })),
+            })
+            .collect()
     }
 }
 
@@ -136,7 +134,7 @@ impl Frame {
 }
 
 /// Everything the three views share.
-struct Scene<'a> {
+struct Scene {
     title: String,
     cell: String,
     lines: Vec<Line>,
@@ -149,7 +147,7 @@ struct Scene<'a> {
     bounds: [(f64, f64); 3],
     /// Lateral extent of the node grid (the side view's seabed silhouette spans it).
     grid_lateral: (f64, f64),
-    layers: Vec<Layer<'a>>,
+    layers: Vec<Layer>,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -159,8 +157,8 @@ enum View {
     Side,
 }
 
-struct PathFigure<'s, 'a> {
-    scene: &'s Scene<'a>,
+struct PathFigure<'s> {
+    scene: &'s Scene,
     view: View,
 }
 
@@ -228,7 +226,10 @@ pub(super) fn write(
     }
     let map = scenario.axes();
     let axes = [map.travel, map.lateral, map.vertical];
-    let on_seabed = matches!(scenario.obstacles(), Obstacles::Seabed { .. });
+    let on_seabed = scenario
+        .layers()
+        .iter()
+        .any(|l| matches!(l, EnvLayer::Surface { .. }));
     let frame = Frame::of(scenario, on_seabed);
     let layers = Layer::of(scenario, &frame);
     let coord_unit = frame.unit.to_string();
@@ -252,7 +253,7 @@ pub(super) fn write(
     for layer in &layers {
         match layer {
             Layer::Seabed(sb) => sb.extend_bounds(&mut bounds),
-            Layer::Spheres(sp) => sp.extend_bounds(axes, &mut bounds),
+            Layer::Spheres(sp) => sp.extend_bounds(&mut bounds),
         }
     }
     for p in lines
@@ -302,8 +303,8 @@ fn same_path(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
             .all(|(p, q)| p.iter().zip(q).all(|(x, y)| (x - y).abs() <= 1e-9))
 }
 
-impl Scene<'_> {
-    fn seabed(&self) -> Option<&Seabed<'_>> {
+impl Scene {
+    fn seabed(&self) -> Option<&Seabed> {
         self.layers.iter().find_map(|l| match l {
             Layer::Seabed(sb) => Some(sb),
             Layer::Spheres(_) => None,
@@ -377,7 +378,7 @@ fn layout_2d(h_span: f64, v_span: f64) -> u32 {
     (inner_h + 190.0) as u32
 }
 
-impl Figure for PathFigure<'_, '_> {
+impl Figure for PathFigure<'_> {
     fn size(&self) -> (u32, u32) {
         let b = &self.scene.bounds;
         match self.view {
@@ -447,7 +448,7 @@ impl Figure for PathFigure<'_, '_> {
 /// Draws the top (`vertical` = 1) or side (`vertical` = 2) view; returns the vertical
 /// exaggeration (pixels per unit up over pixels per unit across).
 fn draw_2d<DB: DrawingBackend>(
-    s: &Scene<'_>,
+    s: &Scene,
     area: &DrawingArea<DB, Shift>,
     vertical: usize,
 ) -> Result<f64> {
@@ -510,7 +511,7 @@ fn draw_2d<DB: DrawingBackend>(
                 sb.draw_top(&mut chart, (h_lo, h_hi), (v_lo, v_hi))?
             }
             Layer::Seabed(sb) => sb.draw_side(s, &mut chart, v_lo)?,
-            Layer::Spheres(sp) => sp.draw_2d(s, &mut chart, vertical)?,
+            Layer::Spheres(sp) => sp.draw_2d(&mut chart, vertical)?,
         }
     }
 
@@ -592,7 +593,7 @@ where
     Ok(())
 }
 
-fn draw_3d<DB: DrawingBackend>(s: &Scene<'_>, area: &DrawingArea<DB, Shift>) -> Result<()> {
+fn draw_3d<DB: DrawingBackend>(s: &Scene, area: &DrawingArea<DB, Shift>) -> Result<()> {
     let [t, l, v] = s.bounds;
     let (t_lo, t_hi) = padded(t.0, t.1, 0.0);
     let (l_lo, l_hi) = padded(l.0, l.1, 0.0);
@@ -636,7 +637,7 @@ fn draw_3d<DB: DrawingBackend>(s: &Scene<'_>, area: &DrawingArea<DB, Shift>) -> 
     for layer in &s.layers {
         match layer {
             Layer::Seabed(sb) => sb.draw_3d(&mut chart)?,
-            Layer::Spheres(sp) => sp.draw_3d(s, &mut chart)?,
+            Layer::Spheres(sp) => sp.draw_3d(&mut chart)?,
         }
     }
     let to3 = |p: &[f64; 3]| {

@@ -1,8 +1,6 @@
 //! The seabed layer of the path figures: shaded surface and contours from above, silhouette and
 //! the ground under the optimum from the side, a shaded mesh in 3-D, and its colour scale.
 
-use acs3d_engine::TableOrientation;
-use acs3d_engine::terrain::Terrain;
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -15,66 +13,101 @@ use crate::plot::{FONT, draw_err};
 const TERRAIN_LOW: RGBColor = RGBColor(247, 247, 245);
 pub(super) const TERRAIN_HIGH: RGBColor = RGBColor(128, 126, 120);
 
-/// The seabed in the figure's length unit (km, or grid units for a scenario costed in them).
-pub(super) struct Seabed<'a> {
-    pub terrain: &'a Terrain,
-    pub orientation: TableOrientation,
-    /// Figure units between table cells, on both horizontal axes.
-    pub cell: f64,
-    /// Metres per figure unit of height (1000 for km).
-    pub metres_per_unit: f64,
+/// The seabed as the environment's surface layer, in the figure's units (km, or grid units for
+/// a scenario costed in them).
+pub(super) struct Seabed {
+    /// Node coordinates of the surface along travel and lateral (uniformly spaced).
+    travel: Vec<f64>,
+    lateral: Vec<f64>,
+    /// `heights[t * lateral.len() + l]` at (`travel[t]`, `lateral[l]`).
+    heights: Vec<f64>,
+    /// Figure units between surface nodes along travel (sets the sampling of the views).
+    cell: f64,
+    /// Metres per figure unit of height (1000 for km), for contour steps in round metres.
+    metres_per_unit: f64,
     /// The figure's length unit, for the scale and legend.
-    pub unit: &'static str,
+    unit: &'static str,
 }
 
-impl Seabed<'_> {
-    /// Table cells along (travel, lateral).
-    pub fn extent(&self) -> (usize, usize) {
-        match self.orientation {
-            TableOrientation::RowIsTravel => (self.terrain.rows(), self.terrain.cols()),
-            TableOrientation::RowIsLateral => (self.terrain.cols(), self.terrain.rows()),
+impl Seabed {
+    /// A surface layer (model units: km) with its axes scaled by `scale` (travel, lateral,
+    /// vertical) into the figure's `unit`; `None` if it has fewer than 2 × 2 nodes or its size
+    /// does not match.
+    pub fn new(
+        travel: &[f64],
+        lateral: &[f64],
+        heights: &[f64],
+        scale: [f64; 3],
+        unit: &'static str,
+    ) -> Option<Self> {
+        if travel.len() < 2 || lateral.len() < 2 || heights.len() != travel.len() * lateral.len() {
+            return None;
         }
+        let travel: Vec<f64> = travel.iter().map(|t| t * scale[0]).collect();
+        Some(Self {
+            cell: travel[1] - travel[0],
+            travel,
+            lateral: lateral.iter().map(|l| l * scale[1]).collect(),
+            heights: heights.iter().map(|h| h * scale[2]).collect(),
+            metres_per_unit: 1000.0 / scale[2],
+            unit,
+        })
     }
 
-    /// Seabed height at (travel, lateral), in figure units: table cell n (0-based) lies at (n + 1)·cell.
+    /// Surface nodes along (travel, lateral).
+    pub fn extent(&self) -> (usize, usize) {
+        (self.travel.len(), self.lateral.len())
+    }
+
+    /// Seabed height at (travel, lateral): bilinear between the surface nodes, clamped at the
+    /// edges (the engine's reading of its table).
     pub fn height(&self, travel: f64, lateral: f64) -> f64 {
-        let a = travel / self.cell - 1.0;
-        let b = lateral / self.cell - 1.0;
-        let (r, c) = match self.orientation {
-            TableOrientation::RowIsTravel => (a, b),
-            TableOrientation::RowIsLateral => (b, a),
+        let (nt, nl) = self.extent();
+        let fraction = |axis: &[f64], v: f64| {
+            let step = axis[1] - axis[0];
+            ((v - axis[0]) / step).clamp(0.0, (axis.len() - 1) as f64)
         };
-        self.terrain.bilinear(r, c) / self.metres_per_unit
+        let r = fraction(&self.travel, travel);
+        let c = fraction(&self.lateral, lateral);
+        let r0 = (r.floor() as usize).min(nt - 2);
+        let c0 = (c.floor() as usize).min(nl - 2);
+        let (fr, fc) = (r - r0 as f64, c - c0 as f64);
+        let h = |a: usize, b: usize| self.heights[a * nl + b];
+        h(r0, c0) * (1.0 - fr) * (1.0 - fc)
+            + h(r0, c0 + 1) * (1.0 - fr) * fc
+            + h(r0 + 1, c0) * fr * (1.0 - fc)
+            + h(r0 + 1, c0 + 1) * fr * fc
     }
 
-    /// Height in figure units of table node (travel index, lateral index).
+    /// Height of surface node (travel index, lateral index).
     fn node(&self, ti: usize, li: usize) -> f64 {
-        let h = match self.orientation {
-            TableOrientation::RowIsTravel => self.terrain.height(ti, li),
-            TableOrientation::RowIsLateral => self.terrain.height(li, ti),
-        };
-        h / self.metres_per_unit
+        self.heights[ti * self.lateral.len() + li]
+    }
+
+    /// Coordinates of surface node (travel index, lateral index).
+    fn at(&self, ti: usize, li: usize) -> (f64, f64) {
+        (self.travel[ti], self.lateral[li])
     }
 
     pub fn max_height(&self) -> f64 {
-        self.terrain.max_height() / self.metres_per_unit
+        self.heights.iter().copied().fold(0.0, f64::max)
     }
 
     /// Widens (travel, lateral, vertical) bounds to the whole table, from the floor up.
     pub fn extend_bounds(&self, bounds: &mut [(f64, f64); 3]) {
         let (nt, nl) = self.extent();
         bounds[0] = (
-            bounds[0].0.min(self.cell),
-            bounds[0].1.max(nt as f64 * self.cell),
+            bounds[0].0.min(self.travel[0]),
+            bounds[0].1.max(self.travel[nt - 1]),
         );
         bounds[1] = (
-            bounds[1].0.min(self.cell),
-            bounds[1].1.max(nl as f64 * self.cell),
+            bounds[1].0.min(self.lateral[0]),
+            bounds[1].1.max(self.lateral[nl - 1]),
         );
         bounds[2] = (0.0_f64.min(bounds[2].0), bounds[2].1.max(self.max_height()));
     }
 
-    pub fn legend_entries(&self, scene: &Scene<'_>, view: View, entries: &mut Vec<Entry>) {
+    pub fn legend_entries(&self, scene: &Scene, view: View, entries: &mut Vec<Entry>) {
         match view {
             View::Side => {
                 let (lo, hi) = scene.grid_lateral;
@@ -155,7 +188,7 @@ impl Seabed<'_> {
     /// x = travel, y = vertical; `v_lo` is the bottom of the chart).
     pub fn draw_side<DB: DrawingBackend>(
         &self,
-        scene: &Scene<'_>,
+        scene: &Scene,
         chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
         v_lo: f64,
     ) -> Result<()> {
@@ -222,11 +255,8 @@ impl Seabed<'_> {
         for ti in 0..nt.saturating_sub(1) {
             for li in 0..nl.saturating_sub(1) {
                 let corner = |a: usize, c: usize| {
-                    (
-                        (a + 1) as f64 * self.cell,
-                        self.node(a, c),
-                        (c + 1) as f64 * self.cell,
-                    )
+                    let (t, l) = self.at(a, c);
+                    (t, self.node(a, c), l)
                 };
                 let pts = vec![
                     corner(ti, li),
@@ -235,11 +265,9 @@ impl Seabed<'_> {
                     corner(ti, li + 1),
                 ];
                 let mean = pts.iter().map(|p| p.1).sum::<f64>() / 4.0;
-                let centre = (
-                    (ti + 1) as f64 * self.cell + self.cell / 2.0,
-                    mean,
-                    (li + 1) as f64 * self.cell + self.cell / 2.0,
-                );
+                let (t0, l0) = self.at(ti, li);
+                let (t1, l1) = self.at(ti + 1, li + 1);
+                let centre = (t0 + (t1 - t0) / 2.0, mean, l0 + (l1 - l0) / 2.0);
                 let depth = chart
                     .as_coord_spec()
                     .projected_depth(&centre.0, &centre.1, &centre.2);
@@ -345,10 +373,10 @@ fn contour_step(max: f64, target: f64) -> f64 {
 }
 
 /// Marching squares over the table in (travel, lateral): segments of the contour `level`.
-fn contour_segments(s: &Seabed<'_>, level: f64) -> Vec<[(f64, f64); 2]> {
+fn contour_segments(s: &Seabed, level: f64) -> Vec<[(f64, f64); 2]> {
     let (nt, nl) = s.extent();
     let mut out = Vec::new();
-    let at = |ti: usize, li: usize| ((ti + 1) as f64 * s.cell, (li + 1) as f64 * s.cell);
+    let at = |ti: usize, li: usize| s.at(ti, li);
     for ti in 0..nt.saturating_sub(1) {
         for li in 0..nl.saturating_sub(1) {
             let corners = [(ti, li), (ti + 1, li), (ti + 1, li + 1), (ti, li + 1)];
@@ -373,30 +401,24 @@ fn contour_segments(s: &Seabed<'_>, level: f64) -> Vec<[(f64, f64); 2]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use acs3d_engine::model::Obstacles;
 
-    /// The optimum's nodes lie on or above the seabed as drawn: the table is mapped onto
-    /// (travel, lateral) the way the scenario reads it, for both orientations.
+    /// The optimum's nodes lie on or above the seabed as drawn: the surface layer is read onto
+    /// (travel, lateral) as the scenario reads its table, for both orientations.
     #[test]
     fn seabed_mapping_follows_the_orientation() {
         for name in ["book-case", "paper-seabed"] {
             let scenario = acs3d_engine::builtin(name).unwrap().build().unwrap();
-            let Obstacles::Seabed {
-                terrain,
-                orientation,
-                cell_km,
+            let layers = scenario.layers();
+            let Some(acs3d_engine::Layer::Surface {
+                travel,
+                lateral,
+                heights,
                 ..
-            } = scenario.obstacles()
+            }) = layers.first()
             else {
                 panic!("{name} is a seabed");
             };
-            let sb = Seabed {
-                terrain,
-                orientation: *orientation,
-                cell: *cell_km,
-                metres_per_unit: 1000.0,
-                unit: "km",
-            };
+            let sb = Seabed::new(travel, lateral, heights, [1.0; 3], "km").unwrap();
             let axes = scenario.axes();
             let opt = scenario.optimum().unwrap();
             let mut closest = f64::INFINITY;
@@ -409,6 +431,33 @@ mod tests {
             // The optimum hugs the seabed somewhere, so a transposed table would show.
             assert!(closest < 0.2, "{name}: closest {closest}");
         }
+    }
+
+    /// Bilinear reading: exact at the nodes, linear between them, clamped outside.
+    #[test]
+    fn surface_heights_are_bilinear_between_nodes() {
+        let sb = Seabed::new(
+            &[1.0, 2.0],
+            &[1.0, 2.0, 3.0],
+            &[0.0, 1.0, 2.0, 4.0, 5.0, 6.0],
+            [1.0; 3],
+            "km",
+        )
+        .unwrap();
+        assert_eq!(sb.height(2.0, 3.0), 6.0);
+        assert_eq!(sb.height(1.5, 1.5), (0.0 + 1.0 + 4.0 + 5.0) / 4.0);
+        assert_eq!(sb.height(0.0, 9.0), 2.0, "clamped");
+        assert_eq!(sb.max_height(), 6.0);
+        let scaled = Seabed::new(
+            &[1.0, 2.0],
+            &[1.0, 2.0, 3.0],
+            &[0.0; 6],
+            [1.0, 1.0, 5.0],
+            "grid units",
+        )
+        .unwrap();
+        assert_eq!(scaled.metres_per_unit, 200.0);
+        assert!(Seabed::new(&[1.0], &[1.0, 2.0], &[0.0, 0.0], [1.0; 3], "km").is_none());
     }
 
     #[test]

@@ -1,32 +1,31 @@
-//! The sphere layer of the path figures: discs (and safety margins) in projection, wire
-//! spheres in 3-D.
+//! The sphere layer of the path figures: discs in projection, wire spheres in 3-D (radii include
+//! the safety margin, as the environment's layer gives them).
 
-use acs3d_engine::geometry::Sphere;
+use acs3d_engine::env::LayerSphere;
 use anyhow::Result;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::{Cartesian3dF64, Scene, View};
+use super::{Cartesian3dF64, View};
 use crate::plot::draw_err;
 use crate::plot::legend::{Entry, Swatch};
 
 const OBSTACLE: RGBColor = RGBColor(120, 120, 120);
 
-/// Spherical obstacles in physical coordinates, with the safety margin kept around each.
-pub(super) struct Spheres<'a> {
-    pub spheres: &'a [Sphere],
-    pub margin: f64,
+/// Spherical obstacles of the environment's sphere layer, in model coordinates (travel,
+/// lateral, vertical); each radius includes the safety margin.
+pub(super) struct Spheres {
+    pub spheres: Vec<LayerSphere>,
 }
 
-impl Spheres<'_> {
-    /// Widens (travel, lateral, vertical) bounds to hold every sphere with its margin.
-    pub fn extend_bounds(&self, axes: [usize; 3], bounds: &mut [(f64, f64); 3]) {
-        for s in self.spheres {
-            for (m, &a) in axes.iter().enumerate() {
-                let r = s.radius + self.margin;
-                bounds[m] = (
-                    bounds[m].0.min(s.centre[a] - r),
-                    bounds[m].1.max(s.centre[a] + r),
+impl Spheres {
+    /// Widens (travel, lateral, vertical) bounds to hold every sphere.
+    pub fn extend_bounds(&self, bounds: &mut [(f64, f64); 3]) {
+        for s in &self.spheres {
+            for (m, bound) in bounds.iter_mut().enumerate() {
+                *bound = (
+                    bound.0.min(s.centre[m] - s.radius),
+                    bound.1.max(s.centre[m] + s.radius),
                 );
             }
         }
@@ -56,12 +55,11 @@ impl Spheres<'_> {
     /// Discs in the plane of travel and model axis `vertical` (1 from above, 2 from the side).
     pub fn draw_2d<DB: DrawingBackend>(
         &self,
-        scene: &Scene<'_>,
         chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
         vertical: usize,
     ) -> Result<()> {
-        for sp in self.spheres {
-            let c = scene.model(&[sp.centre[0], sp.centre[1], sp.centre[2]]);
+        for sp in &self.spheres {
+            let c = sp.centre;
             let disc = circle(c[0], c[vertical], sp.radius);
             chart
                 .draw_series(std::iter::once(Polygon::new(
@@ -75,16 +73,6 @@ impl Spheres<'_> {
                     OBSTACLE.stroke_width(2),
                 )))
                 .map_err(draw_err)?;
-            if self.margin > 0.0 {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        circle(c[0], c[vertical], sp.radius + self.margin),
-                        6,
-                        5,
-                        OBSTACLE.stroke_width(1),
-                    ))
-                    .map_err(draw_err)?;
-            }
         }
         Ok(())
     }
@@ -92,11 +80,10 @@ impl Spheres<'_> {
     /// Parallels and meridians of every sphere (x = travel, y = vertical, z = lateral).
     pub fn draw_3d<DB: DrawingBackend>(
         &self,
-        scene: &Scene<'_>,
         chart: &mut ChartContext<'_, DB, Cartesian3dF64>,
     ) -> Result<()> {
-        for sp in self.spheres {
-            let c = scene.model(&[sp.centre[0], sp.centre[1], sp.centre[2]]);
+        for sp in &self.spheres {
+            let c = sp.centre;
             let r = sp.radius;
             let tau = std::f64::consts::TAU;
             let mut rings: Vec<Vec<(f64, f64, f64)>> = Vec::new();
