@@ -75,7 +75,7 @@ pub(crate) fn variant_colour(index: usize) -> RGBColor {
 }
 
 /// Registers the bundled font once; every figure function calls this first.
-fn ensure_font() -> Result<()> {
+pub(crate) fn ensure_font() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok());
     if ok {

@@ -313,11 +313,11 @@ impl Scene {
 
     fn axis_label(&self, model_axis: usize) -> String {
         let name = AXIS_NAMES[self.axes[model_axis]];
-        let role = match (model_axis, self.seabed().is_some()) {
+        let role = match (model_axis, self.seabed()) {
             (0, _) => "travel",
             (1, _) => "lateral",
-            (2, true) => "height above the deepest point",
-            (2, false) => "vertical",
+            (2, Some(sb)) => sb.vertical_role(),
+            (2, None) => "vertical",
             _ => "",
         };
         format!("{name}, {role} ({})", self.coord_unit)
@@ -718,4 +718,149 @@ fn draw_3d<DB: DrawingBackend>(s: &Scene, area: &DrawingArea<DB, Shift>) -> Resu
     )
     .map_err(draw_err)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sea at sea-level datum as the engine's surface layer gives it (km): a channel of water
+    /// between land on one side and NODATA on the other, the path along the channel.
+    fn sea_scene() -> Scene {
+        let travel: Vec<f64> = (0..8).map(|t| t as f64).collect();
+        let lateral: Vec<f64> = (0..6).map(|l| l as f64).collect();
+        let mut heights = Vec::new();
+        for t in 0..8 {
+            for l in 0..6 {
+                heights.push(match l {
+                    0 => f64::NAN,
+                    5 => 0.05,
+                    _ => -0.1 - 0.02 * t as f64 - 0.01 * l as f64,
+                });
+            }
+        }
+        let seabed = Seabed::new(&travel, &lateral, &heights, [1.0; 3], "km").unwrap();
+        let path =
+            |depth: f64| -> Vec<[f64; 3]> { (0..8).map(|t| [t as f64, 2.5, -depth]).collect() };
+        let mut bounds = [(0.0, 7.0), (1.0, 4.0), (-0.1, -0.02)];
+        seabed.extend_bounds(&mut bounds);
+        Scene {
+            title: "sea".into(),
+            cell: "default parameters".into(),
+            lines: vec![Line {
+                label: "improved".into(),
+                detail: "cost 7.0 km".into(),
+                colour: variant_colour(0),
+                width: 3,
+                points: path(0.05),
+            }],
+            optimum: Some(Line {
+                label: "exact optimum".into(),
+                detail: "cost 7.0 km".into(),
+                colour: BLACK,
+                width: 2,
+                points: path(0.06),
+            }),
+            coord_unit: "km".into(),
+            axes: [0, 1, 2],
+            bounds,
+            grid_lateral: (1.0, 4.0),
+            layers: vec![Layer::Seabed(seabed)],
+        }
+    }
+
+    fn svg_of(scene: &Scene, view: View) -> String {
+        crate::plot::ensure_font().unwrap();
+        let figure = PathFigure { scene, view };
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, figure.size()).into_drawing_area();
+            figure.draw(&root).unwrap();
+            root.present().unwrap();
+        }
+        svg
+    }
+
+    #[test]
+    fn a_sea_is_drawn_as_land_and_water_by_depth_with_the_seabed_along_the_route() {
+        let scene = sea_scene();
+        let (lo, hi) = scene.bounds[2];
+        assert!(
+            lo <= -0.1 - 0.02 * 7.0 - 0.04 + 1e-12 && hi >= 0.0,
+            "depths and the surface fit"
+        );
+        let land = "#D9C8A0";
+        let top = svg_of(&scene, View::Top);
+        for text in ["water", "land or no data", "water depth (km)"] {
+            assert!(top.contains(text), "top view lacks '{text}'");
+        }
+        assert!(top.contains(land), "land is drawn as land");
+        // Water shaded by depth: many blues between the shallow and the deep end.
+        let Layer::Seabed(sb) = &scene.layers[0] else {
+            unreachable!()
+        };
+        let mut fills: Vec<&str> = top
+            .split("fill=\"#")
+            .skip(1)
+            .map(|f| &f[..6])
+            .filter(|f| *f != &land[1..])
+            .collect();
+        fills.sort_unstable();
+        fills.dedup();
+        assert!(fills.len() >= 8, "only {} fill colours", fills.len());
+        let deep = sb.colour(-sb.max_depth());
+        assert_ne!(deep, sb.colour(-0.01));
+        let side = svg_of(&scene, View::Side);
+        for text in [
+            "sea surface",
+            "seabed beneath the optimum",
+            "z, elevation, sea level = 0 (km)",
+        ] {
+            assert!(side.contains(text), "side view lacks '{text}'");
+        }
+        assert!(
+            !side.contains("highest point across"),
+            "no land silhouette over a sea"
+        );
+        // ACS3D_PLOT_OUT keeps the three views as PNG for a look.
+        if let Some(dir) = std::env::var_os("ACS3D_PLOT_OUT") {
+            let dir = std::path::PathBuf::from(dir);
+            let mut written = Vec::new();
+            for (view, name) in [
+                (View::Top, "top"),
+                (View::Side, "side"),
+                (View::ThreeD, "3d"),
+            ] {
+                let figure = PathFigure {
+                    scene: &scene,
+                    view,
+                };
+                crate::plot::write_figure(&dir, &format!("sea_{name}"), &figure, &mut written)
+                    .unwrap();
+            }
+        }
+        let three_d = svg_of(&scene, View::ThreeD);
+        assert!(three_d.contains("water depth (km)"));
+        assert!(!three_d.contains("NaN"), "NODATA quads are left out");
+        assert!(!top.contains("NaN") && !side.contains("NaN"));
+    }
+
+    #[test]
+    fn sea_colours_grade_with_depth_and_land_is_land() {
+        let scene = sea_scene();
+        let Layer::Seabed(sb) = &scene.layers[0] else {
+            unreachable!()
+        };
+        assert_eq!(
+            sb.colour(0.05),
+            sb.colour(f64::NAN),
+            "land and NODATA alike"
+        );
+        let (shallow, deep) = (sb.colour(-0.01), sb.colour(-sb.max_depth()));
+        let brightness = |c: RGBColor| c.0 as u32 + c.1 as u32 + c.2 as u32;
+        assert!(
+            brightness(shallow) > brightness(deep),
+            "deeper water is darker"
+        );
+    }
 }

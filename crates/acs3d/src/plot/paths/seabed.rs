@@ -27,7 +27,15 @@ pub(super) struct Seabed {
     metres_per_unit: f64,
     /// The figure's length unit, for the scale and legend.
     unit: &'static str,
+    /// A sea at sea-level datum: heights are elevations, water below 0, land at or above 0 and
+    /// NODATA as NaN (never entered). Drawn as land and water shaded by depth.
+    sea: bool,
 }
+
+const LAND: RGBColor = RGBColor(0xD9, 0xC8, 0xA0);
+const SHALLOW: RGBColor = RGBColor(0xDE, 0xEB, 0xF7);
+const DEEP: RGBColor = RGBColor(0x08, 0x30, 0x6B);
+const SEA_SURFACE: RGBColor = RGBColor(0x31, 0x82, 0xBD);
 
 impl Seabed {
     /// A surface layer (model units: km) with its axes scaled by `scale` (travel, lateral,
@@ -44,7 +52,9 @@ impl Seabed {
             return None;
         }
         let travel: Vec<f64> = travel.iter().map(|t| t * scale[0]).collect();
+        let sea = heights.iter().any(|h| h.is_nan() || *h < 0.0);
         Some(Self {
+            sea,
             cell: travel[1] - travel[0],
             travel,
             lateral: lateral.iter().map(|l| l * scale[1]).collect(),
@@ -93,6 +103,40 @@ impl Seabed {
         self.heights.iter().copied().fold(0.0, f64::max)
     }
 
+    /// Deepest water below the surface (a sea), in figure units, positive.
+    pub(super) fn max_depth(&self) -> f64 {
+        self.heights
+            .iter()
+            .filter(|h| h.is_finite())
+            .fold(0.0, |d, h| d.max(-h))
+    }
+
+    /// What the vertical axis measures.
+    pub fn vertical_role(&self) -> &'static str {
+        if self.sea {
+            "elevation, sea level = 0"
+        } else {
+            "height above the deepest point"
+        }
+    }
+
+    /// Shade of a height: grey by height over a seabed; over a sea, land (or NODATA) as land and
+    /// water blue by depth.
+    pub(super) fn colour(&self, h: f64) -> RGBColor {
+        if !self.sea {
+            return terrain_colour(h, self.max_height());
+        }
+        if h.is_nan() || h >= 0.0 {
+            return LAND;
+        }
+        let deepest = self.max_depth();
+        lerp(
+            SHALLOW,
+            DEEP,
+            if deepest > 0.0 { -h / deepest } else { 0.0 },
+        )
+    }
+
     /// Widens (travel, lateral, vertical) bounds to the whole table, from the floor up.
     pub fn extend_bounds(&self, bounds: &mut [(f64, f64); 3]) {
         let (nt, nl) = self.extent();
@@ -104,10 +148,18 @@ impl Seabed {
             bounds[1].0.min(self.lateral[0]),
             bounds[1].1.max(self.lateral[nl - 1]),
         );
-        bounds[2] = (0.0_f64.min(bounds[2].0), bounds[2].1.max(self.max_height()));
+        if self.sea {
+            bounds[2] = (bounds[2].0.min(-self.max_depth()), bounds[2].1.max(0.0));
+        } else {
+            bounds[2] = (0.0_f64.min(bounds[2].0), bounds[2].1.max(self.max_height()));
+        }
     }
 
     pub fn legend_entries(&self, scene: &Scene, view: View, entries: &mut Vec<Entry>) {
+        if self.sea {
+            self.sea_legend_entries(scene, view, entries);
+            return;
+        }
         match view {
             View::Side => {
                 let (lo, hi) = scene.grid_lateral;
@@ -146,6 +198,43 @@ impl Seabed {
         }
     }
 
+    fn sea_legend_entries(&self, scene: &Scene, view: View, entries: &mut Vec<Entry>) {
+        if view == View::Side {
+            entries.push(Entry {
+                label: "sea surface".into(),
+                detail: None,
+                swatch: Swatch::Line(SEA_SURFACE, 2),
+            });
+            if scene.optimum.is_some() {
+                entries.push(Entry {
+                    label: "seabed beneath the optimum".into(),
+                    detail: Some("along its route".into()),
+                    swatch: Swatch::Fill(TERRAIN_HIGH, 0.75),
+                });
+            }
+            return;
+        }
+        let depth_m = self.max_depth() * self.metres_per_unit;
+        entries.push(Entry {
+            label: "water".into(),
+            detail: Some(if view == View::Top {
+                format!(
+                    "shade = depth, contours every {} {}",
+                    contour_step(depth_m, 8.0) / self.metres_per_unit,
+                    self.unit
+                )
+            } else {
+                "shade = depth, see the scale".into()
+            }),
+            swatch: Swatch::Fill(lerp(SHALLOW, DEEP, 0.5), 1.0),
+        });
+        entries.push(Entry {
+            label: "land or no data".into(),
+            detail: None,
+            swatch: Swatch::Fill(LAND, 1.0),
+        });
+    }
+
     /// Shaded bilinear surface and contours (top view, x = travel, y = lateral).
     pub fn draw_top<DB: DrawingBackend>(
         &self,
@@ -165,11 +254,27 @@ impl Seabed {
                 let h = self.height(t0 + dt / 2.0, l0 + dl / 2.0);
                 cells.push(Rectangle::new(
                     [(t0, l0), (t0 + dt, l0 + dl)],
-                    terrain_colour(h, max).filled(),
+                    self.colour(h).filled(),
                 ));
             }
         }
         chart.draw_series(cells).map_err(draw_err)?;
+        if self.sea {
+            // Depth contours, water only (segments touching NODATA are left out).
+            let depth_m = self.max_depth() * self.metres_per_unit;
+            let step_m = contour_step(depth_m, 8.0);
+            let mut level = step_m;
+            while level < depth_m {
+                let segs = contour_segments(self, -level / self.metres_per_unit);
+                chart
+                    .draw_series(segs.into_iter().map(|[a, b]| {
+                        PathElement::new(vec![a, b], RGBColor(40, 60, 90).mix(0.4).stroke_width(1))
+                    }))
+                    .map_err(draw_err)?;
+                level += step_m;
+            }
+            return Ok(());
+        }
         let step_m = contour_step(max * self.metres_per_unit, 8.0);
         let mut level = step_m;
         while level < max * self.metres_per_unit {
@@ -195,6 +300,9 @@ impl Seabed {
         let max = self.max_height();
         let (l_lo, l_hi) = scene.grid_lateral;
         let travel = scene.bounds[0];
+        if self.sea {
+            return self.draw_sea_side(scene, chart, v_lo);
+        }
         let steps = ((travel.1 - travel.0) / self.cell * 8.0).ceil().max(16.0) as usize;
         let lat_steps = ((l_hi - l_lo) / self.cell * 4.0).ceil().max(4.0) as usize;
         let mut top: Vec<(f64, f64)> = (0..=steps)
@@ -244,12 +352,61 @@ impl Seabed {
         Ok(())
     }
 
+    /// A sea from the side: the sea surface and the seabed along the optimum's route (the
+    /// highest seabed across the corridor is land somewhere, so it says nothing here).
+    fn draw_sea_side<DB: DrawingBackend>(
+        &self,
+        scene: &Scene,
+        chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        v_lo: f64,
+    ) -> Result<()> {
+        let travel = scene.bounds[0];
+        if let Some(o) = &scene.optimum {
+            let mut under = Vec::new();
+            for w in o.points.windows(2) {
+                let (a, b) = (scene.model(&w[0]), scene.model(&w[1]));
+                for k in 0..8 {
+                    let f = k as f64 / 8.0;
+                    let t = a[0] + f * (b[0] - a[0]);
+                    let l = a[1] + f * (b[1] - a[1]);
+                    under.push((t, self.height(t, l)));
+                }
+            }
+            if let Some(last) = o.points.last() {
+                let m = scene.model(last);
+                under.push((m[0], self.height(m[0], m[1])));
+            }
+            // A NODATA stretch under the route (never entered) is drawn at the chart's floor.
+            for p in &mut under {
+                if !p.1.is_finite() {
+                    p.1 = v_lo;
+                }
+            }
+            if let (Some(first), Some(last)) = (under.first().copied(), under.last().copied()) {
+                under.push((last.0, v_lo));
+                under.push((first.0, v_lo));
+            }
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    under,
+                    TERRAIN_HIGH.mix(0.75).filled(),
+                )))
+                .map_err(draw_err)?;
+        }
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(travel.0, 0.0), (travel.1, 0.0)],
+                SEA_SURFACE.stroke_width(2),
+            )))
+            .map_err(draw_err)?;
+        Ok(())
+    }
+
     /// The table as shaded quads, far ones first (3-D view: x = travel, y = vertical, z = lateral).
     pub fn draw_3d<DB: DrawingBackend>(
         &self,
         chart: &mut ChartContext<'_, DB, Cartesian3dF64>,
     ) -> Result<()> {
-        let max = self.max_height();
         let (nt, nl) = self.extent();
         let mut quads = Vec::new();
         for ti in 0..nt.saturating_sub(1) {
@@ -265,6 +422,9 @@ impl Seabed {
                     corner(ti, li + 1),
                 ];
                 let mean = pts.iter().map(|p| p.1).sum::<f64>() / 4.0;
+                if !mean.is_finite() {
+                    continue; // NODATA: nothing to draw
+                }
                 let (t0, l0) = self.at(ti, li);
                 let (t1, l1) = self.at(ti + 1, li + 1);
                 let centre = (t0 + (t1 - t0) / 2.0, mean, l0 + (l1 - l0) / 2.0);
@@ -280,7 +440,7 @@ impl Seabed {
             let mut closed = pts.clone();
             closed.push(pts[0]);
             chart
-                .draw_series([Polygon::new(pts, terrain_colour(mean, max).filled())])
+                .draw_series([Polygon::new(pts, self.colour(mean).filled())])
                 .map_err(draw_err)?;
             chart
                 .draw_series([PathElement::new(
@@ -299,6 +459,9 @@ impl Seabed {
         area: &DrawingArea<DB, Shift>,
         top: i32,
     ) -> Result<()> {
+        if self.sea {
+            return self.draw_depth_scale(area, top);
+        }
         let max_height = self.max_height();
         let caption = format!("seabed height ({})", self.unit);
         let (w, h) = area.dim_in_pixel();
@@ -337,6 +500,54 @@ impl Seabed {
                     [(0.0, a), (1.0, b)],
                     terrain_colour((a + b) / 2.0, max).filled(),
                 )
+            }))
+            .map_err(draw_err)?;
+        Ok(())
+    }
+}
+
+impl Seabed {
+    /// The colour scale of water depth (a sea), in the legend panel from `top` down.
+    fn draw_depth_scale<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        top: i32,
+    ) -> Result<()> {
+        let (w, h) = area.dim_in_pixel();
+        let bottom = (h as i32 - 20).max(top + 120);
+        let height = (bottom - top).min(380);
+        let sub = area.margin(
+            top as u32,
+            (h as i32 - top - height).max(0) as u32,
+            10,
+            (w as i32 - 260).max(0) as u32,
+        );
+        let deepest = self.max_depth();
+        let max = if deepest > 0.0 { deepest } else { 1.0 };
+        let mut chart = ChartBuilder::on(&sub)
+            .margin(8)
+            .y_label_area_size(90)
+            .caption(format!("water depth ({})", self.unit), (FONT, 19))
+            .build_cartesian_2d(0.0..1.0, -max..0.0)
+            .map_err(draw_err)?;
+        let plain = crate::plot::tick_format(max);
+        let fmt = |v: &f64| plain(&-v);
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .disable_y_mesh()
+            .disable_x_axis()
+            .y_labels(6)
+            .y_label_formatter(&fmt)
+            .label_style((FONT, 17))
+            .draw()
+            .map_err(draw_err)?;
+        let steps = 60;
+        chart
+            .draw_series((0..steps).map(|k| {
+                let a = -max * k as f64 / steps as f64;
+                let b = -max * (k + 1) as f64 / steps as f64;
+                Rectangle::new([(0.0, b), (1.0, a)], self.colour((a + b) / 2.0).filled())
             }))
             .map_err(draw_err)?;
         Ok(())
@@ -384,7 +595,7 @@ fn contour_segments(s: &Seabed, level: f64) -> Vec<[(f64, f64); 2]> {
             for e in 0..4 {
                 let (a, b) = (corners[e], corners[(e + 1) % 4]);
                 let (ha, hb) = (s.node(a.0, a.1), s.node(b.0, b.1));
-                if (ha < level) != (hb < level) {
+                if ha.is_finite() && hb.is_finite() && (ha < level) != (hb < level) {
                     let t = (level - ha) / (hb - ha);
                     let (pa, pb) = (at(a.0, a.1), at(b.0, b.1));
                     cross.push((pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1)));
