@@ -34,6 +34,40 @@ pub enum Command {
     Compare(CompareArgs),
     /// Draw the figures of a sweep folder into DIR/figures/.
     Plot(PlotArgs),
+    /// Tune each variant's parameters by iterated racing (irace's scheme) on training seeds.
+    Tune(TuneArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct TuneArgs {
+    /// The tuning file (TOML).
+    pub file: PathBuf,
+    /// Output folder (default results/<name>/).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores); the results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Continue a killed tuning from its journal.
+    #[arg(long)]
+    pub resume: bool,
+    /// No summary lines.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Replace a folder that holds another tuning (or start this one over).
+    #[arg(long)]
+    pub force: bool,
+    /// Then run the elites on the test seeds and compare them (test.csv, test.md); continues a
+    /// tuning already in the folder.
+    #[arg(long)]
+    pub test: bool,
+    /// With --test: exit with status 3 unless every tuned variant beats the first one listed on
+    /// every scenario (Holm-adjusted one-sided p < 1 - confidence, A12 ≥ 0.71).
+    #[arg(long, requires = "test")]
+    pub require_improvement: bool,
+    /// Print irace's parameters.txt for VARIANT (the file's space, the part VARIANT uses) and exit.
+    #[arg(long, value_name = "VARIANT")]
+    pub irace_parameters: Option<String>,
 }
 
 #[derive(Debug, Clone, Args)]
