@@ -17,25 +17,25 @@ pub(super) const TERRAIN_HIGH: RGBColor = RGBColor(128, 126, 120);
 /// a scenario costed in them).
 pub(super) struct Seabed {
     /// Node coordinates of the surface along travel and lateral (uniformly spaced).
-    travel: Vec<f64>,
-    lateral: Vec<f64>,
+    pub(super) travel: Vec<f64>,
+    pub(super) lateral: Vec<f64>,
     /// `heights[t * lateral.len() + l]` at (`travel[t]`, `lateral[l]`).
-    heights: Vec<f64>,
+    pub(super) heights: Vec<f64>,
     /// Figure units between surface nodes along travel (sets the sampling of the views).
-    cell: f64,
+    pub(super) cell: f64,
     /// Metres per figure unit of height (1000 for km), for contour steps in round metres.
-    metres_per_unit: f64,
+    pub(super) metres_per_unit: f64,
     /// The figure's length unit, for the scale and legend.
-    unit: &'static str,
+    pub(super) unit: &'static str,
     /// A sea at sea-level datum: heights are elevations, water below 0, land at or above 0 and
     /// NODATA as NaN (never entered). Drawn as land and water shaded by depth.
-    sea: bool,
+    pub(super) sea: bool,
 }
 
-const LAND: RGBColor = RGBColor(0xD9, 0xC8, 0xA0);
-const SHALLOW: RGBColor = RGBColor(0xDE, 0xEB, 0xF7);
-const DEEP: RGBColor = RGBColor(0x08, 0x30, 0x6B);
-const SEA_SURFACE: RGBColor = RGBColor(0x31, 0x82, 0xBD);
+pub(super) const LAND: RGBColor = RGBColor(0xD9, 0xC8, 0xA0);
+pub(super) const SHALLOW: RGBColor = RGBColor(0xDE, 0xEB, 0xF7);
+pub(super) const DEEP: RGBColor = RGBColor(0x08, 0x30, 0x6B);
+pub(super) const SEA_SURFACE: RGBColor = RGBColor(0x31, 0x82, 0xBD);
 
 impl Seabed {
     /// A surface layer (model units: km) with its axes scaled by `scale` (travel, lateral,
@@ -198,43 +198,6 @@ impl Seabed {
         }
     }
 
-    fn sea_legend_entries(&self, scene: &Scene, view: View, entries: &mut Vec<Entry>) {
-        if view == View::Side {
-            entries.push(Entry {
-                label: "sea surface".into(),
-                detail: None,
-                swatch: Swatch::Line(SEA_SURFACE, 2),
-            });
-            if scene.optimum.is_some() {
-                entries.push(Entry {
-                    label: "seabed beneath the optimum".into(),
-                    detail: Some("along its route".into()),
-                    swatch: Swatch::Fill(TERRAIN_HIGH, 0.75),
-                });
-            }
-            return;
-        }
-        let depth_m = self.max_depth() * self.metres_per_unit;
-        entries.push(Entry {
-            label: "water".into(),
-            detail: Some(if view == View::Top {
-                format!(
-                    "shade = depth, contours every {} {}",
-                    contour_step(depth_m, 8.0) / self.metres_per_unit,
-                    self.unit
-                )
-            } else {
-                "shade = depth, see the scale".into()
-            }),
-            swatch: Swatch::Fill(lerp(SHALLOW, DEEP, 0.5), 1.0),
-        });
-        entries.push(Entry {
-            label: "land or no data".into(),
-            detail: None,
-            swatch: Swatch::Fill(LAND, 1.0),
-        });
-    }
-
     /// Shaded bilinear surface and contours (top view, x = travel, y = lateral).
     pub fn draw_top<DB: DrawingBackend>(
         &self,
@@ -352,56 +315,6 @@ impl Seabed {
         Ok(())
     }
 
-    /// A sea from the side: the sea surface and the seabed along the optimum's route (the
-    /// highest seabed across the corridor is land somewhere, so it says nothing here).
-    fn draw_sea_side<DB: DrawingBackend>(
-        &self,
-        scene: &Scene,
-        chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-        v_lo: f64,
-    ) -> Result<()> {
-        let travel = scene.bounds[0];
-        if let Some(o) = &scene.optimum {
-            let mut under = Vec::new();
-            for w in o.points.windows(2) {
-                let (a, b) = (scene.model(&w[0]), scene.model(&w[1]));
-                for k in 0..8 {
-                    let f = k as f64 / 8.0;
-                    let t = a[0] + f * (b[0] - a[0]);
-                    let l = a[1] + f * (b[1] - a[1]);
-                    under.push((t, self.height(t, l)));
-                }
-            }
-            if let Some(last) = o.points.last() {
-                let m = scene.model(last);
-                under.push((m[0], self.height(m[0], m[1])));
-            }
-            // A NODATA stretch under the route (never entered) is drawn at the chart's floor.
-            for p in &mut under {
-                if !p.1.is_finite() {
-                    p.1 = v_lo;
-                }
-            }
-            if let (Some(first), Some(last)) = (under.first().copied(), under.last().copied()) {
-                under.push((last.0, v_lo));
-                under.push((first.0, v_lo));
-            }
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    under,
-                    TERRAIN_HIGH.mix(0.75).filled(),
-                )))
-                .map_err(draw_err)?;
-        }
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(travel.0, 0.0), (travel.1, 0.0)],
-                SEA_SURFACE.stroke_width(2),
-            )))
-            .map_err(draw_err)?;
-        Ok(())
-    }
-
     /// The table as shaded quads, far ones first (3-D view: x = travel, y = vertical, z = lateral).
     pub fn draw_3d<DB: DrawingBackend>(
         &self,
@@ -506,55 +419,7 @@ impl Seabed {
     }
 }
 
-impl Seabed {
-    /// The colour scale of water depth (a sea), in the legend panel from `top` down.
-    fn draw_depth_scale<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        top: i32,
-    ) -> Result<()> {
-        let (w, h) = area.dim_in_pixel();
-        let bottom = (h as i32 - 20).max(top + 120);
-        let height = (bottom - top).min(380);
-        let sub = area.margin(
-            top as u32,
-            (h as i32 - top - height).max(0) as u32,
-            10,
-            (w as i32 - 260).max(0) as u32,
-        );
-        let deepest = self.max_depth();
-        let max = if deepest > 0.0 { deepest } else { 1.0 };
-        let mut chart = ChartBuilder::on(&sub)
-            .margin(8)
-            .y_label_area_size(90)
-            .caption(format!("water depth ({})", self.unit), (FONT, 19))
-            .build_cartesian_2d(0.0..1.0, -max..0.0)
-            .map_err(draw_err)?;
-        let plain = crate::plot::tick_format(max);
-        let fmt = |v: &f64| plain(&-v);
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .disable_y_mesh()
-            .disable_x_axis()
-            .y_labels(6)
-            .y_label_formatter(&fmt)
-            .label_style((FONT, 17))
-            .draw()
-            .map_err(draw_err)?;
-        let steps = 60;
-        chart
-            .draw_series((0..steps).map(|k| {
-                let a = -max * k as f64 / steps as f64;
-                let b = -max * (k + 1) as f64 / steps as f64;
-                Rectangle::new([(0.0, b), (1.0, a)], self.colour((a + b) / 2.0).filled())
-            }))
-            .map_err(draw_err)?;
-        Ok(())
-    }
-}
-
-fn lerp(a: RGBColor, b: RGBColor, t: f64) -> RGBColor {
+pub(super) fn lerp(a: RGBColor, b: RGBColor, t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);
     let mix = |x: u8, y: u8| (x as f64 + (y as f64 - x as f64) * t).round() as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
@@ -570,7 +435,7 @@ fn terrain_colour(h: f64, max: f64) -> RGBColor {
 }
 
 /// A "nice" contour step for heights in metres: about `target` levels up to `max`.
-fn contour_step(max: f64, target: f64) -> f64 {
+pub(super) fn contour_step(max: f64, target: f64) -> f64 {
     if max <= 0.0 {
         return 1.0;
     }
@@ -607,74 +472,4 @@ fn contour_segments(s: &Seabed, level: f64) -> Vec<[(f64, f64); 2]> {
         }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The optimum's nodes lie on or above the seabed as drawn: the surface layer is read onto
-    /// (travel, lateral) as the scenario reads its table, for both orientations.
-    #[test]
-    fn seabed_mapping_follows_the_orientation() {
-        for name in ["book-case", "paper-seabed"] {
-            let scenario = acs3d_engine::builtin(name).unwrap().build().unwrap();
-            let layers = scenario.layers();
-            let Some(acs3d_engine::Layer::Surface {
-                travel,
-                lateral,
-                heights,
-                ..
-            }) = layers.first()
-            else {
-                panic!("{name} is a seabed");
-            };
-            let sb = Seabed::new(travel, lateral, heights, [1.0; 3], "km").unwrap();
-            let axes = scenario.axes();
-            let opt = scenario.optimum().unwrap();
-            let mut closest = f64::INFINITY;
-            for (plane, &slot) in opt.slots.iter().enumerate() {
-                let p = scenario.position(plane, slot as usize);
-                let ground = sb.height(p[axes.travel], p[axes.lateral]);
-                assert!(p[axes.vertical] >= ground - 1e-9, "{name} plane {plane}");
-                closest = closest.min(p[axes.vertical] - ground);
-            }
-            // The optimum hugs the seabed somewhere, so a transposed table would show.
-            assert!(closest < 0.2, "{name}: closest {closest}");
-        }
-    }
-
-    /// Bilinear reading: exact at the nodes, linear between them, clamped outside.
-    #[test]
-    fn surface_heights_are_bilinear_between_nodes() {
-        let sb = Seabed::new(
-            &[1.0, 2.0],
-            &[1.0, 2.0, 3.0],
-            &[0.0, 1.0, 2.0, 4.0, 5.0, 6.0],
-            [1.0; 3],
-            "km",
-        )
-        .unwrap();
-        assert_eq!(sb.height(2.0, 3.0), 6.0);
-        assert_eq!(sb.height(1.5, 1.5), (0.0 + 1.0 + 4.0 + 5.0) / 4.0);
-        assert_eq!(sb.height(0.0, 9.0), 2.0, "clamped");
-        assert_eq!(sb.max_height(), 6.0);
-        let scaled = Seabed::new(
-            &[1.0, 2.0],
-            &[1.0, 2.0, 3.0],
-            &[0.0; 6],
-            [1.0, 1.0, 5.0],
-            "grid units",
-        )
-        .unwrap();
-        assert_eq!(scaled.metres_per_unit, 200.0);
-        assert!(Seabed::new(&[1.0], &[1.0, 2.0], &[0.0, 0.0], [1.0; 3], "km").is_none());
-    }
-
-    #[test]
-    fn contour_steps_are_nice_numbers_covering_about_eight_levels() {
-        assert_eq!(contour_step(800.0, 8.0), 100.0);
-        assert_eq!(contour_step(900.0, 8.0), 200.0);
-        assert_eq!(contour_step(0.0, 8.0), 1.0);
-    }
 }
