@@ -27,15 +27,19 @@
 //! font (DejaVu Sans, registered once as `sans-serif`); the SVG text is a pure function of the
 //! tables and the scenarios, with no timestamps.
 
+mod cells;
 mod convergence;
 mod grid;
 mod heatmap;
 mod index;
+mod layout;
 mod legend;
 mod paths;
 mod read;
 mod sweep;
 
+pub(crate) use cells::{cell_pairs, cell_subset, cell_title, scenario_slug, slug, symbol};
+pub(crate) use layout::{draw_header, header, padded, split_header, tick_format};
 pub(crate) use read::{Paths, RunRow, SummaryRow};
 use read::{read_paths, read_runs, read_summary};
 
@@ -132,36 +136,6 @@ pub(crate) fn write_figure(
     Ok(())
 }
 
-/// The `key=value` pairs of a cell (`default` has none).
-pub(crate) fn cell_pairs(cell: &str) -> Vec<&str> {
-    if cell == "default" || cell.is_empty() {
-        Vec::new()
-    } else {
-        cell.split(';').filter(|p| !p.is_empty()).collect()
-    }
-}
-
-fn cell_subset(small: &str, big: &str) -> bool {
-    let big = cell_pairs(big);
-    cell_pairs(small).iter().all(|p| big.contains(p))
-}
-
-/// The cell as a title fragment: `q0 = 0.9, ρ = 0.1`, or "default parameters".
-pub(crate) fn cell_title(cell: &str) -> String {
-    let pairs = cell_pairs(cell);
-    if pairs.is_empty() {
-        return "default parameters".into();
-    }
-    pairs
-        .iter()
-        .map(|p| match p.split_once('=') {
-            Some((k, v)) => format!("{} = {v}", symbol(k)),
-            None => (*p).to_string(),
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 impl Group<'_> {
     /// The cell as a subtitle: each key that some variant of the figure does not use says which
     /// variants it applies to (`t = 100 (improved only)`), so that no value reads as if it held
@@ -190,34 +164,6 @@ impl Group<'_> {
             .collect::<Vec<_>>()
             .join(", ")
     }
-}
-
-/// A file-name-safe form of `text`: letters, digits, `.`, `-` and `_` only.
-fn slug(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for ch in text.chars() {
-        match ch {
-            'a'..='z' | 'A'..='Z' | '0'..='9' | '.' | '-' | '_' => out.push(ch),
-            '=' => out.push('-'),
-            ';' => out.push('_'),
-            _ => out.push('-'),
-        }
-    }
-    let out = out.trim_matches(|c| c == '-' || c == '_' || c == '.');
-    if out.is_empty() {
-        "unnamed".into()
-    } else {
-        out.to_string()
-    }
-}
-
-/// The scenario's part of a file name: a built-in name as is, a scenario file by its stem.
-fn scenario_slug(name: &str) -> String {
-    let looks_like_file = name.contains('/') || name.contains('\\') || name.ends_with(".toml");
-    if looks_like_file && let Some(stem) = Path::new(name).file_stem() {
-        return slug(&stem.to_string_lossy());
-    }
-    slug(name)
 }
 
 /// One figure group: a scenario, a maximal cell and the variant cells it shows.
@@ -492,92 +438,6 @@ pub fn plot(
         index,
         per_cell_skipped,
     })
-}
-
-/// The symbol of a cell key for figure labels (`q₀`, `ρ`, `t`), or the key itself.
-pub(crate) fn symbol(key: &str) -> &str {
-    acs3d_engine::params::param(key).map_or(key, |p| p.symbol)
-}
-
-/// Splits `root` into a header strip (for [`draw_header`]) and the rest.
-pub(crate) fn split_header<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
-    root.split_vertically(92)
-}
-
-/// Draws a title and a subtitle, centred, in a header strip.
-pub(crate) fn draw_header<DB: DrawingBackend>(
-    head: &DrawingArea<DB, Shift>,
-    title: &str,
-    subtitle: &str,
-) -> Result<()> {
-    use plotters::style::text_anchor::{HPos, Pos, VPos};
-    let (w, _) = head.dim_in_pixel();
-    let centre = Pos::new(HPos::Center, VPos::Center);
-    head.draw(&Text::new(
-        title.to_string(),
-        (w as i32 / 2, 32),
-        (FONT, 31).into_font().color(&BLACK).pos(centre),
-    ))
-    .map_err(draw_err)?;
-    head.draw(&Text::new(
-        subtitle.to_string(),
-        (w as i32 / 2, 70),
-        (FONT, 20)
-            .into_font()
-            .color(&RGBColor(70, 70, 70))
-            .pos(centre),
-    ))
-    .map_err(draw_err)?;
-    Ok(())
-}
-
-/// [`split_header`] and [`draw_header`] in one.
-pub(crate) fn header<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    subtitle: &str,
-) -> Result<DrawingArea<DB, Shift>> {
-    let (head, body) = split_header(root);
-    draw_header(&head, title, subtitle)?;
-    Ok(body)
-}
-
-/// "Nice" bounds: `[lo, hi]` widened by `pad` of its span on both sides (a unit span if empty).
-pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
-    let span = hi - lo;
-    if !(span.is_finite()) || span <= 0.0 {
-        let w = if lo.abs() > 0.0 { lo.abs() * 0.05 } else { 0.5 };
-        return (lo - w, hi + w);
-    }
-    (lo - pad * span, hi + pad * span)
-}
-
-/// Tick label formatting: as few decimals as ticks a tenth of `span` apart need.
-pub(crate) fn tick_format(span: f64) -> impl Fn(&f64) -> String {
-    let step = span / 10.0;
-    let decimals = if step >= 1.0 {
-        0
-    } else if step >= 0.1 {
-        1
-    } else if step >= 0.01 {
-        2
-    } else {
-        3
-    };
-    move |v: &f64| {
-        let s = format!("{v:.decimals$}");
-        // Avoid "-0".
-        if s.trim_start_matches('-')
-            .chars()
-            .all(|c| c == '0' || c == '.')
-        {
-            s.trim_start_matches('-').to_string()
-        } else {
-            s
-        }
-    }
 }
 
 #[cfg(test)]
