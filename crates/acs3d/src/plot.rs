@@ -202,9 +202,9 @@ impl PlotReport {
     /// The one line `acs3d plot` prints.
     pub fn summary(&self) -> String {
         let mut line = format!(
-            "plot: {} ({} files) -> {}",
+            "plot: {} ({}) -> {}",
             crate::progress::plural(self.figures, "figure"),
-            self.files.len(),
+            crate::progress::plural(self.files.len(), "file"),
             self.index.display()
         );
         if let Some(why) = &self.per_cell_skipped {

@@ -430,13 +430,19 @@ fn per_cell_asked_for_without_the_convergence_summary_is_bad_input() -> Result<(
     let message = format!("{err:#}");
     assert!(message.contains("convergence_summary.csv"), "{message}");
     assert!(
-        err.downcast_ref::<acs3d::error::InputError>().is_some(),
-        "exit status 2"
-    );
-    assert!(
         !tmp.path().join("figures").exists(),
         "nothing is written on error"
     );
+    // Bad input: one line, exit status 2, from the binary too.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_acs3d"))
+        .arg("plot")
+        .arg(tmp.path())
+        .arg("--per-cell")
+        .output()?;
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("convergence_summary.csv"), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     Ok(())
 }
 

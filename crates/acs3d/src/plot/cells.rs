@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use crate::rows::CellKey;
+
 /// The `key=value` pairs of a cell (`default` has none).
 pub(crate) fn cell_pairs(cell: &str) -> Vec<&str> {
     if cell == "default" || cell.is_empty() {
@@ -12,23 +14,25 @@ pub(crate) fn cell_pairs(cell: &str) -> Vec<&str> {
     }
 }
 
+/// Whether every `key=value` pair of cell `small` is one of cell `big`.
 pub(crate) fn cell_subset(small: &str, big: &str) -> bool {
-    let big = cell_pairs(big);
-    cell_pairs(small).iter().all(|p| big.contains(p))
+    match (small.parse::<CellKey>(), big.parse::<CellKey>()) {
+        (Ok(small), Ok(big)) => small.is_subset_of(&big),
+        _ => false,
+    }
 }
 
-/// The cell as a title fragment: `q0 = 0.9, ρ = 0.1`, or "default parameters".
+/// The cell as a title fragment: `q₀ = 0.9, ρ = 0.1`, or "default parameters".
 pub(crate) fn cell_title(cell: &str) -> String {
-    let pairs = cell_pairs(cell);
-    if pairs.is_empty() {
+    let Ok(key) = cell.parse::<CellKey>() else {
+        return cell.to_string();
+    };
+    if key.pairs().is_empty() {
         return "default parameters".into();
     }
-    pairs
+    key.pairs()
         .iter()
-        .map(|p| match p.split_once('=') {
-            Some((k, v)) => format!("{} = {v}", symbol(k)),
-            None => (*p).to_string(),
-        })
+        .map(|(k, v)| format!("{} = {v}", symbol(k)))
         .collect::<Vec<_>>()
         .join(", ")
 }

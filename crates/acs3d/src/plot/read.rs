@@ -1,7 +1,8 @@
 //! Reading a sweep folder's tables for the figures: `convergence_summary.csv`, `runs.csv`,
 //! `paths.csv` and `comparison.csv`, columns found by header name (schema in `docs/tables.md`).
 //!
-//! Every CSV read of `acs3d plot` lives here, so that moving to shared typed rows touches one file.
+//! Every CSV read of `acs3d plot` lives here: runs, convergence summary and paths through the
+//! shared typed rows (`crate::rows`); `comparison.csv`, which has no typed row yet, by header name.
 
 use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
@@ -104,116 +105,73 @@ impl Table {
         })?;
         Ok(Some(value).filter(|v| v.is_finite()))
     }
-
-    fn required<T: std::str::FromStr>(
-        &self,
-        line: u64,
-        rec: &csv::StringRecord,
-        col: usize,
-        name: &str,
-    ) -> Result<T> {
-        let text = Self::text(rec, col);
-        text.parse().map_err(|_| {
-            anyhow!(
-                "{} line {line}: '{text}' in column '{name}' is not a valid value",
-                self.path.display()
-            )
-        })
-    }
 }
 
 /// Summary rows grouped by scenario, in the order the file lists scenarios.
 pub(crate) type Summary = Vec<(String, Vec<SummaryRow>)>;
 
+/// A value the figures can draw: finite, else absent.
+fn finite(x: Option<crate::rows::Num>) -> Option<f64> {
+    crate::rows::value(x).filter(|v| v.is_finite())
+}
+
 pub(crate) fn read_summary(path: PathBuf) -> Result<Summary> {
-    let mut t = Table::open(path)?;
-    let c_scenario = t.column("scenario")?;
-    let c_variant = t.column("variant")?;
-    let c_cell = t.column("cell")?;
-    let c_iteration = t.column("iteration")?;
-    let c_n = t.column("n")?;
-    let c_median = t.column("best_median")?;
-    let c_q1 = t.column("best_q1")?;
-    let c_q3 = t.column("best_q3")?;
     let mut out: Summary = Vec::new();
-    for (line, rec) in t.records()? {
-        let scenario = Table::text(&rec, c_scenario).to_string();
+    crate::rows::read_each(&path, |_, r: crate::rows::SummaryRow| {
         let row = SummaryRow {
-            variant: Table::text(&rec, c_variant).to_string(),
-            cell: Table::text(&rec, c_cell).to_string(),
-            iteration: t.required::<u64>(line, &rec, c_iteration, "iteration")? as f64,
-            n: t.required(line, &rec, c_n, "n")?,
-            median: t.number(line, &rec, c_median)?,
-            q1: t.number(line, &rec, c_q1)?,
-            q3: t.number(line, &rec, c_q3)?,
+            variant: r.variant,
+            cell: r.cell.to_string(),
+            iteration: r.iteration as f64,
+            n: r.n,
+            median: finite(r.best_median),
+            q1: finite(r.best_q1),
+            q3: finite(r.best_q3),
         };
-        match out.iter_mut().find(|(s, _)| *s == scenario) {
+        match out.iter_mut().find(|(s, _)| *s == r.scenario) {
             Some((_, rows)) => rows.push(row),
-            None => out.push((scenario, vec![row])),
+            None => out.push((r.scenario, vec![row])),
         }
-    }
+        Ok(())
+    })?;
     Ok(out)
 }
 
 pub(crate) fn read_runs(path: PathBuf) -> Result<Vec<RunRow>> {
-    let mut t = Table::open(path)?;
-    let c_id = t.column("run_id")?;
-    let c_scenario = t.column("scenario")?;
-    let c_variant = t.column("variant")?;
-    let c_cell = t.column("cell")?;
-    let c_seed = t.column("seed_index")?;
-    let c_best = t.column("best")?;
-    let c_optimum = t.column("optimum")?;
-    let c_status = t.column("status")?;
-    let c_gap = t.columns.get("gap").copied();
-    let mut out = Vec::new();
-    for (line, rec) in t.records()? {
-        let ok = Table::text(&rec, c_status) == "ok";
-        out.push(RunRow {
-            run_id: t.required(line, &rec, c_id, "run_id")?,
-            scenario: Table::text(&rec, c_scenario).to_string(),
-            variant: Table::text(&rec, c_variant).to_string(),
-            cell: Table::text(&rec, c_cell).to_string(),
-            seed_index: Table::text(&rec, c_seed).to_string(),
-            best: if ok {
-                t.number(line, &rec, c_best)?
-            } else {
-                None
-            },
-            optimum: t.number(line, &rec, c_optimum)?,
-            gap: match c_gap {
-                Some(c) if ok => t.number(line, &rec, c)?,
-                _ => None,
-            },
-        });
-    }
-    Ok(out)
+    Ok(crate::rows::read_runs(&path)?
+        .into_iter()
+        .map(|r| {
+            let ok = r.status == "ok";
+            RunRow {
+                best: r.best.filter(|v| v.is_finite() && ok),
+                optimum: r.optimum.filter(|v| v.is_finite()),
+                gap: r.gap.filter(|v| v.is_finite() && ok),
+                run_id: r.run_id,
+                scenario: r.scenario,
+                variant: r.variant,
+                cell: r.cell.to_string(),
+                seed_index: r.seed_index.to_string(),
+            }
+        })
+        .collect())
 }
 
 /// Path points of every run: run id → points (x, y, z) ordered by `position`.
 pub(crate) type Paths = BTreeMap<u64, Vec<[f64; 3]>>;
 
 pub(crate) fn read_paths(path: PathBuf) -> Result<Paths> {
-    let mut t = Table::open(path)?;
-    let c_id = t.column("run_id")?;
-    let c_pos = t.column("position")?;
-    let c = [t.column("x")?, t.column("y")?, t.column("z")?];
     let mut raw: BTreeMap<u64, Vec<(u64, [f64; 3])>> = BTreeMap::new();
-    for (line, rec) in t.records()? {
-        let id: u64 = t.required(line, &rec, c_id, "run_id")?;
-        let pos: u64 = t.required(line, &rec, c_pos, "position")?;
-        let mut p = [0.0; 3];
-        for (axis, &col) in c.iter().enumerate() {
-            p[axis] = t.number(line, &rec, col)?.ok_or_else(|| {
-                anyhow!(
-                    "{} line {line}: coordinate '{}' is missing",
-                    t.path.display(),
-                    ["x", "y", "z"][axis]
-                )
-            })?;
+    crate::rows::read_each(&path, |line, r: crate::rows::PathRow| {
+        let p = [r.x.0, r.y.0, r.z.0];
+        if let Some(axis) = p.iter().position(|v| !v.is_finite()) {
+            bail!(
+                "{} line {line}: coordinate '{}' is missing",
+                path.display(),
+                ["x", "y", "z"][axis]
+            );
         }
-        raw.entry(id).or_default().push((pos, p));
-    }
+        raw.entry(r.run_id).or_default().push((r.position, p));
+        Ok(())
+    })?;
     Ok(raw
         .into_iter()
         .map(|(id, mut pts)| {
