@@ -1,7 +1,8 @@
 //! CPU time of runs of one variant (from /proc/self/schedstat, so other load on the machine
 //! does not count), and ns per candidate weighed. A quick check beside the criterion benchmark.
 //!
-//! `cargo run --release -p acs3d-engine --example cpu_time -- paper-seabed improved 10`
+//! `cargo run --release -p acs3d-engine --example cpu_time -- paper-seabed improved 10`;
+//! variant `build` times the scenario build (allowed sets and exact optimum) instead.
 use acs3d_engine::{Algorithm, ColonyParams, builtin, run};
 
 fn cpu_ns() -> u64 {
@@ -13,9 +14,21 @@ fn cpu_ns() -> u64 {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let scenario = builtin(args.get(1).map_or("paper-seabed", String::as_str))?.build()?;
-    let algorithm = Algorithm::preset(args.get(2).map_or("improved", String::as_str))?;
+    let spec = builtin(args.get(1).map_or("paper-seabed", String::as_str))?;
+    let variant = args.get(2).map_or("improved", String::as_str);
     let runs: u64 = args.get(3).map_or(Ok(5), |s| s.parse())?;
+    if variant == "build" {
+        let start = cpu_ns();
+        for _ in 0..runs {
+            let scenario = spec.build()?;
+            std::hint::black_box(scenario.optimum());
+        }
+        let spent = (cpu_ns() - start) as f64;
+        println!("{:.1} ms CPU per build", spent / runs as f64 / 1e6);
+        return Ok(());
+    }
+    let scenario = spec.build()?;
+    let algorithm = Algorithm::preset(variant)?;
     let start = cpu_ns();
     let mut candidates = 0;
     for seed in 0..runs {

@@ -67,9 +67,9 @@ pub enum EngineError {
         reason: &'static str,
     },
     #[error(
-        "scenario {scenario} needs an estimated {} MiB to build and run, above the limit of {} MiB (max_memory)",
-        estimate_bytes.div_ceil(1 << 20),
-        limit_bytes / (1 << 20)
+        "scenario {scenario} needs an estimated {} to build and run, above the limit of {} (max_memory)",
+        size(*estimate_bytes),
+        size(*limit_bytes)
     )]
     TooLarge {
         scenario: String,
@@ -78,4 +78,26 @@ pub enum EngineError {
     },
     #[error("scenario {scenario} has no feasible path from start to goal")]
     NoFeasiblePath { scenario: String },
+}
+
+/// A byte count for messages: GiB or MiB with one decimal, or bytes below 1 MiB.
+fn size(bytes: u64) -> String {
+    const MIB: u64 = 1 << 20;
+    if bytes >= 1 << 30 {
+        format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64)
+    } else if bytes >= MIB {
+        format!("{:.1} MiB", bytes as f64 / MIB as f64)
+    } else {
+        format!("{bytes} bytes")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn memory_sizes_in_messages_use_the_largest_fitting_unit() {
+        assert_eq!(super::size(512), "512 bytes");
+        assert_eq!(super::size(3 << 19), "1.5 MiB");
+        assert_eq!(super::size(4 << 30), "4.0 GiB");
+    }
 }

@@ -51,18 +51,31 @@ pub(crate) fn widen_to_rows(mut w: Window, nk: usize) -> Window {
     w
 }
 
-/// Visits every target slot of a window in the row-major order colonies weigh them, with its
-/// position in the window: the one window iteration of the crate.
+/// Visits the rows of a window in the row-major order colonies weigh them: for each row, the
+/// position of its first candidate in the window, its index i and the slot of its first candidate
+/// (each row holds `window.k1 - window.k0` consecutive slots). The one window iteration of the
+/// crate: [`for_each_in_window`] visits single candidates with it, and the weighing loops take
+/// whole rows so that each row is one contiguous run.
 #[inline]
-pub fn for_each_in_window(window: Window, nk: usize, mut f: impl FnMut(usize, usize)) {
+pub fn for_each_window_row(window: Window, nk: usize, mut f: impl FnMut(usize, usize, usize)) {
+    let width = (window.k1 - window.k0) as usize;
     let mut position = 0;
     for i in window.i0 as usize..window.i1 as usize {
-        let row = i * nk;
-        for k in window.k0 as usize..window.k1 as usize {
-            f(position, row + k);
-            position += 1;
-        }
+        f(position, i, i * nk + window.k0 as usize);
+        position += width;
     }
+}
+
+/// Visits every target slot of a window in the row-major order colonies weigh them, with its
+/// position in the window.
+#[inline]
+pub fn for_each_in_window(window: Window, nk: usize, mut f: impl FnMut(usize, usize)) {
+    let width = (window.k1 - window.k0) as usize;
+    for_each_window_row(window, nk, |first, _, row_start| {
+        for c in 0..width {
+            f(first + c, row_start + c);
+        }
+    });
 }
 
 /// Above one exception per this many candidates a colony masks instead of zeroing, so longer
@@ -360,4 +373,32 @@ pub fn position_in(window: Window, nk: usize, to: usize) -> Option<usize> {
         return None;
     }
     Some((ti - window.i0 as usize) * (window.k1 - window.k0) as usize + (tk - window.k0 as usize))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn window_rows_and_candidates_are_visited_in_row_major_order() {
+        let window = Window {
+            i0: 1,
+            i1: 3,
+            k0: 2,
+            k1: 5,
+        };
+        let nk = 6;
+        let mut rows = Vec::new();
+        for_each_window_row(window, nk, |position, i, first| {
+            rows.push((position, i, first))
+        });
+        assert_eq!(rows, [(0, 1, 8), (3, 2, 14)]);
+        let mut candidates = Vec::new();
+        for_each_in_window(window, nk, |position, to| candidates.push((position, to)));
+        let expected: Vec<(usize, usize)> =
+            [8, 9, 10, 14, 15, 16].into_iter().enumerate().collect();
+        assert_eq!(candidates, expected);
+        assert_eq!(position_in(window, nk, 15), Some(4));
+        assert_eq!(position_in(window, nk, 11), None);
+    }
 }

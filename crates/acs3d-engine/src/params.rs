@@ -13,7 +13,7 @@ use std::fmt;
 
 use thiserror::Error;
 
-use crate::colony::{Algorithm, BetaMode, ColonyParams, Ends, Heuristic};
+use crate::colony::{Algorithm, ColonyParams, Heuristic, Uses};
 
 /// A value a parameter does not take: the parameter, the value as given and what it must be.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -60,12 +60,12 @@ pub enum Applies {
 
 impl Applies {
     pub fn to(self, algorithm: &Algorithm) -> bool {
-        match (self, algorithm) {
-            (Applies::All, _) => true,
-            (_, Algorithm::Book) => false,
-            (Applies::Acs, Algorithm::Acs(_)) => true,
-            (Applies::BetaSchedule, Algorithm::Acs(sw)) => sw.beta == BetaMode::Schedule,
-            (Applies::TwoEnded, Algorithm::Acs(sw)) => sw.ends == Ends::TwoEnded,
+        let colony = algorithm.colony();
+        match self {
+            Applies::All => true,
+            Applies::Acs => colony.uses(Uses::AcsParameters),
+            Applies::BetaSchedule => colony.uses(Uses::BetaSchedule),
+            Applies::TwoEnded => colony.uses(Uses::TwoEnded),
         }
     }
 

@@ -52,6 +52,7 @@ fn main() {
             dry_run: false,
             quiet: true,
             force: !resume,
+            max_memory_bytes: acs3d_engine::DEFAULT_MAX_MEMORY_BYTES,
         };
         let t = Instant::now();
         sweep(&opts, &AtomicBool::new(false)).expect("sweep");

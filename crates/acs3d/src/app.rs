@@ -86,6 +86,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 dry_run: a.dry_run,
                 quiet: a.quiet,
                 force: a.force,
+                max_memory_bytes: a.max_memory.0,
             };
             let flag = if opts.dry_run {
                 Arc::new(AtomicBool::new(false))
@@ -201,14 +202,14 @@ fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
     Ok(loaded)
 }
 
-fn build(loaded: &LoadedScenario) -> Result<Scenario> {
-    crate::build_progress::build(&loaded.spec, false)
+fn build(loaded: &LoadedScenario, args: &ScenarioArgs) -> Result<Scenario> {
+    crate::build_progress::build(&loaded.spec, false, args.max_memory.0)
         .map_err(|e| input(format!("scenario {}: {e}", loaded.spec.name())))
 }
 
 fn optimum(args: &OptimumArgs) -> Result<()> {
     let loaded = load_scenario(&args.scenario)?;
-    let scenario = build(&loaded)?;
+    let scenario = build(&loaded, &args.scenario)?;
     let best = scenario.optimum().ok_or_else(|| {
         input(format!(
             "scenario {} has no feasible path from start to goal",
@@ -232,7 +233,7 @@ fn run(args: &RunArgs) -> Result<()> {
         .resolve(&algorithm, &args.variant)
         .map_err(input)?;
     let loaded = load_scenario(&args.scenario)?;
-    let scenario = build(&loaded)?;
+    let scenario = build(&loaded, &args.scenario)?;
     acs3d_engine::colony::check_supported(&scenario, &algorithm)
         .map_err(|e| input(e.to_string()))?;
     if let Some(dir) = &args.out

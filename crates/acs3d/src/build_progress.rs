@@ -45,10 +45,17 @@ impl BuildProgress for BuildBar {
     }
 }
 
-/// Builds a scenario, with a progress bar on a terminal unless `quiet`.
-pub fn build(spec: &ScenarioSpec, quiet: bool) -> Result<Scenario, EngineError> {
+/// Builds a scenario under a memory limit, with a progress bar on a terminal unless `quiet`.
+pub fn build(
+    spec: &ScenarioSpec,
+    quiet: bool,
+    max_memory_bytes: u64,
+) -> Result<Scenario, EngineError> {
     if quiet || !std::io::stderr().is_terminal() {
-        return spec.build();
+        return spec.build_with(&BuildOptions {
+            max_memory_bytes,
+            ..BuildOptions::default()
+        });
     }
     let bar = BuildBar {
         name: spec.name().to_string(),
@@ -56,7 +63,7 @@ pub fn build(spec: &ScenarioSpec, quiet: bool) -> Result<Scenario, EngineError> 
         bar: Mutex::new(None),
     };
     spec.build_with(&BuildOptions {
+        max_memory_bytes,
         progress: Some(&bar),
-        ..BuildOptions::default()
     })
 }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::memory_size::MemorySize;
 use crate::registry::ParamArgs;
 use crate::sweep::Shard;
 
@@ -44,6 +45,9 @@ pub struct ScenarioArgs {
     /// Replace the terrain of a seabed scenario (CSV matrix, or ESRI ASCII grid `.asc`).
     #[arg(long, value_name = "FILE")]
     pub terrain: Option<PathBuf>,
+    /// Refuse a scenario whose build and run are estimated to need more memory (4GiB, 512MiB, bytes).
+    #[arg(long, value_name = "SIZE", default_value_t = MemorySize::DEFAULT)]
+    pub max_memory: MemorySize,
 }
 
 #[derive(Debug, Args)]
@@ -101,6 +105,9 @@ pub struct SweepArgs {
     /// Replace a folder that holds another experiment (or start this one over).
     #[arg(long)]
     pub force: bool,
+    /// Refuse a scenario whose build and runs are estimated to need more memory (4GiB, 512MiB, bytes).
+    #[arg(long, value_name = "SIZE", default_value_t = MemorySize::DEFAULT)]
+    pub max_memory: MemorySize,
 }
 
 #[derive(Debug, Args)]

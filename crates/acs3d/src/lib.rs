@@ -12,6 +12,7 @@ pub mod fsutil;
 pub mod geojson;
 pub mod journal;
 pub mod lock;
+pub mod memory_size;
 pub mod merge;
 pub mod plot;
 pub mod progress;

@@ -64,6 +64,8 @@ pub struct SweepOptions {
     pub dry_run: bool,
     pub quiet: bool,
     pub force: bool,
+    /// Refuse a scenario whose build and runs are estimated to need more than this.
+    pub max_memory_bytes: u64,
 }
 
 /// What a finished sweep did.
@@ -86,12 +88,12 @@ pub fn default_out(name: &str, shard: Option<Shard>) -> PathBuf {
 }
 
 /// Builds each scenario once (in parallel) and checks every variant can run on it.
-fn build_scenarios(exp: &Experiment, quiet: bool) -> Result<Vec<Scenario>> {
+fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Scenario>> {
     let built: Vec<Result<Scenario>> = exp
         .scenarios
         .par_iter()
         .map(|s| {
-            crate::build_progress::build(&s.spec, quiet)
+            crate::build_progress::build(&s.spec, opts.quiet, opts.max_memory_bytes)
                 .map_err(|e| input(format!("scenario {}: {e}", s.source)))
         })
         .collect();
@@ -311,7 +313,7 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         .num_threads(threads)
         .build()
         .context("cannot start the thread pool")?;
-    let scenarios = pool.install(|| build_scenarios(&exp, opts.quiet))?;
+    let scenarios = pool.install(|| build_scenarios(&exp, opts))?;
     check_folder(&out, &meta, opts)?;
     if opts.dry_run {
         print_plan(&exp, &meta, opts.shard, &out)?;

@@ -1,10 +1,30 @@
 //! The teaching program's own colony (docs/algorithm.md, "The book program"): roulette on η·τ, halving at x + 1, elitist update.
 
-use super::acs::roulette;
+use super::kernels::roulette;
 use super::random::UnitRng;
-use super::{ColonyParams, IterationRecord, RunRecord};
+use super::{Colony, ColonyParams, IterationRecord, RunRecord, Uses};
 use crate::graph::for_each_in_window;
-use crate::model::{Path, Scenario};
+use crate::model::{Objective, Path, Scenario};
+
+/// The book program: only on scenarios with its fitness and grid, and with none of the ACS
+/// parameters.
+pub(super) struct Book;
+
+impl Colony for Book {
+    fn unsupported(&self, scenario: &Scenario) -> Option<&'static str> {
+        (scenario.objective() != Objective::BookFitness).then_some(
+            "the book program needs a scenario with the book's fitness and grid (use book-case)",
+        )
+    }
+
+    fn uses(&self, _what: Uses) -> bool {
+        false
+    }
+
+    fn run(&self, sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> RunRecord {
+        run(sc, p, seed, optimum)
+    }
+}
 
 /// Heuristic of the book program for candidate (y', h') on plane x, coming from (y, h):
 /// η = S · M · D with M = 30 / |h' + 1| and
@@ -28,7 +48,7 @@ pub(crate) fn book_global_rule(tau: f64, best_fitness: f64) -> f64 {
 
 /// Runs the book program: ants one after another (as its loop does), each choosing every plane by
 /// roulette on η·τ, and halving τ at (x + 1, y', h') after choosing (y', h') on plane x.
-pub(super) fn run(sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> RunRecord {
+fn run(sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> RunRecord {
     let mut rng = UnitRng::new(seed);
     let slots = sc.slots();
     let segments = sc.segments();

@@ -1,13 +1,18 @@
-//! Colony parameters, the variant switches and presets, run records, and the `run` entry point.
+//! Colony parameters, the variant switches and presets, the colony seam and its registry, run
+//! records, and the `run` entry point.
 
 mod acs;
 mod book;
+mod eta;
+mod kernels;
+mod meetings;
+mod pheromone;
 mod random;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::EngineError;
-use crate::model::{Objective, Path, Scenario};
+use crate::model::{Path, Scenario};
 
 pub use random::UnitRng;
 
@@ -115,38 +120,86 @@ impl Switches {
 }
 
 /// A colony: an ACS with switches (basic, improved and every ablation), or the book's program.
+/// A small `Copy`/`Hash` value (the runner hashes and prints it); what it does is its
+/// [`Colony`], found by [`Algorithm::colony`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Algorithm {
     Acs(Switches),
     Book,
 }
 
-/// Preset names accepted by [`Algorithm::preset`].
-pub const PRESETS: &[&str] = &["basic", "improved", "improved-literal", "book"];
+/// What a colony may read beyond the parameters every colony takes (ants, iterations).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Uses {
+    /// q0, ρ, μ, β, τ0 and the heuristic.
+    AcsParameters,
+    /// The β schedule of eq. (3.4), hence the critical moment t.
+    BetaSchedule,
+    /// Ants at both ends (eq. (3.10)–(3.12)), hence the backward share.
+    TwoEnded,
+}
+
+/// The colony seam (after argmin's `Solver`): what a colony declares and how it runs. A new
+/// colony is one file implementing this, plus one variant of [`Algorithm`] and its arm in
+/// [`Algorithm::colony`] and its presets in [`PRESETS`].
+pub trait Colony {
+    /// Why the colony cannot run on this scenario, or `None` when it can.
+    fn unsupported(&self, scenario: &Scenario) -> Option<&'static str>;
+    /// Whether the colony reads this group of parameters.
+    fn uses(&self, what: Uses) -> bool;
+    /// One run with validated parameters on a supported scenario whose optimum is `optimum`.
+    fn run(&self, scenario: &Scenario, params: &ColonyParams, seed: u64, optimum: f64)
+    -> RunRecord;
+}
+
+/// The registry of presets: the names `--variant` and the experiment files accept.
+pub const PRESETS: &[(&str, Algorithm)] = &[
+    ("basic", Algorithm::Acs(Switches::BASIC)),
+    ("improved", Algorithm::Acs(Switches::IMPROVED)),
+    (
+        "improved-literal",
+        Algorithm::Acs(Switches::IMPROVED_LITERAL),
+    ),
+    ("book", Algorithm::Book),
+];
 
 impl Algorithm {
-    pub fn preset(name: &str) -> Result<Algorithm, EngineError> {
-        match name {
-            "basic" => Ok(Algorithm::Acs(Switches::BASIC)),
-            "improved" => Ok(Algorithm::Acs(Switches::IMPROVED)),
-            "improved-literal" => Ok(Algorithm::Acs(Switches::IMPROVED_LITERAL)),
-            "book" => Ok(Algorithm::Book),
-            other => Err(EngineError::InvalidParameter {
-                name: "variant",
-                value: other.to_string(),
-                reason: "must be basic, improved, improved-literal or book",
-            }),
+    /// The colony of this value: the one place where an `Algorithm` is matched.
+    pub fn colony(&self) -> &dyn Colony {
+        match self {
+            Algorithm::Acs(switches) => switches,
+            Algorithm::Book => &book::Book,
         }
+    }
+
+    pub fn preset(name: &str) -> Result<Algorithm, EngineError> {
+        PRESETS
+            .iter()
+            .find(|(preset, _)| *preset == name)
+            .map(|&(_, algorithm)| algorithm)
+            .ok_or_else(|| EngineError::InvalidParameter {
+                name: "variant",
+                value: name.to_string(),
+                reason: "must be basic, improved, improved-literal or book",
+            })
+    }
+
+    /// The preset name of this value, if it is one.
+    pub fn preset_name(&self) -> Option<&'static str> {
+        PRESETS
+            .iter()
+            .find(|(_, algorithm)| algorithm == self)
+            .map(|&(name, _)| name)
     }
 
     /// Whether the critical moment t matters (the β schedule is on).
     pub fn uses_critical_t(&self) -> bool {
-        matches!(self, Algorithm::Acs(s) if s.beta == BetaMode::Schedule)
+        self.colony().uses(Uses::BetaSchedule)
     }
 
     /// Whether q0, ρ, μ, β and the heuristic matter (every ACS; not the book program).
     pub fn uses_acs_parameters(&self) -> bool {
-        matches!(self, Algorithm::Acs(_))
+        self.colony().uses(Uses::AcsParameters)
     }
 }
 
@@ -276,22 +329,19 @@ pub fn run(
             scenario: scenario.name().to_string(),
         })?
         .cost;
-    match algorithm {
-        Algorithm::Acs(switches) => Ok(acs::run(scenario, switches, params, seed, optimum)),
-        Algorithm::Book => Ok(book::run(scenario, params, seed, optimum)),
-    }
+    Ok(algorithm.colony().run(scenario, params, seed, optimum))
 }
 
-/// Refuses a variant the scenario cannot support (the book program needs the book's rules).
+/// Refuses a variant the scenario cannot support, with the colony's reason.
 pub fn check_supported(scenario: &Scenario, algorithm: &Algorithm) -> Result<(), EngineError> {
-    if *algorithm == Algorithm::Book && scenario.objective() != Objective::BookFitness {
-        return Err(EngineError::UnsupportedVariant {
-            variant: "book".into(),
+    match algorithm.colony().unsupported(scenario) {
+        Some(reason) => Err(EngineError::UnsupportedVariant {
+            variant: algorithm.preset_name().unwrap_or("acs").into(),
             scenario: scenario.name().to_string(),
-            reason: "the book program needs a scenario with the book's fitness and grid (use book-case)",
-        });
+            reason,
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -417,7 +467,40 @@ mod tests {
             Algorithm::Acs(Switches::IMPROVED)
         );
         assert!(Algorithm::preset("fancy").is_err());
+        for &(name, algorithm) in PRESETS {
+            assert_eq!(Algorithm::preset(name).unwrap(), algorithm);
+            assert_eq!(algorithm.preset_name(), Some(name));
+        }
         assert!(!Algorithm::preset("basic").unwrap().uses_critical_t());
         assert!(Algorithm::preset("improved").unwrap().uses_critical_t());
+    }
+
+    #[test]
+    fn the_refusal_of_an_unknown_preset_names_every_preset() {
+        let Err(EngineError::InvalidParameter { reason, .. }) = Algorithm::preset("fancy") else {
+            panic!("an unknown preset is refused");
+        };
+        for &(name, _) in PRESETS {
+            assert!(reason.contains(name), "{reason} misses {name}");
+        }
+    }
+
+    #[test]
+    fn each_colony_declares_what_it_uses_and_supports() {
+        let book = Algorithm::Book.colony();
+        let improved = Algorithm::Acs(Switches::IMPROVED).colony();
+        let basic = Algorithm::Acs(Switches::BASIC).colony();
+        assert!(!book.uses(Uses::AcsParameters) && !book.uses(Uses::TwoEnded));
+        assert!(improved.uses(Uses::BetaSchedule) && improved.uses(Uses::TwoEnded));
+        assert!(basic.uses(Uses::AcsParameters) && !basic.uses(Uses::TwoEnded));
+        let seabed = crate::builtin("paper-seabed").unwrap().build().unwrap();
+        let book_case = crate::builtin("book-case").unwrap().build().unwrap();
+        assert!(book.unsupported(&seabed).is_some());
+        assert!(book.unsupported(&book_case).is_none());
+        assert!(basic.unsupported(&seabed).is_none());
+        match check_supported(&seabed, &Algorithm::Book) {
+            Err(EngineError::UnsupportedVariant { variant, .. }) => assert_eq!(variant, "book"),
+            other => panic!("book on paper-seabed: {other:?}"),
+        }
     }
 }

@@ -1,0 +1,163 @@
+//! Kernels shared by the colonies: the weight type, the roulette wheel, the lane maximum and sum
+//! of a weight run, x^β with exact common exponents, and the cost of a trail.
+
+use crate::model::Scenario;
+
+/// Pheromone, η^β and weights are stored in single precision: the transition rule only ranks and
+/// samples them, and half-width values halve the memory traffic of the weighing loop.
+pub(super) type Weight = f32;
+
+/// Block length over which exploitation keeps a running maximum before the final scan.
+pub(super) const MAX_BLOCK: usize = 64;
+
+/// The largest weight (0 for none), in eight lanes so that the loop vectorises.
+#[inline]
+pub(super) fn max_of(weights: &[Weight]) -> Weight {
+    let mut lanes: [Weight; 8] = [0.0; 8];
+    let mut chunks = weights.chunks_exact(8);
+    for chunk in &mut chunks {
+        for lane in 0..8 {
+            lanes[lane] = if chunk[lane] > lanes[lane] {
+                chunk[lane]
+            } else {
+                lanes[lane]
+            };
+        }
+    }
+    let mut max = lanes.iter().copied().fold(0.0, Weight::max);
+    for &w in chunks.remainder() {
+        max = if w > max { w } else { max };
+    }
+    max
+}
+
+/// The largest weight of `run` and the block of `MAX_BLOCK` (offset by `first`) that first holds
+/// it, kept in `best` when it beats what `best` holds (so that earlier blocks win ties).
+#[inline]
+pub(super) fn track_block_max(run: &[Weight], first: usize, best: &mut (Weight, usize, usize)) {
+    for (block, chunk) in run.chunks(MAX_BLOCK).enumerate() {
+        let block_max = max_of(chunk);
+        if block_max > best.0 {
+            let start = first + block * MAX_BLOCK;
+            *best = (block_max, start, start + chunk.len());
+        }
+    }
+}
+
+/// Sum of a weight run in four lanes (the order the transition rule has always used).
+#[inline]
+pub(super) fn sum(weights: &[Weight]) -> Weight {
+    let mut lanes: [Weight; 4] = [0.0; 4];
+    let mut chunks = weights.chunks_exact(4);
+    for chunk in &mut chunks {
+        for lane in 0..4 {
+            lanes[lane] += chunk[lane];
+        }
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + chunks.remainder().iter().sum::<Weight>()
+}
+
+/// Roulette wheel (eq. (3.2)): the first position whose cumulative weight exceeds `target`;
+/// rounding at the very end falls back to the last positive weight.
+/// Shared by every colony (the book program's weights are f64, the ACS's f32).
+#[inline]
+pub(super) fn roulette<W: Copy + Into<f64>>(weights: &[W], target: f64) -> usize {
+    let mut acc = 0.0;
+    let mut last_positive = 0;
+    for (position, &w) in weights.iter().enumerate() {
+        let w: f64 = w.into();
+        if w > 0.0 {
+            acc += w;
+            last_positive = position;
+            if acc > target {
+                return position;
+            }
+        }
+    }
+    last_positive
+}
+
+/// x^β with the common exponents taken exactly (β = 1, 2 give the same bits as a product).
+#[inline]
+pub(super) fn pow(x: f64, beta: f64) -> f64 {
+    if beta == 2.0 {
+        x * x
+    } else if beta == 1.0 {
+        x
+    } else if beta == 0.0 {
+        1.0
+    } else {
+        x.powf(beta)
+    }
+}
+
+/// Cost of a trail a colony built through allowed moves, summed start to goal.
+pub(super) fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
+    let mut cost = 0.0;
+    for a in 0..trail.len() - 1 {
+        cost += sc.edge_cost(a, trail[a] as usize, trail[a + 1] as usize);
+    }
+    cost
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::colony::UnitRng;
+
+    #[test]
+    fn eq_3_1_exploitation_maximum_over_lanes() {
+        assert_eq!(max_of(&[0.0, 0.3, 0.7, 0.7, 0.1, 0.0, 0.2]), 0.7);
+        assert_eq!(max_of(&[0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
+        assert_eq!(max_of(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.5]), 0.5);
+        assert_eq!(max_of(&[]), 0.0);
+    }
+
+    #[test]
+    fn eq_3_1_block_maximum_keeps_the_first_block_holding_the_largest_weight() {
+        let mut run = vec![0.0; 3 * MAX_BLOCK];
+        run[MAX_BLOCK + 5] = 2.0;
+        run[2 * MAX_BLOCK + 1] = 2.0;
+        let mut best = (0.0, 0, 0);
+        track_block_max(&run, 10, &mut best);
+        assert_eq!(best, (2.0, 10 + MAX_BLOCK, 10 + 2 * MAX_BLOCK));
+        track_block_max(&[2.0], 500, &mut best);
+        assert_eq!(best.1, 10 + MAX_BLOCK, "a later tie does not replace it");
+    }
+
+    #[test]
+    fn eq_3_2_roulette_draws_in_proportion_to_weight() {
+        let weights = [0.0, 1.0, 0.0, 3.0];
+        assert_eq!(roulette(&weights, 0.0), 1);
+        assert_eq!(roulette(&weights, 0.999), 1);
+        assert_eq!(roulette(&weights, 1.0), 3);
+        assert_eq!(roulette(&weights, 3.999), 3);
+        assert_eq!(
+            roulette(&weights, 4.0),
+            3,
+            "rounding at the end keeps the last positive weight"
+        );
+        let mut rng = UnitRng::new(3);
+        let mut hits = [0usize; 4];
+        for _ in 0..40_000 {
+            hits[roulette(&weights, rng.unit() * 4.0)] += 1;
+        }
+        assert_eq!(hits[0] + hits[2], 0);
+        let share = hits[3] as f64 / 40_000.0;
+        assert!((share - 0.75).abs() < 0.01, "share {share}");
+    }
+
+    #[test]
+    fn lane_sum_matches_a_plain_sum() {
+        let w: Vec<Weight> = (0..23).map(|i| i as Weight * 0.5).collect();
+        assert_eq!(sum(&w), w.iter().sum::<Weight>());
+    }
+
+    #[test]
+    fn eta_power_takes_beta_1_and_2_exactly() {
+        assert_eq!(pow(0.3, 2.0), 0.3 * 0.3);
+        assert_eq!(pow(0.3, 1.0), 0.3);
+        assert_eq!(pow(0.3, 0.0), 1.0);
+        assert!((pow(0.3, 1.5) - 0.3f64.powf(1.5)).abs() < 1e-15);
+    }
+}
