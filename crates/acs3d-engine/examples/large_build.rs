@@ -6,6 +6,18 @@ use std::time::Instant;
 
 use acs3d_engine::{Algorithm, ColonyParams, ScenarioSpec, SeabedSpec, VehicleLimits, run};
 
+/// CPU time of this thread so far (other load on the machine does not count).
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/self/schedstat")
+        .ok()
+        .and_then(|s| {
+            s.split_whitespace()
+                .next()
+                .and_then(|v| v.parse::<u64>().ok())
+        })
+        .map_or(f64::NAN, |ns| ns as f64 / 1e9)
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<f64> = std::env::args()
         .skip(1)
@@ -24,10 +36,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         limits,
     ));
     let t = Instant::now();
+    let cpu = cpu_seconds();
     let sc = spec.build()?;
     let build = t.elapsed();
+    let build_cpu = cpu_seconds() - cpu;
     println!(
-        "{}: build + optimum {:.3} s, estimate {} MiB, forward entries {}, optimum {:?}",
+        "{}: build + optimum {:.3} s ({build_cpu:.3} s CPU), estimate {} MiB, forward entries {}, optimum {:?}",
         sc.name(),
         build.as_secs_f64(),
         sc.memory_estimate_bytes() >> 20,

@@ -144,21 +144,27 @@ impl DirectionIndex {
             let first = self.exception_slots.len();
             let (mask_start, area) = (self.start[source], w.area());
             let mask = &self.mask[mask_start..mask_start + area];
+            let width = (w.k1 - w.k0) as usize;
+            let target_active = &active[target_plane * slots..(target_plane + 1) * slots];
+            // Row by row, so that the count is one vectorisable pass over mask and activity.
             let mut exceptions = 0;
-            for_each_in_window(w, nk, |position, to| {
-                if mask[position] == 0 && active[target_plane * slots + to] {
-                    exceptions += 1;
-                }
+            for_each_window_row(w, nk, |position, _, row_start| {
+                let blocked = mask[position..position + width]
+                    .iter()
+                    .zip(&target_active[row_start..row_start + width]);
+                exceptions += blocked.filter(|&(&m, &on)| m == 0 && on).count();
             });
             if exceptions * EXCEPTIONS_PER_MASK > area {
                 self.many_exceptions[source] = true;
                 continue;
             }
-            for_each_in_window(w, nk, |position, to| {
-                if mask[position] == 0 && active[target_plane * slots + to] {
-                    self.exception_slots.push(to as u32);
-                }
-            });
+            if exceptions > 0 {
+                for_each_in_window(w, nk, |position, to| {
+                    if mask[position] == 0 && target_active[to] {
+                        self.exception_slots.push(to as u32);
+                    }
+                });
+            }
             debug_assert_eq!(self.exception_slots.len() - first, exceptions);
         }
         self.exception_start.push(self.exception_slots.len());
@@ -250,13 +256,17 @@ pub(crate) fn build(
                 k0: u16::MAX,
                 k1: 0,
             };
-            for_each_in_window(candidates, nk, |position, to| {
-                if verdicts[position] == 1 {
-                    let (ti, tk) = ((to / nk) as u16, (to % nk) as u16);
+            let candidate_width = (candidates.k1 - candidates.k0) as usize;
+            for_each_window_row(candidates, nk, |position, ti, _| {
+                let row = &verdicts[position..position + candidate_width];
+                // The first and last allowed levels of the row bound the box; no per-target division.
+                if let Some(first) = row.iter().position(|&v| v == 1) {
+                    let last = row.iter().rposition(|&v| v == 1).unwrap_or(first);
+                    let ti = ti as u16;
                     w.i0 = w.i0.min(ti);
                     w.i1 = w.i1.max(ti + 1);
-                    w.k0 = w.k0.min(tk);
-                    w.k1 = w.k1.max(tk + 1);
+                    w.k0 = w.k0.min(candidates.k0 + first as u16);
+                    w.k1 = w.k1.max(candidates.k0 + last as u16 + 1);
                 }
             });
             if w.i1 == 0 {
@@ -267,11 +277,18 @@ pub(crate) fn build(
             let base = forward.mask.len();
             forward.mask.resize(base + w.area(), 0);
             let width = (w.k1 - w.k0) as usize;
-            for_each_in_window(candidates, nk, |position, to| {
-                if verdicts[position] == 1 {
-                    let (ti, tk) = (to / nk, to % nk);
-                    let inside = (ti - w.i0 as usize) * width + (tk - w.k0 as usize);
-                    forward.mask[base + inside] = 1;
+            for_each_window_row(candidates, nk, |position, ti, _| {
+                if ti < w.i0 as usize || ti >= w.i1 as usize {
+                    return;
+                }
+                let row = &verdicts[position..position + candidate_width];
+                let inside = base + (ti - w.i0 as usize) * width;
+                for (c, &verdict) in row.iter().enumerate() {
+                    if verdict == 1 {
+                        // Allowed levels lie inside the box, which starts at or before them.
+                        let tk = candidates.k0 as usize + c;
+                        forward.mask[inside + tk - w.k0 as usize] = 1;
+                    }
                 }
             });
         }

@@ -223,6 +223,9 @@ impl Environment for SeabedEnv {
                 .profiles
                 .resize_with(self.lateral.len(), SegmentProfile::default);
         }
+        // Without limits every target passes `within_limits`: the test is left out of the loop.
+        let limited =
+            !self.limit_test.is_unlimited() || (self.step_limit.is_some() && !self.unchecked(a));
         for ti in window.i0 as usize..window.i1 as usize {
             // The lowest level of the column whose segment clears; every level above clears too.
             // Free targets are an upward-closed set of levels as well (level > ground + clearance).
@@ -231,12 +234,17 @@ impl Environment for SeabedEnv {
             } else {
                 self.threshold(&mut cache, a, from, ti, k0, k1)
             };
-            for tk in k0..k1 {
-                out.push(u8::from(
-                    tk >= threshold
-                        && target_free[ti * nk + tk]
-                        && self.within_limits(a, from, (ti, tk)),
-                ));
+            let free = &target_free[ti * nk + k0..ti * nk + k1];
+            if limited {
+                out.extend((k0..k1).zip(free).map(|(tk, &free)| {
+                    u8::from(tk >= threshold && free && self.within_limits(a, from, (ti, tk)))
+                }));
+            } else {
+                out.extend(
+                    (k0..k1)
+                        .zip(free)
+                        .map(|(tk, &free)| u8::from(tk >= threshold && free)),
+                );
             }
         }
     }
