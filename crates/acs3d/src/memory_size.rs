@@ -54,7 +54,11 @@ impl FromStr for MemorySize {
 
 impl fmt::Display for MemorySize {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match UNITS.iter().rev().find(|&&(_, scale)| self.0 % scale == 0) {
+        match UNITS
+            .iter()
+            .rev()
+            .find(|&&(_, scale)| self.0.is_multiple_of(scale))
+        {
             Some((_, 1)) | None => write!(f, "{}", self.0),
             Some(&(name, scale)) => {
                 let unit = match name {
