@@ -105,6 +105,40 @@ fn dispatch(command: Command) -> Result<ExitCode> {
             );
         }
         Command::Compare(a) => return compare(&a),
+        Command::Tune(a) => {
+            if let Some(variant) = &a.irace_parameters {
+                let text = crate::tune::irace::parameters_file(&a.file, variant)?;
+                stdout.lock().write_all(text.as_bytes())?;
+                return Ok(ExitCode::SUCCESS);
+            }
+            let opts = crate::tune::TuneOptions {
+                file: a.file,
+                out: a.out,
+                threads: a.threads,
+                resume: a.resume,
+                quiet: a.quiet,
+                force: a.force,
+                test: a.test,
+            };
+            let report = crate::tune::tune(&opts, &interrupt_flag())?;
+            if !opts.quiet {
+                eprintln!("acs3d: tuning written to {}", report.dir.display());
+            }
+            if let Some(rows) = &report.test {
+                let failing: Vec<String> = rows
+                    .iter()
+                    .filter(|r| !r.improves(report.alpha))
+                    .map(|r| format!("{} on {}", r.variant, r.scenario))
+                    .collect();
+                if a.require_improvement && !failing.is_empty() {
+                    return Err(crate::error::NotImproved(format!(
+                        "tuned variants do not beat the baseline: {}",
+                        failing.join(", ")
+                    ))
+                    .into());
+                }
+            }
+        }
         Command::Plot(a) => {
             require_folder(&a.dir)?;
             let written = crate::plot::plot(&a.dir, &|name: &str| resolve_for_plot(&a.dir, name))?;

@@ -21,3 +21,4 @@ pub mod scenario_file;
 pub mod signals;
 pub mod sweep;
 pub mod tables;
+pub mod tune;
