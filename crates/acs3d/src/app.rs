@@ -119,6 +119,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 quiet: a.quiet,
                 force: a.force,
                 test: a.test,
+                max_memory_bytes: a.max_memory.0,
             };
             let report = crate::tune::tune(&opts, &interrupt_flag())?;
             if !opts.quiet {

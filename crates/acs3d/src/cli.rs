@@ -69,6 +69,9 @@ pub struct TuneArgs {
     /// Print irace's parameters.txt for VARIANT (the file's space, the part VARIANT uses) and exit.
     #[arg(long, value_name = "VARIANT")]
     pub irace_parameters: Option<String>,
+    /// Refuse a scenario whose build and runs are estimated to need more memory (4GiB, 512MiB, bytes).
+    #[arg(long, value_name = "SIZE", default_value_t = MemorySize::DEFAULT)]
+    pub max_memory: MemorySize,
 }
 
 #[derive(Debug, Clone, Args)]

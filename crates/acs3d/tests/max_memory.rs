@@ -1,4 +1,4 @@
-//! `--max-memory` on `run`, `optimum` and `sweep`: a build estimated above the limit is refused
+//! `--max-memory` on `run`, `optimum`, `sweep` and `tune`: a build estimated above the limit is refused
 //! in one line with the estimate and the limit, exit status 2, nothing written.
 
 mod common;
@@ -12,10 +12,13 @@ fn a_build_over_the_memory_limit_is_refused_with_estimate_and_limit() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
     std::fs::write(d.join("tiny.toml"), SMALL).unwrap();
-    let cases: [&[&str]; 3] = [
+    let tuning = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/tune.toml");
+    std::fs::copy(tuning, d.join("tune.toml")).unwrap();
+    let cases: [&[&str]; 4] = [
         &["run", "--scenario", "paper-spheres", "--out", "out"],
         &["optimum", "--scenario", "paper-spheres"],
         &["sweep", "tiny.toml", "--out", "out", "--quiet"],
+        &["tune", "tune.toml", "--out", "out", "--quiet"],
     ];
     for args in cases {
         let mut all = args.to_vec();

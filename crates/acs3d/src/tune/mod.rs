@@ -39,6 +39,8 @@ pub struct TuneOptions {
     pub force: bool,
     /// After tuning (or resuming a finished tuning), run the elites on the test seeds.
     pub test: bool,
+    /// Refuse a scenario whose build and runs are estimated to need more than this.
+    pub max_memory_bytes: u64,
 }
 
 /// What a tuning wrote.
@@ -65,7 +67,10 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         let loaded = scenario_file::load(source, &base)?;
         let scenario = loaded
             .spec
-            .build()
+            .build_with(&acs3d_engine::BuildOptions {
+                max_memory_bytes: opts.max_memory_bytes,
+                ..acs3d_engine::BuildOptions::default()
+            })
             .map_err(|e| input(format!("scenario {source}: {e}")))?;
         for (name, algorithm) in &spec.variants {
             acs3d_engine::colony::check_supported(&scenario, algorithm)
