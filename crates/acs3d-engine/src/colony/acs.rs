@@ -5,7 +5,7 @@
 //! `eta.rs`, meetings of two-ended ants in `meetings.rs`, the shared kernels in `kernels.rs`.
 
 use super::eta::{EtaCache, eta};
-use super::kernels::{Weight, max_of, path_cost_unchecked, roulette, sum, track_block_max};
+use super::kernels::{Move, Weight, max_of, path_cost_unchecked, roulette, sum, track_block_max};
 use super::meetings::{Meetings, splice};
 use super::pheromone::Pheromone;
 use super::random::UnitRng;
@@ -13,7 +13,7 @@ use super::{
     Colony, ColonyParams, Ends, GlobalRule, IterationRecord, MeetRule, RunRecord, Switches, Uses,
 };
 use crate::graph::{EXCEPTIONS_PER_MASK, for_each_in_window, for_each_window_row};
-use crate::model::{Path, Scenario, Window};
+use crate::model::{Path, Scenario};
 
 /// Every ACS runs on every scenario and reads the ACS parameters; t and the backward share only
 /// when its switches use them.
@@ -45,15 +45,6 @@ pub(super) struct Ant {
     pub forward: bool,
     /// Moves made in this iteration (the trail is valid for that many planes from its end).
     pub steps: usize,
-}
-
-/// One move to weigh: direction, segment, source, and the source's window and mask.
-struct Move<'s> {
-    forward: bool,
-    a: usize,
-    from: usize,
-    window: Window,
-    mask: &'s [u8],
 }
 
 pub(super) struct Acs<'a> {
@@ -327,7 +318,7 @@ impl<'a> Acs<'a> {
         let len = window.area();
         if width == nk
             && self.eta.by_offset()
-            && let Some(tau) = self.tau.run(sc, forward, a, from, 0, base, len)
+            && let Some(tau) = self.tau.run(sc, mv, 0, base, len)
         {
             // Fast path: τ and η^β (and the mask, when used) are each one contiguous run.
             let eta = self.eta.whole_rows(sc, source, window.i0 as usize, len);
@@ -361,10 +352,7 @@ impl<'a> Acs<'a> {
             }
             return (len, best);
         }
-        let cached = (!self.eta.by_offset()).then(|| {
-            self.eta
-                .source_row(sc, forward, a, from, window, mask, beta)
-        });
+        let cached = (!self.eta.by_offset()).then(|| self.eta.source_row(sc, mv, beta));
         let Acs {
             tau,
             eta,
@@ -374,8 +362,7 @@ impl<'a> Acs<'a> {
         } = self;
         for_each_window_row(window, nk, |position, i, row_start| {
             let mask_row = &mask[position..position + width];
-            let tau_row: &[Weight] = match tau.run(sc, forward, a, from, position, row_start, width)
-            {
+            let tau_row: &[Weight] = match tau.run(sc, mv, position, row_start, width) {
                 Some(row) => row,
                 None => {
                     tau.gather_backward(sc, a, from, row_start, &mut scratch_tau[..width]);

@@ -2,9 +2,9 @@
 //! on a uniform grid), else per source window, recomputed only when β changes.
 
 use super::Heuristic;
-use super::kernels::{Weight, pow};
+use super::kernels::{Move, Weight, pow};
 use crate::graph::for_each_in_window;
-use crate::model::{Scenario, Window};
+use crate::model::Scenario;
 
 /// η for a move (eq. (3.3), or the goal-aware option); `from` and `to` in the ant's direction.
 #[inline]
@@ -170,17 +170,14 @@ impl<'a> EtaCache<'a> {
     /// Where η^β of `from`'s window starts in the per-source rows, (re)computed when β has
     /// changed since it was last used: the general heuristic then costs one `powf` per candidate
     /// per β, not per move. Values are those the transition rule would compute.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn source_row(
-        &mut self,
-        sc: &Scenario,
-        forward: bool,
-        a: usize,
-        from: usize,
-        window: Window,
-        mask: &[u8],
-        beta: f64,
-    ) -> usize {
+    pub(super) fn source_row(&mut self, sc: &Scenario, mv: &Move, beta: f64) -> usize {
+        let Move {
+            forward,
+            a,
+            from,
+            window,
+            mask,
+        } = *mv;
         let source = (usize::from(!forward) * sc.segments() + a) * sc.slots() + from;
         let start = self.row_start[source];
         if self.row_beta[source] != beta {

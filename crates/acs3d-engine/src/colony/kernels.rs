@@ -1,7 +1,17 @@
 //! Kernels shared by the colonies: the weight type, the roulette wheel, the lane maximum and sum
 //! of a weight run, x^β with exact common exponents, and the cost of a trail.
 
-use crate::model::Scenario;
+use crate::model::{Scenario, Window};
+
+/// One move to weigh: direction, segment, source, and the source's window and mask.
+#[derive(Clone, Copy)]
+pub(super) struct Move<'s> {
+    pub forward: bool,
+    pub a: usize,
+    pub from: usize,
+    pub window: Window,
+    pub mask: &'s [u8],
+}
 
 /// Pheromone, η^β and weights are stored in single precision: the transition rule only ranks and
 /// samples them, and half-width values halve the memory traffic of the weighing loop.

@@ -2,7 +2,7 @@
 //! forward window (ACS), with the reads of the weighing loop and the three updates.
 
 use super::PheromoneStore;
-use super::kernels::Weight;
+use super::kernels::{Move, Weight};
 use crate::graph::position_in;
 use crate::model::Scenario;
 
@@ -61,28 +61,25 @@ impl Pheromone {
         }
     }
 
-    /// τ of `len` consecutive window entries of a move from `from` across segment `a`, starting at
-    /// window position `position` whose first target is `row_start`; `None` when they are not
-    /// stored consecutively (edge τ seen by a backward ant).
+    /// τ of `len` consecutive window entries of a move, starting at window position `position`
+    /// whose first target is `row_start`; `None` when they are not stored consecutively (edge τ
+    /// seen by a backward ant).
     #[inline]
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn run(
         &self,
         sc: &Scenario,
-        forward: bool,
-        a: usize,
-        from: usize,
+        mv: &Move,
         position: usize,
         row_start: usize,
         len: usize,
     ) -> Option<&[Weight]> {
         match self {
             Pheromone::Node(taus) => {
-                let target_plane = if forward { a + 1 } else { a };
+                let target_plane = if mv.forward { mv.a + 1 } else { mv.a };
                 Some(&taus[target_plane * sc.slots() + row_start..][..len])
             }
-            Pheromone::Edge(taus) if forward => {
-                Some(&taus[sc.forward_offset(a, from) + position..][..len])
+            Pheromone::Edge(taus) if mv.forward => {
+                Some(&taus[sc.forward_offset(mv.a, mv.from) + position..][..len])
             }
             Pheromone::Edge(_) => None,
         }
