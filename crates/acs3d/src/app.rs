@@ -12,7 +12,9 @@ use anyhow::{Context, Result};
 use clap::Parser;
 
 use crate::cli::{Cli, Command, CompareArgs, OptimumArgs, RunArgs, ScenarioArgs};
-use crate::error::{NotImproved, exit_status, input, is_broken_pipe, one_line, report, status};
+use crate::error::{
+    NotImproved, bad_input, bad_input_in, exit_status, input, is_broken_pipe, report, status,
+};
 use crate::experiment::Cell;
 use crate::export::{OptimumReport, RunReport, exporter};
 use crate::fsutil::write_atomic;
@@ -164,7 +166,7 @@ fn require_folder(dir: &Path) -> Result<()> {
 }
 
 fn compare(a: &CompareArgs) -> Result<ExitCode> {
-    use crate::compare::{CompareOptions, Metric};
+    use crate::compare::CompareOptions;
     require_folder(&a.dir)?;
     if !(a.alpha > 0.0 && a.alpha < 1.0) {
         return Err(input(format!(
@@ -172,14 +174,10 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
             a.alpha
         )));
     }
-    let metrics = a.metrics.clone();
     let options = CompareOptions {
         baseline: a.baseline.clone(),
-        metrics: if metrics.is_empty() {
-            Metric::ALL.to_vec()
-        } else {
-            metrics
-        },
+        metrics: a.metrics.clone(),
+        report: a.out.clone(),
         alpha: a.alpha,
         require_improvement: a.require_improvement,
         ..CompareOptions::default()
@@ -190,7 +188,12 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
     };
     write!(std::io::stdout().lock(), "{}", report.markdown)?;
     if let Err(e) = report.enforce() {
-        return Err(NotImproved(one_line(&e.to_string())).into());
+        // One line per failing cell, then the summary (the error itself) as the last line.
+        let mut err = std::io::stderr().lock();
+        for failure in &e.failures {
+            writeln!(err, "acs3d: not improved: {failure}")?;
+        }
+        return Err(NotImproved(e.summary()).into());
     }
     Ok(ExitCode::from(status::SUCCESS))
 }
@@ -226,7 +229,7 @@ fn resolve_for_plot(dir: &Path, name: &str) -> Result<Scenario> {
         }
     };
     spec.build()
-        .map_err(|e| input(format!("scenario {name}: {e}")))
+        .map_err(bad_input_in(format!("scenario {name}")))
 }
 
 fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
@@ -239,7 +242,7 @@ fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
 
 fn build(loaded: &LoadedScenario, args: &ScenarioArgs) -> Result<Scenario> {
     crate::build_progress::build(&loaded.spec, false, args.max_memory.0)
-        .map_err(|e| input(format!("scenario {}: {e}", loaded.spec.name())))
+        .map_err(bad_input_in(format!("scenario {}", loaded.spec.name())))
 }
 
 fn optimum(args: &OptimumArgs) -> Result<()> {
@@ -261,24 +264,51 @@ fn optimum(args: &OptimumArgs) -> Result<()> {
     Ok(())
 }
 
+/// The tables `run --out` writes (the sweep's `convergence.csv` and `paths.csv` columns).
+const RUN_CONVERGENCE: &str = "convergence.csv";
+const RUN_PATHS: &str = "paths.csv";
+
+/// Files that only a sweep, merge or compare writes: `run --out` refuses a folder holding one of
+/// them unless `--force` (a `run` over a sweep folder once cut its 54 MB convergence.csv).
+const NOT_RUN_OUTPUT: [&str; 6] = [
+    "runs.csv",
+    "experiment.toml",
+    "convergence_summary.csv",
+    "comparison.csv",
+    "comparison.md",
+    crate::journal::JOURNAL_DIR,
+];
+
+fn check_run_out(dir: &Path, force: bool) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(input(format!("--out {}: not a folder", dir.display())));
+    }
+    if force {
+        return Ok(());
+    }
+    if let Some(found) = NOT_RUN_OUTPUT.iter().find(|name| dir.join(name).exists()) {
+        return Err(input(format!(
+            "--out {}: holds {found}, the output of a sweep or compare; choose another folder, or --force to replace only {RUN_CONVERGENCE} and {RUN_PATHS}",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
 fn run(args: &RunArgs) -> Result<()> {
-    let algorithm = Algorithm::preset(&args.variant).map_err(|e| input(e.to_string()))?;
+    let algorithm = Algorithm::preset(&args.variant).map_err(bad_input)?;
     let params = args
         .params
         .resolve(&algorithm, &args.variant)
         .map_err(input)?;
     let loaded = load_scenario(&args.scenario)?;
     let scenario = build(&loaded, &args.scenario)?;
-    acs3d_engine::colony::check_supported(&scenario, &algorithm)
-        .map_err(|e| input(e.to_string()))?;
-    if let Some(dir) = &args.out
-        && dir.exists()
-        && !dir.is_dir()
-    {
-        return Err(input(format!("--out {}: not a folder", dir.display())));
+    acs3d_engine::colony::check_supported(&scenario, &algorithm).map_err(bad_input)?;
+    if let Some(dir) = &args.out {
+        check_run_out(dir, args.force)?;
     }
     let cell = Cell {
-        key: "default".into(),
+        key: crate::rows::CellKey::default_cell(),
         params,
     };
     eprintln!(
@@ -290,8 +320,7 @@ fn run(args: &RunArgs) -> Result<()> {
         args.seed
     );
     let t = Instant::now();
-    let record =
-        execute(&scenario, &algorithm, &cell, args.seed).map_err(|e| input(e.to_string()))?;
+    let record = execute(&scenario, &algorithm, &cell, args.seed).map_err(bad_input)?;
     let wall = t.elapsed().as_secs_f64();
     if let Some(dir) = &args.out {
         let label = RunLabel {
@@ -305,23 +334,13 @@ fn run(args: &RunArgs) -> Result<()> {
         };
         let rows = run_rows(&label, &scenario, record.as_ref(), wall);
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let table = |header: &str, lines: &[String]| {
-            let mut s = String::with_capacity(64 * (lines.len() + 1));
-            s.push_str(header);
-            s.push('\n');
-            for l in lines {
-                s.push_str(l);
-                s.push('\n');
-            }
-            s
-        };
         write_atomic(
-            &dir.join("convergence.csv"),
-            table(CONVERGENCE_HEADER, &rows.convergence).as_bytes(),
+            &dir.join(RUN_CONVERGENCE),
+            crate::rows::table(CONVERGENCE_HEADER, &rows.convergence).as_bytes(),
         )?;
         write_atomic(
-            &dir.join("path.csv"),
-            table(PATHS_HEADER, &rows.paths).as_bytes(),
+            &dir.join(RUN_PATHS),
+            crate::rows::table(PATHS_HEADER, &rows.paths).as_bytes(),
         )?;
     }
     let best = record.as_ref().and_then(|r| r.best.as_ref());

@@ -33,9 +33,10 @@ use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use sha2::{Digest, Sha256};
 
-use crate::error::{input, toml_error};
+use crate::error::{bad_input, bad_input_in, input, toml_error};
 pub use crate::registry::GridAxes;
 use crate::registry::{FixedValues, toml_text};
+use crate::rows::CellKey;
 use crate::scenario_file::{self, check_name, hex};
 
 /// The master seed when the file gives none.
@@ -144,7 +145,7 @@ pub struct ScenarioEntry {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cell {
     /// `key=value;…` of the axes that apply, or `default`.
-    pub key: String,
+    pub key: CellKey,
     pub params: ColonyParams,
 }
 
@@ -268,7 +269,7 @@ impl Experiment {
         check_axes(g)?;
         fixed
             .validate()
-            .map_err(|e| input(format!("[params]: {e}")))?;
+            .map_err(bad_input_in("[params]".to_string()))?;
         check_size(&variants, &scenarios, g, seed_count)?;
         let cells: Vec<Vec<Cell>> = variants
             .iter()
@@ -276,9 +277,10 @@ impl Experiment {
             .collect();
         for (v, list) in variants.iter().zip(&cells) {
             for cell in list {
-                cell.params
-                    .validate()
-                    .map_err(|e| input(format!("[grid] cell {} of {}: {e}", cell.key, v.name)))?;
+                cell.params.validate().map_err(bad_input_in(format!(
+                    "[grid] cell {} of {}",
+                    cell.key, v.name
+                )))?;
             }
         }
         Ok(Experiment {
@@ -463,7 +465,7 @@ fn resolve_only(
 fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<Variant> {
     match entry {
         VariantEntry::Preset(name) => {
-            let algorithm = Algorithm::preset(&name).map_err(|e| input(e.to_string()))?;
+            let algorithm = Algorithm::preset(&name).map_err(bad_input)?;
             Ok(Variant {
                 name,
                 algorithm,
@@ -475,7 +477,7 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
             let only = resolve_only(&c.name, c.scenarios.clone(), scenarios)?;
             let base = match &c.base {
                 Some(b) => match Algorithm::preset(b)
-                    .map_err(|e| input(format!("variant {}: base: {e}", c.name)))?
+                    .map_err(bad_input_in(format!("variant {}: base", c.name)))?
                 {
                     Algorithm::Acs(sw) => Some(sw),
                     Algorithm::Book => {
@@ -601,30 +603,25 @@ pub fn expand_cells(algorithm: &Algorithm, fixed: &ColonyParams, g: &GridAxes) -
             .collect();
     if axes.is_empty() {
         return vec![Cell {
-            key: "default".into(),
+            key: CellKey::default_cell(),
             params: fixed.clone(),
         }];
     }
-    let mut cells: Vec<(Vec<String>, ColonyParams)> = vec![(Vec::new(), fixed.clone())];
+    let mut cells: Vec<(CellKey, ColonyParams)> = vec![(CellKey::default_cell(), fixed.clone())];
     for axis in axes {
         let mut next = Vec::with_capacity(cells.len() * axis.values.len());
         for (keys, params) in &cells {
             for &value in &axis.values {
                 let mut p = params.clone();
                 (axis.param.set)(&mut p, value);
-                let mut k = keys.clone();
-                k.push(format!("{}={value}", axis.param.name));
-                next.push((k, p));
+                next.push((keys.with(axis.param.name, value), p));
             }
         }
         cells = next;
     }
     cells
         .into_iter()
-        .map(|(keys, params)| Cell {
-            key: keys.join(";"),
-            params,
-        })
+        .map(|(key, params)| Cell { key, params })
         .collect()
 }
 
@@ -662,12 +659,12 @@ mod tests {
         );
         assert_eq!(basic.len(), 2);
         assert_eq!(improved.len(), 6);
-        assert_eq!(basic[1].key, "q0=0.9");
-        assert_eq!(improved[1].key, "q0=0.5;critical_t=100");
+        assert_eq!(basic[1].key.to_string(), "q0=0.9");
+        assert_eq!(improved[1].key.to_string(), "q0=0.5;critical_t=100");
         assert_eq!(improved[1].params.critical_t, 100);
         let book = expand_cells(&Algorithm::Book, &ColonyParams::default(), &g);
         assert_eq!(book.len(), 1);
-        assert_eq!(book[0].key, "default");
+        assert_eq!(book[0].key.to_string(), "default");
     }
 
     #[test]
@@ -688,10 +685,10 @@ mod tests {
             &ColonyParams::default(),
             &g,
         );
-        let keys = |cells: &[Cell]| cells.iter().map(|c| c.key.clone()).collect::<Vec<_>>();
+        let keys = |cells: &[Cell]| cells.iter().map(|c| c.key.to_string()).collect::<Vec<_>>();
         assert_eq!(keys(&basic), ["tau0=auto", "tau0=0.01"]);
         assert_eq!(improved.len(), 4);
-        assert_eq!(improved[3].key, "tau0=0.01;backward_share=0.5");
+        assert_eq!(improved[3].key.to_string(), "tau0=0.01;backward_share=0.5");
         assert_eq!(improved[3].params.tau0, Some(0.01));
         assert_eq!(improved[3].params.backward_share, 0.5);
     }

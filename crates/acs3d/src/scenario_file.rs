@@ -16,7 +16,7 @@ use anyhow::Result;
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
-use crate::error::{input, toml_error};
+use crate::error::{bad_input_in, input, toml_error};
 
 /// A scenario spec and where it came from.
 #[derive(Debug, Clone)]
@@ -57,8 +57,10 @@ pub fn load(arg: &str, base: &Path) -> Result<LoadedScenario> {
 
 /// Reads a scenario file.
 pub fn load_file(path: &Path) -> Result<LoadedScenario> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| input(format!("cannot read scenario file {}: {e}", path.display())))?;
+    let text = std::fs::read_to_string(path).map_err(bad_input_in(format!(
+        "cannot read scenario file {}",
+        path.display()
+    )))?;
     let table: toml::Table = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
     let kind = match table.get("kind") {
         Some(toml::Value::String(kind)) => kind.clone(),
@@ -124,8 +126,10 @@ pub fn hex(bytes: &[u8]) -> String {
 
 /// Reads a terrain table: ESRI ASCII grid for `.asc`, else a CSV matrix. Returns the raw bytes too.
 pub fn read_terrain(path: &Path) -> Result<(Terrain, Vec<u8>)> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| input(format!("cannot read terrain file {}: {e}", path.display())))?;
+    let bytes = std::fs::read(path).map_err(bad_input_in(format!(
+        "cannot read terrain file {}",
+        path.display()
+    )))?;
     let text = std::str::from_utf8(&bytes)
         .map_err(|_| input(format!("terrain file {}: not UTF-8 text", path.display())))?;
     let is_asc = path
@@ -136,7 +140,7 @@ pub fn read_terrain(path: &Path) -> Result<(Terrain, Vec<u8>)> {
     } else {
         parse_csv_matrix(text)
     };
-    let terrain = parsed.map_err(|e| input(format!("terrain file {}: {e}", path.display())))?;
+    let terrain = parsed.map_err(bad_input_in(format!("terrain file {}", path.display())))?;
     Ok((terrain, bytes))
 }
 
@@ -151,6 +155,17 @@ pub fn replace_terrain(loaded: &mut LoadedScenario, path: &Path) -> Result<()> {
     };
     let (terrain, bytes) = read_terrain(path)?;
     spec.terrain = terrain;
+    let misfits = fields_off_the_terrain(spec);
+    if !misfits.is_empty() {
+        return Err(input(format!(
+            "--terrain {}: the terrain is {} × {} (rows × columns); these fields of scenario {} do not fit it: {}; give a scenario file written for this terrain (see experiments/scenarios/demo-seabed.toml)",
+            path.display(),
+            spec.terrain.rows(),
+            spec.terrain.cols(),
+            spec.name,
+            misfits.join("; ")
+        )));
+    }
     let mut hasher = Sha256::new();
     hasher.update(
         loaded
@@ -163,6 +178,30 @@ pub fn replace_terrain(loaded: &mut LoadedScenario, path: &Path) -> Result<()> {
     hasher.update(&bytes);
     loaded.digest = Some(hex(&hasher.finalize()));
     Ok(())
+}
+
+/// The fields of a seabed scenario that do not fit its terrain's size (a built-in's fields with a
+/// `--terrain` of another size), each with the range it must lie in.
+fn fields_off_the_terrain(spec: &SeabedSpec) -> Vec<String> {
+    let (travel, lateral) = match spec.orientation {
+        TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
+        TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
+    };
+    let mut misfits = Vec::new();
+    let (lo, hi) = spec.lateral_range;
+    if hi > lateral {
+        misfits.push(format!(
+            "lateral_range = [{lo}, {hi}] (the terrain has {lateral} lateral cells)"
+        ));
+    }
+    for (field, (x, y, h), plane) in [("start", spec.start, 1), ("goal", spec.goal, travel)] {
+        if x != plane || y > lateral {
+            misfits.push(format!(
+                "{field} = [{x}, {y}, {h}] (x must be travel plane {plane} of {travel}, y at most {lateral})"
+            ));
+        }
+    }
+    misfits
 }
 
 #[derive(Debug, Deserialize)]

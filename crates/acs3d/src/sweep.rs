@@ -14,12 +14,13 @@ use anyhow::{Context, Result, anyhow};
 use rayon::prelude::*;
 
 use crate::assemble::{TABLES, assemble};
-use crate::error::{Interrupted, input};
+use crate::error::{Interrupted, bad_input, bad_input_in, input};
 use crate::experiment::{Experiment, RunSpec};
 use crate::fsutil::{sync_dir, write_atomic};
 use crate::journal::{self, Meta};
 use crate::lock::{FolderLock, is_lock_file};
 use crate::progress::{Progress, plural};
+use crate::signals::InFlight;
 use crate::tables::{RunLabel, execute, run_rows};
 
 /// Shard K of N, 1-based: run r belongs to shard (r mod N) + 1.
@@ -94,7 +95,7 @@ fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Scenario
         .par_iter()
         .map(|s| {
             crate::build_progress::build(&s.spec, opts.quiet, opts.max_memory_bytes)
-                .map_err(|e| input(format!("scenario {}: {e}", s.source)))
+                .map_err(bad_input_in(format!("scenario {}", s.source)))
         })
         .collect();
     let scenarios = built.into_iter().collect::<Result<Vec<_>>>()?;
@@ -102,7 +103,7 @@ fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Scenario
         for (v, variant) in exp.variants.iter().enumerate() {
             if exp.applies(s, v) {
                 acs3d_engine::colony::check_supported(scenario, &variant.algorithm)
-                    .map_err(|e| input(e.to_string()))?;
+                    .map_err(bad_input)?;
             }
         }
     }
@@ -334,12 +335,13 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     }
     std::fs::create_dir_all(journal::journal_dir(&out))
         .with_context(|| format!("cannot create {}", out.display()))?;
+    // Known before the folder shows any sign of the sweep: a signal may arrive from then on.
+    let again = resume_command(opts, &out);
+    crate::signals::set_resume_command(again.clone());
     journal::remove_temp_files(&out);
     journal::write_meta(&out, &meta)?;
     write_atomic(&out.join("experiment.toml"), exp.resolved_toml().as_bytes())?;
     sync_dir(&out);
-    let again = resume_command(opts, &out);
-    crate::signals::set_resume_command(again.clone());
 
     let mut specs: Vec<RunSpec> = exp.runs().filter(|r| meta.owns(r.id)).collect();
     let total = specs.len();
@@ -373,6 +375,8 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     let start = Instant::now();
     let result: Result<()> = pool.install(|| {
         specs.par_iter().try_for_each(|spec| {
+            // Counted before the check so that a signal seen after it finds this run in flight.
+            let _in_flight = InFlight::start();
             if interrupt.load(Ordering::SeqCst) {
                 return Ok(());
             }

@@ -57,7 +57,7 @@ pub fn test_elites(
         let mut params = spec.fixed.clone();
         space::apply(&mut params, space_v, &outcome.configurations[best].values);
         let cell = Cell {
-            key: "elite".into(),
+            key: crate::rows::CellKey::label("elite"),
             params,
         };
         let jobs: Vec<(usize, u64)> = (0..scenarios.len())
