@@ -16,6 +16,7 @@ mod fsutil;
 pub mod geojson;
 mod journal;
 pub mod lock;
+mod memory_size;
 mod merge;
 pub mod plot;
 pub mod progress;
