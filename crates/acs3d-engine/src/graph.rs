@@ -51,18 +51,31 @@ pub(crate) fn widen_to_rows(mut w: Window, nk: usize) -> Window {
     w
 }
 
-/// Visits every target slot of a window in the row-major order colonies weigh them, with its
-/// position in the window: the one window iteration of the crate.
+/// Visits the rows of a window in the row-major order colonies weigh them: for each row, the
+/// position of its first candidate in the window, its index i and the slot of its first candidate
+/// (each row holds `window.k1 - window.k0` consecutive slots). The one window iteration of the
+/// crate: [`for_each_in_window`] visits single candidates with it, and the weighing loops take
+/// whole rows so that each row is one contiguous run.
 #[inline]
-pub fn for_each_in_window(window: Window, nk: usize, mut f: impl FnMut(usize, usize)) {
+pub fn for_each_window_row(window: Window, nk: usize, mut f: impl FnMut(usize, usize, usize)) {
+    let width = (window.k1 - window.k0) as usize;
     let mut position = 0;
     for i in window.i0 as usize..window.i1 as usize {
-        let row = i * nk;
-        for k in window.k0 as usize..window.k1 as usize {
-            f(position, row + k);
-            position += 1;
-        }
+        f(position, i, i * nk + window.k0 as usize);
+        position += width;
     }
+}
+
+/// Visits every target slot of a window in the row-major order colonies weigh them, with its
+/// position in the window.
+#[inline]
+pub fn for_each_in_window(window: Window, nk: usize, mut f: impl FnMut(usize, usize)) {
+    let width = (window.k1 - window.k0) as usize;
+    for_each_window_row(window, nk, |first, _, row_start| {
+        for c in 0..width {
+            f(first + c, row_start + c);
+        }
+    });
 }
 
 /// Above one exception per this many candidates a colony masks instead of zeroing, so longer
@@ -131,21 +144,27 @@ impl DirectionIndex {
             let first = self.exception_slots.len();
             let (mask_start, area) = (self.start[source], w.area());
             let mask = &self.mask[mask_start..mask_start + area];
+            let width = (w.k1 - w.k0) as usize;
+            let target_active = &active[target_plane * slots..(target_plane + 1) * slots];
+            // Row by row, so that the count is one vectorisable pass over mask and activity.
             let mut exceptions = 0;
-            for_each_in_window(w, nk, |position, to| {
-                if mask[position] == 0 && active[target_plane * slots + to] {
-                    exceptions += 1;
-                }
+            for_each_window_row(w, nk, |position, _, row_start| {
+                let blocked = mask[position..position + width]
+                    .iter()
+                    .zip(&target_active[row_start..row_start + width]);
+                exceptions += blocked.filter(|&(&m, &on)| m == 0 && on).count();
             });
             if exceptions * EXCEPTIONS_PER_MASK > area {
                 self.many_exceptions[source] = true;
                 continue;
             }
-            for_each_in_window(w, nk, |position, to| {
-                if mask[position] == 0 && active[target_plane * slots + to] {
-                    self.exception_slots.push(to as u32);
-                }
-            });
+            if exceptions > 0 {
+                for_each_in_window(w, nk, |position, to| {
+                    if mask[position] == 0 && target_active[to] {
+                        self.exception_slots.push(to as u32);
+                    }
+                });
+            }
             debug_assert_eq!(self.exception_slots.len() - first, exceptions);
         }
         self.exception_start.push(self.exception_slots.len());
@@ -237,13 +256,17 @@ pub(crate) fn build(
                 k0: u16::MAX,
                 k1: 0,
             };
-            for_each_in_window(candidates, nk, |position, to| {
-                if verdicts[position] == 1 {
-                    let (ti, tk) = ((to / nk) as u16, (to % nk) as u16);
+            let candidate_width = (candidates.k1 - candidates.k0) as usize;
+            for_each_window_row(candidates, nk, |position, ti, _| {
+                let row = &verdicts[position..position + candidate_width];
+                // The first and last allowed levels of the row bound the box; no per-target division.
+                if let Some(first) = row.iter().position(|&v| v == 1) {
+                    let last = row.iter().rposition(|&v| v == 1).unwrap_or(first);
+                    let ti = ti as u16;
                     w.i0 = w.i0.min(ti);
                     w.i1 = w.i1.max(ti + 1);
-                    w.k0 = w.k0.min(tk);
-                    w.k1 = w.k1.max(tk + 1);
+                    w.k0 = w.k0.min(candidates.k0 + first as u16);
+                    w.k1 = w.k1.max(candidates.k0 + last as u16 + 1);
                 }
             });
             if w.i1 == 0 {
@@ -254,11 +277,18 @@ pub(crate) fn build(
             let base = forward.mask.len();
             forward.mask.resize(base + w.area(), 0);
             let width = (w.k1 - w.k0) as usize;
-            for_each_in_window(candidates, nk, |position, to| {
-                if verdicts[position] == 1 {
-                    let (ti, tk) = (to / nk, to % nk);
-                    let inside = (ti - w.i0 as usize) * width + (tk - w.k0 as usize);
-                    forward.mask[base + inside] = 1;
+            for_each_window_row(candidates, nk, |position, ti, _| {
+                if ti < w.i0 as usize || ti >= w.i1 as usize {
+                    return;
+                }
+                let row = &verdicts[position..position + candidate_width];
+                let inside = base + (ti - w.i0 as usize) * width;
+                for (c, &verdict) in row.iter().enumerate() {
+                    if verdict == 1 {
+                        // Allowed levels lie inside the box, which starts at or before them.
+                        let tk = candidates.k0 as usize + c;
+                        forward.mask[inside + tk - w.k0 as usize] = 1;
+                    }
                 }
             });
         }
@@ -360,4 +390,32 @@ pub fn position_in(window: Window, nk: usize, to: usize) -> Option<usize> {
         return None;
     }
     Some((ti - window.i0 as usize) * (window.k1 - window.k0) as usize + (tk - window.k0 as usize))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn window_rows_and_candidates_are_visited_in_row_major_order() {
+        let window = Window {
+            i0: 1,
+            i1: 3,
+            k0: 2,
+            k1: 5,
+        };
+        let nk = 6;
+        let mut rows = Vec::new();
+        for_each_window_row(window, nk, |position, i, first| {
+            rows.push((position, i, first))
+        });
+        assert_eq!(rows, [(0, 1, 8), (3, 2, 14)]);
+        let mut candidates = Vec::new();
+        for_each_in_window(window, nk, |position, to| candidates.push((position, to)));
+        let expected: Vec<(usize, usize)> =
+            [8, 9, 10, 14, 15, 16].into_iter().enumerate().collect();
+        assert_eq!(candidates, expected);
+        assert_eq!(position_in(window, nk, 15), Some(4));
+        assert_eq!(position_in(window, nk, 11), None);
+    }
 }

@@ -88,6 +88,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 dry_run: a.dry_run,
                 quiet: a.quiet,
                 force: a.force,
+                max_memory_bytes: a.max_memory.0,
             };
             let flag = if opts.dry_run {
                 Arc::new(AtomicBool::new(false))
@@ -120,6 +121,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 quiet: a.quiet,
                 force: a.force,
                 test: a.test,
+                max_memory_bytes: a.max_memory.0,
             };
             let report = crate::tune::tune(&opts, &interrupt_flag())?;
             if !opts.quiet {
@@ -142,11 +144,15 @@ fn dispatch(command: Command) -> Result<ExitCode> {
         }
         Command::Plot(a) => {
             require_folder(&a.dir)?;
-            let written = crate::plot::plot(&a.dir, &|name: &str| resolve_for_plot(&a.dir, name))?;
-            let mut out = stdout.lock();
-            for f in written {
-                writeln!(out, "{}", f.display())?;
-            }
+            let options = crate::plot::PlotOptions {
+                per_cell: a.per_cell,
+            };
+            let report = crate::plot::plot(
+                &a.dir,
+                &|name: &str| resolve_for_plot(&a.dir, name),
+                &options,
+            )?;
+            writeln!(stdout.lock(), "{}", report.summary())?;
         }
     }
     Ok(ExitCode::SUCCESS)
@@ -238,8 +244,8 @@ fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
     Ok(loaded)
 }
 
-fn build(loaded: &LoadedScenario) -> Result<Scenario> {
-    crate::build_progress::build(&loaded.spec, false)
+fn build(loaded: &LoadedScenario, args: &ScenarioArgs) -> Result<Scenario> {
+    crate::build_progress::build(&loaded.spec, false, args.max_memory.0)
         .map_err(bad_input_in(format!("scenario {}", loaded.spec.name())))
 }
 
@@ -277,7 +283,7 @@ fn write_geojson(
 fn optimum(args: &OptimumArgs) -> Result<()> {
     check_geojson_target(args.geojson.as_deref())?;
     let loaded = load_scenario(&args.scenario)?;
-    let scenario = build(&loaded)?;
+    let scenario = build(&loaded, &args.scenario)?;
     let best = scenario.optimum().ok_or_else(|| {
         input(format!(
             "scenario {} has no feasible path from start to goal",
@@ -343,7 +349,7 @@ fn run(args: &RunArgs) -> Result<()> {
         .resolve(&algorithm, &args.variant)
         .map_err(input)?;
     let loaded = load_scenario(&args.scenario)?;
-    let scenario = build(&loaded)?;
+    let scenario = build(&loaded, &args.scenario)?;
     acs3d_engine::colony::check_supported(&scenario, &algorithm).map_err(bad_input)?;
     if let Some(dir) = &args.out {
         check_run_out(dir, args.force)?;
