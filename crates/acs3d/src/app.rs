@@ -88,6 +88,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 dry_run: a.dry_run,
                 quiet: a.quiet,
                 force: a.force,
+                max_memory_bytes: a.max_memory.0,
             };
             let flag = if opts.dry_run {
                 Arc::new(AtomicBool::new(false))
@@ -120,6 +121,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 quiet: a.quiet,
                 force: a.force,
                 test: a.test,
+                max_memory_bytes: a.max_memory.0,
             };
             let report = crate::tune::tune(&opts, &interrupt_flag())?;
             if !opts.quiet {
@@ -142,11 +144,15 @@ fn dispatch(command: Command) -> Result<ExitCode> {
         }
         Command::Plot(a) => {
             require_folder(&a.dir)?;
-            let written = crate::plot::plot(&a.dir, &|name: &str| resolve_for_plot(&a.dir, name))?;
-            let mut out = stdout.lock();
-            for f in written {
-                writeln!(out, "{}", f.display())?;
-            }
+            let options = crate::plot::PlotOptions {
+                per_cell: a.per_cell,
+            };
+            let report = crate::plot::plot(
+                &a.dir,
+                &|name: &str| resolve_for_plot(&a.dir, name),
+                &options,
+            )?;
+            writeln!(stdout.lock(), "{}", report.summary())?;
         }
     }
     Ok(ExitCode::SUCCESS)
@@ -238,14 +244,46 @@ fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
     Ok(loaded)
 }
 
-fn build(loaded: &LoadedScenario) -> Result<Scenario> {
-    crate::build_progress::build(&loaded.spec, false)
+fn build(loaded: &LoadedScenario, args: &ScenarioArgs) -> Result<Scenario> {
+    crate::build_progress::build(&loaded.spec, false, args.max_memory.0)
         .map_err(bad_input_in(format!("scenario {}", loaded.spec.name())))
 }
 
+/// Refuses a `--geojson` file whose folder does not exist, before anything runs.
+fn check_geojson_target(file: Option<&std::path::Path>) -> Result<()> {
+    if let Some(file) = file {
+        let parent = file
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        if !parent.is_dir() || file.is_dir() {
+            return Err(input(format!(
+                "--geojson {}: its folder does not exist or it is a folder",
+                file.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Writes a path (nodes with map coordinates) as a GeoJSON LineString Feature.
+fn write_geojson(
+    file: &std::path::Path,
+    path: &[crate::tables::Node],
+    properties: &crate::geojson::PathProperties,
+) -> Result<()> {
+    let points: Vec<[f64; 3]> = path
+        .iter()
+        .map(|n| [n.east, n.north, n.elevation_m])
+        .collect();
+    let text = crate::geojson::path_geojson(&points, properties)?;
+    write_atomic(file, text.as_bytes())
+}
+
 fn optimum(args: &OptimumArgs) -> Result<()> {
+    check_geojson_target(args.geojson.as_deref())?;
     let loaded = load_scenario(&args.scenario)?;
-    let scenario = build(&loaded)?;
+    let scenario = build(&loaded, &args.scenario)?;
     let best = scenario.optimum().ok_or_else(|| {
         input(format!(
             "scenario {} has no feasible path from start to goal",
@@ -258,6 +296,16 @@ fn optimum(args: &OptimumArgs) -> Result<()> {
         optimum: best.cost,
         path: nodes(&scenario, &best.slots),
     };
+    if let Some(file) = &args.geojson {
+        let properties = crate::geojson::PathProperties {
+            scenario: report.scenario.clone(),
+            variant: "optimum".into(),
+            seed: None,
+            cost: report.optimum,
+            extra: vec![("unit".into(), report.unit.clone().into())],
+        };
+        write_geojson(file, &report.path, &properties)?;
+    }
     exporter(args.json).optimum(&report, &mut std::io::stdout().lock())?;
     Ok(())
 }
@@ -294,13 +342,14 @@ fn check_run_out(dir: &Path, force: bool) -> Result<()> {
 }
 
 fn run(args: &RunArgs) -> Result<()> {
+    check_geojson_target(args.geojson.as_deref())?;
     let algorithm = Algorithm::preset(&args.variant).map_err(bad_input)?;
     let params = args
         .params
         .resolve(&algorithm, &args.variant)
         .map_err(input)?;
     let loaded = load_scenario(&args.scenario)?;
-    let scenario = build(&loaded)?;
+    let scenario = build(&loaded, &args.scenario)?;
     acs3d_engine::colony::check_supported(&scenario, &algorithm).map_err(bad_input)?;
     if let Some(dir) = &args.out {
         check_run_out(dir, args.force)?;
@@ -365,6 +414,24 @@ fn run(args: &RunArgs) -> Result<()> {
         wall_seconds: wall,
         path: best.map(|b| nodes(&scenario, &b.slots)).unwrap_or_default(),
     };
+    if let Some(file) = &args.geojson {
+        match report.best {
+            Some(cost) => {
+                let properties = crate::geojson::PathProperties {
+                    scenario: report.scenario.clone(),
+                    variant: report.variant.clone(),
+                    seed: Some(report.seed),
+                    cost,
+                    extra: vec![("unit".into(), report.unit.clone().into())],
+                };
+                write_geojson(file, &report.path, &properties)?;
+            }
+            None => eprintln!(
+                "acs3d: no ant finished, so --geojson {} is not written",
+                file.display()
+            ),
+        }
+    }
     exporter(args.json).run(&report, &mut std::io::stdout().lock())?;
     Ok(())
 }

@@ -1,16 +1,20 @@
-//! `acs3d plot`: the paper's figures (Fig. 6 convergence, Figs. 7–8 paths) from a sweep folder.
+//! `acs3d plot`: a sweep folder's figures, each written as SVG and PNG into `DIR/figures/`, and an
+//! index page `DIR/figures/index.md` linking every one.
 //!
-//! [`plot`] reads `DIR/convergence_summary.csv`, `DIR/runs.csv` and `DIR/paths.csv` (schema in
-//! `docs/tables.md`; columns are found by header name) and writes every figure twice, as SVG and
-//! as PNG, into `DIR/figures/`:
+//! * `sweep_<scenario>_a12_<variant>`, `sweep_<scenario>_gap_<variant>` (a grid sweep, from the
+//!   committed `runs.csv` and `comparison.csv`; [`sweep`]): heat maps over the grid axes of A12 of
+//!   each variant against the baseline (final cost) and of each variant's median gap.
+//! * `convergence_<scenario>_<cell>`: per scenario × cell, the median best-so-far cost per
+//!   iteration of each variant with its inter-quartile band (q1–q3), and the exact optimum as a
+//!   dashed line; a right-hand axis reads the gap to the optimum in per cent.
+//! * `paths_<scenario>_<cell>_{3d,top,side}`: per scenario × cell, the path of each variant's
+//!   **median run** (the run with the median final cost among the variant's seeds; with an even
+//!   count the lower of the two middle runs; ties broken by run id), and the exact optimum path,
+//!   over the seabed or among the spheres: in 3-D, from above and from the side.
 //!
-//! * `convergence_<scenario>_<cell>.{svg,png}`: per scenario × cell, the median best-so-far cost
-//!   per iteration of each variant with its inter-quartile band (q1–q3), and the exact optimum as
-//!   a dashed line; a right-hand axis reads the gap to the optimum in per cent.
-//! * `paths_<scenario>_<cell>_{3d,top,side}.{svg,png}`: per scenario × cell, the path of each
-//!   variant's **median run** (the run with the median final cost among the variant's seeds; with
-//!   an even count the lower of the two middle runs; ties broken by run id), and the exact optimum
-//!   path, over the seabed or among the spheres: in 3-D, from above and from the side.
+//! The per-cell figures need `convergence_summary.csv` and `paths.csv` (schema in
+//! `docs/tables.md`; columns are found by header name, [`read`]); they are drawn when asked for
+//! (`--per-cell`) or when no scenario has more than [`PER_CELL_DEFAULT_MAX`] cells.
 //!
 //! # Cells
 //! A variant's cell lists only the grid axes that apply to it (`critical_t` only for a β
@@ -21,20 +25,32 @@
 //! # Determinism
 //! Figures are drawn in the order the tables list scenarios, cells and variants, with a bundled
 //! font (DejaVu Sans, registered once as `sans-serif`); the SVG text is a pure function of the
-//! three tables and the scenarios, with no timestamps.
+//! tables and the scenarios, with no timestamps.
 
+mod cells;
 mod convergence;
+mod grid;
+mod heatmap;
+mod index;
+mod layout;
 mod legend;
 mod paths;
+mod read;
+mod sweep;
 
-use std::collections::{BTreeMap, HashMap};
+pub(crate) use cells::{cell_pairs, cell_subset, cell_title, scenario_slug, slug, symbol};
+pub(crate) use layout::{draw_header, header, padded, split_header, tick_format};
+pub(crate) use read::{Paths, RunRow, SummaryRow};
+use read::{read_paths, read_runs, read_summary};
+
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use acs3d_engine::Scenario;
 use anyhow::{Context, Result, anyhow, bail};
 
-use crate::rows::CellKey;
+use crate::progress::plural;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
@@ -76,30 +92,6 @@ pub(crate) fn ensure_font() -> Result<()> {
 /// Turns a plotters drawing error (whose types differ by backend) into an anyhow error.
 pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e}")
-}
-
-/// One row of `convergence_summary.csv` (the columns the figures use).
-#[derive(Debug, Clone)]
-pub(crate) struct SummaryRow {
-    pub variant: String,
-    pub cell: String,
-    pub iteration: f64,
-    pub n: u64,
-    pub median: Option<f64>,
-    pub q1: Option<f64>,
-    pub q3: Option<f64>,
-}
-
-/// One row of `runs.csv` (the columns the figures use).
-#[derive(Debug, Clone)]
-pub(crate) struct RunRow {
-    pub run_id: u64,
-    pub scenario: String,
-    pub variant: String,
-    pub cell: String,
-    pub seed_index: String,
-    pub best: Option<f64>,
-    pub optimum: Option<f64>,
 }
 
 /// A figure drawn identically on any backend.
@@ -144,128 +136,34 @@ pub(crate) fn write_figure(
     Ok(())
 }
 
-/// Summary rows grouped by scenario, in the order the file lists scenarios.
-type Summary = Vec<(String, Vec<SummaryRow>)>;
-
-/// A value the figures can draw: finite, else absent.
-fn finite(x: Option<crate::rows::Num>) -> Option<f64> {
-    crate::rows::value(x).filter(|v| v.is_finite())
-}
-
-fn read_summary(path: PathBuf) -> Result<Summary> {
-    let mut out: Summary = Vec::new();
-    crate::rows::read_each(&path, |_, r: crate::rows::SummaryRow| {
-        let row = SummaryRow {
-            variant: r.variant,
-            cell: r.cell.to_string(),
-            iteration: r.iteration as f64,
-            n: r.n,
-            median: finite(r.best_median),
-            q1: finite(r.best_q1),
-            q3: finite(r.best_q3),
-        };
-        match out.iter_mut().find(|(s, _)| *s == r.scenario) {
-            Some((_, rows)) => rows.push(row),
-            None => out.push((r.scenario, vec![row])),
+impl Group<'_> {
+    /// The cell as a subtitle: each key that some variant of the figure does not use says which
+    /// variants it applies to (`t = 100 (improved only)`), so that no value reads as if it held
+    /// for a constant-β curve.
+    pub fn title(&self) -> String {
+        let pairs = cell_pairs(&self.cell);
+        if pairs.is_empty() {
+            return cell_title(&self.cell);
         }
-        Ok(())
-    })?;
-    Ok(out)
-}
-
-fn read_runs(path: PathBuf) -> Result<Vec<RunRow>> {
-    Ok(crate::rows::read_runs(&path)?
-        .into_iter()
-        .map(|r| RunRow {
-            best: r.best.filter(|v| v.is_finite() && r.status == "ok"),
-            optimum: r.optimum.filter(|v| v.is_finite()),
-            run_id: r.run_id,
-            scenario: r.scenario,
-            variant: r.variant,
-            cell: r.cell.to_string(),
-            seed_index: r.seed_index.to_string(),
-        })
-        .collect())
-}
-
-/// Path points of every run: run id → points (x, y, z) ordered by `position`.
-type Paths = BTreeMap<u64, Vec<[f64; 3]>>;
-
-fn read_paths(path: PathBuf) -> Result<Paths> {
-    let mut raw: BTreeMap<u64, Vec<(u64, [f64; 3])>> = BTreeMap::new();
-    crate::rows::read_each(&path, |line, r: crate::rows::PathRow| {
-        let p = [r.x.0, r.y.0, r.z.0];
-        if let Some(axis) = p.iter().position(|v| !v.is_finite()) {
-            bail!(
-                "{} line {line}: coordinate '{}' is missing",
-                path.display(),
-                ["x", "y", "z"][axis]
-            );
-        }
-        raw.entry(r.run_id).or_default().push((r.position, p));
-        Ok(())
-    })?;
-    Ok(raw
-        .into_iter()
-        .map(|(id, mut pts)| {
-            pts.sort_by_key(|&(pos, _)| pos);
-            (id, pts.into_iter().map(|(_, p)| p).collect())
-        })
-        .collect())
-}
-
-/// Whether every `key=value` pair of cell `small` is one of cell `big`.
-fn cell_subset(small: &str, big: &str) -> bool {
-    match (small.parse::<CellKey>(), big.parse::<CellKey>()) {
-        (Ok(small), Ok(big)) => small.is_subset_of(&big),
-        _ => false,
+        pairs
+            .iter()
+            .map(|p| {
+                let text = cell_title(p);
+                let users: Vec<&str> = self
+                    .variants
+                    .iter()
+                    .filter(|(_, own, _)| cell_pairs(own).contains(p))
+                    .map(|(v, _, _)| v.as_str())
+                    .collect();
+                if users.len() == self.variants.len() {
+                    text
+                } else {
+                    format!("{text} ({} only)", users.join(", "))
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
     }
-}
-
-/// The cell as a title fragment: `q0 = 0.9, ρ = 0.1`, or "default parameters".
-pub(crate) fn cell_title(cell: &str) -> String {
-    let Ok(key) = cell.parse::<CellKey>() else {
-        return cell.to_string();
-    };
-    if key.pairs().is_empty() {
-        return "default parameters".into();
-    }
-    key.pairs()
-        .iter()
-        .map(|(k, v)| {
-            let symbol = acs3d_engine::params::param(k).map_or(k.as_str(), |p| p.symbol);
-            format!("{symbol} = {v}")
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// A file-name-safe form of `text`: letters, digits, `.`, `-` and `_` only.
-fn slug(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for ch in text.chars() {
-        match ch {
-            'a'..='z' | 'A'..='Z' | '0'..='9' | '.' | '-' | '_' => out.push(ch),
-            '=' => out.push('-'),
-            ';' => out.push('_'),
-            _ => out.push('-'),
-        }
-    }
-    let out = out.trim_matches(|c| c == '-' || c == '_' || c == '.');
-    if out.is_empty() {
-        "unnamed".into()
-    } else {
-        out.to_string()
-    }
-}
-
-/// The scenario's part of a file name: a built-in name as is, a scenario file by its stem.
-fn scenario_slug(name: &str) -> String {
-    let looks_like_file = name.contains('/') || name.contains('\\') || name.ends_with(".toml");
-    if looks_like_file && let Some(stem) = Path::new(name).file_stem() {
-        return slug(&stem.to_string_lossy());
-    }
-    slug(name)
 }
 
 /// One figure group: a scenario, a maximal cell and the variant cells it shows.
@@ -277,16 +175,158 @@ pub(crate) struct Group<'a> {
     pub stem: String,
 }
 
-/// Builds the figures of a sweep folder into `DIR/figures/` and returns the files written, in the
-/// order they were written (see the module documentation for the file names).
+/// Per-cell figures are drawn by default only when no scenario has more maximal cells than this.
+pub const PER_CELL_DEFAULT_MAX: usize = 4;
+
+/// What `acs3d plot` draws.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PlotOptions {
+    /// Draw the convergence and path figures of every cell, however many cells there are.
+    pub per_cell: bool,
+}
+
+/// What [`plot`] wrote.
+#[derive(Debug, Clone)]
+pub struct PlotReport {
+    /// Every file written (SVG and PNG of each figure, then the index), in order.
+    pub files: Vec<PathBuf>,
+    /// Number of figures (each written as SVG and PNG).
+    pub figures: usize,
+    /// The index page linking every figure.
+    pub index: PathBuf,
+    /// Why per-cell figures were not drawn, if they were not.
+    pub per_cell_skipped: Option<String>,
+}
+
+impl PlotReport {
+    /// The one line `acs3d plot` prints.
+    pub fn summary(&self) -> String {
+        let mut line = format!(
+            "plot: {} ({}) -> {}",
+            crate::progress::plural(self.figures, "figure"),
+            crate::progress::plural(self.files.len(), "file"),
+            self.index.display()
+        );
+        if let Some(why) = &self.per_cell_skipped {
+            line.push_str(&format!("; {why}"));
+        }
+        line
+    }
+}
+
+/// Cells of one scenario: the (variant, cell) pairs in sweep order and the maximal cells.
+struct ScenarioCells {
+    pairs: Vec<(String, String)>,
+    maximal: Vec<String>,
+}
+
+fn scenario_cells<'r>(listed: impl Iterator<Item = (&'r String, &'r String)>) -> ScenarioCells {
+    let mut pairs: Vec<(String, String)> = Vec::new();
+    for (v, c) in listed {
+        if !pairs.iter().any(|(pv, pc)| pv == v && pc == c) {
+            pairs.push((v.clone(), c.clone()));
+        }
+    }
+    let mut cells: Vec<&String> = Vec::new();
+    for (_, c) in &pairs {
+        if !cells.contains(&c) {
+            cells.push(c);
+        }
+    }
+    let maximal = cells
+        .iter()
+        .filter(|c| {
+            !cells
+                .iter()
+                .any(|o| o != *c && cell_subset(c, o) && !cell_subset(o, c))
+        })
+        .map(|c| (*c).clone())
+        .collect();
+    ScenarioCells { pairs, maximal }
+}
+
+/// Builds the figures of a sweep folder into `DIR/figures/` (see the module documentation for
+/// the file names) and an index page `DIR/figures/index.md` linking every one.
 ///
 /// `scenarios` resolves a `scenario` field of the tables (a built-in name or a scenario file) to
-/// the built scenario; each name is resolved once.
-pub fn plot(dir: &Path, scenarios: &dyn Fn(&str) -> Result<Scenario>) -> Result<Vec<PathBuf>> {
+/// the built scenario; each name is resolved once, and only when per-cell figures are drawn.
+pub fn plot(
+    dir: &Path,
+    scenarios: &dyn Fn(&str) -> Result<Scenario>,
+    options: &PlotOptions,
+) -> Result<PlotReport> {
     ensure_font()?;
-    let summary = read_summary(dir.join("convergence_summary.csv"))?;
+    let summary_path = dir.join("convergence_summary.csv");
+    let paths_path = dir.join("paths.csv");
+    let mut required = vec![dir.join("runs.csv")];
+    if options.per_cell {
+        required.extend([summary_path.clone(), paths_path.clone()]);
+    }
+    if let Some(missing) = required.iter().find(|p| !p.is_file()) {
+        return Err(crate::error::input(format!(
+            "{} not found: a sweep folder must hold it (see docs/tables.md)",
+            missing.display()
+        )));
+    }
     let runs = read_runs(dir.join("runs.csv"))?;
-    let paths = read_paths(dir.join("paths.csv"))?;
+    let comparison_path = dir.join("comparison.csv");
+    let comparison = if comparison_path.is_file() {
+        read::read_comparison(comparison_path)?
+    } else {
+        Vec::new()
+    };
+
+    // Scenario order: runs.csv (convergence_summary.csv lists the same scenarios).
+    let mut scenario_order: Vec<String> = Vec::new();
+    for r in &runs {
+        if !scenario_order.contains(&r.scenario) {
+            scenario_order.push(r.scenario.clone());
+        }
+    }
+    let most_cells = scenario_order
+        .iter()
+        .map(|name| {
+            scenario_cells(
+                runs.iter()
+                    .filter(|r| &r.scenario == name)
+                    .map(|r| (&r.variant, &r.cell)),
+            )
+            .maximal
+            .len()
+        })
+        .max()
+        .unwrap_or(0);
+
+    // Per-cell figures need the convergence summary and the paths, which a committed sweep may
+    // lack; asked for explicitly, their absence is an error (above), by default a note.
+    let mut per_cell_skipped = None;
+    let per_cell = if options.per_cell {
+        true
+    } else if most_cells > PER_CELL_DEFAULT_MAX {
+        per_cell_skipped = Some(format!(
+            "per-cell figures of {} not drawn (--per-cell draws them)",
+            plural(most_cells, "cell")
+        ));
+        false
+    } else if let Some(missing) = [&summary_path, &paths_path]
+        .into_iter()
+        .find(|p| !p.is_file())
+    {
+        per_cell_skipped = Some(format!(
+            "per-cell figures not drawn: no {}",
+            missing
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        ));
+        false
+    } else {
+        true
+    };
+    let (summary, paths) = if per_cell {
+        (read_summary(summary_path)?, read_paths(paths_path)?)
+    } else {
+        (Vec::new(), Paths::new())
+    };
     let out = dir.join("figures");
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
 
@@ -302,59 +342,55 @@ pub fn plot(dir: &Path, scenarios: &dyn Fn(&str) -> Result<Scenario>) -> Result<
             variant_order.push(v.clone());
         }
     }
-    // Scenario order: convergence_summary.csv, then any left in runs.csv.
-    let mut scenario_order: Vec<String> = summary.iter().map(|(s, _)| s.clone()).collect();
-    for r in &runs {
-        if !scenario_order.contains(&r.scenario) {
-            scenario_order.push(r.scenario.clone());
+    for (s, _) in &summary {
+        if !scenario_order.contains(s) {
+            scenario_order.push(s.clone());
         }
     }
 
     let mut cache: HashMap<String, Scenario> = HashMap::new();
     let mut used_stems: Vec<String> = Vec::new();
     let mut written = Vec::new();
+    let mut sections = Vec::new();
     let no_rows = Vec::new();
     for name in &scenario_order {
-        if !cache.contains_key(name) {
-            let built = scenarios(name).with_context(|| format!("resolving scenario '{name}'"))?;
-            cache.insert(name.clone(), built);
-        }
-        let scenario = &cache[name];
         let rows = summary
             .iter()
             .find(|(s, _)| s == name)
             .map_or(&no_rows, |(_, r)| r);
         let scenario_runs: Vec<&RunRow> = runs.iter().filter(|r| &r.scenario == name).collect();
-
-        // (variant, cell) pairs of this scenario in sweep order.
-        let mut pairs: Vec<(String, String)> = Vec::new();
-        let listed = scenario_runs
-            .iter()
-            .map(|r| (&r.variant, &r.cell))
-            .chain(rows.iter().map(|r| (&r.variant, &r.cell)));
-        for (v, c) in listed {
-            if !pairs.iter().any(|(pv, pc)| pv == v && pc == c) {
-                pairs.push((v.clone(), c.clone()));
-            }
+        let cells = scenario_cells(
+            scenario_runs
+                .iter()
+                .map(|r| (&r.variant, &r.cell))
+                .chain(rows.iter().map(|r| (&r.variant, &r.cell))),
+        );
+        let mut section = index::Section {
+            scenario: name.clone(),
+            heatmaps: sweep::write_heatmaps(
+                &out,
+                name,
+                &scenario_slug(name),
+                &cells.maximal,
+                &variant_order,
+                &scenario_runs,
+                &comparison,
+                &mut written,
+            )?,
+            cells: Vec::new(),
+        };
+        if !per_cell {
+            sections.push(section);
+            continue;
         }
-        let mut cells: Vec<&String> = Vec::new();
-        for (_, c) in &pairs {
-            if !cells.contains(&c) {
-                cells.push(c);
-            }
+        if !cache.contains_key(name) {
+            let built = scenarios(name).with_context(|| format!("resolving scenario '{name}'"))?;
+            cache.insert(name.clone(), built);
         }
-        let maximal: Vec<&String> = cells
-            .iter()
-            .copied()
-            .filter(|c| {
-                !cells
-                    .iter()
-                    .any(|o| o != c && cell_subset(c, o) && !cell_subset(o, c))
-            })
-            .collect();
-
-        for cell in maximal {
-            let mut variants: Vec<(String, String, usize)> = pairs
+        let scenario = &cache[name];
+        for cell in &cells.maximal {
+            let mut variants: Vec<(String, String, usize)> = cells
+                .pairs
                 .iter()
                 .filter(|(_, c)| cell_subset(c, cell))
                 .map(|(v, c)| {
@@ -382,92 +418,26 @@ pub fn plot(dir: &Path, scenarios: &dyn Fn(&str) -> Result<Scenario>) -> Result<
                 .optimum()
                 .map(|p| p.cost)
                 .or_else(|| scenario_runs.iter().find_map(|r| r.optimum));
+            let first = written.len();
             convergence::write(&out, &group, rows, optimum, &mut written)?;
             paths::write(&out, &group, &scenario_runs, &paths, &mut written)?;
+            section
+                .cells
+                .push((cell_title(cell), index::svgs(&written[first..])));
         }
+        sections.push(section);
     }
-    Ok(written)
-}
-
-/// Splits `root` into a header strip (for [`draw_header`]) and the rest.
-pub(crate) fn split_header<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
-    root.split_vertically(92)
-}
-
-/// Draws a title and a subtitle, centred, in a header strip.
-pub(crate) fn draw_header<DB: DrawingBackend>(
-    head: &DrawingArea<DB, Shift>,
-    title: &str,
-    subtitle: &str,
-) -> Result<()> {
-    use plotters::style::text_anchor::{HPos, Pos, VPos};
-    let (w, _) = head.dim_in_pixel();
-    let centre = Pos::new(HPos::Center, VPos::Center);
-    head.draw(&Text::new(
-        title.to_string(),
-        (w as i32 / 2, 32),
-        (FONT, 31).into_font().color(&BLACK).pos(centre),
-    ))
-    .map_err(draw_err)?;
-    head.draw(&Text::new(
-        subtitle.to_string(),
-        (w as i32 / 2, 70),
-        (FONT, 20)
-            .into_font()
-            .color(&RGBColor(70, 70, 70))
-            .pos(centre),
-    ))
-    .map_err(draw_err)?;
-    Ok(())
-}
-
-/// [`split_header`] and [`draw_header`] in one.
-pub(crate) fn header<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    subtitle: &str,
-) -> Result<DrawingArea<DB, Shift>> {
-    let (head, body) = split_header(root);
-    draw_header(&head, title, subtitle)?;
-    Ok(body)
-}
-
-/// "Nice" bounds: `[lo, hi]` widened by `pad` of its span on both sides (a unit span if empty).
-pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
-    let span = hi - lo;
-    if !(span.is_finite()) || span <= 0.0 {
-        let w = if lo.abs() > 0.0 { lo.abs() * 0.05 } else { 0.5 };
-        return (lo - w, hi + w);
-    }
-    (lo - pad * span, hi + pad * span)
-}
-
-/// Tick label formatting: as few decimals as ticks a tenth of `span` apart need.
-pub(crate) fn tick_format(span: f64) -> impl Fn(&f64) -> String {
-    let step = span / 10.0;
-    let decimals = if step >= 1.0 {
-        0
-    } else if step >= 0.1 {
-        1
-    } else if step >= 0.01 {
-        2
-    } else {
-        3
-    };
-    move |v: &f64| {
-        let s = format!("{v:.decimals$}");
-        // Avoid "-0".
-        if s.trim_start_matches('-')
-            .chars()
-            .all(|c| c == '0' || c == '.')
-        {
-            s.trim_start_matches('-').to_string()
-        } else {
-            s
-        }
-    }
+    let figures = written.len() / 2;
+    let index = out.join("index.md");
+    let page = index::render(dir, &sections, figures, per_cell_skipped.as_deref());
+    std::fs::write(&index, page).with_context(|| format!("writing {}", index.display()))?;
+    written.push(index.clone());
+    Ok(PlotReport {
+        files: written,
+        figures,
+        index,
+        per_cell_skipped,
+    })
 }
 
 #[cfg(test)]
@@ -488,5 +458,28 @@ mod tests {
         assert!(!cell_subset("q0=0.8", "q0=0.9;critical_t=100"));
         assert!(cell_subset("default", "q0=0.9"));
         assert_eq!(cell_title("q0=0.9;rho=0.1"), "q₀ = 0.9, ρ = 0.1");
+    }
+
+    #[test]
+    fn a_key_some_variants_lack_names_the_variants_it_applies_to() {
+        let scenario = acs3d_engine::builtin("paper-spheres")
+            .unwrap()
+            .build()
+            .unwrap();
+        let group = Group {
+            scenario: &scenario,
+            cell: "q0=0.9;critical_t=50".into(),
+            variants: vec![
+                ("basic".into(), "q0=0.9".into(), 0),
+                ("improved".into(), "q0=0.9;critical_t=50".into(), 1),
+            ],
+            stem: String::new(),
+        };
+        assert_eq!(group.title(), "q₀ = 0.9, t = 50 (improved only)");
+        let default = Group {
+            cell: "default".into(),
+            ..group
+        };
+        assert_eq!(default.title(), "default parameters");
     }
 }

@@ -95,6 +95,10 @@ pub struct PathRow {
     pub x: Num,
     pub y: Num,
     pub z: Num,
+    /// Map coordinates (`Scenario::map_position`, docs/tables.md).
+    pub east: Num,
+    pub north: Num,
+    pub elevation_m: Num,
 }
 
 /// One row of `timings.csv`.
