@@ -10,7 +10,7 @@
 #   make lint       rustfmt check + clippy -D warnings
 #   make paper      the paper's experiment, comparison and figures -> results/paper/
 #   make ablation   the ablation of the paper's four changes -> results/ablation/
-#   make real       basic vs improved on the real Salish Sea example -> results/real/
+#   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
 #   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
 
@@ -60,6 +60,7 @@ ablation: build
 real: build
 	$(ACS3D) sweep experiments/real.toml --out results/real --force
 	$(ACS3D) compare results/real
+	$(ACS3D) plot results/real
 
 # Fair comparison (docs/tuning.md): each variant tuned by iterated racing with the same budget on
 # training seeds, then its elite run on test seeds fixed in experiments/tune.toml. A finished
