@@ -21,6 +21,9 @@
 //! that apply to the variant in the registry's order (`acs3d_engine::params::PARAMS`: ants,
 //! iterations, q0, rho, mu, beta, critical_t, heuristic, …; first key outermost), values in the order written. Run r's seed is
 //! [`run_seed`]`(master_seed, seed_index)`, the same for every scenario, variant and cell.
+//!
+//! Over 500 lines (about 630 before its tests): parsing, variant resolution, the canonical text
+//! behind `spec_hash` and the expansion into runs share the private resolved types kept here.
 
 use std::collections::BTreeSet;
 use std::fmt::{self, Write as _};
