@@ -7,10 +7,8 @@
 mod frame;
 #[cfg(test)]
 mod tests;
-mod window;
 
 pub use frame::{FrameSpec, SeaFrame, SeaPoint};
-pub use window::{SeaGraph, Slot, VehicleLimits};
 
 use thiserror::Error;
 
