@@ -1,5 +1,7 @@
 //! Colony parameters, the variant switches and presets, the colony seam and its registry, run
 //! records, and the `run` entry point.
+//!
+//! About 500 lines only because its unit tests (from `#[cfg(test)]` on) live here; the code is ~350.
 
 mod acs;
 mod book;

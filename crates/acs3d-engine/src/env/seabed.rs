@@ -3,6 +3,8 @@
 //! Allowed targets are found per source and target column by one threshold level: a segment that
 //! clears the surface still clears it when its far end is raised (the segment rises at every
 //! interior point), so the lowest clear level of a column, found by bisection, decides the rest.
+//!
+//! About 500 lines only because its unit tests (from `#[cfg(test)]` on) live here; the code is ~460.
 
 use std::sync::{Arc, Mutex};
 
