@@ -1,8 +1,10 @@
 //! `acs3d tune`: iterated racing of each variant's parameters on training instances, every
 //! evaluation journalled as a sweep run, with the tables and the elites' experiment file.
 
+pub mod elitist;
 pub mod figures;
 pub mod irace;
+pub mod model;
 pub mod output;
 pub mod race;
 pub mod space;

@@ -3,23 +3,28 @@
 //! with statistical elimination, keep the elites, sample around them, until the budget cannot pay
 //! for another race.
 //!
-//! Budget split as irace: `I = ⌊2 + log2 d⌋` iterations planned; iteration `j` may spend
-//! `⌊B_left / (I - j + 1)⌋` runs on `⌊B_j / (μ + min(5, j))⌋` configurations (μ = 5, the first
-//! test), elites included; at least `⌊2 + log2 d⌋` configurations survive a race. Instances are
-//! one stream (instance `t` is scenario `t mod S` at training seed `t div S`); every race
-//! starts from instance 0, and an elite's earlier result on an instance is reused, not re-run.
+//! The iterations follow irace 3.5's `irace_run` (R/irace.R): `I = ⌊2 + log2 d⌋` iterations
+//! planned, and more while budget is left (irace raises `nbIterations` to the current iteration,
+//! so the last ones may spend all that is left); iteration `j` may spend
+//! `B_j = ⌊B_left / (I - j + 1)⌋` runs on `N_j = ⌊(B_j + E·T) / max(5 + min(5, j), T + 1)⌋`
+//! configurations (`computeNbConfigurations`: `E` elites already hold results on the `T`
+//! instances seen, so those runs are saved), elites included; at least `⌊2 + log2 d⌋`
+//! configurations survive a race. The races themselves are in `elitist.rs`, the sampling models
+//! in `model.rs`. Instances are one stream: instance `t` is scenario `t mod S` at training seed
+//! `t div S`.
 
-use acs3d_stats::{Adjust, RaceStep, friedman_race_step, t_race_step};
+use std::collections::BTreeMap;
+
 use anyhow::Result;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use super::space::{
-    Model, Parameter, Value, child_model, initial_model, sample_child, sample_uniform,
+use super::elitist::{RaceSetup, extract_elites, instance_order, race};
+pub use super::elitist::FIRST_TEST;
+use super::model::{
+    Model, SOFT_RESTART_THRESHOLD, initial_model, restarted_model, similar, updated_model,
 };
-
-/// Instances evaluated before the first elimination test (irace's `firstTest`).
-pub const FIRST_TEST: usize = 5;
+use super::space::{Parameter, Value, sample_child, sample_uniform};
 
 /// The elimination test of a race.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,7 +63,6 @@ pub struct Configuration {
     pub iteration: usize,
     pub parent: Option<usize>,
     pub values: Vec<Value>,
-    pub model: Model,
     /// Costs by instance (`None`: not evaluated there).
     pub costs: Vec<Option<f64>>,
     /// The instance step (instances seen) of the race of its last iteration at which it was
@@ -81,6 +85,8 @@ pub struct Outcome {
     /// Elites of the last race, best first.
     pub elites: Vec<usize>,
     pub traces: Vec<RaceTrace>,
+    /// Iterations in which the soft restart fired.
+    pub soft_restarts: Vec<usize>,
 }
 
 /// Runs a batch of jobs (the configurations met so far are given for their values) and returns
@@ -94,50 +100,50 @@ pub fn plan(d: usize) -> (usize, usize) {
 }
 
 /// The smallest budget that can pay for one race: the first iteration's configurations
-/// (`min_survival + 1`, so a race can eliminate) on `FIRST_TEST` instances, times the iterations
-/// planned (the first iteration gets `1/I` of the budget).
+/// (`min_survival + 1`, so a race can eliminate) on `FIRST_TEST + 1` instances (irace's
+/// `firstTest + eachTest`), times the iterations planned (the first iteration gets `1/I` of the
+/// budget). irace's own `computeMinimumBudget` asks for enough to pay for all `I` planned
+/// iterations; a smaller budget here simply runs fewer.
 pub fn minimum_budget(d: usize) -> usize {
     let (iterations, survivors) = plan(d);
     iterations * (FIRST_TEST + 1) * (survivors + 1)
 }
 
-/// One elimination step on the costs of `alive` over instances `0..steps`.
-fn eliminate(settings: &Settings, rows: &[Vec<f64>]) -> Result<RaceStep> {
-    Ok(match settings.test {
-        TestKind::Friedman => friedman_race_step(rows, settings.alpha)?,
-        TestKind::T => t_race_step(rows, settings.alpha, Adjust::None)?,
-        TestKind::THolm => t_race_step(rows, settings.alpha, Adjust::Holm)?,
-    })
+/// irace's cap on the configurations of one iteration (`maxConfigurations`).
+const MAX_CONFIGURATIONS: usize = 1024;
+
+/// The parent elite of a new configuration: elite of rank `r` (1-based) of `E` with probability
+/// `(E - r + 1) / (E (E + 1) / 2)` (irace's `.WEIGHT.`).
+fn pick_parent(rng: &mut Xoshiro256PlusPlus, elites: &[usize]) -> usize {
+    let e = elites.len();
+    let total = e * (e + 1) / 2;
+    let mut u = (rng_next(rng) % total as u64) as usize;
+    for (r, &elite) in elites.iter().enumerate() {
+        let w = e - r;
+        if u < w {
+            return elite;
+        }
+        u -= w;
+    }
+    elites[e - 1]
 }
 
-/// Costs of `alive` over the first `steps` instances, one row per instance.
-fn matrix(configurations: &[Configuration], alive: &[usize], steps: usize) -> Vec<Vec<f64>> {
-    (0..steps)
-        .map(|t| {
-            alive
-                .iter()
-                .map(|&c| configurations[c].costs[t].unwrap_or(f64::INFINITY))
-                .collect()
+/// New configurations sampled from the elites' models: `(values, parent)`.
+fn sample_from_models(
+    rng: &mut Xoshiro256PlusPlus,
+    space: &[Parameter],
+    configurations: &[Configuration],
+    elites: &[usize],
+    models: &BTreeMap<usize, Model>,
+    count: usize,
+) -> Vec<(Vec<Value>, usize)> {
+    (0..count)
+        .map(|_| {
+            let parent = pick_parent(rng, elites);
+            let values = sample_child(rng, space, &configurations[parent].values, &models[&parent]);
+            (values, parent)
         })
         .collect()
-}
-
-/// Ranks `alive` by their mean within-instance rank over instances `0..steps` (best first), ties
-/// by id.
-fn rank_alive(configurations: &[Configuration], alive: &[usize], steps: usize) -> Vec<usize> {
-    let rows = matrix(configurations, alive, steps);
-    let mut sums = vec![0.0; alive.len()];
-    for row in &rows {
-        for (s, r) in sums
-            .iter_mut()
-            .zip(acs3d_stats::friedman::average_ranks(row))
-        {
-            *s += r;
-        }
-    }
-    let mut order: Vec<usize> = (0..alive.len()).collect();
-    order.sort_by(|&a, &b| sums[a].total_cmp(&sums[b]).then(alive[a].cmp(&alive[b])));
-    order.into_iter().map(|i| alive[i]).collect()
 }
 
 /// Tunes one variant. `evaluate` receives batches of jobs and returns their costs in order
@@ -149,149 +155,158 @@ pub fn tune_variant(
     evaluate: &mut Evaluator<'_>,
 ) -> Result<Outcome> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let d = space.len();
-    let (planned, min_survival) = plan(d);
+    let (mut planned, min_survival) = plan(space.len());
     let mut configurations: Vec<Configuration> = Vec::new();
     let mut jobs: Vec<(Job, f64)> = Vec::new();
     let mut elites: Vec<usize> = Vec::new();
+    let mut models: BTreeMap<usize, Model> = BTreeMap::new();
     let mut traces = Vec::new();
-    let mut used = 0usize;
-    let mut iteration = 0usize;
-    loop {
-        iteration += 1;
-        let left = settings.budget - used;
-        let iteration_budget = left / planned.saturating_sub(iteration - 1).max(1);
-        let wanted = iteration_budget / (FIRST_TEST + iteration.min(5));
-        // A race needs more configurations than survive it, and its first test must be payable.
-        let new_count = wanted.saturating_sub(elites.len());
-        if wanted <= min_survival || new_count == 0 || new_count * FIRST_TEST > iteration_budget {
+    let mut soft_restarts = Vec::new();
+    let mut seen = 0usize;
+    for iteration in 1.. {
+        let left = settings.budget - jobs.len();
+        if left == 0 {
             break;
         }
-        // Sample the new configurations.
-        let mut alive = elites.clone();
-        for _ in 0..new_count {
-            let id = configurations.len();
-            let (values, parent, model) = if elites.is_empty() {
-                (sample_uniform(&mut rng, space), None, initial_model(space))
-            } else {
-                // Parent by rank: weight (E - r + 1) for the elite of rank r (1-based).
-                let e = elites.len();
-                let total = e * (e + 1) / 2;
-                let mut u = (rng_next(&mut rng) % total as u64) as usize;
-                let mut pick = 0;
-                for (r, _) in elites.iter().enumerate() {
-                    let w = e - r;
-                    if u < w {
-                        pick = r;
-                        break;
+        // irace: past the planned iterations, `nbIterations` becomes the current one.
+        planned = planned.max(iteration);
+        let iteration_budget = left / (planned - iteration + 1);
+        let first = iteration == 1;
+        let wanted = if first {
+            iteration_budget / (FIRST_TEST + 1)
+        } else {
+            let per_configuration = (FIRST_TEST + iteration.min(5)).max(seen + 1);
+            (iteration_budget + elites.len() * seen) / per_configuration
+        }
+        .min(MAX_CONFIGURATIONS);
+        if wanted <= min_survival || (!first && wanted <= elites.len()) {
+            break;
+        }
+        let new_count = wanted - elites.len();
+        // Every new configuration must reach the first test, every elite the new instance.
+        if new_count * FIRST_TEST + elites.len() > iteration_budget {
+            break;
+        }
+        let sampled: Vec<(Vec<Value>, Option<usize>)> = if first {
+            (0..new_count)
+                .map(|_| (sample_uniform(&mut rng, space), None))
+                .collect()
+        } else {
+            models = elites
+                .iter()
+                .map(|&e| {
+                    let own = models
+                        .get(&e)
+                        .or_else(|| configurations[e].parent.and_then(|p| models.get(&p)))
+                        .cloned()
+                        .unwrap_or_else(|| initial_model(space));
+                    let m = updated_model(
+                        &own,
+                        &configurations[e].values,
+                        space,
+                        iteration,
+                        planned,
+                        new_count,
+                    );
+                    (e, m)
+                })
+                .collect();
+            let mut new =
+                sample_from_models(&mut rng, space, &configurations, &elites, &models, new_count);
+            // Soft restart: near-duplicates among elites and new ones widen the models of the
+            // elites involved (a new one stands for its parent), and the new ones are resampled.
+            let pool: Vec<&[Value]> = elites
+                .iter()
+                .map(|&e| configurations[e].values.as_slice())
+                .chain(new.iter().map(|(v, _)| v.as_slice()))
+                .collect();
+            let close = similar(space, &pool, SOFT_RESTART_THRESHOLD);
+            if !close.is_empty() {
+                let mut restart: Vec<usize> = close
+                    .iter()
+                    .map(|&i| {
+                        if i < elites.len() {
+                            elites[i]
+                        } else {
+                            new[i - elites.len()].1
+                        }
+                    })
+                    .collect();
+                restart.sort_unstable();
+                restart.dedup();
+                for id in restart {
+                    if let Some(m) = models.get(&id) {
+                        let widened = restarted_model(m, space, new_count);
+                        models.insert(id, widened);
                     }
-                    u -= w;
                 }
-                let parent = &configurations[elites[pick]];
-                let model = child_model(
-                    &parent.model,
-                    &parent.values,
+                soft_restarts.push(iteration);
+                new = sample_from_models(
+                    &mut rng,
                     space,
-                    iteration,
-                    planned,
+                    &configurations,
+                    &elites,
+                    &models,
                     new_count,
                 );
-                let values = sample_child(&mut rng, space, &parent.values, &model);
-                (values, Some(parent.id), model)
-            };
+            }
+            new.into_iter().map(|(v, p)| (v, Some(p))).collect()
+        };
+        let mut alive = elites.clone();
+        for (values, parent) in sampled {
+            let id = configurations.len();
             configurations.push(Configuration {
                 id,
                 iteration,
                 parent,
                 values,
-                model,
                 costs: Vec::new(),
                 eliminated_at: None,
             });
             alive.push(id);
         }
-        // Race.
-        let mut spent = 0usize;
-        let mut steps = 0usize;
-        let mut trace = vec![];
-        loop {
-            let missing: Vec<usize> = alive
-                .iter()
-                .copied()
-                .filter(|&c| {
-                    configurations[c]
-                        .costs
-                        .get(steps)
-                        .copied()
-                        .flatten()
-                        .is_none()
-                })
-                .collect();
-            if spent + missing.len() > iteration_budget {
-                break;
-            }
-            let batch: Vec<Job> = missing
-                .iter()
-                .enumerate()
-                .map(|(k, &c)| Job {
-                    id: jobs.len() + k,
-                    iteration,
-                    configuration: c,
-                    instance: steps,
-                })
-                .collect();
-            let costs = evaluate(&batch, &configurations)?;
-            for (job, cost) in batch.iter().zip(costs) {
-                let c = &mut configurations[job.configuration];
-                if c.costs.len() <= steps {
-                    c.costs.resize(steps + 1, None);
-                }
-                c.costs[steps] = Some(cost);
-                jobs.push((*job, cost));
-            }
-            spent += batch.len();
-            steps += 1;
-            for &c in &alive {
-                if configurations[c].costs.len() < steps {
-                    configurations[c].costs.resize(steps, None);
-                }
-            }
-            if steps >= FIRST_TEST && alive.len() > min_survival {
-                let rows = matrix(&configurations, &alive, steps);
-                let step = eliminate(settings, &rows)?;
-                let survivors: Vec<usize> = alive
-                    .iter()
-                    .zip(&step.alive)
-                    .filter(|(_, keep)| **keep)
-                    .map(|(&c, _)| c)
-                    .collect();
-                for (&c, keep) in alive.iter().zip(&step.alive) {
-                    if !keep {
-                        configurations[c].eliminated_at = Some(steps);
-                    }
-                }
-                alive = survivors;
-            }
-            trace.push(alive.len());
-            if alive.len() <= min_survival && steps >= FIRST_TEST {
-                break;
-            }
-        }
-        used += spent;
+        let order = instance_order(&mut rng, seen);
+        let setup = RaceSetup {
+            settings,
+            iteration,
+            seen,
+            budget: iteration_budget,
+            hard_cap: left,
+            min_survival,
+        };
+        let result = race(
+            &setup,
+            &mut configurations,
+            alive,
+            &elites,
+            &order,
+            &mut jobs,
+            evaluate,
+        )?;
         traces.push(RaceTrace {
             iteration,
-            alive_per_step: trace,
+            alive_per_step: result.trace,
         });
-        if steps == 0 {
-            break;
+        seen = result.seen;
+        let wanted_elites = result.ranked.len().min(min_survival);
+        let new_elites = extract_elites(&configurations, &result.ranked, wanted_elites);
+        for &c in &result.ranked {
+            if !new_elites.contains(&c) {
+                configurations[c].eliminated_at = Some(result.tasks);
+            }
         }
-        let ranked = rank_alive(&configurations, &alive, steps);
-        for &c in &ranked[min_survival.min(ranked.len())..] {
-            configurations[c].eliminated_at = Some(steps);
-        }
-        elites = ranked.into_iter().take(min_survival).collect();
-        for &c in &elites {
+        for &c in &new_elites {
             configurations[c].eliminated_at = None;
+        }
+        if first {
+            models = new_elites
+                .iter()
+                .map(|&e| (e, initial_model(space)))
+                .collect();
+        }
+        elites = new_elites;
+        if result.used == 0 {
+            break;
         }
     }
     Ok(Outcome {
@@ -299,6 +314,7 @@ pub fn tune_variant(
         jobs,
         elites,
         traces,
+        soft_restarts,
     })
 }
 

@@ -1,12 +1,11 @@
 //! The tuned parameter space: real, integer and categorical parameters, irace's sampling models,
 //! and the one adapter that maps parameter names onto `ColonyParams`.
 //!
-//! Sampling follows irace (López-Ibáñez et al., 2016, §3.2): the first iteration samples
-//! uniformly (log-uniformly for log-scale ranges); later ones pick a parent elite and sample each
-//! numeric parameter from a normal truncated to the range, centred on the parent's value, with a
-//! standard deviation that starts at half the range and shrinks by `(1/N)^(1/d)` per iteration
-//! (`N` new configurations, `d` parameters); a categorical parameter takes a value from the
-//! parent's probability vector, biased towards the parent's value a little more each iteration.
+//! Sampling follows irace 3.5 (R/generation.R `sampleUniform`, `sampleModel`, `sample_norm`):
+//! the first iteration samples uniformly (log-uniformly for log-scale ranges); later ones sample
+//! each numeric parameter from a normal truncated to the range, centred on the parent elite's
+//! value, with the deviation of the parent's model (`model.rs`), and each categorical one from the
+//! model's probability vector. Reals are rounded to 4 decimals (irace's default `digits`).
 //! Names, kinds, ranges and which variants use a parameter come from the engine's registry
 //! (`acs3d_engine::params`).
 
@@ -101,17 +100,9 @@ pub fn toml_value(p: &Parameter, v: Value) -> String {
     }
 }
 
-/// A configuration's sampling model: a standard deviation per numeric parameter (in the sampled
-/// scale) and a probability vector per categorical one.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Model {
-    pub sd: Vec<f64>,
-    pub probabilities: Vec<Vec<f64>>,
-}
-
 /// The interval a numeric parameter is sampled in: log scale where asked; integers over
 /// `[min, max + 1)` and floored, so every integer has the same width.
-fn sampled_interval(domain: &Domain) -> (f64, f64, bool) {
+pub(super) fn sampled_interval(domain: &Domain) -> (f64, f64, bool) {
     match *domain {
         Domain::Real { min, max, log } if log => (min.ln(), max.ln(), true),
         Domain::Real { min, max, .. } => (min, max, false),
@@ -129,9 +120,18 @@ fn from_sampled(domain: &Domain, s: f64) -> f64 {
     let x = if log { s.exp() } else { s };
     match *domain {
         Domain::Integer { min, max, .. } => (x.floor() as i64).clamp(min, max) as f64,
-        Domain::Real { min, max, .. } => x.clamp(min, max),
+        Domain::Real { min, max, .. } => round_to_digits(x).clamp(min, max),
         Domain::Categorical(_) => x,
     }
+}
+
+/// irace's default `digits`: reals are rounded to this many decimals.
+pub const DIGITS: i32 = 4;
+
+/// A real rounded to `DIGITS` decimals, as irace's `numeric_value_round`.
+pub fn round_to_digits(x: f64) -> f64 {
+    let scale = 10f64.powi(DIGITS);
+    (x * scale).round() / scale
 }
 
 /// The sampled coordinate of a value (integers at the centre of their unit cell).
@@ -155,22 +155,6 @@ fn standard_normal(rng: &mut impl Rng) -> f64 {
     let u1 = 1.0 - unit(rng);
     let u2 = unit(rng);
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
-/// The first iteration's model: half the sampled range as standard deviation, uniform
-/// categorical probabilities.
-pub fn initial_model(space: &[Parameter]) -> Model {
-    let mut sd = Vec::with_capacity(space.len());
-    let mut probabilities = Vec::with_capacity(space.len());
-    for p in space {
-        let (lo, hi, _) = sampled_interval(&p.domain);
-        sd.push((hi - lo) / 2.0);
-        probabilities.push(match &p.domain {
-            Domain::Categorical(v) => vec![1.0 / v.len() as f64; v.len()],
-            _ => Vec::new(),
-        });
-    }
-    Model { sd, probabilities }
 }
 
 /// Index drawn from a probability vector.
@@ -201,12 +185,12 @@ pub fn sample_uniform(rng: &mut impl Rng, space: &[Parameter]) -> Vec<Value> {
 }
 
 /// A child of `parent`: truncated normals around the parent's numeric values with the parent
-/// model's deviations, categorical values from its probabilities.
+/// model's deviations, categorical values from its probabilities (irace's `sampleModel`).
 pub fn sample_child(
     rng: &mut impl Rng,
     space: &[Parameter],
     parent: &[Value],
-    model: &Model,
+    model: &super::model::Model,
 ) -> Vec<Value> {
     space
         .iter()
@@ -230,37 +214,6 @@ pub fn sample_child(
             }
         })
         .collect()
-}
-
-/// The model a child inherits at iteration `iteration` (1-based) of `iterations`: deviations
-/// shrunk by `(1/new_configurations)^(1/d)`; each categorical vector scaled by
-/// `1 - (iteration-1)/iterations` with that mass moved to the parent's value.
-pub fn child_model(
-    parent_model: &Model,
-    parent: &[Value],
-    space: &[Parameter],
-    iteration: usize,
-    iterations: usize,
-    new_configurations: usize,
-) -> Model {
-    let d = space.len().max(1) as f64;
-    let shrink = (1.0 / new_configurations.max(1) as f64).powf(1.0 / d);
-    let bias = ((iteration.saturating_sub(1)) as f64 / iterations.max(1) as f64).min(1.0);
-    let sd = parent_model.sd.iter().map(|s| s * shrink).collect();
-    let probabilities = parent_model
-        .probabilities
-        .iter()
-        .enumerate()
-        .map(|(i, probs)| {
-            if probs.is_empty() {
-                return Vec::new();
-            }
-            let mut out: Vec<f64> = probs.iter().map(|p| p * (1.0 - bias)).collect();
-            out[parent[i] as usize] += bias;
-            out
-        })
-        .collect();
-    Model { sd, probabilities }
 }
 
 #[cfg(test)]
@@ -298,7 +251,7 @@ mod tests {
     fn samples_stay_inside_their_ranges() {
         let s = space();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
-        let m = initial_model(&s);
+        let m = super::super::model::initial_model(&s);
         for _ in 0..2000 {
             let v = sample_uniform(&mut rng, &s);
             let c = sample_child(&mut rng, &s, &v, &m);
@@ -311,13 +264,13 @@ mod tests {
     }
 
     #[test]
-    fn child_model_shrinks_sd_by_inverse_n_to_the_one_over_d_and_biases_parent_value() {
+    fn reals_are_rounded_to_four_decimals_as_irace_digits() {
         let s = space();
-        let m = initial_model(&s);
-        let child = child_model(&m, &[0.1, 10.0, 1.0], &s, 3, 4, 8);
-        let shrink = (1.0f64 / 8.0).powf(1.0 / 3.0);
-        assert!((child.sd[1] - m.sd[1] * shrink).abs() < 1e-12);
-        // bias (3-1)/4 = 0.5: [0.5·0.5, 0.5·0.5 + 0.5].
-        assert_eq!(child.probabilities[2], vec![0.25, 0.75]);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+        for _ in 0..200 {
+            let v = sample_uniform(&mut rng, &s);
+            assert_eq!(v[0], round_to_digits(v[0]));
+            assert!(((v[0] * 1e4).round() - v[0] * 1e4).abs() < 1e-6);
+        }
     }
 }
