@@ -266,3 +266,152 @@ pub fn extract_elites(
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tune::space::{Domain, Parameter};
+    use rand_core::SeedableRng;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    #[test]
+    fn first_race_runs_the_stream_in_order() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        let order = instance_order(&mut rng, 0);
+        let got: Vec<usize> = (0..6).map(&order).collect();
+        assert_eq!(got, vec![0, 1, 2, 3, 4, 5]);
+    }
+
+    #[test]
+    fn later_race_puts_one_new_instance_then_the_seen_ones_shuffled_then_new_ones() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+        let order = instance_order(&mut rng, 8);
+        let got: Vec<usize> = (0..12).map(&order).collect();
+        assert_eq!(got[0], 8);
+        let mut past = got[1..9].to_vec();
+        assert_ne!(past, (0..8).collect::<Vec<_>>(), "shuffled");
+        past.sort_unstable();
+        assert_eq!(past, (0..8).collect::<Vec<_>>());
+        assert_eq!(&got[9..], &[9, 10, 11]);
+    }
+
+    fn configuration(id: usize, costs: Vec<Option<f64>>) -> Configuration {
+        Configuration {
+            id,
+            iteration: 1,
+            parent: None,
+            values: vec![id as f64],
+            costs,
+            eliminated_at: None,
+        }
+    }
+
+    /// Three elites with results on 10 instances race five newcomers; `elite_cost` and
+    /// `new_cost` are every run's cost.
+    fn race_elites(elite_cost: f64, new_cost: f64) -> (Vec<Configuration>, Vec<(Job, f64)>) {
+        let mut configurations: Vec<Configuration> = (0..3)
+            .map(|id| configuration(id, vec![Some(elite_cost + id as f64 * 1e-3); 10]))
+            .chain((3..8).map(|id| configuration(id, Vec::new())))
+            .collect();
+        let settings = Settings {
+            budget: 1000,
+            test: TestKind::Friedman,
+            alpha: 0.05,
+        };
+        let setup = RaceSetup {
+            settings: &settings,
+            iteration: 2,
+            seen: 10,
+            budget: 1000,
+            hard_cap: 1000,
+            min_survival: 3,
+        };
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        let order = instance_order(&mut rng, 10);
+        let mut jobs = Vec::new();
+        let mut evaluate = |batch: &[Job], _: &[Configuration]| -> Result<Vec<f64>> {
+            Ok(batch
+                .iter()
+                .map(|j| {
+                    if j.configuration < 3 {
+                        elite_cost + j.configuration as f64 * 1e-3
+                    } else {
+                        new_cost + j.configuration as f64 * 1e-3
+                    }
+                })
+                .collect())
+        };
+        race(
+            &setup,
+            &mut configurations,
+            (0..8).collect(),
+            &[0, 1, 2],
+            &order,
+            &mut jobs,
+            &mut evaluate,
+        )
+        .unwrap();
+        (configurations, jobs)
+    }
+
+    #[test]
+    fn elites_survive_until_the_newcomers_have_seen_their_instances() {
+        // The newcomers are better on every instance, so the elites lose every test; still
+        // none may go before task 11, the last of the 10 instances they hold (task 1 is the
+        // new instance).
+        let (configurations, jobs) = race_elites(1.0, 0.0);
+        for c in &configurations[..3] {
+            assert_eq!(c.eliminated_at, Some(11), "elite {}", c.id);
+        }
+        // Elites ran only on the new instance; their old results were reused.
+        for (job, _) in jobs.iter().filter(|(j, _)| j.configuration < 3) {
+            assert_eq!(job.instance, 10);
+        }
+    }
+
+    #[test]
+    fn newcomers_have_no_protection() {
+        let (configurations, _) = race_elites(0.0, 1.0);
+        for c in &configurations[3..] {
+            assert_eq!(c.eliminated_at, Some(FIRST_TEST), "newcomer {}", c.id);
+        }
+        assert!(
+            configurations[..3]
+                .iter()
+                .all(|c| c.eliminated_at.is_none())
+        );
+    }
+
+    #[test]
+    fn overall_ranking_puts_more_results_first_then_rank_sums() {
+        let settings = Settings {
+            budget: 10,
+            test: TestKind::Friedman,
+            alpha: 0.05,
+        };
+        let configurations = vec![
+            configuration(0, vec![Some(0.1), None]),
+            configuration(1, vec![Some(0.5), Some(0.5)]),
+            configuration(2, vec![Some(0.3), Some(0.2)]),
+        ];
+        assert_eq!(
+            overall_ranking(&settings, &configurations, &[0, 1, 2], 2),
+            vec![2, 1, 0]
+        );
+        let _ = Parameter {
+            name: String::new(),
+            domain: Domain::Categorical(Vec::new()),
+        };
+    }
+
+    #[test]
+    fn extract_elites_drops_a_duplicate_of_a_lower_id() {
+        let mut configurations: Vec<Configuration> =
+            (0..4).map(|id| configuration(id, Vec::new())).collect();
+        configurations[3].values = configurations[1].values.clone();
+        assert_eq!(
+            extract_elites(&configurations, &[3, 1, 2, 0], 2),
+            vec![1, 2]
+        );
+    }
+}

@@ -18,7 +18,11 @@ pub struct Model {
 /// deviation; integers measured over `[min, max]` as irace does.
 fn initial_sd(domain: &Domain) -> f64 {
     match *domain {
-        Domain::Integer { min, max, log: false } => (max - min) as f64 / 2.0,
+        Domain::Integer {
+            min,
+            max,
+            log: false,
+        } => (max - min) as f64 / 2.0,
         ref d => {
             let (lo, hi, _) = sampled_interval(d);
             (hi - lo) / 2.0
@@ -129,7 +133,9 @@ pub fn restarted_model(model: &Model, space: &[Parameter], new_configurations: u
             .sd
             .iter()
             .zip(space)
-            .map(|(s, p)| (s * n.powf(2.0 / d)).min(initial_sd(&p.domain) * (1.0 / n).powf(1.0 / d)))
+            .map(|(s, p)| {
+                (s * n.powf(2.0 / d)).min(initial_sd(&p.domain) * (1.0 / n).powf(1.0 / d))
+            })
             .collect(),
         probabilities: model
             .probabilities
@@ -202,7 +208,10 @@ mod tests {
         let b = [0.50001, 100.0, 1.0]; // 1.01e-5 of the range
         let c = [0.5, 100.0, 0.0]; // other heuristic
         let e = [0.6, 100.0, 1.0];
-        assert_eq!(similar(&s, &[&a, &b, &c, &e], SOFT_RESTART_THRESHOLD), vec![0, 1]);
+        assert_eq!(
+            similar(&s, &[&a, &b, &c, &e], SOFT_RESTART_THRESHOLD),
+            vec![0, 1]
+        );
         assert!(similar(&s, &[&a, &c, &e], SOFT_RESTART_THRESHOLD).is_empty());
     }
 

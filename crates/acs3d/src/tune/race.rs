@@ -11,7 +11,7 @@
 //! instances seen, so those runs are saved), elites included; at least `⌊2 + log2 d⌋`
 //! configurations survive a race. The races themselves are in `elitist.rs`, the sampling models
 //! in `model.rs`. Instances are one stream: instance `t` is scenario `t mod S` at training seed
-//! `t div S`.
+//! `t div S`. (A little over 500 lines because of the tests of the iteration rules.)
 
 use std::collections::BTreeMap;
 
@@ -19,12 +19,12 @@ use anyhow::Result;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use super::elitist::{RaceSetup, extract_elites, instance_order, race};
 pub use super::elitist::FIRST_TEST;
+use super::elitist::{RaceSetup, extract_elites, instance_order, race};
 use super::model::{
     Model, SOFT_RESTART_THRESHOLD, initial_model, restarted_model, similar, updated_model,
 };
-use super::space::{Parameter, Value, sample_child, sample_uniform};
+use super::space::{Parameter, Value, pick_parent, sample_child, sample_uniform};
 
 /// The elimination test of a race.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,20 +112,37 @@ pub fn minimum_budget(d: usize) -> usize {
 /// irace's cap on the configurations of one iteration (`maxConfigurations`).
 const MAX_CONFIGURATIONS: usize = 1024;
 
-/// The parent elite of a new configuration: elite of rank `r` (1-based) of `E` with probability
-/// `(E - r + 1) / (E (E + 1) / 2)` (irace's `.WEIGHT.`).
-fn pick_parent(rng: &mut Xoshiro256PlusPlus, elites: &[usize]) -> usize {
-    let e = elites.len();
-    let total = e * (e + 1) / 2;
-    let mut u = (rng_next(rng) % total as u64) as usize;
-    for (r, &elite) in elites.iter().enumerate() {
-        let w = e - r;
-        if u < w {
-            return elite;
-        }
-        u -= w;
+/// The runs iteration `iteration` may spend and the new configurations it samples, or `None` when
+/// irace would stop: `left` runs left, `planned` iterations, `elites` elites holding results on
+/// the `seen` instances seen so far.
+pub fn iteration_size(
+    left: usize,
+    iteration: usize,
+    planned: usize,
+    elites: usize,
+    seen: usize,
+    min_survival: usize,
+) -> Option<(usize, usize)> {
+    if left == 0 {
+        return None;
     }
-    elites[e - 1]
+    let iteration_budget = left / (planned.max(iteration) - iteration + 1);
+    let wanted = if iteration == 1 {
+        iteration_budget / (FIRST_TEST + 1)
+    } else {
+        let per_configuration = (FIRST_TEST + iteration.min(5)).max(seen + 1);
+        (iteration_budget + elites * seen) / per_configuration
+    }
+    .min(MAX_CONFIGURATIONS);
+    if wanted <= min_survival || (iteration > 1 && wanted <= elites) {
+        return None;
+    }
+    let new_count = wanted - elites;
+    // Every new configuration must reach the first test, every elite the new instance.
+    if new_count * FIRST_TEST + elites > iteration_budget {
+        return None;
+    }
+    Some((iteration_budget, new_count))
 }
 
 /// New configurations sampled from the elites' models: `(values, parent)`.
@@ -139,7 +156,7 @@ fn sample_from_models(
 ) -> Vec<(Vec<Value>, usize)> {
     (0..count)
         .map(|_| {
-            let parent = pick_parent(rng, elites);
+            let parent = elites[pick_parent(rng, elites.len())];
             let values = sample_child(rng, space, &configurations[parent].values, &models[&parent]);
             (values, parent)
         })
@@ -165,28 +182,14 @@ pub fn tune_variant(
     let mut seen = 0usize;
     for iteration in 1.. {
         let left = settings.budget - jobs.len();
-        if left == 0 {
-            break;
-        }
         // irace: past the planned iterations, `nbIterations` becomes the current one.
         planned = planned.max(iteration);
-        let iteration_budget = left / (planned - iteration + 1);
         let first = iteration == 1;
-        let wanted = if first {
-            iteration_budget / (FIRST_TEST + 1)
-        } else {
-            let per_configuration = (FIRST_TEST + iteration.min(5)).max(seen + 1);
-            (iteration_budget + elites.len() * seen) / per_configuration
-        }
-        .min(MAX_CONFIGURATIONS);
-        if wanted <= min_survival || (!first && wanted <= elites.len()) {
+        let Some((iteration_budget, new_count)) =
+            iteration_size(left, iteration, planned, elites.len(), seen, min_survival)
+        else {
             break;
-        }
-        let new_count = wanted - elites.len();
-        // Every new configuration must reach the first test, every elite the new instance.
-        if new_count * FIRST_TEST + elites.len() > iteration_budget {
-            break;
-        }
+        };
         let sampled: Vec<(Vec<Value>, Option<usize>)> = if first {
             (0..new_count)
                 .map(|_| (sample_uniform(&mut rng, space), None))
@@ -211,8 +214,14 @@ pub fn tune_variant(
                     (e, m)
                 })
                 .collect();
-            let mut new =
-                sample_from_models(&mut rng, space, &configurations, &elites, &models, new_count);
+            let mut new = sample_from_models(
+                &mut rng,
+                space,
+                &configurations,
+                &elites,
+                &models,
+                new_count,
+            );
             // Soft restart: near-duplicates among elites and new ones widen the models of the
             // elites involved (a new one stands for its parent), and the new ones are resampled.
             let pool: Vec<&[Value]> = elites
@@ -318,11 +327,6 @@ pub fn tune_variant(
     })
 }
 
-fn rng_next(rng: &mut Xoshiro256PlusPlus) -> u64 {
-    use rand_core::Rng;
-    rng.next_u64()
-}
-
 #[cfg(test)]
 mod tests {
     use super::super::space::Domain;
@@ -400,5 +404,112 @@ mod tests {
         assert!(!out.elites.is_empty());
         let below = tune_variant(&one_real(), &settings(b / 4), 1, &mut bowl).unwrap();
         assert!(below.elites.is_empty());
+    }
+
+    fn reals(d: usize) -> Vec<Parameter> {
+        (0..d)
+            .map(|i| Parameter {
+                name: format!("x{i}"),
+                domain: Domain::Real {
+                    min: 0.0,
+                    max: 1.0,
+                    log: false,
+                },
+            })
+            .collect()
+    }
+
+    /// A noisy bowl in every coordinate, minimum at 0.7.
+    fn bowl_d(jobs: &[Job], configurations: &[Configuration]) -> Result<Vec<f64>> {
+        Ok(jobs
+            .iter()
+            .map(|j| {
+                let v = &configurations[j.configuration].values;
+                let noise = ((j.instance as f64 * 12.9898).sin() * 43_758.545).fract() * 0.05;
+                v.iter().map(|x| (x - 0.7).powi(2)).sum::<f64>() + noise
+            })
+            .collect())
+    }
+
+    fn seen(out: &Outcome) -> usize {
+        out.jobs
+            .iter()
+            .map(|(j, _)| j.instance + 1)
+            .max()
+            .unwrap_or(0)
+    }
+
+    #[test]
+    fn budget_is_spent_until_irace_would_stop_past_the_planned_iterations() {
+        let s = reals(6);
+        let out = tune_variant(&s, &settings(400), 2, &mut bowl_d).unwrap();
+        let (planned, survivors) = plan(6);
+        assert!(out.jobs.len() <= 400);
+        // The tuning went on past the 4 planned iterations while budget was left, and stopped
+        // only when irace's rules could not pay for one more iteration.
+        assert!(out.traces.len() > planned, "{} races", out.traces.len());
+        let next = out.traces.len() + 1;
+        let left = 400 - out.jobs.len();
+        assert_eq!(
+            iteration_size(left, next, next, out.elites.len(), seen(&out), survivors),
+            None,
+            "{left} runs left"
+        );
+        // Here that leaves less than a tenth of the budget unused.
+        assert!(left < 40, "{left} runs left");
+    }
+
+    #[test]
+    fn configurations_per_iteration_count_the_runs_elites_already_hold() {
+        // Iteration 2 of 4 with 100 runs, 4 elites on 12 instances: irace's
+        // ⌊(100 + 4·12) / max(5 + 2, 12 + 1)⌋ = 11 configurations, 7 of them new.
+        assert_eq!(iteration_size(300, 2, 4, 4, 12, 4), Some((100, 7)));
+        // First iteration: ⌊B_1 / (5 + 1)⌋.
+        assert_eq!(iteration_size(400, 1, 4, 0, 0, 4), Some((100, 16)));
+        // Past the planned iterations the whole rest is available.
+        assert_eq!(iteration_size(60, 6, 6, 4, 30, 4), Some((60, 1)));
+        // Not more than the survivors: stop.
+        assert_eq!(iteration_size(20, 6, 6, 4, 30, 4), None);
+    }
+
+    #[test]
+    fn every_later_race_starts_on_an_instance_no_earlier_race_saw() {
+        let out = tune_variant(&reals(3), &settings(400), 4, &mut bowl_d).unwrap();
+        assert!(out.traces.len() >= 3);
+        let mut seen_before = 0;
+        for iteration in 1..=out.traces.len() {
+            let jobs: Vec<&Job> = out
+                .jobs
+                .iter()
+                .map(|(j, _)| j)
+                .filter(|j| j.iteration == iteration)
+                .collect();
+            let Some(first) = jobs.first() else { continue };
+            assert_eq!(first.instance, seen_before, "iteration {iteration}");
+            seen_before = seen_before.max(jobs.iter().map(|j| j.instance + 1).max().unwrap());
+        }
+    }
+
+    #[test]
+    fn soft_restart_fires_when_sampling_repeats_a_configuration() {
+        // Two categorical parameters of two values: four configurations exist, so the second
+        // iteration's sample necessarily repeats an elite.
+        let s: Vec<Parameter> = (0..2)
+            .map(|i| Parameter {
+                name: format!("c{i}"),
+                domain: Domain::Categorical(vec!["a".into(), "b".into()]),
+            })
+            .collect();
+        let mut cost = |jobs: &[Job], configurations: &[Configuration]| -> Result<Vec<f64>> {
+            Ok(jobs
+                .iter()
+                .map(|j| configurations[j.configuration].values.iter().sum::<f64>())
+                .collect())
+        };
+        let out = tune_variant(&s, &settings(200), 3, &mut cost).unwrap();
+        assert!(out.soft_restarts.contains(&2), "{:?}", out.soft_restarts);
+        // A continuous space where samples never coincide does not restart.
+        let wide = tune_variant(&reals(4), &settings(200), 3, &mut bowl_d).unwrap();
+        assert!(wide.soft_restarts.is_empty(), "{:?}", wide.soft_restarts);
     }
 }

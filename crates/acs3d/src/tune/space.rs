@@ -170,6 +170,21 @@ fn draw_index(rng: &mut impl Rng, probabilities: &[f64]) -> usize {
     probabilities.len() - 1
 }
 
+/// The rank (0-based) of a new configuration's parent among `elites` elites: rank `r` (1-based)
+/// with probability `(E - r + 1) / (E (E + 1) / 2)` (irace's `.WEIGHT.`).
+pub fn pick_parent(rng: &mut impl Rng, elites: usize) -> usize {
+    let total = elites * (elites + 1) / 2;
+    let mut u = (rng.next_u64() % total.max(1) as u64) as usize;
+    for r in 0..elites {
+        let w = elites - r;
+        if u < w {
+            return r;
+        }
+        u -= w;
+    }
+    elites.saturating_sub(1)
+}
+
 /// A configuration sampled uniformly (log-uniformly on log ranges).
 pub fn sample_uniform(rng: &mut impl Rng, space: &[Parameter]) -> Vec<Value> {
     space
@@ -271,6 +286,19 @@ mod tests {
             let v = sample_uniform(&mut rng, &s);
             assert_eq!(v[0], round_to_digits(v[0]));
             assert!(((v[0] * 1e4).round() - v[0] * 1e4).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn parent_rank_r_of_e_is_drawn_with_weight_e_minus_r_plus_one() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+        let mut counts = [0usize; 4];
+        for _ in 0..40_000 {
+            counts[pick_parent(&mut rng, 4)] += 1;
+        }
+        for (r, &n) in counts.iter().enumerate() {
+            let expected = (4 - r) as f64 / 10.0;
+            assert!((n as f64 / 40_000.0 - expected).abs() < 0.01, "rank {r}: {n}");
         }
     }
 }
