@@ -117,10 +117,11 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         })?;
         if !opts.quiet {
             eprintln!(
-                "acs3d: tuned {name}: {} runs, {} configurations, {} races",
+                "acs3d: tuned {name}: {} runs, {} configurations, {} races, {} soft restarts",
                 outcome.jobs.len(),
                 outcome.configurations.len(),
-                outcome.traces.len()
+                outcome.traces.len(),
+                outcome.soft_restarts.len()
             );
         }
         outcomes.push((name.clone(), *algorithm, space, outcome));
