@@ -298,7 +298,10 @@ mod tests {
         }
         for (r, &n) in counts.iter().enumerate() {
             let expected = (4 - r) as f64 / 10.0;
-            assert!((n as f64 / 40_000.0 - expected).abs() < 0.01, "rank {r}: {n}");
+            assert!(
+                (n as f64 / 40_000.0 - expected).abs() < 0.01,
+                "rank {r}: {n}"
+            );
         }
     }
 }
