@@ -115,12 +115,20 @@ pub fn race(
             tasks = task;
             continue;
         }
+        // irace's `all_elite_instances_evaluated`: a race may stop only when every instance seen
+        // before it has a result of some alive configuration.
+        let covered =
+            || (0..setup.seen).all(|t| alive.iter().any(|&c| cost(configurations, c, t).is_some()));
         if task > FIRST_TEST
             && (alive.len() <= setup.min_survival || used + exe.len() > setup.budget)
+            && covered()
         {
             break;
         }
-        if without_elimination >= ELITIST_LIMIT || used + exe.len() > setup.hard_cap {
+        if without_elimination >= ELITIST_LIMIT && covered() {
+            break;
+        }
+        if used + exe.len() > setup.hard_cap {
             break;
         }
         let batch: Vec<Job> = exe
