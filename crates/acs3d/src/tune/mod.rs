@@ -232,9 +232,26 @@ struct EvalContext<'a> {
     interrupt: &'a AtomicBool,
 }
 
-/// Scenario index and seed index of training instance `t`.
+/// Scenario index and seed index of training instance `t`: the stream is made of blocks of one
+/// instance per scenario, all at seed index `training_seed + t div S`, in an order shuffled per
+/// block (irace's `generateInstances` with `sampleInstances = TRUE`). The order depends on the
+/// master seed and the block only, so every variant is raced on the same instances.
 pub fn instance(spec: &TuneSpec, scenarios: usize, t: usize) -> (usize, u64) {
-    (t % scenarios, spec.training_seed + (t / scenarios) as u64)
+    let block = t / scenarios;
+    let order = block_order(spec.master_seed, block as u64, scenarios);
+    (order[t % scenarios], spec.training_seed + block as u64)
+}
+
+/// The scenario order of block `block` of the instance stream (Fisher-Yates).
+fn block_order(master_seed: u64, block: u64, scenarios: usize) -> Vec<usize> {
+    use crate::experiment::splitmix64;
+    let mut state = splitmix64(splitmix64(master_seed ^ 0x7475_6e65) ^ block);
+    let mut order: Vec<usize> = (0..scenarios).collect();
+    for i in (1..scenarios).rev() {
+        state = splitmix64(state);
+        order.swap(i, (state % (i as u64 + 1)) as usize);
+    }
+    order
 }
 
 impl EvalContext<'_> {
@@ -300,6 +317,30 @@ pub type VariantOutcome = (String, Algorithm, Vec<space::Parameter>, Outcome);
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn instance_stream_holds_every_scenario_once_per_block_in_shuffled_orders() {
+        let text = "name = \"t\"\nvariants = [\"improved\"]\nscenarios = [\"a\", \"b\", \"c\"]\n\
+                    budget = 400\ntest_seeds = [9]\ntraining_seed = 100\n\
+                    [parameters]\nq0 = { min = 0.0, max = 1.0 }\n";
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.toml");
+        std::fs::write(&path, text).unwrap();
+        let spec = super::spec::load(&path).unwrap();
+        let mut orders = std::collections::BTreeSet::new();
+        for block in 0..40 {
+            let mut seen: Vec<usize> = Vec::new();
+            for k in 0..3 {
+                let (s, seed_index) = super::instance(&spec, 3, block * 3 + k);
+                assert_eq!(seed_index, 100 + block as u64);
+                seen.push(s);
+            }
+            orders.insert(seen.clone());
+            seen.sort_unstable();
+            assert_eq!(seen, vec![0, 1, 2], "block {block}");
+        }
+        assert!(orders.len() > 3, "orders vary between blocks: {orders:?}");
+    }
+
     #[test]
     fn cost_is_read_from_the_gap_column_of_the_runs_header() {
         let header = crate::tables::runs_header();
