@@ -10,7 +10,8 @@
 //! configurations (`computeNbConfigurations`: `E` elites already hold results on the `T`
 //! instances seen, so those runs are saved), elites included; at least `⌊2 + log2 d⌋`
 //! configurations survive a race. The races themselves are in `elitist.rs`, the sampling models
-//! in `model.rs`. Instances are one stream (`super::instance` maps it to scenario and seed). (A little over 500 lines because of the tests of the iteration rules.)
+//! in `model.rs`. Instances are one stream (`super::instance` maps it to scenario and seed).
+//! A little over 500 lines because of the tests of the iteration rules.
 
 use std::collections::BTreeMap;
 
