@@ -317,11 +317,16 @@ impl<'a> Acs<'a> {
         let base = window.i0 as usize * nk;
         let len = window.area();
         if width == nk
-            && self.eta.by_offset()
             && let Some(tau) = self.tau.run(sc, mv, 0, base, len)
         {
-            // Fast path: τ and η^β (and the mask, when used) are each one contiguous run.
-            let eta = self.eta.whole_rows(sc, source, window.i0 as usize, len);
+            // Fast path: τ and η^β (and the mask, when used) are each one contiguous run, from
+            // the offset table or from the source's own row.
+            let eta = if self.eta.by_offset() {
+                self.eta.whole_rows(sc, source, window.i0 as usize, len)
+            } else {
+                let start = self.eta.source_row(sc, mv, beta);
+                self.eta.row_entries(start, len)
+            };
             let out = &mut self.weights[..len];
             // τ is 0 on inactive nodes; what is left to forbid are the blocked segments: a few
             // are zeroed one by one, many are cheaper to mask in the same pass.

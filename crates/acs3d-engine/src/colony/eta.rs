@@ -1,14 +1,18 @@
 //! The η^β cache of the ACS: by grid offset when η depends on the offset only (segment heuristic
-//! on a uniform grid), else per source window, recomputed only when β changes.
+//! on a uniform grid), else per source window, recomputed only when β changes: for the goal
+//! heuristic from the scenario's table of log2 costs (one vectorised exp2 per candidate and β),
+//! for the segment heuristic elsewhere with `powf` as it always was.
 
 use super::Heuristic;
 use super::kernels::{Move, Weight, pow};
-use crate::graph::for_each_in_window;
+use super::powers::powers_of_inverse;
+use crate::graph::{for_each_in_window, for_each_window_row};
 use crate::model::Scenario;
 
-/// η for a move (eq. (3.3), or the goal-aware option); `from` and `to` in the ant's direction.
+/// The cost behind η for a move (eq. (3.3), or the goal-aware option); `from` and `to` in the
+/// ant's direction.
 #[inline]
-pub(super) fn eta(
+fn heuristic_cost(
     sc: &Scenario,
     heuristic: Heuristic,
     forward: bool,
@@ -21,14 +25,41 @@ pub(super) fn eta(
     } else {
         sc.edge_cost(a, to, from)
     };
-    let cost = match heuristic {
+    match heuristic {
         Heuristic::Segment => segment,
         Heuristic::Goal if forward => {
             segment + sc.distance(a + 1, to, sc.segments(), sc.goal_slot())
         }
         Heuristic::Goal => segment + sc.distance(a, to, 0, sc.start_slot()),
-    };
-    1.0 / cost.max(f64::MIN_POSITIVE)
+    }
+}
+
+/// η for a move: 1 / cost ([`heuristic_cost`]).
+#[inline]
+pub(super) fn eta(
+    sc: &Scenario,
+    heuristic: Heuristic,
+    forward: bool,
+    a: usize,
+    from: usize,
+    to: usize,
+) -> f64 {
+    1.0 / heuristic_cost(sc, heuristic, forward, a, from, to).max(f64::MIN_POSITIVE)
+}
+
+/// Where per-source rows of η^β come from when the offset table does not apply.
+enum RowSource {
+    /// `powf(eta(..), β)` per candidate (the segment heuristic off uniform grids).
+    Powf,
+    /// exp2(−β·log2 cost) over each window row at once (the goal heuristic), with the cost
+    /// L(from, to) + D(to): L from the offset table on uniform grids (else per candidate), D
+    /// the distance of the target to the goal (forward ants) or to the start (backward ants).
+    Goal {
+        to_goal: Vec<f64>,
+        to_start: Vec<f64>,
+        /// One window row's costs.
+        costs: Vec<f64>,
+    },
 }
 
 pub(super) struct EtaCache<'a> {
@@ -43,9 +74,10 @@ pub(super) struct EtaCache<'a> {
     /// spanning whole rows reads η^β as one contiguous run (one flat loop per step).
     by_source_k: Vec<Weight>,
     table_beta: f64,
-    /// η^β per source window when it is not a function of the offset (goal heuristic, book
-    /// fitness): rows laid out in window order, `row_start` by (direction, plane, source),
-    /// `row_beta` the β each row holds (NaN: never computed).
+    /// η^β per source window when it is not a function of the offset (goal heuristic, segment
+    /// heuristic off uniform grids): rows laid out in window order, `row_start` by (direction,
+    /// plane, source), `row_beta` the β each row holds (NaN: never computed).
+    row_source: RowSource,
     rows: Vec<Weight>,
     row_start: Vec<usize>,
     row_beta: Vec<f64>,
@@ -66,6 +98,24 @@ impl<'a> EtaCache<'a> {
                 .map_or_else(Vec::new, |lengths| lengths.iter().map(|l| l.ln()).collect()),
             by_source_k: vec![0.0; offset_lengths.map_or(0, |_| nk * (2 * ni - 1) * nk)],
             table_beta: f64::NAN,
+            row_source: match heuristic {
+                Heuristic::Segment => RowSource::Powf,
+                Heuristic::Goal => {
+                    let nodes = 0..sc.planes() * sc.slots();
+                    let slots = sc.slots();
+                    let (segments, goal, start) = (sc.segments(), sc.goal_slot(), sc.start_slot());
+                    RowSource::Goal {
+                        to_goal: nodes
+                            .clone()
+                            .map(|node| sc.distance(node / slots, node % slots, segments, goal))
+                            .collect(),
+                        to_start: nodes
+                            .map(|node| sc.distance(node / slots, node % slots, 0, start))
+                            .collect(),
+                        costs: vec![0.0; slots],
+                    }
+                }
+            },
             rows: Vec::new(),
             row_start: Vec::new(),
             row_beta: Vec::new(),
@@ -168,8 +218,8 @@ impl<'a> EtaCache<'a> {
     }
 
     /// Where η^β of `from`'s window starts in the per-source rows, (re)computed when β has
-    /// changed since it was last used: the general heuristic then costs one `powf` per candidate
-    /// per β, not per move. Values are those the transition rule would compute.
+    /// changed since it was last used: a new β costs one exp2 (goal heuristic) or one `powf`
+    /// per candidate of the source, not per move.
     pub(super) fn source_row(&mut self, sc: &Scenario, mv: &Move, beta: f64) -> usize {
         let Move {
             forward,
@@ -181,17 +231,169 @@ impl<'a> EtaCache<'a> {
         let source = (usize::from(!forward) * sc.segments() + a) * sc.slots() + from;
         let start = self.row_start[source];
         if self.row_beta[source] != beta {
-            let heuristic = self.heuristic;
-            for_each_in_window(window, sc.grid().1, |position, to| {
-                let value = if mask[position] == 0 {
-                    0.0
-                } else {
-                    pow(eta(sc, heuristic, forward, a, from, to), beta) as Weight
-                };
-                self.rows[start + position] = value;
-            });
+            let len = self.row_start[source + 1] - start;
+            let row = &mut self.rows[start..start + len];
+            match &mut self.row_source {
+                RowSource::Goal {
+                    to_goal,
+                    to_start,
+                    costs,
+                } => {
+                    let (target_plane, rest) = if forward {
+                        (a + 1, &to_goal[..])
+                    } else {
+                        (a, &to_start[..])
+                    };
+                    let rest = &rest[target_plane * sc.slots()..][..sc.slots()];
+                    let costs = &mut costs[..len];
+                    goal_costs(sc, mv, rest, costs);
+                    powers_of_inverse(costs, mask, beta, row);
+                }
+                RowSource::Powf => {
+                    let heuristic = self.heuristic;
+                    for_each_in_window(window, sc.grid().1, |position, to| {
+                        row[position] = if mask[position] == 0 {
+                            0.0
+                        } else {
+                            pow(eta(sc, heuristic, forward, a, from, to), beta) as Weight
+                        };
+                    });
+                }
+            }
             self.row_beta[source] = beta;
         }
         start
+    }
+}
+
+/// The goal heuristic's costs over `mv`'s window, in window order (as [`heuristic_cost`]
+/// computes them), with the segment lengths read from the offset table as
+/// [`Scenario::edge_cost`] does, without its divisions, when the grid has one. `rest` holds the
+/// target plane's distances to the goal (start).
+fn goal_costs(sc: &Scenario, mv: &Move, rest: &[f64], costs: &mut [f64]) {
+    let Move {
+        forward,
+        a,
+        from,
+        window,
+        ..
+    } = *mv;
+    let (ni, nk) = sc.grid();
+    let (fi, fk) = sc.grid_index(from);
+    let (k0, width) = (window.k0 as usize, (window.k1 - window.k0) as usize);
+    for_each_window_row(window, nk, |position, i, row_start| {
+        let rest = &rest[row_start..row_start + width];
+        let costs = &mut costs[position..position + width];
+        match sc.offset_lengths() {
+            Some(lengths) if forward => {
+                let first = (i + ni - 1 - fi) * (2 * nk - 1) + (k0 + nk - 1 - fk);
+                let lengths = &lengths[first..first + width];
+                for c in 0..width {
+                    costs[c] = lengths[c] + rest[c];
+                }
+            }
+            Some(lengths) => {
+                // The move runs from target to source, so the offset falls as k rises.
+                let last = (fi + ni - 1 - i) * (2 * nk - 1) + (fk + nk - 1 - (k0 + width - 1));
+                let lengths = &lengths[last..last + width];
+                for c in 0..width {
+                    costs[c] = lengths[width - 1 - c] + rest[c];
+                }
+            }
+            None => {
+                for c in 0..width {
+                    let to = row_start + c;
+                    let segment = if forward {
+                        sc.edge_cost(a, from, to)
+                    } else {
+                        sc.edge_cost(a, to, from)
+                    };
+                    costs[c] = segment + rest[c];
+                }
+            }
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::colony::UnitRng;
+    use crate::scenario::ScenarioSpec;
+
+    /// η^β of the goal heuristic's rows (exp2/log2, docs/algorithm.md) against `powf(eta, β)`
+    /// rounded to f32, over random sources of both directions and random β in [0, 12] (the
+    /// schedule (3.4) reaches 2β): within one f32 unit in the last place, and 0 off the mask.
+    fn goal_rows_match_powf_of_eta(sc: &Scenario, seed: u64) {
+        let mut cache = EtaCache::new(sc, Heuristic::Goal);
+        let mut rng = UnitRng::new(seed);
+        let (segments, slots, nk) = (sc.segments(), sc.slots(), sc.grid().1);
+        let (mut rows, mut checked, mut worst) = (0, 0, 0.0f64);
+        for _ in 0..20_000 {
+            if rows == 150 {
+                break;
+            }
+            let forward = rng.unit() < 0.5;
+            let a = ((rng.unit() * segments as f64) as usize).min(segments - 1);
+            let from = ((rng.unit() * slots as f64) as usize).min(slots - 1);
+            let (window, mask) = if forward {
+                (sc.forward_window(a, from), sc.forward_mask(a, from))
+            } else {
+                (sc.backward_window(a, from), sc.backward_mask(a, from))
+            };
+            if window.is_empty() {
+                continue;
+            }
+            rows += 1;
+            let beta = 12.0 * rng.unit();
+            let mv = Move {
+                forward,
+                a,
+                from,
+                window,
+                mask,
+            };
+            let start = cache.source_row(sc, &mv, beta);
+            let row = cache.row_entries(start, window.area());
+            for_each_in_window(window, nk, |position, to| {
+                let expected = if mask[position] == 0 {
+                    0.0
+                } else {
+                    pow(eta(sc, Heuristic::Goal, forward, a, from, to), beta) as Weight
+                };
+                let got = row[position];
+                if expected == 0.0 || !expected.is_normal() {
+                    assert_eq!(got, expected, "{forward} {a} {from} → {to}, β {beta}");
+                } else {
+                    worst = worst.max((f64::from(got) / f64::from(expected) - 1.0).abs());
+                }
+                checked += 1;
+            });
+        }
+        assert!(
+            rows == 150 && checked > 1000,
+            "{rows} rows, {checked} entries"
+        );
+        assert!(
+            worst <= f64::from(Weight::EPSILON),
+            "max relative error {worst:e}"
+        );
+    }
+
+    #[test]
+    fn goal_eta_power_rows_match_powf_on_the_uniform_grids() {
+        for name in ["paper-spheres", "paper-seabed"] {
+            let sc = crate::builtin(name).unwrap().build().unwrap();
+            goal_rows_match_powf_of_eta(&sc, 17);
+        }
+    }
+
+    #[test]
+    fn goal_eta_power_rows_match_powf_on_a_sea_grid_without_offset_table() {
+        let sc = ScenarioSpec::Sea(crate::env::sea::tests::salish_spec())
+            .build()
+            .unwrap();
+        assert!(sc.offset_lengths().is_none(), "the general path is tested");
+        goal_rows_match_powf_of_eta(&sc, 18);
     }
 }

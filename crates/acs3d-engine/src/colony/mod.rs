@@ -9,6 +9,7 @@ mod eta;
 mod kernels;
 mod meetings;
 mod pheromone;
+mod powers;
 mod random;
 
 use serde::{Deserialize, Serialize};

@@ -338,4 +338,4 @@ pub(crate) fn build(spec: &SeaSpec, options: &BuildOptions<'_>) -> Result<Scenar
 
 #[cfg(test)]
 #[path = "sea_tests.rs"]
-mod tests;
+pub(crate) mod tests;
