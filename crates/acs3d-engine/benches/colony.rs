@@ -1,16 +1,41 @@
 //! Criterion benchmarks of one colony run (20 ants × 400 iterations) per variant and scenario.
 //!
 //! Throughput is reported in candidates weighed, so criterion's "elem/s" gives ns per candidate.
+//! `improved-goal` is improved at the parameters `acs3d tune` chose (goal heuristic, β 2.29 with
+//! the schedule up to t = 116, μ 0.46, q0 0.88, ρ 0.24): η^β per source window, recomputed for
+//! every new β; `improved-segment` is the same with the segment heuristic (offset table).
 
-use acs3d_engine::{Algorithm, ColonyParams, Scenario, builtin, run};
+use acs3d_engine::{Algorithm, ColonyParams, Heuristic, Scenario, builtin, run};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
 
 fn bench_run(c: &mut Criterion, scenario: &Scenario, variant: &str) {
+    bench_with(c, scenario, variant, variant, &ColonyParams::default());
+}
+
+/// The tuned improved configuration with the given heuristic.
+fn tuned(heuristic: Heuristic) -> ColonyParams {
+    ColonyParams {
+        beta: 2.29,
+        critical_t: 116,
+        mu: 0.46,
+        q0: 0.88,
+        rho: 0.24,
+        heuristic,
+        ..ColonyParams::default()
+    }
+}
+
+fn bench_with(
+    c: &mut Criterion,
+    scenario: &Scenario,
+    variant: &str,
+    label: &str,
+    params: &ColonyParams,
+) {
     let algorithm = Algorithm::preset(variant).expect("preset");
-    let params = ColonyParams::default();
-    let candidates = run(scenario, &algorithm, &params, 1)
+    let candidates = run(scenario, &algorithm, params, 1)
         .expect("run")
         .candidates_weighed;
     let mut group = c.benchmark_group(format!("run/{}", scenario.name()));
@@ -19,8 +44,8 @@ fn bench_run(c: &mut Criterion, scenario: &Scenario, variant: &str) {
         .measurement_time(Duration::from_secs(8))
         .warm_up_time(Duration::from_secs(2));
     group.throughput(Throughput::Elements(candidates));
-    group.bench_function(variant, |b| {
-        b.iter(|| run(black_box(scenario), &algorithm, &params, black_box(1)))
+    group.bench_function(label, |b| {
+        b.iter(|| run(black_box(scenario), &algorithm, params, black_box(1)))
     });
     group.finish();
 }
@@ -43,6 +68,14 @@ fn colonies(c: &mut Criterion) {
     }
     for variant in ["improved", "basic"] {
         bench_run(c, &spheres, variant);
+    }
+    for sc in [&seabed, &spheres] {
+        for (label, heuristic) in [
+            ("improved-goal", Heuristic::Goal),
+            ("improved-segment", Heuristic::Segment),
+        ] {
+            bench_with(c, sc, "improved", label, &tuned(heuristic));
+        }
     }
     for variant in ["book", "improved", "basic"] {
         bench_run(c, &book, variant);

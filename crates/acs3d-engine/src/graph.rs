@@ -182,8 +182,9 @@ pub(crate) struct AllowedSets {
 /// forward and backward masks, edge pheromone and two cached η^β rows (f32 each).
 const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8;
 /// Per node: activity, windows, offsets and exception starts of two directions, cached
-/// positions and labels, the optimum's parents and two costs, node pheromone, meeting records.
-const BYTES_PER_NODE: u64 = 1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16;
+/// positions and labels, the optimum's parents and two costs, node pheromone, meeting records,
+/// and the goal heuristic's distances to the goal and to the start (f64 each).
+const BYTES_PER_NODE: u64 = 1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8;
 
 /// An upper bound on the memory a build plus one run needs, from the candidate windows alone
 /// (before anything large is allocated), and the total candidate-window area.

@@ -84,10 +84,45 @@ pub(super) fn log2(c: f64) -> f64 {
 
 /// `out[c] = (1 / costs[c])^β = 2^(−β·log2 costs[c])` rounded to a weight where `mask[c] != 0`,
 /// else 0: η^β of a window row from its costs (costs below the smallest normal count as it).
-/// (Two passes, each short enough that out-of-order execution overlaps several iterations of its
-/// chain of dependent multiply-adds; `costs` is overwritten with the exponents.)
+/// `costs` is overwritten with the exponents.
+///
+/// On x86-64 CPUs with AVX-512 or AVX2 the same loops run eight or four f64 lanes wide instead
+/// of SSE2's two: the operations are the same IEEE additions, multiplications, divisions,
+/// selects and integer bit moves (no fused multiply-add), so the bits are those of the portable
+/// path (tested on the machine that runs the tests).
 #[inline]
 pub(super) fn powers_of_inverse(costs: &mut [f64], mask: &[u8], beta: f64, out: &mut [Weight]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the only requirement of a `#[target_feature]` function is that the CPU
+            // has the feature, checked just above.
+            return unsafe { powers_of_inverse_avx512(costs, mask, beta, out) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: as above.
+            return unsafe { powers_of_inverse_avx2(costs, mask, beta, out) };
+        }
+    }
+    powers_of_inverse_portable(costs, mask, beta, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn powers_of_inverse_avx512(costs: &mut [f64], mask: &[u8], beta: f64, out: &mut [Weight]) {
+    powers_of_inverse_portable(costs, mask, beta, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn powers_of_inverse_avx2(costs: &mut [f64], mask: &[u8], beta: f64, out: &mut [Weight]) {
+    powers_of_inverse_portable(costs, mask, beta, out);
+}
+
+/// [`powers_of_inverse`] in two passes, each short enough that out-of-order execution overlaps
+/// several iterations of its chain of dependent multiply-adds.
+#[inline(always)]
+fn powers_of_inverse_portable(costs: &mut [f64], mask: &[u8], beta: f64, out: &mut [Weight]) {
     let len = out.len();
     let (costs, mask) = (&mut costs[..len], &mask[..len]);
     for cost in costs.iter_mut() {
@@ -175,5 +210,38 @@ mod tests {
         let mut out = [1.0, 1.0];
         powers_of_inverse(&mut [2.0, 2.0], &[0, 1], 2.0, &mut out);
         assert_eq!(out, [0.0, 0.25], "masked entries are 0, (1/2)^2 is exact");
+    }
+
+    #[test]
+    fn the_wide_paths_give_the_bits_of_the_portable_one() {
+        let costs: Vec<f64> = (0..1001).map(|j| 0.01 + 0.07 * j as f64).collect();
+        let mask: Vec<u8> = (0..1001).map(|j| u8::from(j % 7 != 3)).collect();
+        for beta in [0.0, 0.5, 1.0, 2.0, 2.29, 4.58, 11.9] {
+            let bits = |v: &[Weight]| v.iter().map(|w| w.to_bits()).collect::<Vec<_>>();
+            let mut portable = vec![0.0; 1001];
+            powers_of_inverse_portable(&mut costs.clone(), &mask, beta, &mut portable);
+            let mut dispatched = vec![0.0; 1001];
+            powers_of_inverse(&mut costs.clone(), &mask, beta, &mut dispatched);
+            assert_eq!(bits(&dispatched), bits(&portable), "β {beta}");
+            #[cfg(target_arch = "x86_64")]
+            for (feature, present) in [
+                ("avx2", std::arch::is_x86_feature_detected!("avx2")),
+                ("avx512f", std::arch::is_x86_feature_detected!("avx512f")),
+            ] {
+                if !present {
+                    continue;
+                }
+                let mut wide = vec![0.0; 1001];
+                // SAFETY: the CPU has the feature (checked just above).
+                unsafe {
+                    if feature == "avx2" {
+                        powers_of_inverse_avx2(&mut costs.clone(), &mask, beta, &mut wide);
+                    } else {
+                        powers_of_inverse_avx512(&mut costs.clone(), &mask, beta, &mut wide);
+                    }
+                }
+                assert_eq!(bits(&wide), bits(&portable), "{feature}, β {beta}");
+            }
+        }
     }
 }
