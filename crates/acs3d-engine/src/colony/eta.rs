@@ -1,7 +1,7 @@
 //! The η^β cache of the ACS: by grid offset when η depends on the offset only (segment heuristic
 //! on a uniform grid), else per source window, recomputed only when β changes: for the goal
-//! heuristic from the scenario's table of log2 costs (one vectorised exp2 per candidate and β),
-//! for the segment heuristic elsewhere with `powf` as it always was.
+//! heuristic as 2^(−β·log2 cost) over the whole window in vector loops (`powers.rs`), for the
+//! segment heuristic off uniform grids with `powf` per candidate as it always was.
 
 use super::Heuristic;
 use super::kernels::{Move, Weight, pow};
@@ -57,7 +57,7 @@ enum RowSource {
     Goal {
         to_goal: Vec<f64>,
         to_start: Vec<f64>,
-        /// One window row's costs.
+        /// One window's costs, overwritten with the exponents −β·log2 cost.
         costs: Vec<f64>,
     },
 }

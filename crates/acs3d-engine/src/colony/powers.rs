@@ -30,13 +30,7 @@ const EXP2_COEFFICIENTS: [f64; EXP2_DEGREE + 1] = {
 /// [−1021, 1023] (2^−1021 and 2^1023 scaled, i.e. 0 and ∞ once rounded to f32).
 #[inline(always)]
 pub(super) fn exp2(x: f64) -> f64 {
-    let x = if x < -1021.0 {
-        -1021.0
-    } else if x > 1023.0 {
-        1023.0
-    } else {
-        x
-    };
+    let x = x.clamp(-1021.0, 1023.0);
     // x = n + f with n the nearest integer and |f| ≤ 1/2 (f exact: n and x share the binade).
     let shifted = x + ROUNDER;
     let n = shifted - ROUNDER;
