@@ -4,13 +4,14 @@
 //! changes is a switch read outside the inner loop. Pheromone lives in `pheromone.rs`, η^β in
 //! `eta.rs`, meetings of two-ended ants in `meetings.rs`, the shared kernels in `kernels.rs`.
 
-use super::eta::{EtaCache, eta};
+use super::eta::{EtaCache, EtaRun, eta};
 use super::kernels::{Move, Weight, max_of, path_cost_unchecked, roulette, sum, track_block_max};
 use super::meetings::{Meetings, splice};
 use super::pheromone::Pheromone;
 use super::random::UnitRng;
 use super::{
-    Colony, ColonyParams, Ends, GlobalRule, IterationRecord, MeetRule, RunRecord, Switches, Uses,
+    BetaMode, Colony, ColonyParams, Ends, GlobalRule, IterationRecord, MeetRule, RunRecord,
+    Switches, Uses,
 };
 use crate::graph::{EXCEPTIONS_PER_MASK, for_each_in_window, for_each_window_row};
 use crate::model::{Path, Scenario};
@@ -109,7 +110,7 @@ impl<'a> Acs<'a> {
         };
         for it in 0..self.p.iterations {
             let beta = self.p.beta_at(self.sw.beta, it);
-            self.eta.refresh(self.sc, beta);
+            self.eta.refresh(self.sc, beta, self.beta_is_steady(it));
             dead_ants += self.construct(&mut rng, it as u32, beta);
 
             let mut finished = 0u32;
@@ -175,8 +176,14 @@ impl<'a> Acs<'a> {
     /// Refreshes η^β for `beta` and builds every ant's path of iteration `it` (for tests).
     #[cfg(test)]
     pub(super) fn iterate(&mut self, rng: &mut UnitRng, it: u32, beta: f64) -> u64 {
-        self.eta.refresh(self.sc, beta);
+        self.eta
+            .refresh(self.sc, beta, self.beta_is_steady(it as usize));
         self.construct(rng, it, beta)
+    }
+
+    /// Whether β stays as it is from iteration `it` to the end of the run.
+    fn beta_is_steady(&self, it: usize) -> bool {
+        self.sw.beta == BetaMode::Constant || it >= self.p.critical_t
     }
 
     /// Builds every ant's path in lockstep, one plane per step, with the local update (3.9) right
@@ -322,10 +329,10 @@ impl<'a> Acs<'a> {
             // Fast path: τ and η^β (and the mask, when used) are each one contiguous run, from
             // the offset table or from the source's own row.
             let eta = if self.eta.by_offset() {
-                self.eta.whole_rows(sc, source, window.i0 as usize, len)
+                EtaRun::Powers(self.eta.whole_rows(sc, source, window.i0 as usize, len))
             } else {
-                let start = self.eta.source_row(sc, mv, beta);
-                self.eta.row_entries(start, len)
+                let row = self.eta.source_row(sc, mv, beta);
+                self.eta.run_of(row, 0, len)
             };
             let out = &mut self.weights[..len];
             // τ is 0 on inactive nodes; what is left to forbid are the blocked segments: a few
@@ -337,20 +344,12 @@ impl<'a> Acs<'a> {
             };
             match exceptions {
                 Some(exceptions) if exceptions.len() * EXCEPTIONS_PER_MASK <= len => {
-                    for c in 0..len {
-                        out[c] = tau[c] * eta[c];
-                    }
+                    eta.weigh(tau, None, out);
                     for &to in exceptions {
                         out[to as usize - base] = 0.0;
                     }
                 }
-                _ => {
-                    let mask = &mask[..len];
-                    for c in 0..len {
-                        let w = tau[c] * eta[c];
-                        out[c] = if mask[c] != 0 { w } else { 0.0 };
-                    }
-                }
+                _ => eta.weigh(tau, Some(mask), out),
             }
             if track_max {
                 track_block_max(out, 0, &mut best);
@@ -375,14 +374,11 @@ impl<'a> Acs<'a> {
                 }
             };
             let eta_row = match cached {
-                None => eta.offset_row(sc, source, i, window.k0 as usize, width),
-                Some(start) => eta.row_entries(start + position, width),
+                None => EtaRun::Powers(eta.offset_row(sc, source, i, window.k0 as usize, width)),
+                Some(row) => eta.run_of(row, position, width),
             };
             let out = &mut weights[position..position + width];
-            for c in 0..width {
-                let w = tau_row[c] * eta_row[c];
-                out[c] = if mask_row[c] != 0 { w } else { 0.0 };
-            }
+            eta_row.weigh(tau_row, Some(mask_row), out);
             if track_max {
                 let row_max = max_of(out);
                 if row_max > best.0 {

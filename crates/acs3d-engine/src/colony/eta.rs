@@ -5,7 +5,9 @@
 
 use super::Heuristic;
 use super::kernels::{Move, Weight, pow};
-use super::powers::powers_of_inverse;
+use super::powers::{
+    exp2, exponents_of_costs, powers_from_exponents, powers_of_inverse, weigh_by_exponents,
+};
 use crate::graph::{for_each_in_window, for_each_window_row};
 use crate::model::Scenario;
 
@@ -59,7 +61,59 @@ enum RowSource {
         to_start: Vec<f64>,
         /// One window's costs, overwritten with the exponents −β·log2 cost.
         costs: Vec<f64>,
+        /// Per source (as `row_beta`), the reference r of a row of exponents.
+        references: Vec<f64>,
     },
+}
+
+/// `row_beta` of a goal-heuristic row that holds exponents log2 cost − r, not η^β.
+const HOLDS_EXPONENTS: f64 = f64::INFINITY;
+
+/// Where the η^β of a move's window come from: a row of values, or (goal heuristic while β
+/// follows the schedule) a row of exponents to raise to β while weighing.
+#[derive(Clone, Copy)]
+pub(super) enum EtaRow {
+    /// η^β from this position of the offset table's source layout or of the per-source rows.
+    Powers(usize),
+    /// log2 cost − r from this position of the per-source rows, with (β, 2^(−β·r)).
+    Exponents(usize, (Weight, Weight)),
+}
+
+/// A run of η^β values, or of exponents with (β, 2^(−β·r)).
+#[derive(Clone, Copy)]
+pub(super) enum EtaRun<'e> {
+    Powers(&'e [Weight]),
+    Exponents(&'e [Weight], (Weight, Weight)),
+}
+
+impl EtaRun<'_> {
+    /// `out[c] = tau[c] · η^β[c]`, 0 where `mask` (when given) is 0.
+    #[inline]
+    pub(super) fn weigh(self, tau: &[Weight], mask: Option<&[u8]>, out: &mut [Weight]) {
+        let len = out.len();
+        match self {
+            EtaRun::Powers(eta) => {
+                let (tau, eta) = (&tau[..len], &eta[..len]);
+                match mask {
+                    None => {
+                        for c in 0..len {
+                            out[c] = tau[c] * eta[c];
+                        }
+                    }
+                    Some(mask) => {
+                        let mask = &mask[..len];
+                        for c in 0..len {
+                            let w = tau[c] * eta[c];
+                            out[c] = if mask[c] != 0 { w } else { 0.0 };
+                        }
+                    }
+                }
+            }
+            EtaRun::Exponents(exponents, beta_scale) => {
+                weigh_by_exponents(tau, exponents, mask, beta_scale, out);
+            }
+        }
+    }
 }
 
 pub(super) struct EtaCache<'a> {
@@ -81,6 +135,9 @@ pub(super) struct EtaCache<'a> {
     rows: Vec<Weight>,
     row_start: Vec<usize>,
     row_beta: Vec<f64>,
+    /// Whether β stays as it is for the rest of the run (constant β, or the schedule past t):
+    /// then goal-heuristic rows hold η^β, else exponents.
+    steady: bool,
 }
 
 impl<'a> EtaCache<'a> {
@@ -113,12 +170,14 @@ impl<'a> EtaCache<'a> {
                             .map(|node| sc.distance(node / slots, node % slots, 0, start))
                             .collect(),
                         costs: vec![0.0; slots],
+                        references: vec![0.0; 2 * segments * slots],
                     }
                 }
             },
             rows: Vec::new(),
             row_start: Vec::new(),
             row_beta: Vec::new(),
+            steady: true,
         };
         if offset_lengths.is_none() {
             let (segments, slots) = (sc.segments(), sc.slots());
@@ -150,8 +209,10 @@ impl<'a> EtaCache<'a> {
         self.offset_lengths.is_some()
     }
 
-    /// Brings the offset table to β (nothing to do for per-source rows, which refresh lazily).
-    pub(super) fn refresh(&mut self, sc: &Scenario, beta: f64) {
+    /// Brings the offset table to β (nothing to do for per-source rows, which refresh lazily);
+    /// `steady`: β stays at this value for the rest of the run.
+    pub(super) fn refresh(&mut self, sc: &Scenario, beta: f64, steady: bool) {
+        self.steady = steady;
         if let Some(lengths) = self.offset_lengths
             && beta != self.table_beta
         {
@@ -211,16 +272,24 @@ impl<'a> EtaCache<'a> {
         &self.table[start..start + width]
     }
 
-    /// η^β of `len` entries of a per-source row from `start` (see [`EtaCache::source_row`]).
+    /// `len` entries of a per-source row, `offset` positions into it.
     #[inline]
-    pub(super) fn row_entries(&self, start: usize, len: usize) -> &[Weight] {
-        &self.rows[start..start + len]
+    pub(super) fn run_of(&self, row: EtaRow, offset: usize, len: usize) -> EtaRun<'_> {
+        match row {
+            EtaRow::Powers(start) => EtaRun::Powers(&self.rows[start + offset..][..len]),
+            EtaRow::Exponents(start, beta_scale) => {
+                EtaRun::Exponents(&self.rows[start + offset..][..len], beta_scale)
+            }
+        }
     }
 
-    /// Where η^β of `from`'s window starts in the per-source rows, (re)computed when β has
-    /// changed since it was last used: a new β costs one exp2 (goal heuristic) or one `powf`
-    /// per candidate of the source, not per move.
-    pub(super) fn source_row(&mut self, sc: &Scenario, mv: &Move, beta: f64) -> usize {
+    /// The per-source row of `mv`'s window, (re)computed when needed. Rows of η^β are
+    /// recomputed when β has changed since they were last used (one exp2 of the goal
+    /// heuristic, or one `powf`, per candidate of the source). While β follows the schedule,
+    /// goal-heuristic rows instead hold β-independent exponents, filled once per source and run,
+    /// and η^β is taken while weighing ([`weigh_by_exponents`]): β changes every iteration
+    /// then, and a refill costs more than raising to β where the weight is formed.
+    pub(super) fn source_row(&mut self, sc: &Scenario, mv: &Move, beta: f64) -> EtaRow {
         let Move {
             forward,
             a,
@@ -230,15 +299,26 @@ impl<'a> EtaCache<'a> {
         } = *mv;
         let source = (usize::from(!forward) * sc.segments() + a) * sc.slots() + from;
         let start = self.row_start[source];
-        if self.row_beta[source] != beta {
-            let len = self.row_start[source + 1] - start;
-            let row = &mut self.rows[start..start + len];
-            match &mut self.row_source {
-                RowSource::Goal {
-                    to_goal,
-                    to_start,
-                    costs,
-                } => {
+        let held = self.row_beta[source];
+        if held == beta {
+            return EtaRow::Powers(start);
+        }
+        let len = self.row_start[source + 1] - start;
+        let row = &mut self.rows[start..start + len];
+        match &mut self.row_source {
+            RowSource::Goal {
+                to_goal,
+                to_start,
+                costs,
+                references,
+            } => {
+                if held == HOLDS_EXPONENTS && self.steady {
+                    let beta_scale = exponent_scale(beta, references[source]);
+                    powers_from_exponents(row, mask, beta_scale);
+                    self.row_beta[source] = beta;
+                    return EtaRow::Powers(start);
+                }
+                if self.steady || held != HOLDS_EXPONENTS {
                     let (target_plane, rest) = if forward {
                         (a + 1, &to_goal[..])
                     } else {
@@ -247,23 +327,37 @@ impl<'a> EtaCache<'a> {
                     let rest = &rest[target_plane * sc.slots()..][..sc.slots()];
                     let costs = &mut costs[..len];
                     goal_costs(sc, mv, rest, costs);
-                    powers_of_inverse(costs, mask, beta, row);
+                    if self.steady {
+                        powers_of_inverse(costs, mask, beta, row);
+                        self.row_beta[source] = beta;
+                        return EtaRow::Powers(start);
+                    }
+                    references[source] = exponents_of_costs(costs, mask, row);
+                    self.row_beta[source] = HOLDS_EXPONENTS;
                 }
-                RowSource::Powf => {
-                    let heuristic = self.heuristic;
-                    for_each_in_window(window, sc.grid().1, |position, to| {
-                        row[position] = if mask[position] == 0 {
-                            0.0
-                        } else {
-                            pow(eta(sc, heuristic, forward, a, from, to), beta) as Weight
-                        };
-                    });
-                }
+                EtaRow::Exponents(start, exponent_scale(beta, references[source]))
             }
-            self.row_beta[source] = beta;
+            RowSource::Powf => {
+                let heuristic = self.heuristic;
+                for_each_in_window(window, sc.grid().1, |position, to| {
+                    row[position] = if mask[position] == 0 {
+                        0.0
+                    } else {
+                        pow(eta(sc, heuristic, forward, a, from, to), beta) as Weight
+                    };
+                });
+                self.row_beta[source] = beta;
+                EtaRow::Powers(start)
+            }
         }
-        start
     }
+}
+
+/// (β, 2^(−β·r)) in single precision for a row of exponents with reference r (the factor
+/// held at most at the largest f32, so that it stays finite).
+fn exponent_scale(beta: f64, reference: f64) -> (Weight, Weight) {
+    let scale = exp2(-beta * reference).min(f64::from(Weight::MAX));
+    (beta as Weight, scale as Weight)
 }
 
 /// The goal heuristic's costs over `mv`'s window, in window order (as [`heuristic_cost`]
@@ -316,84 +410,5 @@ fn goal_costs(sc: &Scenario, mv: &Move, rest: &[f64], costs: &mut [f64]) {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::colony::UnitRng;
-    use crate::scenario::ScenarioSpec;
-
-    /// η^β of the goal heuristic's rows (exp2/log2, docs/algorithm.md) against `powf(eta, β)`
-    /// rounded to f32, over random sources of both directions and random β in [0, 12] (the
-    /// schedule (3.4) reaches 2β): within one f32 unit in the last place, and 0 off the mask.
-    fn goal_rows_match_powf_of_eta(sc: &Scenario, seed: u64) {
-        let mut cache = EtaCache::new(sc, Heuristic::Goal);
-        let mut rng = UnitRng::new(seed);
-        let (segments, slots, nk) = (sc.segments(), sc.slots(), sc.grid().1);
-        let (mut rows, mut checked, mut worst) = (0, 0, 0.0f64);
-        for _ in 0..20_000 {
-            if rows == 150 {
-                break;
-            }
-            let forward = rng.unit() < 0.5;
-            let a = ((rng.unit() * segments as f64) as usize).min(segments - 1);
-            let from = ((rng.unit() * slots as f64) as usize).min(slots - 1);
-            let (window, mask) = if forward {
-                (sc.forward_window(a, from), sc.forward_mask(a, from))
-            } else {
-                (sc.backward_window(a, from), sc.backward_mask(a, from))
-            };
-            if window.is_empty() {
-                continue;
-            }
-            rows += 1;
-            let beta = 12.0 * rng.unit();
-            let mv = Move {
-                forward,
-                a,
-                from,
-                window,
-                mask,
-            };
-            let start = cache.source_row(sc, &mv, beta);
-            let row = cache.row_entries(start, window.area());
-            for_each_in_window(window, nk, |position, to| {
-                let expected = if mask[position] == 0 {
-                    0.0
-                } else {
-                    pow(eta(sc, Heuristic::Goal, forward, a, from, to), beta) as Weight
-                };
-                let got = row[position];
-                if expected == 0.0 || !expected.is_normal() {
-                    assert_eq!(got, expected, "{forward} {a} {from} → {to}, β {beta}");
-                } else {
-                    worst = worst.max((f64::from(got) / f64::from(expected) - 1.0).abs());
-                }
-                checked += 1;
-            });
-        }
-        assert!(
-            rows == 150 && checked > 1000,
-            "{rows} rows, {checked} entries"
-        );
-        assert!(
-            worst <= f64::from(Weight::EPSILON),
-            "max relative error {worst:e}"
-        );
-    }
-
-    #[test]
-    fn goal_eta_power_rows_match_powf_on_the_uniform_grids() {
-        for name in ["paper-spheres", "paper-seabed"] {
-            let sc = crate::builtin(name).unwrap().build().unwrap();
-            goal_rows_match_powf_of_eta(&sc, 17);
-        }
-    }
-
-    #[test]
-    fn goal_eta_power_rows_match_powf_on_a_sea_grid_without_offset_table() {
-        let sc = ScenarioSpec::Sea(crate::env::sea::tests::salish_spec())
-            .build()
-            .unwrap();
-        assert!(sc.offset_lengths().is_none(), "the general path is tested");
-        goal_rows_match_powf_of_eta(&sc, 18);
-    }
-}
+#[path = "eta_tests.rs"]
+mod tests;

@@ -128,114 +128,261 @@ fn powers_of_inverse_portable(costs: &mut [f64], mask: &[u8], beta: f64, out: &m
     }
 }
 
+/// 1.5 · 2^23: adding it to |y| < 2^22 rounds y to an integer held in the low mantissa bits.
+const ROUNDER_F32: f32 = 12_582_912.0;
+
+/// Degree of the Taylor polynomial of 2^f in single precision on |f| ≤ 1/2: the terms left out
+/// sum to less than 1.03·(ln 2 / 2)^7 / 7! ≈ 1.2e-7, relative to 2^f ≥ 0.707: below 1.8e-7.
+const EXP2F_DEGREE: usize = 6;
+
+/// (ln 2)^k / k!, k = 0 … EXP2F_DEGREE, rounded to f32.
+const EXP2F_COEFFICIENTS: [f32; EXP2F_DEGREE + 1] = {
+    let mut c = [1.0; EXP2F_DEGREE + 1];
+    let mut exact = 1.0f64;
+    let mut k = 1;
+    while k <= EXP2F_DEGREE {
+        exact = exact * std::f64::consts::LN_2 / k as f64;
+        c[k] = exact as f32;
+        k += 1;
+    }
+    c
+};
+
+/// 2^y in single precision for y ≤ 0 (the only exponents the weighing loop forms), exact at
+/// integers, 0 below −125 (where 2^y would need a subnormal result; the error is then below
+/// 2^-125 absolute).
+#[inline(always)]
+pub(super) fn exp2f(y: f32) -> f32 {
+    let underflow = y < -125.0;
+    let y = y.max(-125.0);
+    let shifted = y + ROUNDER_F32;
+    let n = shifted - ROUNDER_F32;
+    let f = y - n;
+    let mut p = EXP2F_COEFFICIENTS[EXP2F_DEGREE];
+    for k in (0..EXP2F_DEGREE).rev() {
+        p = p * f + EXP2F_COEFFICIENTS[k];
+    }
+    let n_bits = shifted.to_bits().wrapping_sub(ROUNDER_F32.to_bits());
+    let value = f32::from_bits(p.to_bits().wrapping_add(n_bits << 23));
+    if underflow { 0.0 } else { value }
+}
+
+/// The goal heuristic's η^β while β follows the schedule (3.4), from what does not depend on
+/// β: with r = log2 of the smallest cost of an allowed candidate (`mask[c] != 0`; r = 0 when
+/// none is), returned in f64, `out[c]` = log2(costs[c] / 2^r) in single precision, clamped to
+/// [0, 128] (0 for a cost of 0, 128 for an infinite one), so that η^β = 2^(−β·r) ·
+/// 2^(−β·out[c]) ([`weigh_by_exponents`]) with a small, non-negative exponent per candidate.
+#[inline]
+pub(super) fn exponents_of_costs(costs: &[f64], mask: &[u8], out: &mut [Weight]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has the feature, checked just above.
+            return unsafe { exponents_of_costs_avx512(costs, mask, out) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: as above.
+            return unsafe { exponents_of_costs_avx2(costs, mask, out) };
+        }
+    }
+    exponents_of_costs_portable(costs, mask, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn exponents_of_costs_avx512(costs: &[f64], mask: &[u8], out: &mut [Weight]) -> f64 {
+    exponents_of_costs_portable(costs, mask, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn exponents_of_costs_avx2(costs: &[f64], mask: &[u8], out: &mut [Weight]) -> f64 {
+    exponents_of_costs_portable(costs, mask, out)
+}
+
+#[inline(always)]
+fn exponents_of_costs_portable(costs: &[f64], mask: &[u8], out: &mut [Weight]) -> f64 {
+    let len = out.len();
+    let (costs, mask) = (&costs[..len], &mask[..len]);
+    let mut smallest = f64::INFINITY;
+    for c in 0..len {
+        let candidate = if mask[c] != 0 {
+            costs[c]
+        } else {
+            f64::INFINITY
+        };
+        smallest = if candidate < smallest {
+            candidate
+        } else {
+            smallest
+        };
+    }
+    let smallest = if smallest.is_finite() {
+        smallest.max(f64::MIN_POSITIVE)
+    } else {
+        1.0
+    };
+    let inverse = 1.0 / smallest;
+    for c in 0..len {
+        let ratio = (costs[c] * inverse).clamp(f64::MIN_POSITIVE, f64::from(f32::MAX));
+        out[c] = log2_of_ratio(ratio).max(0.0);
+    }
+    log2(smallest)
+}
+
+/// log2 x for normal finite x in single precision, as [`log2`] with the series cut after s⁷/7
+/// (|s| ≤ 3 − 2√2: the terms left out sum to less than 1.04·2·s⁹/9 ≈ 3.0e-8 in ln m): x is
+/// split into 2^e·m in double precision and s = t / (t + 2) taken from t = m − 1 (exact there)
+/// in single precision, so that rounding x to f32 adds no error of 2^-24/ln 2 to every value;
+/// what is left grows with the value, as its own f32 rounding does.
+#[inline(always)]
+fn log2_of_ratio(x: f64) -> f32 {
+    let bits = x.to_bits();
+    let biased_exponent =
+        f64::from_bits(TWO_TO_52_BITS | (bits >> 52)) - f64::from_bits(TWO_TO_52_BITS);
+    let mantissa = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
+    let high = mantissa > std::f64::consts::SQRT_2;
+    let m = if high { mantissa * 0.5 } else { mantissa };
+    let e = (biased_exponent - if high { 1022.0 } else { 1023.0 }) as f32;
+    let t = (m - 1.0) as f32;
+    let s = t / (t + 2.0);
+    let s2 = s * s;
+    let mut series = 1.0 / 7.0;
+    for odd in [5.0, 3.0, 1.0] {
+        series = series * s2 + 1.0 / odd;
+    }
+    e + s * series * (2.0 / std::f32::consts::LN_2)
+}
+
+/// Bound on the relative error of η^β formed from a row of exponents, per unit of 1 + x, where
+/// x = β·exponent is log2 of the row's largest η^β over this one's (tested, here and on three
+/// scenarios): the f32 exponent and product carry a rounding relative to their size.
 #[cfg(test)]
-mod tests {
-    use super::*;
+pub(super) const EXPONENT_ROW_ERROR: f64 = 3e-7;
 
-    /// Deterministic spread of test points (no dependence on a random-number crate's stream).
-    fn points(from: f64, to: f64, count: usize) -> impl Iterator<Item = f64> {
-        (0..=count).map(move |j| from + (to - from) * j as f64 / count as f64)
-    }
-
-    #[test]
-    fn exp2_is_exact_at_integers() {
-        for n in -1021..=1023 {
-            assert_eq!(exp2(f64::from(n)), 2f64.powi(n), "2^{n}");
+/// `out[c] = tau[c] · (scale · 2^(−β·exponents[c]))`, 0 where `mask` (when given) is 0: the
+/// weighing loop of the transition rule on a row of exponents ([`exponents_of_costs`]), with
+/// `scale` = 2^(−β·r) for the row's reference r. Exponents are ≥ 0 and β ≥ 0, so every factor
+/// is finite and 0·τ stays 0 (no NaN on inactive nodes or at β = 0).
+#[inline]
+pub(super) fn weigh_by_exponents(
+    tau: &[Weight],
+    exponents: &[Weight],
+    mask: Option<&[u8]>,
+    (beta, scale): (Weight, Weight),
+    out: &mut [Weight],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has the feature, checked just above.
+            return unsafe { weigh_by_exponents_avx512(tau, exponents, mask, beta, scale, out) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: as above.
+            return unsafe { weigh_by_exponents_avx2(tau, exponents, mask, beta, scale, out) };
         }
     }
+    weigh_by_exponents_portable(tau, exponents, mask, beta, scale, out);
+}
 
-    #[test]
-    fn exp2_relative_error_is_below_1e_8() {
-        let mut worst = 0.0f64;
-        for x in points(-140.0, 140.0, 2_000_000) {
-            let exact = x.exp2();
-            worst = worst.max((exp2(x) / exact - 1.0).abs());
-        }
-        assert!(worst < 1e-8, "max relative error {worst:e}");
-    }
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn weigh_by_exponents_avx512(
+    tau: &[Weight],
+    exponents: &[Weight],
+    mask: Option<&[u8]>,
+    beta: Weight,
+    scale: Weight,
+    out: &mut [Weight],
+) {
+    weigh_by_exponents_portable(tau, exponents, mask, beta, scale, out);
+}
 
-    #[test]
-    fn exp2_saturates_to_0_and_infinity_in_single_precision() {
-        assert_eq!(exp2(-5000.0) as f32, 0.0);
-        assert_eq!(exp2(-200.0) as f32, 0.0);
-        assert_eq!(exp2(5000.0) as f32, f32::INFINITY);
-        assert_eq!(exp2(-0.0), 1.0);
-    }
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn weigh_by_exponents_avx2(
+    tau: &[Weight],
+    exponents: &[Weight],
+    mask: Option<&[u8]>,
+    beta: Weight,
+    scale: Weight,
+    out: &mut [Weight],
+) {
+    weigh_by_exponents_portable(tau, exponents, mask, beta, scale, out);
+}
 
-    #[test]
-    fn log2_absolute_error_is_below_1_1e_9() {
-        let mut worst = 0.0f64;
-        // Costs from 1e-3 to 1e4 (grid units and km), and the binade edges.
-        for e in points(-10.0, 13.3, 1_000_000) {
-            let c = e.exp2();
-            worst = worst.max((log2(c) - c.log2()).abs());
-        }
-        for c in [1.0, 2.0, 0.5, std::f64::consts::SQRT_2, 1.5, 3.0, 1e-300] {
-            worst = worst.max((log2(c) - c.log2()).abs());
-        }
-        assert!(worst < 1.1e-9, "max absolute error {worst:e}");
-        assert_eq!(log2(1.0), 0.0);
-        assert_eq!(log2(8.0), 3.0);
-        assert_eq!(log2(0.0), -1022.0, "taken as the smallest normal");
-        assert_eq!(log2(f64::INFINITY), f64::INFINITY);
-    }
-
-    #[test]
-    fn eta_power_from_logs_is_within_one_f32_ulp_of_powf() {
-        // Costs of the paper's scenarios lie in about [1, 60]; β up to 12 (the schedule's 2β).
-        let mut worst = 0.0f64;
-        for cost in points(0.05, 80.0, 4000) {
-            for beta in points(0.0, 12.0, 240) {
-                let mut out = [0.0];
-                powers_of_inverse(&mut [cost], &[1], beta, &mut out);
-                let reference = (1.0 / cost).powf(beta) as f32;
-                if reference == 0.0 || reference.is_infinite() {
-                    assert_eq!(out[0], reference, "cost {cost}, β {beta}");
-                    continue;
-                }
-                let error = (f64::from(out[0]) / f64::from(reference) - 1.0).abs();
-                worst = worst.max(error);
+#[inline(always)]
+fn weigh_by_exponents_portable(
+    tau: &[Weight],
+    exponents: &[Weight],
+    mask: Option<&[u8]>,
+    beta: Weight,
+    scale: Weight,
+    out: &mut [Weight],
+) {
+    let len = out.len();
+    let (tau, exponents) = (&tau[..len], &exponents[..len]);
+    match mask {
+        None => {
+            for c in 0..len {
+                out[c] = tau[c] * (scale * exp2f(-beta * exponents[c]));
             }
         }
-        assert!(
-            worst <= f64::from(f32::EPSILON),
-            "max relative error {worst:e}"
-        );
-        let mut out = [1.0, 1.0];
-        powers_of_inverse(&mut [2.0, 2.0], &[0, 1], 2.0, &mut out);
-        assert_eq!(out, [0.0, 0.25], "masked entries are 0, (1/2)^2 is exact");
-    }
-
-    #[test]
-    fn the_wide_paths_give_the_bits_of_the_portable_one() {
-        let costs: Vec<f64> = (0..1001).map(|j| 0.01 + 0.07 * j as f64).collect();
-        let mask: Vec<u8> = (0..1001).map(|j| u8::from(j % 7 != 3)).collect();
-        for beta in [0.0, 0.5, 1.0, 2.0, 2.29, 4.58, 11.9] {
-            let bits = |v: &[Weight]| v.iter().map(|w| w.to_bits()).collect::<Vec<_>>();
-            let mut portable = vec![0.0; 1001];
-            powers_of_inverse_portable(&mut costs.clone(), &mask, beta, &mut portable);
-            let mut dispatched = vec![0.0; 1001];
-            powers_of_inverse(&mut costs.clone(), &mask, beta, &mut dispatched);
-            assert_eq!(bits(&dispatched), bits(&portable), "β {beta}");
-            #[cfg(target_arch = "x86_64")]
-            for (feature, present) in [
-                ("avx2", std::arch::is_x86_feature_detected!("avx2")),
-                ("avx512f", std::arch::is_x86_feature_detected!("avx512f")),
-            ] {
-                if !present {
-                    continue;
-                }
-                let mut wide = vec![0.0; 1001];
-                // SAFETY: the CPU has the feature (checked just above).
-                unsafe {
-                    if feature == "avx2" {
-                        powers_of_inverse_avx2(&mut costs.clone(), &mask, beta, &mut wide);
-                    } else {
-                        powers_of_inverse_avx512(&mut costs.clone(), &mask, beta, &mut wide);
-                    }
-                }
-                assert_eq!(bits(&wide), bits(&portable), "{feature}, β {beta}");
+        Some(mask) => {
+            let mask = &mask[..len];
+            for c in 0..len {
+                let w = tau[c] * (scale * exp2f(-beta * exponents[c]));
+                out[c] = if mask[c] != 0 { w } else { 0.0 };
             }
         }
     }
 }
+
+/// `row[c] = scale · 2^(−β·row[c])` where `mask[c] != 0`, else 0: a row of exponents
+/// ([`exponents_of_costs`]) turned into η^β in place once β stops changing, the same values
+/// [`weigh_by_exponents`] forms (so weights do not depend on which of the two ran).
+#[inline]
+pub(super) fn powers_from_exponents(row: &mut [Weight], mask: &[u8], beta_scale: (Weight, Weight)) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has the feature, checked just above.
+            return unsafe { powers_from_exponents_avx512(row, mask, beta_scale) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: as above.
+            return unsafe { powers_from_exponents_avx2(row, mask, beta_scale) };
+        }
+    }
+    powers_from_exponents_portable(row, mask, beta_scale);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn powers_from_exponents_avx512(row: &mut [Weight], mask: &[u8], beta_scale: (Weight, Weight)) {
+    powers_from_exponents_portable(row, mask, beta_scale);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn powers_from_exponents_avx2(row: &mut [Weight], mask: &[u8], beta_scale: (Weight, Weight)) {
+    powers_from_exponents_portable(row, mask, beta_scale);
+}
+
+#[inline(always)]
+fn powers_from_exponents_portable(
+    row: &mut [Weight],
+    mask: &[u8],
+    (beta, scale): (Weight, Weight),
+) {
+    let mask = &mask[..row.len()];
+    for (value, &allowed) in row.iter_mut().zip(mask) {
+        let power = scale * exp2f(-beta * *value);
+        *value = if allowed != 0 { power } else { 0.0 };
+    }
+}
+
+#[cfg(test)]
+#[path = "powers_tests.rs"]
+mod tests;
