@@ -183,8 +183,13 @@ pub(crate) struct AllowedSets {
 const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8;
 /// Per node: activity, windows, offsets and exception starts of two directions, cached
 /// positions and labels, the optimum's parents and two costs, node pheromone, meeting records,
-/// and the goal heuristic's distances to the goal and to the start (f64 each).
-const BYTES_PER_NODE: u64 = 1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8;
+/// the goal heuristic's distances to the goal and to the start (f64 each) and the references
+/// of its rows of exponents in two directions (f64 each).
+const BYTES_PER_NODE: u64 = 1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8 + 2 * 8;
+
+/// Rows of η^β the goal heuristic keeps for the β in force while β follows the schedule
+/// (colony/eta.rs), each at most one plane of slots (f32).
+pub(crate) const RECENT_ETA_ROWS: usize = 64;
 
 /// An upper bound on the memory a build plus one run needs, from the candidate windows alone
 /// (before anything large is allocated), and the total candidate-window area.
@@ -205,7 +210,11 @@ pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u
         }
     }
     let nodes = (env.planes() * slots) as u64;
-    (entries * BYTES_PER_ENTRY + nodes * BYTES_PER_NODE, entries)
+    let recent_rows = (RECENT_ETA_ROWS * slots * 4) as u64;
+    (
+        entries * BYTES_PER_ENTRY + nodes * BYTES_PER_NODE + recent_rows,
+        entries,
+    )
 }
 
 /// Refuses a scenario estimated to need more than `limit` bytes.

@@ -4,7 +4,7 @@
 //! changes is a switch read outside the inner loop. Pheromone lives in `pheromone.rs`, η^β in
 //! `eta.rs`, meetings of two-ended ants in `meetings.rs`, the shared kernels in `kernels.rs`.
 
-use super::eta::{EtaCache, EtaRun, eta};
+use super::eta::{EtaCache, eta};
 use super::kernels::{Move, Weight, max_of, path_cost_unchecked, roulette, sum, track_block_max};
 use super::meetings::{Meetings, splice};
 use super::pheromone::Pheromone;
@@ -329,10 +329,10 @@ impl<'a> Acs<'a> {
             // Fast path: τ and η^β (and the mask, when used) are each one contiguous run, from
             // the offset table or from the source's own row.
             let eta = if self.eta.by_offset() {
-                EtaRun::Powers(self.eta.whole_rows(sc, source, window.i0 as usize, len))
+                self.eta.whole_rows(sc, source, window.i0 as usize, len)
             } else {
                 let row = self.eta.source_row(sc, mv, beta);
-                self.eta.run_of(row, 0, len)
+                self.eta.row_entries(row, 0, len)
             };
             let out = &mut self.weights[..len];
             // τ is 0 on inactive nodes; what is left to forbid are the blocked segments: a few
@@ -344,12 +344,20 @@ impl<'a> Acs<'a> {
             };
             match exceptions {
                 Some(exceptions) if exceptions.len() * EXCEPTIONS_PER_MASK <= len => {
-                    eta.weigh(tau, None, out);
+                    for c in 0..len {
+                        out[c] = tau[c] * eta[c];
+                    }
                     for &to in exceptions {
                         out[to as usize - base] = 0.0;
                     }
                 }
-                _ => eta.weigh(tau, Some(mask), out),
+                _ => {
+                    let mask = &mask[..len];
+                    for c in 0..len {
+                        let w = tau[c] * eta[c];
+                        out[c] = if mask[c] != 0 { w } else { 0.0 };
+                    }
+                }
             }
             if track_max {
                 track_block_max(out, 0, &mut best);
@@ -374,11 +382,14 @@ impl<'a> Acs<'a> {
                 }
             };
             let eta_row = match cached {
-                None => EtaRun::Powers(eta.offset_row(sc, source, i, window.k0 as usize, width)),
-                Some(row) => eta.run_of(row, position, width),
+                None => eta.offset_row(sc, source, i, window.k0 as usize, width),
+                Some(row) => eta.row_entries(row, position, width),
             };
             let out = &mut weights[position..position + width];
-            eta_row.weigh(tau_row, Some(mask_row), out);
+            for c in 0..width {
+                let w = tau_row[c] * eta_row[c];
+                out[c] = if mask_row[c] != 0 { w } else { 0.0 };
+            }
             if track_max {
                 let row_max = max_of(out);
                 if row_max > best.0 {

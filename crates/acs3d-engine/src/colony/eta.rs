@@ -1,14 +1,15 @@
 //! The η^β cache of the ACS: by grid offset when η depends on the offset only (segment heuristic
-//! on a uniform grid), else per source window, recomputed only when β changes: for the goal
-//! heuristic as 2^(−β·log2 cost) over the whole window in vector loops (`powers.rs`), for the
-//! segment heuristic off uniform grids with `powf` per candidate as it always was.
+//! on a uniform grid), else per source window. Rows of η^β are recomputed only when β changes:
+//! for the segment heuristic off uniform grids with `powf` per candidate as it always was, for
+//! the goal heuristic with steady β as 2^(−β·log2 cost) over the whole window in vector loops
+//! (`powers.rs`). While β follows the schedule (it changes every iteration) a goal-heuristic row
+//! instead holds β-independent exponents, filled once per source and run, and is raised to the
+//! β in force into a small set of recent rows shared by the ants of a step.
 
 use super::Heuristic;
 use super::kernels::{Move, Weight, pow};
-use super::powers::{
-    exp2, exponents_of_costs, powers_from_exponents, powers_of_inverse, weigh_by_exponents,
-};
-use crate::graph::{for_each_in_window, for_each_window_row};
+use super::powers::{exp2, exponents_of_costs, powers_of_exponents, powers_of_inverse};
+use crate::graph::{RECENT_ETA_ROWS, for_each_in_window, for_each_window_row};
 use crate::model::Scenario;
 
 /// The cost behind η for a move (eq. (3.3), or the goal-aware option); `from` and `to` in the
@@ -53,7 +54,8 @@ pub(super) fn eta(
 enum RowSource {
     /// `powf(eta(..), β)` per candidate (the segment heuristic off uniform grids).
     Powf,
-    /// exp2(−β·log2 cost) over each window row at once (the goal heuristic), with the cost
+    /// exp2(−β·log2 cost) over each window row at once (the goal heuristic), or the exponents
+    /// of that cost ([`exponents_of_costs`]) while β follows the schedule, with the cost
     /// L(from, to) + D(to): L from the offset table on uniform grids (else per candidate), D
     /// the distance of the target to the goal (forward ants) or to the start (backward ants).
     Goal {
@@ -69,52 +71,18 @@ enum RowSource {
 /// `row_beta` of a goal-heuristic row that holds exponents log2 cost − r, not η^β.
 const HOLDS_EXPONENTS: f64 = f64::INFINITY;
 
-/// Where the η^β of a move's window come from: a row of values, or (goal heuristic while β
-/// follows the schedule) a row of exponents to raise to β while weighing.
-#[derive(Clone, Copy)]
+/// Where the η^β of a move's window are: at a position of the per-source rows, or (goal
+/// heuristic while β follows the schedule, when those rows hold exponents) of the recent rows.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum EtaRow {
-    /// η^β from this position of the offset table's source layout or of the per-source rows.
-    Powers(usize),
-    /// log2 cost − r from this position of the per-source rows, with (β, 2^(−β·r)).
-    Exponents(usize, (Weight, Weight)),
+    Source(usize),
+    Recent(usize),
 }
 
-/// A run of η^β values, or of exponents with (β, 2^(−β·r)).
-#[derive(Clone, Copy)]
-pub(super) enum EtaRun<'e> {
-    Powers(&'e [Weight]),
-    Exponents(&'e [Weight], (Weight, Weight)),
-}
-
-impl EtaRun<'_> {
-    /// `out[c] = tau[c] · η^β[c]`, 0 where `mask` (when given) is 0.
-    #[inline]
-    pub(super) fn weigh(self, tau: &[Weight], mask: Option<&[u8]>, out: &mut [Weight]) {
-        let len = out.len();
-        match self {
-            EtaRun::Powers(eta) => {
-                let (tau, eta) = (&tau[..len], &eta[..len]);
-                match mask {
-                    None => {
-                        for c in 0..len {
-                            out[c] = tau[c] * eta[c];
-                        }
-                    }
-                    Some(mask) => {
-                        let mask = &mask[..len];
-                        for c in 0..len {
-                            let w = tau[c] * eta[c];
-                            out[c] = if mask[c] != 0 { w } else { 0.0 };
-                        }
-                    }
-                }
-            }
-            EtaRun::Exponents(exponents, beta_scale) => {
-                weigh_by_exponents(tau, exponents, mask, beta_scale, out);
-            }
-        }
-    }
-}
+/// Rows of η^β kept for the β in force while the per-source rows hold exponents, direct-mapped
+/// by source: the ants of one step often leave from the same few sources, and a row is raised
+/// to β once for all of them.
+const RECENT_ROWS: usize = RECENT_ETA_ROWS;
 
 pub(super) struct EtaCache<'a> {
     heuristic: Heuristic,
@@ -136,8 +104,12 @@ pub(super) struct EtaCache<'a> {
     row_start: Vec<usize>,
     row_beta: Vec<f64>,
     /// Whether β stays as it is for the rest of the run (constant β, or the schedule past t):
-    /// then goal-heuristic rows hold η^β, else exponents.
+    /// then goal-heuristic rows hold η^β, else exponents ([`HOLDS_EXPONENTS`]).
     steady: bool,
+    /// [`RECENT_ROWS`] rows of `recent_area` η^β each, tagged by (source, β).
+    recent: Vec<Weight>,
+    recent_tags: Vec<(usize, f64)>,
+    recent_area: usize,
 }
 
 impl<'a> EtaCache<'a> {
@@ -178,6 +150,9 @@ impl<'a> EtaCache<'a> {
             row_start: Vec::new(),
             row_beta: Vec::new(),
             steady: true,
+            recent: Vec::new(),
+            recent_tags: Vec::new(),
+            recent_area: 0,
         };
         if offset_lengths.is_none() {
             let (segments, slots) = (sc.segments(), sc.slots());
@@ -199,6 +174,12 @@ impl<'a> EtaCache<'a> {
             cache.rows = vec![0.0; total];
             cache.row_start = starts;
             cache.row_beta = vec![f64::NAN; 2 * segments * slots];
+            if heuristic == Heuristic::Goal {
+                let area = cache.row_start.windows(2).map(|w| w[1] - w[0]).max();
+                cache.recent_area = area.unwrap_or(0);
+                cache.recent = vec![0.0; RECENT_ROWS * cache.recent_area];
+                cache.recent_tags = vec![(usize::MAX, f64::NAN); RECENT_ROWS];
+            }
         }
         cache
     }
@@ -272,23 +253,22 @@ impl<'a> EtaCache<'a> {
         &self.table[start..start + width]
     }
 
-    /// `len` entries of a per-source row, `offset` positions into it.
+    /// η^β of `len` entries of a row, `offset` positions into it (see [`EtaCache::source_row`]).
     #[inline]
-    pub(super) fn run_of(&self, row: EtaRow, offset: usize, len: usize) -> EtaRun<'_> {
+    pub(super) fn row_entries(&self, row: EtaRow, offset: usize, len: usize) -> &[Weight] {
         match row {
-            EtaRow::Powers(start) => EtaRun::Powers(&self.rows[start + offset..][..len]),
-            EtaRow::Exponents(start, beta_scale) => {
-                EtaRun::Exponents(&self.rows[start + offset..][..len], beta_scale)
-            }
+            EtaRow::Source(start) => &self.rows[start + offset..][..len],
+            EtaRow::Recent(start) => &self.recent[start + offset..][..len],
         }
     }
 
-    /// The per-source row of `mv`'s window, (re)computed when needed. Rows of η^β are
-    /// recomputed when β has changed since they were last used (one exp2 of the goal
-    /// heuristic, or one `powf`, per candidate of the source). While β follows the schedule,
-    /// goal-heuristic rows instead hold β-independent exponents, filled once per source and run,
-    /// and η^β is taken while weighing ([`weigh_by_exponents`]): β changes every iteration
-    /// then, and a refill costs more than raising to β where the weight is formed.
+    /// Where η^β of `mv`'s window is, (re)computed when needed. Rows of η^β are recomputed
+    /// when β has changed since they were last used (log2 and exp2 of the goal heuristic, or one
+    /// `powf`, per candidate of the source). While β follows the schedule, goal-heuristic rows
+    /// hold exponents instead (log2 and a reference, once per source and run), raised to β
+    /// (one single-precision exp2 per candidate) into the recent row of the source unless it
+    /// holds them for this β already; once β is steady, a row of exponents is raised to β in
+    /// place, once.
     pub(super) fn source_row(&mut self, sc: &Scenario, mv: &Move, beta: f64) -> EtaRow {
         let Move {
             forward,
@@ -301,7 +281,7 @@ impl<'a> EtaCache<'a> {
         let start = self.row_start[source];
         let held = self.row_beta[source];
         if held == beta {
-            return EtaRow::Powers(start);
+            return EtaRow::Source(start);
         }
         let len = self.row_start[source + 1] - start;
         let row = &mut self.rows[start..start + len];
@@ -312,11 +292,15 @@ impl<'a> EtaCache<'a> {
                 costs,
                 references,
             } => {
+                let recent_start = (source % RECENT_ROWS) * self.recent_area;
+                let recent = &mut self.recent[recent_start..recent_start + len];
                 if held == HOLDS_EXPONENTS && self.steady {
                     let beta_scale = exponent_scale(beta, references[source]);
-                    powers_from_exponents(row, mask, beta_scale);
+                    powers_of_exponents(row, mask, beta_scale, recent);
+                    row.copy_from_slice(recent);
+                    self.recent_tags[source % RECENT_ROWS] = (source, beta);
                     self.row_beta[source] = beta;
-                    return EtaRow::Powers(start);
+                    return EtaRow::Source(start);
                 }
                 if self.steady || held != HOLDS_EXPONENTS {
                     let (target_plane, rest) = if forward {
@@ -330,12 +314,22 @@ impl<'a> EtaCache<'a> {
                     if self.steady {
                         powers_of_inverse(costs, mask, beta, row);
                         self.row_beta[source] = beta;
-                        return EtaRow::Powers(start);
+                        return EtaRow::Source(start);
                     }
                     references[source] = exponents_of_costs(costs, mask, row);
                     self.row_beta[source] = HOLDS_EXPONENTS;
                 }
-                EtaRow::Exponents(start, exponent_scale(beta, references[source]))
+                let tag = &mut self.recent_tags[source % RECENT_ROWS];
+                if *tag != (source, beta) {
+                    powers_of_exponents(
+                        row,
+                        mask,
+                        exponent_scale(beta, references[source]),
+                        recent,
+                    );
+                    *tag = (source, beta);
+                }
+                EtaRow::Recent(recent_start)
             }
             RowSource::Powf => {
                 let heuristic = self.heuristic;
@@ -347,7 +341,7 @@ impl<'a> EtaCache<'a> {
                     };
                 });
                 self.row_beta[source] = beta;
-                EtaRow::Powers(start)
+                EtaRow::Source(start)
             }
         }
     }

@@ -10,7 +10,7 @@ use crate::scenario::ScenarioSpec;
 enum Filling {
     /// β steady from the start: rows of η^β from the costs.
     Steady,
-    /// β on the schedule: rows of exponents, raised to β while weighing.
+    /// β on the schedule: rows of exponents, raised to β into the recent rows.
     Schedule,
     /// Rows of exponents (a first pass on the schedule) turned into η^β once β is steady.
     ScheduleThenSteady,
@@ -18,7 +18,7 @@ enum Filling {
 
 /// η^β of the goal heuristic's rows (docs/algorithm.md, reading 17) against `powf(eta, β)`
 /// rounded to f32, over random sources of both directions and random β in [0, 12] (the
-/// schedule (3.4) reaches 2β), read through the weighing loop with τ = 1: 0 off the mask, and
+/// schedule (3.4) reaches 2β), as the weighing loop reads them: 0 off the mask, and
 /// on it within one f32 unit in the last place for rows of η^β from costs, within
 /// EXPONENT_ROW_ERROR·(1 + x) for rows from exponents, x = log2 of the row's largest η^β over
 /// this one's. Returns the largest error seen (relative, divided by 1 + x for exponents).
@@ -26,8 +26,6 @@ fn goal_rows_match_powf_of_eta(sc: &Scenario, seed: u64, filling: Filling) -> f6
     let mut cache = EtaCache::new(sc, Heuristic::Goal);
     let (segments, slots, nk) = (sc.segments(), sc.slots(), sc.grid().1);
     let (mut checked, mut worst) = (0, 0.0f64);
-    let ones = vec![1.0; slots];
-    let mut weights = vec![0.0; slots];
     let passes: &[bool] = match filling {
         Filling::Steady => &[true],
         Filling::Schedule => &[false],
@@ -74,14 +72,18 @@ fn goal_rows_match_powf_of_eta(sc: &Scenario, seed: u64, filling: Filling) -> f6
             };
             let row = cache.source_row(sc, &mv, beta);
             assert_eq!(
-                matches!(row, EtaRow::Exponents(..)),
+                matches!(row, EtaRow::Recent(..)),
                 !steady,
-                "rows hold exponents exactly while β is not steady"
+                "η^β comes from the recent rows exactly while β is not steady"
             );
             let len = window.area();
-            cache
-                .run_of(row, 0, len)
-                .weigh(&ones, Some(mask), &mut weights[..len]);
+            let weights = cache.row_entries(row, 0, len).to_vec();
+            assert_eq!(
+                cache.source_row(sc, &mv, beta),
+                row,
+                "a second visit with the same β reads the same row"
+            );
+            assert_eq!(cache.row_entries(row, 0, len), &weights[..]);
             let mut expected = vec![0.0; len];
             for_each_in_window(window, nk, |position, to| {
                 if mask[position] != 0 {

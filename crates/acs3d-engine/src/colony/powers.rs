@@ -1,10 +1,16 @@
-//! Portable log2 and exp2 in plain f64 arithmetic, so that η^β = exp2(−β·log2 cost) can be
-//! taken over a whole window row at once: LLVM vectorises these loops (no libm call, no table
+//! Portable log2 and exp2 in plain arithmetic, so that η^β of the goal heuristic can be taken
+//! over a whole window row at once: LLVM vectorises these loops (no libm call, no table
 //! lookup), and the results are the same bits on every IEEE machine, unlike libm's `powf`.
 //!
-//! Accuracy (tested below): |exp2(x) / 2^x − 1| < 1e-8 and |log2(c) − log2 c| < 1.1e-9
-//! (absolute), so that for β ≤ 12 the f64 value of η^β is within 1.7e-8 of the exact one and,
-//! rounded to the f32 weight, within 2^-23 ≈ 1.2e-7 (one f32 unit in the last place) of `powf`'s.
+//! Steady β, in f64 (tests in `powers_tests.rs`): |exp2(x) / 2^x − 1| < 1e-8 and
+//! |log2(c) − log2 c| < 1.1e-9 (absolute), so that for β ≤ 12 the f32 weight
+//! exp2(−β·log2 cost) is within 2^-23 ≈ 1.2e-7 (one f32 unit in the last place) of `powf`'s.
+//!
+//! β on the schedule, in f32 for twice the lanes: exponents e = log2(cost / smallest cost of the
+//! window) ≥ 0 once per source, then scale·exp2f(−β·e) per β, scale = 2^(−β·log2 smallest
+//! cost) in f64. |exp2f(y) / 2^y − 1| < 2.5e-7; the error of the f32 exponent grows with its
+//! size, so η^β is within 3e-7·(1 + β·e) (relative) of `powf`'s: 3e-7 for the window's
+//! largest η^β, 1.2e-6 for one 2^-3 as large (tested here and on three scenarios).
 
 use super::kernels::Weight;
 
@@ -260,126 +266,63 @@ fn log2_of_ratio(x: f64) -> f32 {
 #[cfg(test)]
 pub(super) const EXPONENT_ROW_ERROR: f64 = 3e-7;
 
-/// `out[c] = tau[c] · (scale · 2^(−β·exponents[c]))`, 0 where `mask` (when given) is 0: the
-/// weighing loop of the transition rule on a row of exponents ([`exponents_of_costs`]), with
-/// `scale` = 2^(−β·r) for the row's reference r. Exponents are ≥ 0 and β ≥ 0, so every factor
-/// is finite and 0·τ stays 0 (no NaN on inactive nodes or at β = 0).
+/// `out[c] = scale · 2^(−β·exponents[c])` where `mask[c] != 0`, else 0: η^β of a row of
+/// exponents ([`exponents_of_costs`]) for one β.
 #[inline]
-pub(super) fn weigh_by_exponents(
-    tau: &[Weight],
+pub(super) fn powers_of_exponents(
     exponents: &[Weight],
-    mask: Option<&[u8]>,
-    (beta, scale): (Weight, Weight),
+    mask: &[u8],
+    beta_scale: (Weight, Weight),
     out: &mut [Weight],
 ) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU has the feature, checked just above.
-            return unsafe { weigh_by_exponents_avx512(tau, exponents, mask, beta, scale, out) };
+            return unsafe { powers_of_exponents_avx512(exponents, mask, beta_scale, out) };
         }
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: as above.
-            return unsafe { weigh_by_exponents_avx2(tau, exponents, mask, beta, scale, out) };
+            return unsafe { powers_of_exponents_avx2(exponents, mask, beta_scale, out) };
         }
     }
-    weigh_by_exponents_portable(tau, exponents, mask, beta, scale, out);
+    powers_of_exponents_portable(exponents, mask, beta_scale, out);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn weigh_by_exponents_avx512(
-    tau: &[Weight],
+fn powers_of_exponents_avx512(
     exponents: &[Weight],
-    mask: Option<&[u8]>,
-    beta: Weight,
-    scale: Weight,
+    mask: &[u8],
+    beta_scale: (Weight, Weight),
     out: &mut [Weight],
 ) {
-    weigh_by_exponents_portable(tau, exponents, mask, beta, scale, out);
+    powers_of_exponents_portable(exponents, mask, beta_scale, out);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn weigh_by_exponents_avx2(
-    tau: &[Weight],
+fn powers_of_exponents_avx2(
     exponents: &[Weight],
-    mask: Option<&[u8]>,
-    beta: Weight,
-    scale: Weight,
+    mask: &[u8],
+    beta_scale: (Weight, Weight),
     out: &mut [Weight],
 ) {
-    weigh_by_exponents_portable(tau, exponents, mask, beta, scale, out);
+    powers_of_exponents_portable(exponents, mask, beta_scale, out);
 }
 
 #[inline(always)]
-fn weigh_by_exponents_portable(
-    tau: &[Weight],
+fn powers_of_exponents_portable(
     exponents: &[Weight],
-    mask: Option<&[u8]>,
-    beta: Weight,
-    scale: Weight,
+    mask: &[u8],
+    (beta, scale): (Weight, Weight),
     out: &mut [Weight],
 ) {
     let len = out.len();
-    let (tau, exponents) = (&tau[..len], &exponents[..len]);
-    match mask {
-        None => {
-            for c in 0..len {
-                out[c] = tau[c] * (scale * exp2f(-beta * exponents[c]));
-            }
-        }
-        Some(mask) => {
-            let mask = &mask[..len];
-            for c in 0..len {
-                let w = tau[c] * (scale * exp2f(-beta * exponents[c]));
-                out[c] = if mask[c] != 0 { w } else { 0.0 };
-            }
-        }
-    }
-}
-
-/// `row[c] = scale · 2^(−β·row[c])` where `mask[c] != 0`, else 0: a row of exponents
-/// ([`exponents_of_costs`]) turned into η^β in place once β stops changing, the same values
-/// [`weigh_by_exponents`] forms (so weights do not depend on which of the two ran).
-#[inline]
-pub(super) fn powers_from_exponents(row: &mut [Weight], mask: &[u8], beta_scale: (Weight, Weight)) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has the feature, checked just above.
-            return unsafe { powers_from_exponents_avx512(row, mask, beta_scale) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: as above.
-            return unsafe { powers_from_exponents_avx2(row, mask, beta_scale) };
-        }
-    }
-    powers_from_exponents_portable(row, mask, beta_scale);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn powers_from_exponents_avx512(row: &mut [Weight], mask: &[u8], beta_scale: (Weight, Weight)) {
-    powers_from_exponents_portable(row, mask, beta_scale);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn powers_from_exponents_avx2(row: &mut [Weight], mask: &[u8], beta_scale: (Weight, Weight)) {
-    powers_from_exponents_portable(row, mask, beta_scale);
-}
-
-#[inline(always)]
-fn powers_from_exponents_portable(
-    row: &mut [Weight],
-    mask: &[u8],
-    (beta, scale): (Weight, Weight),
-) {
-    let mask = &mask[..row.len()];
-    for (value, &allowed) in row.iter_mut().zip(mask) {
-        let power = scale * exp2f(-beta * *value);
-        *value = if allowed != 0 { power } else { 0.0 };
+    let (exponents, mask) = (&exponents[..len], &mask[..len]);
+    for c in 0..len {
+        let power = scale * exp2f(-beta * exponents[c]);
+        out[c] = if mask[c] != 0 { power } else { 0.0 };
     }
 }
 

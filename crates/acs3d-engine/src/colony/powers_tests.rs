@@ -142,7 +142,14 @@ fn log2_of_ratio_error_is_below_1_2e_7_times_1_plus_the_value_on_cost_ratios() {
     for e in points(0.0, 12.0, 1_000_000) {
         worst = worst.max(error_of(e.exp2()));
     }
-    for x in [2.0, std::f64::consts::SQRT_2, 1.5, 3.0, 1.0 + 1e-9, f64::from(f32::MAX)] {
+    for x in [
+        2.0,
+        std::f64::consts::SQRT_2,
+        1.5,
+        3.0,
+        1.0 + 1e-9,
+        f64::from(f32::MAX),
+    ] {
         worst = worst.max(error_of(x));
     }
     assert!(worst < 1.2e-7, "max error / (1 + log2 x) {worst:e}");
@@ -173,6 +180,7 @@ fn exponent_rows_give_eta_powers_within_3e_7_times_1_plus_the_exponent_of_powf()
         "the zero cost is allowed and the smallest"
     );
     assert!(exponents.iter().all(|&e| (0.0..=128.0).contains(&e)));
+    assert_eq!(exponents[3], 0.0);
     // Without the zero and infinite costs the reference is the cheapest allowed cost, 5.
     let (mut costs, mut mask) = (costs, mask);
     mask[3] = 0;
@@ -180,24 +188,17 @@ fn exponent_rows_give_eta_powers_within_3e_7_times_1_plus_the_exponent_of_powf()
     costs[7] = 60.0;
     let reference = exponents_of_costs(&costs, &mask, &mut exponents);
     assert_eq!(reference, log2(5.0));
-    let tau = vec![1.0; costs.len()];
-    let mut weights = vec![f32::NAN; costs.len()];
+    let mut powers = vec![f32::NAN; costs.len()];
     let mut worst = 0.0f64;
     for beta in points(0.0, 12.0, 240) {
         let scale = exp2(-beta * reference) as Weight;
-        weigh_by_exponents(
-            &tau,
-            &exponents,
-            Some(&mask),
-            (beta as Weight, scale),
-            &mut weights,
-        );
+        powers_of_exponents(&exponents, &mask, (beta as Weight, scale), &mut powers);
         for c in 0..costs.len() {
             let expected = (1.0 / costs[c]).powf(beta) as f32;
             if mask[c] == 0 {
-                assert_eq!(weights[c], 0.0, "masked: {c}, β {beta}");
+                assert_eq!(powers[c], 0.0, "masked: {c}, β {beta}");
             } else {
-                let error = (f64::from(weights[c]) / f64::from(expected) - 1.0).abs();
+                let error = (f64::from(powers[c]) / f64::from(expected) - 1.0).abs();
                 worst = worst.max(error / (1.0 + beta * f64::from(exponents[c])));
             }
         }
@@ -209,27 +210,22 @@ fn exponent_rows_give_eta_powers_within_3e_7_times_1_plus_the_exponent_of_powf()
 }
 
 #[test]
-fn exponent_rows_give_0_not_nan_for_tau_0_and_1_at_beta_0() {
+fn exponent_rows_give_finite_powers_and_1_at_beta_0() {
     let (costs, mask) = awkward_row();
     let mut exponents = vec![0.0; costs.len()];
     let reference = exponents_of_costs(&costs, &mask, &mut exponents);
-    let mut weights = vec![f32::NAN; costs.len()];
+    let mut powers = vec![f32::NAN; costs.len()];
     for beta in [0.0, 3.7, 12.0] {
+        // The zero cost makes 2^(−β·r) overflow: it is held at the largest f32.
         let scale = exp2(-beta * reference).min(f64::from(Weight::MAX)) as Weight;
-        let tau: Vec<Weight> = (0..costs.len()).map(|j| (j % 2) as Weight).collect();
-        weigh_by_exponents(
-            &tau,
-            &exponents,
-            None,
-            (beta as Weight, scale),
-            &mut weights,
-        );
+        powers_of_exponents(&exponents, &mask, (beta as Weight, scale), &mut powers);
         for c in 0..costs.len() {
-            assert!(weights[c].is_finite(), "{c}, β {beta}: {}", weights[c]);
-            if tau[c] == 0.0 {
-                assert_eq!(weights[c], 0.0, "inactive: {c}, β {beta}");
+            assert!(powers[c].is_finite(), "{c}, β {beta}: {}", powers[c]);
+            assert_eq!(0.0 * powers[c], 0.0, "τ = 0 gives weight 0, not NaN");
+            if mask[c] == 0 {
+                assert_eq!(powers[c], 0.0, "masked: {c}, β {beta}");
             } else if beta == 0.0 {
-                assert_eq!(weights[c], 1.0, "η^0 = 1: {c}, β {beta}");
+                assert_eq!(powers[c], 1.0, "η^0 = 1, the infinite cost included: {c}");
             }
         }
     }
@@ -247,40 +243,13 @@ fn exponent_kernels_wide_paths_give_the_bits_of_the_portable_ones() {
         reference
     );
     assert_eq!(bits(&dispatched), bits(&portable));
-    let tau: Vec<Weight> = (0..costs.len()).map(|j| 0.01 * j as Weight).collect();
     for beta in [0.0, 2.0, 4.58, 11.9] {
-        let beta_scale = (beta as Weight, exp2(-beta * reference) as Weight);
-        let mut in_place = portable.clone();
-        powers_from_exponents_portable(&mut in_place, &mask, beta_scale);
-        let mut ones = vec![0.0; costs.len()];
-        weigh_by_exponents_portable(
-            &vec![1.0; costs.len()],
-            &portable,
-            Some(&mask),
-            beta_scale.0,
-            beta_scale.1,
-            &mut ones,
-        );
-        assert_eq!(
-            bits(&in_place),
-            bits(&ones),
-            "η^β in place equals the weighing loop's, β {beta}"
-        );
-        let mut reference_weights = vec![0.0; costs.len()];
-        weigh_by_exponents_portable(
-            &tau,
-            &portable,
-            Some(&mask),
-            beta_scale.0,
-            beta_scale.1,
-            &mut reference_weights,
-        );
-        let mut weights = vec![0.0; costs.len()];
-        weigh_by_exponents(&tau, &portable, Some(&mask), beta_scale, &mut weights);
-        assert_eq!(bits(&weights), bits(&reference_weights), "β {beta}");
-        let mut dispatched_in_place = portable.clone();
-        powers_from_exponents(&mut dispatched_in_place, &mask, beta_scale);
-        assert_eq!(bits(&dispatched_in_place), bits(&in_place), "β {beta}");
+        let beta_scale = (beta as Weight, exp2(-beta * reference).min(1e30) as Weight);
+        let mut powers = vec![0.0; costs.len()];
+        powers_of_exponents_portable(&portable, &mask, beta_scale, &mut powers);
+        let mut dispatched_powers = vec![0.0; costs.len()];
+        powers_of_exponents(&portable, &mask, beta_scale, &mut dispatched_powers);
+        assert_eq!(bits(&dispatched_powers), bits(&powers), "β {beta}");
         #[cfg(target_arch = "x86_64")]
         for (feature, present) in [
             ("avx2", std::arch::is_x86_feature_detected!("avx2")),
@@ -289,38 +258,21 @@ fn exponent_kernels_wide_paths_give_the_bits_of_the_portable_ones() {
             if !present {
                 continue;
             }
-            let mut wide = vec![0.0; costs.len()];
             let mut wide_exponents = vec![0.0; costs.len()];
-            let mut wide_in_place = portable.clone();
+            let mut wide_powers = vec![0.0; costs.len()];
             // SAFETY: the CPU has the feature (checked just above).
-            unsafe {
+            let wide_reference = unsafe {
                 if feature == "avx2" {
-                    exponents_of_costs_avx2(&costs, &mask, &mut wide_exponents);
-                    weigh_by_exponents_avx2(
-                        &tau,
-                        &portable,
-                        Some(&mask),
-                        beta_scale.0,
-                        beta_scale.1,
-                        &mut wide,
-                    );
-                    powers_from_exponents_avx2(&mut wide_in_place, &mask, beta_scale);
+                    powers_of_exponents_avx2(&portable, &mask, beta_scale, &mut wide_powers);
+                    exponents_of_costs_avx2(&costs, &mask, &mut wide_exponents)
                 } else {
-                    exponents_of_costs_avx512(&costs, &mask, &mut wide_exponents);
-                    weigh_by_exponents_avx512(
-                        &tau,
-                        &portable,
-                        Some(&mask),
-                        beta_scale.0,
-                        beta_scale.1,
-                        &mut wide,
-                    );
-                    powers_from_exponents_avx512(&mut wide_in_place, &mask, beta_scale);
+                    powers_of_exponents_avx512(&portable, &mask, beta_scale, &mut wide_powers);
+                    exponents_of_costs_avx512(&costs, &mask, &mut wide_exponents)
                 }
-            }
+            };
+            assert_eq!(wide_reference, reference, "{feature}");
             assert_eq!(bits(&wide_exponents), bits(&portable), "{feature}");
-            assert_eq!(bits(&wide), bits(&reference_weights), "{feature}, β {beta}");
-            assert_eq!(bits(&wide_in_place), bits(&in_place), "{feature}, β {beta}");
+            assert_eq!(bits(&wide_powers), bits(&powers), "{feature}, β {beta}");
         }
     }
 }
