@@ -154,7 +154,7 @@ const EXP2F_COEFFICIENTS: [f32; EXP2F_DEGREE + 1] = {
     c
 };
 
-/// 2^y in single precision for y ≤ 0 (the only exponents the weighing loop forms), exact at
+/// 2^y in single precision for y ≤ 0 (the only exponents −β·e formed here), exact at
 /// integers, 0 below −125 (where 2^y would need a subnormal result; the error is then below
 /// 2^-125 absolute).
 #[inline(always)]
@@ -177,7 +177,7 @@ pub(super) fn exp2f(y: f32) -> f32 {
 /// β: with r = log2 of the smallest cost of an allowed candidate (`mask[c] != 0`; r = 0 when
 /// none is), returned in f64, `out[c]` = log2(costs[c] / 2^r) in single precision, clamped to
 /// [0, 128] (0 for a cost of 0, 128 for an infinite one), so that η^β = 2^(−β·r) ·
-/// 2^(−β·out[c]) ([`weigh_by_exponents`]) with a small, non-negative exponent per candidate.
+/// 2^(−β·out[c]) ([`powers_of_exponents`]) with a small, non-negative exponent per candidate.
 #[inline]
 pub(super) fn exponents_of_costs(costs: &[f64], mask: &[u8], out: &mut [Weight]) -> f64 {
     #[cfg(target_arch = "x86_64")]
