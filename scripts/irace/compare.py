@@ -28,6 +28,11 @@ def gaps(path, keep):
     return out
 
 
+def optimal(gaps):
+    """Runs that found the exact optimum (a gap below 1e-12), as "k/n"."""
+    return f"{sum(1 for g in gaps if g < 1e-12)}/{len(gaps)}"
+
+
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
@@ -36,7 +41,7 @@ def main():
     theirs = gaps(runs_csv, lambda r: True)
     if sorted(ours) != sorted(theirs):
         sys.exit(f"scenarios differ: {sorted(ours)} vs {sorted(theirs)}")
-    print("| scenario | n | acs3d tune median gap | irace median gap "
+    print("| scenario | n | acs3d tune median gap (optimal runs) | irace median gap (optimal runs) "
           "| p (irace lower) | p (acs3d tune lower) |")
     print("|---|---|---|---|---|---|")
     for scenario in sorted(ours):
@@ -47,8 +52,8 @@ def main():
         y = [b[k] for k in sorted(a)]
         p_irace = mannwhitneyu(y, x, alternative="less", method="asymptotic").pvalue
         p_ours = mannwhitneyu(x, y, alternative="less", method="asymptotic").pvalue
-        print(f"| {scenario} | {len(x)} | {100 * statistics.median(x):.3f} % "
-              f"| {100 * statistics.median(y):.3f} % | {p_irace:.3g} | {p_ours:.3g} |")
+        print(f"| {scenario} | {len(x)} | {100 * statistics.median(x):.3f} % ({optimal(x)}) "
+              f"| {100 * statistics.median(y):.3f} % ({optimal(y)}) | {p_irace:.3g} | {p_ours:.3g} |")
 
 
 if __name__ == "__main__":

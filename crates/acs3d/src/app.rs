@@ -122,18 +122,22 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 force: a.force,
                 test: a.test,
                 max_memory_bytes: a.max_memory.0,
+                required_scenarios: a.require_improvement_on.clone(),
             };
             let report = crate::tune::tune(&opts, &interrupt_flag())?;
             if !opts.quiet {
                 eprintln!("acs3d: tuning written to {}", report.dir.display());
             }
             if let Some(rows) = &report.test {
+                let required = |scenario: &str| {
+                    a.require_improvement || a.require_improvement_on.iter().any(|s| s == scenario)
+                };
                 let failing: Vec<String> = rows
                     .iter()
-                    .filter(|r| !r.improves(report.alpha))
+                    .filter(|r| required(&r.scenario) && !r.improves(report.alpha))
                     .map(|r| format!("{} on {}", r.variant, r.scenario))
                     .collect();
-                if a.require_improvement && !failing.is_empty() {
+                if !failing.is_empty() {
                     return Err(crate::error::NotImproved(format!(
                         "tuned variants do not beat the baseline: {}",
                         failing.join(", ")

@@ -66,6 +66,15 @@ pub struct TuneArgs {
     /// every scenario (Holm-adjusted one-sided p < 1 - confidence, A12 ≥ 0.71).
     #[arg(long, requires = "test")]
     pub require_improvement: bool,
+    /// With --test: as --require-improvement, but only on SCENARIO (repeatable; a scenario of the
+    /// tuning file): the other scenarios' results are reported, not required.
+    #[arg(
+        long,
+        value_name = "SCENARIO",
+        requires = "test",
+        conflicts_with = "require_improvement"
+    )]
+    pub require_improvement_on: Vec<String>,
     /// Print irace's parameters.txt for VARIANT (the file's space, the part VARIANT uses) and exit.
     #[arg(long, value_name = "VARIANT")]
     pub irace_parameters: Option<String>,

@@ -226,3 +226,37 @@ fn elite_file_is_an_experiment_sweep_accepts() {
     );
     assert!(dry.status.success(), "{}", common::stderr(&dry));
 }
+
+#[test]
+fn require_improvement_on_checks_only_the_named_scenarios_of_the_file() {
+    // A scenario the file does not tune is bad input, found before anything is written.
+    let tmp = tempfile::tempdir().unwrap();
+    write(tmp.path(), TINY_TUNE);
+    let args = ["tune", "t.toml", "--out", "out", "--quiet", "--test"];
+    let out = acs3d(
+        tmp.path(),
+        &[&args[..], &["--require-improvement-on", "paper-seabed"]].concat(),
+    );
+    assert_bad_input(
+        &out,
+        "--require-improvement-on paper-seabed: not a scenario of t.toml (paper-spheres)",
+    );
+    assert!(!tmp.path().join("out").exists(), "nothing written");
+    // On one test seed no difference can be significant, so a required scenario fails (3) and
+    // the same tuning without the requirement only reports (0).
+    let one_seed = TINY_TUNE.replace("[5000, 5001, 5002]", "[5000]");
+    let tmp = tempfile::tempdir().unwrap();
+    write(tmp.path(), &one_seed);
+    let out = acs3d(
+        tmp.path(),
+        &[&args[..], &["--require-improvement-on", "paper-spheres"]].concat(),
+    );
+    assert_eq!(out.status.code(), Some(3), "{}", common::stderr(&out));
+    assert!(
+        common::stderr(&out).contains("improved on paper-spheres"),
+        "{}",
+        common::stderr(&out)
+    );
+    let out = acs3d(tmp.path(), &[&args[..], &["--resume"]].concat());
+    assert!(out.status.success(), "{}", common::stderr(&out));
+}

@@ -43,6 +43,8 @@ pub struct TuneOptions {
     pub test: bool,
     /// Refuse a scenario whose build and runs are estimated to need more than this.
     pub max_memory_bytes: u64,
+    /// Scenario names `--require-improvement-on` names; each must be one of the file's.
+    pub required_scenarios: Vec<String>,
 }
 
 /// What a tuning wrote.
@@ -79,6 +81,16 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
                 .map_err(|e| input(format!("{}: variant {name}: {e}", opts.file.display())))?;
         }
         scenarios.push(scenario);
+    }
+    for name in &opts.required_scenarios {
+        if !scenarios.iter().any(|s| s.name() == name) {
+            let known: Vec<&str> = scenarios.iter().map(Scenario::name).collect();
+            return Err(input(format!(
+                "--require-improvement-on {name}: not a scenario of {} ({})",
+                opts.file.display(),
+                known.join(", ")
+            )));
+        }
     }
     let dir = opts
         .out
