@@ -260,3 +260,59 @@ fn require_improvement_on_checks_only_the_named_scenarios_of_the_file() {
     let out = acs3d(tmp.path(), &[&args[..], &["--resume"]].concat());
     assert!(out.status.success(), "{}", common::stderr(&out));
 }
+
+/// A journal entry (with a valid checksum) whose parameter values are not the configuration's,
+/// as racing code of another version may leave under the same job id, is re-run, not trusted;
+/// and `--force` with `--test` starts the tuning over instead of continuing it.
+#[test]
+fn journal_entries_of_other_parameter_values_are_re_run() {
+    use sha2::{Digest, Sha256};
+    let tmp = tempfile::tempdir().unwrap();
+    write(tmp.path(), TINY_TUNE);
+    let o = acs3d(tmp.path(), &["tune", "t.toml", "--out", "out", "--quiet"]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let tables = ["evaluations.csv", "configurations.csv", "race.csv"];
+    let read = |name: &str| std::fs::read(tmp.path().join("out").join(name)).unwrap();
+    let before: Vec<Vec<u8>> = tables.iter().map(|t| read(t)).collect();
+    let entry = tmp.path().join("out/.journal/run-0.csv");
+    let text = std::fs::read_to_string(&entry).unwrap();
+    let body = &text[..text.rfind("sha256 ").unwrap()];
+    // The runs row: another q0 and a cost no run of the tiny tuning gives.
+    let header_line = acs3d::tables::runs_header();
+    let header: Vec<&str> = header_line.split(',').collect();
+    let q0 = header.iter().position(|h| *h == "q0").unwrap();
+    let gap = header.iter().position(|h| *h == "gap").unwrap();
+    let mut lines: Vec<String> = body.lines().map(str::to_string).collect();
+    let row = lines.iter().position(|l| l.starts_with("0,")).unwrap();
+    let mut fields: Vec<String> = lines[row].split(',').map(str::to_string).collect();
+    assert_ne!(fields[q0], "0.1234");
+    fields[q0] = "0.1234".into();
+    fields[gap] = "0.987654321".into();
+    lines[row] = fields.join(",");
+    let body = lines.join("\n") + "\n";
+    let digest: String = Sha256::digest(body.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    std::fs::write(&entry, format!("{body}sha256 {digest}\n")).unwrap();
+    let o = acs3d(
+        tmp.path(),
+        &["tune", "t.toml", "--out", "out", "--quiet", "--resume"],
+    );
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    for (t, b) in tables.iter().zip(&before) {
+        assert_eq!(&read(t), b, "{t} after resuming over the stale entry");
+    }
+    assert!(!String::from_utf8_lossy(&read("evaluations.csv")).contains("0.987654321"));
+    // --force --test: the tuning starts over (every entry rewritten), with the same tables.
+    let o = acs3d(
+        tmp.path(),
+        &[
+            "tune", "t.toml", "--out", "out", "--quiet", "--test", "--force",
+        ],
+    );
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    for (t, b) in tables.iter().zip(&before) {
+        assert_eq!(&read(t), b, "{t} after --force --test");
+    }
+}

@@ -199,7 +199,9 @@ fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptio
         total_runs: spec.budget * spec.variants.len(),
     };
     match journal::read_meta(dir)? {
-        Some(existing) if existing == meta && (opts.resume || opts.test) => return Ok(()),
+        Some(existing) if existing == meta && (opts.resume || opts.test) && !opts.force => {
+            return Ok(());
+        }
         Some(_) if opts.force => {
             std::fs::remove_dir_all(journal::journal_dir(dir))
                 .with_context(|| format!("cannot clear {}", dir.display()))?;
@@ -281,26 +283,21 @@ impl EvalContext<'_> {
         })
     }
 
-    /// One evaluation: the journal entry if there is a sound one, else the run, journalled.
+    /// One evaluation: the journal entry if there is a sound one, else the run, journalled. An
+    /// entry is sound only for the same configuration id, seed and parameter values: a journal
+    /// written by other racing code (the spec hash is the same) may hold another configuration
+    /// under the same job id.
     fn one(&self, job: &Job, configuration: &Configuration) -> Result<f64> {
         let id = self.id_offset + job.id;
         let (s, seed_index) = instance(self.spec, self.scenarios.len(), job.instance);
         let scenario = &self.scenarios[s];
         let seed = run_seed(self.spec.master_seed, seed_index);
-        if let Ok(Some(rows)) = journal::read_entry(self.dir, id, self.spec_hash) {
-            let expected_key = output::configuration_key(self.variant, configuration.id);
-            if rows.runs.cell == expected_key && rows.runs.seed == seed {
-                return Ok(cost_of(&rows.runs));
-            }
-        }
         let mut params = self.spec.fixed.clone();
         space::apply(&mut params, self.space, &configuration.values);
         let cell = Cell {
             key: output::configuration_key(self.variant, configuration.id),
             params,
         };
-        let record = execute(scenario, self.algorithm, &cell, seed)
-            .map_err(|e| input(format!("variant {}: {e}", self.variant)))?;
         let label = RunLabel {
             run_id: id,
             scenario: scenario.name(),
@@ -310,6 +307,17 @@ impl EvalContext<'_> {
             seed_index,
             seed,
         };
+        if let Ok(Some(rows)) = journal::read_entry(self.dir, id, self.spec_hash) {
+            let expected = run_rows(&label, scenario, None, 0.0);
+            if rows.runs.cell == expected.runs.cell
+                && rows.runs.seed == seed
+                && rows.runs.params == expected.runs.params
+            {
+                return Ok(cost_of(&rows.runs));
+            }
+        }
+        let record = execute(scenario, self.algorithm, &cell, seed)
+            .map_err(|e| input(format!("variant {}: {e}", self.variant)))?;
         let mut rows = run_rows(&label, scenario, record.as_ref(), 0.0);
         // Racing needs only the run's row: convergence and paths are not journalled.
         rows.convergence.clear();
