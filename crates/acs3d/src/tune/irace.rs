@@ -65,28 +65,7 @@ mod tests {
 
     #[test]
     fn parameter_lines_follow_irace_syntax() {
-        let space = vec![
-            Parameter {
-                name: "rho".into(),
-                domain: Domain::Real {
-                    min: 0.01,
-                    max: 1.0,
-                    log: true,
-                },
-            },
-            Parameter {
-                name: "critical_t".into(),
-                domain: Domain::Integer {
-                    min: 1,
-                    max: 400,
-                    log: false,
-                },
-            },
-            Parameter {
-                name: "heuristic".into(),
-                domain: Domain::Categorical(vec!["segment".into(), "goal".into()]),
-            },
-        ];
+        let space = super::super::space::example_space(400);
         let text = parameters_text(&space);
         let lines: Vec<&str> = text.lines().skip(1).collect();
         assert_eq!(lines[0], "rho          \"--rho \" r,log  (0.01, 1.0)");

@@ -155,28 +155,7 @@ mod tests {
     use super::*;
 
     fn space() -> Vec<Parameter> {
-        vec![
-            Parameter {
-                name: "rho".into(),
-                domain: Domain::Real {
-                    min: 0.01,
-                    max: 1.0,
-                    log: true,
-                },
-            },
-            Parameter {
-                name: "critical_t".into(),
-                domain: Domain::Integer {
-                    min: 1,
-                    max: 401,
-                    log: false,
-                },
-            },
-            Parameter {
-                name: "heuristic".into(),
-                domain: Domain::Categorical(vec!["segment".into(), "goal".into()]),
-            },
-        ]
+        super::super::space::example_space(401)
     }
 
     #[test]

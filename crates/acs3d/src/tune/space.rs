@@ -231,6 +231,34 @@ pub fn sample_child(
         .collect()
 }
 
+/// The test space of the tuning modules: ρ on a log range, t in `[1, critical_t_max]`, the
+/// heuristic.
+#[cfg(test)]
+pub(super) fn example_space(critical_t_max: i64) -> Vec<Parameter> {
+    vec![
+        Parameter {
+            name: "rho".into(),
+            domain: Domain::Real {
+                min: 0.01,
+                max: 1.0,
+                log: true,
+            },
+        },
+        Parameter {
+            name: "critical_t".into(),
+            domain: Domain::Integer {
+                min: 1,
+                max: critical_t_max,
+                log: false,
+            },
+        },
+        Parameter {
+            name: "heuristic".into(),
+            domain: Domain::Categorical(vec!["segment".into(), "goal".into()]),
+        },
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -238,28 +266,7 @@ mod tests {
     use rand_xoshiro::rand_core::SeedableRng;
 
     fn space() -> Vec<Parameter> {
-        vec![
-            Parameter {
-                name: "rho".into(),
-                domain: Domain::Real {
-                    min: 0.01,
-                    max: 1.0,
-                    log: true,
-                },
-            },
-            Parameter {
-                name: "critical_t".into(),
-                domain: Domain::Integer {
-                    min: 1,
-                    max: 400,
-                    log: false,
-                },
-            },
-            Parameter {
-                name: "heuristic".into(),
-                domain: Domain::Categorical(vec!["segment".into(), "goal".into()]),
-            },
-        ]
+        example_space(400)
     }
 
     #[test]
