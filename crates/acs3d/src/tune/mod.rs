@@ -7,6 +7,8 @@ pub mod irace;
 pub mod model;
 pub mod output;
 pub mod race;
+#[cfg(test)]
+mod replay;
 pub mod space;
 pub mod spec;
 pub mod test;
