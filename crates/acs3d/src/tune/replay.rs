@@ -368,3 +368,8 @@ fn check(text: &str) {
 fn replays_irace_seed_1_tuning_improved_on_the_paper_scenarios() {
     check(include_str!("../../tests/data/irace-replay-seed1.txt"));
 }
+
+#[test]
+fn replays_irace_seed_2_tuning_improved_on_the_paper_scenarios() {
+    check(include_str!("../../tests/data/irace-replay-seed2.txt"));
+}
