@@ -5,7 +5,8 @@
 # that tuning. One tuning per tuner and seed gives one elite each; the replications show how much
 # of a single comparison is the luck of the tuning run. Test seeds are the file's, fixed before
 # any result was seen; for s > 1 the test runs' streams differ between the two elites (another
-# master seed), which the unpaired Mann-Whitney test allows.
+# master seed), which the unpaired Mann-Whitney test allows. summary.py then compares the tuners
+# with each tuning run as one observation.
 #   ACS3D_BIN=target/release/acs3d bash scripts/irace/replicate.sh FIRST LAST [WORK_DIR]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -29,3 +30,4 @@ for ((s = first; s <= last; s++)); do
             tr '\n' ' ')"
     ACS3D_BIN=$bin bash "$here/versus.sh" "$s" "$work/tune-$s" "$work/irace-$s" | grep -v '^(irace'
 done
+python3 "$here/summary.py" "$work"
