@@ -4,9 +4,9 @@
 # committed results/tune/) and `--test`, then scripts/irace/versus.sh with irace seed s against
 # that tuning. One tuning per tuner and seed gives one elite each; the replications show how much
 # of a single comparison is the luck of the tuning run. Test seeds are the file's, fixed before
-# any result was seen; for s > 1 the test runs' streams differ between the two elites (another
-# master seed), which the unpaired Mann-Whitney test allows. summary.py then compares the tuners
-# with each tuning run as one observation.
+# any result was seen; for s > 1 their run streams come from master seed s (not the committed
+# ones), the same for both elites of a seed. summary.py then compares the tuners with each tuning
+# run as one observation.
 #   ACS3D_BIN=target/release/acs3d bash scripts/irace/replicate.sh FIRST LAST [WORK_DIR]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
