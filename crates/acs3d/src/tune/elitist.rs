@@ -210,7 +210,8 @@ pub fn race(
 
 /// irace's `overall.ranks`: configurations with more results first; within a group of equal
 /// counts, by Friedman rank sum (or mean cost with the t-tests) over the instances all of them
-/// have; ties keep the race's order.
+/// have; ties go to the lower id, as irace's `extractElites` (which sorts by id before its stable
+/// sort by rank) orders them.
 pub fn overall_ranking(
     settings: &Settings,
     configurations: &[Configuration],
@@ -247,7 +248,11 @@ pub fn overall_ranking(
             }
         }
         let mut idx: Vec<usize> = (0..group.len()).collect();
-        idx.sort_by(|&a, &b| score[a].total_cmp(&score[b]));
+        idx.sort_by(|&a, &b| {
+            score[a]
+                .total_cmp(&score[b])
+                .then(configurations[group[a]].id.cmp(&configurations[group[b]].id))
+        });
         out.extend(idx.into_iter().map(|i| group[i]));
     }
     out
@@ -410,6 +415,25 @@ mod tests {
             name: String::new(),
             domain: Domain::Categorical(Vec::new()),
         };
+    }
+
+    #[test]
+    fn overall_ranking_breaks_ties_by_the_lower_id_not_the_race_order() {
+        let settings = Settings {
+            budget: 10,
+            test: TestKind::Friedman,
+            alpha: 0.05,
+        };
+        // 2 and 1 tie on both instances; the race had 2 first (an elite), irace keeps 1 first.
+        let configurations = vec![
+            configuration(0, vec![Some(0.1), Some(0.1)]),
+            configuration(1, vec![Some(0.5), Some(0.5)]),
+            configuration(2, vec![Some(0.5), Some(0.5)]),
+        ];
+        assert_eq!(
+            overall_ranking(&settings, &configurations, &[2, 0, 1], 2),
+            vec![0, 1, 2]
+        );
     }
 
     #[test]

@@ -364,12 +364,25 @@ fn check(text: &str) {
     }
 }
 
-#[test]
-fn replays_irace_seed_1_tuning_improved_on_the_paper_scenarios() {
-    check(include_str!("../../tests/data/irace-replay-seed1.txt"));
-}
+/// irace seeds 1 … 10 of `scripts/irace/replicate.sh 1 10` (scripts/irace/scenario.txt: improved
+/// on both paper scenarios, 400 evaluations); none had a soft restart.
+const FIXTURES: [&str; 10] = [
+    include_str!("../../tests/data/irace-replay-seed1.txt"),
+    include_str!("../../tests/data/irace-replay-seed2.txt"),
+    include_str!("../../tests/data/irace-replay-seed3.txt"),
+    include_str!("../../tests/data/irace-replay-seed4.txt"),
+    include_str!("../../tests/data/irace-replay-seed5.txt"),
+    include_str!("../../tests/data/irace-replay-seed6.txt"),
+    include_str!("../../tests/data/irace-replay-seed7.txt"),
+    include_str!("../../tests/data/irace-replay-seed8.txt"),
+    include_str!("../../tests/data/irace-replay-seed9.txt"),
+    include_str!("../../tests/data/irace-replay-seed10.txt"),
+];
 
 #[test]
-fn replays_irace_seed_2_tuning_improved_on_the_paper_scenarios() {
-    check(include_str!("../../tests/data/irace-replay-seed2.txt"));
+fn replays_ten_irace_tunings_of_improved_race_by_race_and_model_by_model() {
+    for (k, text) in FIXTURES.iter().enumerate() {
+        eprintln!("irace seed {}", k + 1);
+        check(text);
+    }
 }
