@@ -249,9 +249,11 @@ pub fn overall_ranking(
         }
         let mut idx: Vec<usize> = (0..group.len()).collect();
         idx.sort_by(|&a, &b| {
-            score[a]
-                .total_cmp(&score[b])
-                .then(configurations[group[a]].id.cmp(&configurations[group[b]].id))
+            score[a].total_cmp(&score[b]).then(
+                configurations[group[a]]
+                    .id
+                    .cmp(&configurations[group[b]].id),
+            )
         });
         out.extend(idx.into_iter().map(|i| group[i]));
     }
