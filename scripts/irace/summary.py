@@ -14,22 +14,14 @@ Mann-Whitney U test (scipy, asymptotic) of the per-tuning mean gaps and the one-
 better (compare.py's one-sided test at 0.05).
 """
 
-import csv
 import os
 import statistics
 import sys
 
 from scipy.stats import mannwhitneyu
 
-
-def gaps(path, keep):
-    out = {}
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            if keep(row):
-                gap = float(row["gap"]) if row["gap"] else 1e9
-                out.setdefault(row["scenario"], {})[row["seed_index"]] = gap
-    return out
+# compare.py's reader (same folder: Python puts the script's folder on the path).
+from compare import gaps
 
 
 def main():
