@@ -19,6 +19,8 @@ cat("budget", r$scenario$maxExperiments, "\n")
 cat("parameters", r$parameters$nbVariable, "\n")
 cat("min_survival", r$state$minSurvival, "\n")
 iterations <- sort(unique(log[, "iteration"]))
+# A list as "a;b;c", or "-" when empty, so that every field is one word.
+ids <- function(x) if (length(x) == 0) "-" else paste(x, collapse = ";")
 for (j in iterations) {
   rows <- log[log[, "iteration"] == j, , drop = FALSE]
   elites_before <- if (j == 1) integer(0) else r$allElites[[j - 1]]
@@ -26,10 +28,10 @@ for (j in iterations) {
   new <- sort(setdiff(raced, elites_before))
   order <- unique(rows[, "instance"])
   cat("race", j,
-      "elites", paste(elites_before, collapse = ";"),
-      "new", paste(new, collapse = ";"),
-      "order", paste(order, collapse = ";"),
-      "kept", paste(r$allElites[[j]], collapse = ";"),
+      "elites", ids(elites_before),
+      "new", ids(new),
+      "order", ids(order),
+      "kept", ids(r$allElites[[j]]),
       "used", nrow(rows), "\n")
 }
 # The parameters in irace's order, every configuration with its parent, the soft restarts and

@@ -38,7 +38,7 @@ def main():
     )
     if not seeds:
         sys.exit(f"{work}: no seed with both tune-S/test.csv and irace-S/sweep/runs.csv")
-    per = {}  # scenario -> list of (seed, ours, theirs)
+    per = {}  # scenario -> list of (seed, ours, theirs, which is better)
     for s in seeds:
         ours = gaps(os.path.join(work, f"tune-{s}", "test.csv"), lambda r: r["variant"] == variant)
         theirs = gaps(os.path.join(work, f"irace-{s}", "sweep", "runs.csv"), lambda r: True)
@@ -50,17 +50,17 @@ def main():
                 sys.exit(f"seed {s} {scenario}: seed indices differ")
             x = [ours[scenario][k] for k in keys]
             y = [theirs[scenario][k] for k in keys]
-            per.setdefault(scenario, []).append((s, x, y))
+            p_irace = mannwhitneyu(y, x, alternative="less", method="asymptotic").pvalue
+            p_ours = mannwhitneyu(x, y, alternative="less", method="asymptotic").pvalue
+            verdict = "irace" if p_irace < 0.05 else ("acs3d tune" if p_ours < 0.05 else "neither")
+            per.setdefault(scenario, []).append((s, x, y, verdict))
     print(f"{len(seeds)} replications (seeds {seeds[0]} … {seeds[-1]}), variant {variant}")
     print()
     print("| scenario | seed | acs3d tune mean gap (optimal runs) | irace mean gap (optimal runs) "
           "| better (one-sided MW, 0.05) |")
     print("|---|---|---|---|---|")
     for scenario in sorted(per):
-        for s, x, y in per[scenario]:
-            p_irace = mannwhitneyu(y, x, alternative="less", method="asymptotic").pvalue
-            p_ours = mannwhitneyu(x, y, alternative="less", method="asymptotic").pvalue
-            verdict = "irace" if p_irace < 0.05 else ("acs3d tune" if p_ours < 0.05 else "neither")
+        for s, x, y, verdict in per[scenario]:
             print(f"| {scenario} | {s} | {100 * statistics.mean(x):.3f} % "
                   f"({sum(g < 1e-12 for g in x)}/{len(x)}) | {100 * statistics.mean(y):.3f} % "
                   f"({sum(g < 1e-12 for g in y)}/{len(y)}) | {verdict} |")
@@ -69,18 +69,12 @@ def main():
           "| p two-sided | p (acs3d tune worse) | seeds irace better / acs3d tune better |")
     print("|---|---|---|---|---|---|")
     for scenario in sorted(per):
-        ours = [statistics.mean(x) for _, x, _ in per[scenario]]
-        theirs = [statistics.mean(y) for _, _, y in per[scenario]]
+        ours = [statistics.mean(x) for _, x, _, _ in per[scenario]]
+        theirs = [statistics.mean(y) for _, _, y, _ in per[scenario]]
         p_two = mannwhitneyu(ours, theirs, alternative="two-sided", method="asymptotic").pvalue
         p_worse = mannwhitneyu(theirs, ours, alternative="less", method="asymptotic").pvalue
-        wins_irace = sum(
-            mannwhitneyu(y, x, alternative="less", method="asymptotic").pvalue < 0.05
-            for _, x, y in per[scenario]
-        )
-        wins_ours = sum(
-            mannwhitneyu(x, y, alternative="less", method="asymptotic").pvalue < 0.05
-            for _, x, y in per[scenario]
-        )
+        wins_irace = sum(v == "irace" for *_, v in per[scenario])
+        wins_ours = sum(v == "acs3d tune" for *_, v in per[scenario])
         print(f"| {scenario} | {len(ours)} | {100 * statistics.median(ours):.3f} % / "
               f"{100 * statistics.median(theirs):.3f} % | {p_two:.3g} | {p_worse:.3g} "
               f"| {wins_irace} / {wins_ours} |")

@@ -43,8 +43,9 @@ struct Fixture {
     final_models: BTreeMap<usize, Model>,
 }
 
+/// A list written as `a;b;c`, or `-` when empty.
 fn ids(field: &str) -> Result<Vec<usize>> {
-    if field.is_empty() {
+    if field == "-" {
         return Ok(Vec::new());
     }
     field
@@ -76,34 +77,27 @@ fn parse(text: &str) -> Result<Fixture> {
                     .costs
                     .insert((instance.parse()?, configuration.parse()?), value.parse()?);
             }
-            ["race", j, rest @ ..] => {
-                // Keys followed by a value that may be empty (no elites in the first race).
-                let mut fields: BTreeMap<&str, &str> = BTreeMap::new();
-                let mut key = None;
-                for w in rest {
-                    match (key, *w) {
-                        (None, k) => key = Some(k),
-                        (Some(k), v) if ["elites", "new", "order", "kept", "used"].contains(&v) => {
-                            fields.insert(k, "");
-                            key = Some(v);
-                        }
-                        (Some(k), v) => {
-                            fields.insert(k, v);
-                            key = None;
-                        }
-                    }
-                }
-                if let Some(k) = key {
-                    fields.insert(k, "");
-                }
-                let get = |k: &str| fields.get(k).copied().unwrap_or("");
+            [
+                "race",
+                j,
+                "elites",
+                elites,
+                "new",
+                new,
+                "order",
+                order,
+                "kept",
+                kept,
+                "used",
+                used,
+            ] => {
                 fixture.races.push(RecordedRace {
                     iteration: j.parse()?,
-                    elites: ids(get("elites"))?,
-                    new: ids(get("new"))?,
-                    order: ids(get("order"))?,
-                    kept: ids(get("kept"))?,
-                    used: get("used").parse()?,
+                    elites: ids(elites)?,
+                    new: ids(new)?,
+                    order: ids(order)?,
+                    kept: ids(kept)?,
+                    used: used.parse()?,
                 });
             }
             ["parameter", name, "c", values] => fixture.space.push(Parameter {
@@ -180,6 +174,9 @@ fn parse(text: &str) -> Result<Fixture> {
     Ok(fixture)
 }
 
+/// Instances from here on are not in any fixture (irace's streams hold a few hundred).
+const UNRECORDED_INSTANCE: usize = 1_000_000;
+
 /// What the replay of one race found, in irace's ids.
 #[derive(Debug, PartialEq)]
 struct ReplayedRace {
@@ -253,15 +250,13 @@ fn replay(fixture: &Fixture) -> Result<(Vec<ReplayedRace>, BTreeMap<usize, Model
             alive.push(k);
         }
         let order_list: Vec<usize> = recorded.order.iter().map(|i| i - 1).collect();
+        // Past the tasks irace ran, an instance the fixture has no cost for: a race of ours that
+        // goes on where irace's stopped fails in `evaluate` with a message saying so.
         let order = move |task: usize| -> usize {
-            order_list.get(task).copied().unwrap_or_else(|| {
-                // Past the recorded tasks: the seen instances irace did not reach, then new ones.
-                let rest: Vec<usize> = (0..)
-                    .filter(|i| !order_list.contains(i))
-                    .take(task + 1 - order_list.len())
-                    .collect();
-                rest[task - order_list.len()]
-            })
+            order_list
+                .get(task)
+                .copied()
+                .unwrap_or(UNRECORDED_INSTANCE + task)
         };
         let setup = RaceSetup {
             settings: &settings,
