@@ -78,6 +78,23 @@ pub fn for_each_in_window(window: Window, nk: usize, mut f: impl FnMut(usize, us
     });
 }
 
+/// Asks the CPU to bring `value`'s cache line in: a hint with no effect on any result, issued
+/// for the next ant's per-source records while the current ant weighs its window, so that the
+/// (otherwise random) misses on them overlap with work.
+#[inline(always)]
+pub(crate) fn prefetch<T>(value: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch reads nothing the program sees and cannot fault; the address is that
+    // of a live reference.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            (value as *const T).cast::<i8>(),
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
+}
+
 /// Above one exception per this many candidates a colony masks instead of zeroing, so longer
 /// exception lists are not kept.
 pub const EXCEPTIONS_PER_MASK: usize = 16;
@@ -110,6 +127,15 @@ impl DirectionIndex {
     #[inline]
     pub fn mask(&self, source: usize) -> &[u8] {
         &self.mask[self.start[source]..self.start[source + 1]]
+    }
+
+    /// Prefetches `source`'s window, mask offsets and exception range ([`prefetch`]).
+    #[inline(always)]
+    pub fn prefetch(&self, source: usize) {
+        prefetch(&self.windows[source]);
+        prefetch(&self.start[source]);
+        prefetch(&self.exception_start[source]);
+        prefetch(&self.many_exceptions[source]);
     }
 
     pub fn total_area(&self) -> usize {
@@ -179,13 +205,19 @@ pub(crate) struct AllowedSets {
 }
 
 /// The bytes one allowed-set entry (a source's candidate) costs across a build and one run:
-/// forward and backward masks, edge pheromone and two cached η^β rows (f32 each).
-const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8;
+/// forward and backward masks, edge pheromone, two cached η^β rows and the scenario's shared
+/// goal-heuristic exponents of two directions (f32 each).
+const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8 + 8;
 /// Per node: activity, windows, offsets and exception starts of two directions, cached
 /// positions and labels, the optimum's parents and two costs, node pheromone, meeting records,
-/// the goal heuristic's distances to the goal and to the start (f64 each) and the references
-/// of its rows of exponents in two directions (f64 each).
-const BYTES_PER_NODE: u64 = 1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8 + 2 * 8;
+/// the goal heuristic's distances to the goal and to the start (f64 each) and the cells of the
+/// scenario's shared rows of exponents in two directions ([`SHARED_EXPONENT_CELL`] each).
+const BYTES_PER_NODE: u64 =
+    1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8 + 2 * SHARED_EXPONENT_CELL;
+
+/// One source's cell of the shared goal-heuristic exponents (colony/eta.rs): the reference, the
+/// row's pointer and length, and the once-state.
+pub(crate) const SHARED_EXPONENT_CELL: u64 = 32;
 
 /// Rows of η^β the goal heuristic keeps for the β in force while β follows the schedule
 /// (colony/eta.rs), each at most one plane of slots (f32).

@@ -104,6 +104,9 @@ pub struct Scenario {
     offset_cost: Option<Vec<f64>>,
     optimum: Option<Path>,
     memory_estimate: u64,
+    /// The goal heuristic's exponents, filled as runs first need them (colony/eta.rs): a cache
+    /// of a function of the fields above, shared by clones and by every run on the scenario.
+    goal_exponents: Arc<crate::colony::SharedExponents>,
 }
 
 impl std::fmt::Debug for ScenarioMeta {
@@ -188,6 +191,7 @@ impl Scenario {
             offset_cost,
             optimum: None,
             memory_estimate,
+            goal_exponents: Arc::default(),
         };
         scenario.optimum = crate::optimum::solve(&scenario);
         Ok(scenario)
@@ -230,6 +234,10 @@ impl Scenario {
     }
 
     /// The estimate of build plus one run's memory that the build checked against its limit.
+    pub(crate) fn goal_exponents(&self) -> &crate::colony::SharedExponents {
+        &self.goal_exponents
+    }
+
     pub fn memory_estimate_bytes(&self) -> u64 {
         self.memory_estimate
     }
@@ -295,6 +303,17 @@ impl Scenario {
     #[inline]
     pub fn forward_window(&self, a: usize, from: usize) -> Window {
         self.sets.forward.window(a * self.slots() + from)
+    }
+
+    /// Prefetches what a move from `from` on plane `a` reads of the allowed sets first.
+    #[inline(always)]
+    pub(crate) fn prefetch_move(&self, forward: bool, a: usize, from: usize) {
+        let source = a * self.slots() + from;
+        if forward {
+            self.sets.forward.prefetch(source);
+        } else {
+            self.sets.backward.prefetch(source);
+        }
     }
 
     /// The allowed mask of `from` on plane `a` over its forward window (row-major, 1 = allowed).

@@ -5,7 +5,9 @@
 //! `eta.rs`, meetings of two-ended ants in `meetings.rs`, the shared kernels in `kernels.rs`.
 
 use super::eta::{EtaCache, eta};
-use super::kernels::{Move, Weight, max_of, path_cost_unchecked, roulette, sum, track_block_max};
+use super::kernels::{
+    Move, Weight, max_of, path_cost_unchecked, roulette_weights, sum, track_block_max,
+};
 use super::meetings::{Meetings, splice};
 use super::pheromone::Pheromone;
 use super::random::UnitRng;
@@ -188,7 +190,28 @@ impl<'a> Acs<'a> {
 
     /// Builds every ant's path in lockstep, one plane per step, with the local update (3.9) right
     /// after each move (§3.4). Returns the number of ants that died on an empty allowed set.
+    ///
+    /// On x86-64 CPUs with AVX2 the whole construction (weighing, block maximum, lane sums,
+    /// roulette) is compiled a second time for it, eight f32 lanes wide instead of SSE2's four:
+    /// the same IEEE operations in the same order (no fused multiply-add), hence the same bits.
     fn construct(&mut self, rng: &mut UnitRng, it: u32, beta: f64) -> u64 {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the only requirement of a `#[target_feature]` function is that the CPU
+            // has the feature, checked just above.
+            return unsafe { self.construct_avx2(rng, it, beta) };
+        }
+        self.construct_portable(rng, it, beta)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn construct_avx2(&mut self, rng: &mut UnitRng, it: u32, beta: f64) -> u64 {
+        self.construct_portable(rng, it, beta)
+    }
+
+    #[inline(always)]
+    fn construct_portable(&mut self, rng: &mut UnitRng, it: u32, beta: f64) -> u64 {
         let sc = self.sc;
         let (start, goal, segments) = (sc.start_slot(), sc.goal_slot(), sc.segments());
         for ant in &mut self.ants {
@@ -212,6 +235,7 @@ impl<'a> Acs<'a> {
                 if !self.ants[k].alive {
                     continue;
                 }
+                self.prefetch_for(k + 1, step);
                 let forward = self.ants[k].forward;
                 let from = self.ants[k].slot;
                 // Forward ants cross from plane `step` to `step + 1`; backward ants the other way.
@@ -251,8 +275,28 @@ impl<'a> Acs<'a> {
         dead
     }
 
+    /// Prefetches the per-source records (window, mask offset, exceptions, η^β record) ant
+    /// `next` will read first ([`prefetch`]): in lockstep each ant's source is known before the
+    /// ants ahead of it move, and the misses on those records, scattered over the scenario,
+    /// then overlap with the weighing of the ant before it.
+    ///
+    /// [`prefetch`]: crate::graph::prefetch
+    #[inline(always)]
+    fn prefetch_for(&self, next: usize, step: usize) {
+        if let Some(ant) = self.ants.get(next).filter(|ant| ant.alive) {
+            let a = if ant.forward {
+                step
+            } else {
+                self.sc.segments() - 1 - step
+            };
+            self.sc.prefetch_move(ant.forward, a, ant.slot);
+            self.eta.prefetch(self.sc, ant.forward, a, ant.slot);
+        }
+    }
+
     /// Transition rule (3.1)–(3.2): with probability q0 the allowed candidate with the largest
     /// τ·η^β, otherwise one drawn with probability ∝ τ·η^β. `None` when the allowed set is empty.
+    #[inline(always)]
     fn choose(
         &mut self,
         rng: &mut UnitRng,
@@ -297,7 +341,7 @@ impl<'a> Acs<'a> {
             if total <= 0.0 || !total.is_finite() {
                 return None;
             }
-            roulette(weights, rng.unit() * total)
+            roulette_weights(weights, rng.unit() * total, total)
         };
         let width = (window.k1 - window.k0) as usize;
         let i = window.i0 as usize + position / width;
@@ -308,6 +352,7 @@ impl<'a> Acs<'a> {
     /// Fills `weights[..area]` with τ·η^β over the window (0 where the move is not allowed) and
     /// returns the area; with `track_max`, also the largest weight and the block (a run of at
     /// most `MAX_BLOCK`, or a row) that first holds it, so that exploitation needs no second pass.
+    #[inline(always)]
     fn weigh(&mut self, mv: &Move, beta: f64, track_max: bool) -> (usize, (Weight, usize, usize)) {
         let sc = self.sc;
         let nk = sc.grid().1;

@@ -173,3 +173,36 @@ fn tau0_follows_the_acs_convention_from_a_greedy_path() {
     };
     assert_eq!(colony_on(&sc, Switches::BASIC, &fixed).tau0, 0.125);
 }
+
+/// The goal heuristic's exponents are shared by every run on a scenario and filled by whichever
+/// run first visits a source: a run's record must be the same on a fresh scenario and on one
+/// whose rows other runs (other β, t and seeds, other directions) have filled.
+#[test]
+fn a_goal_run_is_the_same_whatever_runs_filled_the_shared_exponents() {
+    let spec = crate::builtin("paper-spheres").unwrap();
+    let params = ColonyParams {
+        ants: 10,
+        iterations: 60,
+        beta: 3.3,
+        critical_t: 40,
+        heuristic: Heuristic::Goal,
+        ..ColonyParams::default()
+    };
+    let fresh = spec.build().unwrap();
+    let optimum = fresh.optimum().expect("feasible").cost;
+    let alone = Switches::IMPROVED.run(&fresh, &params, 5, optimum);
+    let shared = spec.build().unwrap();
+    for (seed, beta, critical_t) in [(1, 1.7, 60), (2, 5.2, 10)] {
+        let other = ColonyParams {
+            beta,
+            critical_t,
+            q0: 0.4,
+            ..params.clone()
+        };
+        Switches::IMPROVED.run(&shared, &other, seed, optimum);
+    }
+    assert!(shared.goal_exponents().filled_rows() > 0);
+    let after_others = Switches::IMPROVED.run(&shared, &params, 5, optimum);
+    assert_eq!(alone.iterations, after_others.iterations);
+    assert_eq!(alone.best, after_others.best);
+}

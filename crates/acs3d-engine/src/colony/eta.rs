@@ -11,6 +11,7 @@ use super::kernels::{Move, Weight, pow};
 use super::powers::{exp2, exponents_of_costs, powers_of_exponents, powers_of_inverse};
 use crate::graph::{RECENT_ETA_ROWS, for_each_in_window, for_each_window_row};
 use crate::model::Scenario;
+use std::sync::OnceLock;
 
 /// The cost behind η for a move (eq. (3.3), or the goal-aware option); `from` and `to` in the
 /// ant's direction.
@@ -63,13 +64,8 @@ enum RowSource {
         to_start: Vec<f64>,
         /// One window's costs, overwritten with the exponents −β·log2 cost.
         costs: Vec<f64>,
-        /// Per source (as `row_beta`), the reference r of a row of exponents.
-        references: Vec<f64>,
     },
 }
-
-/// `row_beta` of a goal-heuristic row that holds exponents log2 cost − r, not η^β.
-const HOLDS_EXPONENTS: f64 = f64::INFINITY;
 
 /// Where the η^β of a move's window are: at a position of the per-source rows, or (goal
 /// heuristic while β follows the schedule, when those rows hold exponents) of the recent rows.
@@ -97,14 +93,15 @@ pub(super) struct EtaCache<'a> {
     by_source_k: Vec<Weight>,
     table_beta: f64,
     /// η^β per source window when it is not a function of the offset (goal heuristic, segment
-    /// heuristic off uniform grids): rows laid out in window order, `row_start` by (direction,
-    /// plane, source), `row_beta` the β each row holds (NaN: never computed).
+    /// heuristic off uniform grids): rows laid out in window order, found through `sources`
+    /// by (direction, plane, source).
     row_source: RowSource,
     rows: Vec<Weight>,
-    row_start: Vec<usize>,
-    row_beta: Vec<f64>,
+    sources: Vec<SourceRow<'a>>,
+    /// The scenario's goal-heuristic exponents (shared by every run on it).
+    shared: &'a SharedExponents,
     /// Whether β stays as it is for the rest of the run (constant β, or the schedule past t):
-    /// then goal-heuristic rows hold η^β, else exponents ([`HOLDS_EXPONENTS`]).
+    /// then goal-heuristic rows hold η^β, else the recent rows are raised from exponents.
     steady: bool,
     /// [`RECENT_ROWS`] rows of `recent_area` η^β each, tagged by (source, β).
     recent: Vec<Weight>,
@@ -142,13 +139,12 @@ impl<'a> EtaCache<'a> {
                             .map(|node| sc.distance(node / slots, node % slots, 0, start))
                             .collect(),
                         costs: vec![0.0; slots],
-                        references: vec![0.0; 2 * segments * slots],
                     }
                 }
             },
             rows: Vec::new(),
-            row_start: Vec::new(),
-            row_beta: Vec::new(),
+            sources: Vec::new(),
+            shared: sc.goal_exponents(),
             steady: true,
             recent: Vec::new(),
             recent_tags: Vec::new(),
@@ -156,27 +152,31 @@ impl<'a> EtaCache<'a> {
         };
         if offset_lengths.is_none() {
             let (segments, slots) = (sc.segments(), sc.slots());
-            let mut starts = Vec::with_capacity(2 * segments * slots + 1);
-            let mut total = 0;
+            let mut sources = Vec::with_capacity(2 * segments * slots);
+            let (mut total, mut largest) = (0, 0);
             for forward in [true, false] {
                 for a in 0..segments {
                     for from in 0..slots {
-                        starts.push(total);
-                        total += if forward {
+                        sources.push(SourceRow {
+                            start: total,
+                            beta: f64::NAN,
+                            reference: 0.0,
+                            exponents: None,
+                        });
+                        let area = if forward {
                             sc.forward_window(a, from).area()
                         } else {
                             sc.backward_window(a, from).area()
                         };
+                        total += area;
+                        largest = largest.max(area);
                     }
                 }
             }
-            starts.push(total);
             cache.rows = vec![0.0; total];
-            cache.row_start = starts;
-            cache.row_beta = vec![f64::NAN; 2 * segments * slots];
+            cache.sources = sources;
             if heuristic == Heuristic::Goal {
-                let area = cache.row_start.windows(2).map(|w| w[1] - w[0]).max();
-                cache.recent_area = area.unwrap_or(0);
+                cache.recent_area = largest;
                 cache.recent = vec![0.0; RECENT_ROWS * cache.recent_area];
                 cache.recent_tags = vec![(usize::MAX, f64::NAN); RECENT_ROWS];
             }
@@ -262,6 +262,15 @@ impl<'a> EtaCache<'a> {
         }
     }
 
+    /// Prefetches the per-source record a move from `from` reads first.
+    #[inline(always)]
+    pub(super) fn prefetch(&self, sc: &Scenario, forward: bool, a: usize, from: usize) {
+        let source = (usize::from(!forward) * sc.segments() + a) * sc.slots() + from;
+        if let Some(record) = self.sources.get(source) {
+            crate::graph::prefetch(record);
+        }
+    }
+
     /// Where η^β of `mv`'s window is, (re)computed when needed. Rows of η^β are recomputed
     /// when β has changed since they were last used (log2 and exp2 of the goal heuristic, or one
     /// `powf`, per candidate of the source). While β follows the schedule, goal-heuristic rows
@@ -269,7 +278,7 @@ impl<'a> EtaCache<'a> {
     /// (one single-precision exp2 per candidate) into the recent row of the source unless it
     /// holds them for this β already; once β is steady, a row of exponents is raised to β in
     /// place, once.
-    pub(super) fn source_row(&mut self, sc: &Scenario, mv: &Move, beta: f64) -> EtaRow {
+    pub(super) fn source_row(&mut self, sc: &'a Scenario, mv: &Move, beta: f64) -> EtaRow {
         let Move {
             forward,
             a,
@@ -278,57 +287,75 @@ impl<'a> EtaCache<'a> {
             mask,
         } = *mv;
         let source = (usize::from(!forward) * sc.segments() + a) * sc.slots() + from;
-        let start = self.row_start[source];
-        let held = self.row_beta[source];
+        let SourceRow {
+            start,
+            beta: held,
+            reference,
+            exponents: held_exponents,
+        } = self.sources[source];
         if held == beta {
             return EtaRow::Source(start);
         }
-        let len = self.row_start[source + 1] - start;
+        let len = window.area();
         let row = &mut self.rows[start..start + len];
         match &mut self.row_source {
             RowSource::Goal {
                 to_goal,
                 to_start,
                 costs,
-                references,
             } => {
                 let recent_start = (source % RECENT_ROWS) * self.recent_area;
                 let recent = &mut self.recent[recent_start..recent_start + len];
-                if held == HOLDS_EXPONENTS && self.steady {
-                    let beta_scale = exponent_scale(beta, references[source]);
-                    powers_of_exponents(row, mask, beta_scale, recent);
+                let tag = &mut self.recent_tags[source % RECENT_ROWS];
+                if let Some(exponents) = held_exponents {
+                    if !self.steady {
+                        if *tag != (source, beta) {
+                            let beta_scale = exponent_scale(beta, reference);
+                            powers_of_exponents(exponents, mask, beta_scale, recent);
+                            *tag = (source, beta);
+                        }
+                        return EtaRow::Recent(recent_start);
+                    }
+                    // β is steady now: the row of a source first seen on the schedule is
+                    // raised from its exponents, once, as it always was.
+                    let beta_scale = exponent_scale(beta, reference);
+                    powers_of_exponents(exponents, mask, beta_scale, recent);
                     row.copy_from_slice(recent);
-                    self.recent_tags[source % RECENT_ROWS] = (source, beta);
-                    self.row_beta[source] = beta;
+                    *tag = (source, beta);
+                    self.sources[source].beta = beta;
                     return EtaRow::Source(start);
                 }
-                if self.steady || held != HOLDS_EXPONENTS {
-                    let (target_plane, rest) = if forward {
-                        (a + 1, &to_goal[..])
-                    } else {
-                        (a, &to_start[..])
-                    };
-                    let rest = &rest[target_plane * sc.slots()..][..sc.slots()];
+                let (target_plane, rest) = if forward {
+                    (a + 1, &to_goal[..])
+                } else {
+                    (a, &to_start[..])
+                };
+                let rest = &rest[target_plane * sc.slots()..][..sc.slots()];
+                if self.steady {
                     let costs = &mut costs[..len];
                     goal_costs(sc, mv, rest, costs);
-                    if self.steady {
-                        powers_of_inverse(costs, mask, beta, row);
-                        self.row_beta[source] = beta;
-                        return EtaRow::Source(start);
+                    powers_of_inverse(costs, mask, beta, row);
+                    self.sources[source].beta = beta;
+                    return EtaRow::Source(start);
+                }
+                // A source first seen while β follows the schedule: its exponents, filled by
+                // this run or found filled by another.
+                let exponents = self.shared.row_or_fill(source, sc, || {
+                    let costs = &mut costs[..len];
+                    goal_costs(sc, mv, rest, costs);
+                    let mut exponents = vec![0.0; len].into_boxed_slice();
+                    let reference = exponents_of_costs(costs, mask, &mut exponents);
+                    ExponentRow {
+                        reference,
+                        exponents,
                     }
-                    references[source] = exponents_of_costs(costs, mask, row);
-                    self.row_beta[source] = HOLDS_EXPONENTS;
-                }
-                let tag = &mut self.recent_tags[source % RECENT_ROWS];
-                if *tag != (source, beta) {
-                    powers_of_exponents(
-                        row,
-                        mask,
-                        exponent_scale(beta, references[source]),
-                        recent,
-                    );
-                    *tag = (source, beta);
-                }
+                });
+                let held = &mut self.sources[source];
+                held.reference = exponents.reference;
+                held.exponents = Some(&exponents.exponents);
+                let beta_scale = exponent_scale(beta, exponents.reference);
+                powers_of_exponents(&exponents.exponents, mask, beta_scale, recent);
+                *tag = (source, beta);
                 EtaRow::Recent(recent_start)
             }
             RowSource::Powf => {
@@ -340,10 +367,75 @@ impl<'a> EtaCache<'a> {
                         pow(eta(sc, heuristic, forward, a, from, to), beta) as Weight
                     };
                 });
-                self.row_beta[source] = beta;
+                self.sources[source].beta = beta;
                 EtaRow::Source(start)
             }
         }
+    }
+}
+
+/// Where a source's per-run row is, the β its η^β are for (NaN: none yet), and, for a goal
+/// heuristic source first seen while β follows the schedule, its shared exponents.
+/// The reference of the exponents is copied here so that raising a row reads one record and
+/// the exponents, not the shared cell as well.
+#[derive(Clone, Copy)]
+struct SourceRow<'a> {
+    start: usize,
+    beta: f64,
+    reference: f64,
+    exponents: Option<&'a [Weight]>,
+}
+
+/// One source's goal-heuristic exponents e = log2(cost / c) over its window (window order, 0
+/// where the move is not allowed) and the reference r = log2 c ([`exponents_of_costs`]).
+pub(crate) struct ExponentRow {
+    reference: f64,
+    exponents: Box<[Weight]>,
+}
+
+/// The goal heuristic's rows of exponents of a scenario, by (direction, plane, source) as the
+/// per-source rows of [`EtaCache`]. They depend on the scenario alone, not on β or a run, so
+/// the scenario keeps them and every run on it (of a sweep or a tuning, on any thread) shares
+/// them: a row is filled on the first visit of its source in any run, then only read. Filling
+/// is a pure function of the scenario, so which run fills a row changes no result. Only
+/// improved's β schedule uses them; nothing is allocated before.
+#[derive(Default)]
+pub(crate) struct SharedExponents {
+    rows: OnceLock<Box<[OnceLock<ExponentRow>]>>,
+}
+
+impl SharedExponents {
+    fn cells(&self, sc: &Scenario) -> &[OnceLock<ExponentRow>] {
+        self.rows.get_or_init(|| {
+            (0..2 * sc.segments() * sc.slots())
+                .map(|_| OnceLock::new())
+                .collect()
+        })
+    }
+
+    /// The row of `source`, filled by `fill` unless some run has filled it already.
+    fn row_or_fill(
+        &self,
+        source: usize,
+        sc: &Scenario,
+        fill: impl FnOnce() -> ExponentRow,
+    ) -> &ExponentRow {
+        self.cells(sc)[source].get_or_init(fill)
+    }
+
+    /// How many sources' rows some run has filled.
+    pub(crate) fn filled_rows(&self) -> usize {
+        self.rows.get().map_or(0, |cells| {
+            cells.iter().filter(|c| c.get().is_some()).count()
+        })
+    }
+}
+
+impl std::fmt::Debug for SharedExponents {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SharedExponents")
+            .field("filled_rows", &self.filled_rows())
+            .finish()
     }
 }
 

@@ -21,7 +21,7 @@ pub(super) type Weight = f32;
 pub(super) const MAX_BLOCK: usize = 64;
 
 /// The largest weight (0 for none), in eight lanes so that the loop vectorises.
-#[inline]
+#[inline(always)]
 pub(super) fn max_of(weights: &[Weight]) -> Weight {
     let mut lanes: [Weight; 8] = [0.0; 8];
     let mut chunks = weights.chunks_exact(8);
@@ -43,7 +43,7 @@ pub(super) fn max_of(weights: &[Weight]) -> Weight {
 
 /// The largest weight of `run` and the block of `MAX_BLOCK` (offset by `first`) that first holds
 /// it, kept in `best` when it beats what `best` holds (so that earlier blocks win ties).
-#[inline]
+#[inline(always)]
 pub(super) fn track_block_max(run: &[Weight], first: usize, best: &mut (Weight, usize, usize)) {
     for (block, chunk) in run.chunks(MAX_BLOCK).enumerate() {
         let block_max = max_of(chunk);
@@ -55,7 +55,7 @@ pub(super) fn track_block_max(run: &[Weight], first: usize, best: &mut (Weight, 
 }
 
 /// Sum of a weight run in four lanes (the order the transition rule has always used).
-#[inline]
+#[inline(always)]
 pub(super) fn sum(weights: &[Weight]) -> Weight {
     let mut lanes: [Weight; 4] = [0.0; 4];
     let mut chunks = weights.chunks_exact(4);
@@ -70,7 +70,7 @@ pub(super) fn sum(weights: &[Weight]) -> Weight {
 /// Roulette wheel (eq. (3.2)): the first position whose cumulative weight exceeds `target`;
 /// rounding at the very end falls back to the last positive weight.
 /// Shared by every colony (the book program's weights are f64, the ACS's f32).
-#[inline]
+#[inline(always)]
 pub(super) fn roulette<W: Copy + Into<f64>>(weights: &[W], target: f64) -> usize {
     let mut acc = 0.0;
     let mut last_positive = 0;
@@ -85,6 +85,77 @@ pub(super) fn roulette<W: Copy + Into<f64>>(weights: &[W], target: f64) -> usize
         }
     }
     last_positive
+}
+
+/// Weights per block of the blocked roulette ([`roulette_weights`]).
+const ROULETTE_BLOCK: usize = 32;
+
+/// 2^28: a window whose total is at most this many times its smallest positive weight has
+/// exact cumulative sums in f64 (see [`roulette_weights`]).
+const EXACT_SUM_RATIO: f64 = (1u64 << 28) as f64;
+
+/// The roulette wheel of [`roulette`] over f32 weights of total `total` (their lane [`sum`]),
+/// the same position, found by blocks instead of one long chain of dependent additions.
+///
+/// The weights are ≥ 0. Every positive f32 weight w ≥ m (the smallest positive one) is a
+/// multiple of u = 2^(⌊log2 m⌋ − 23) (2^−149 for a subnormal m), and so is every partial sum; f64 holds such multiples exactly below
+/// 2^53·u > m·2^29. When the exact total is below that (checked as total ≤ m·2^28, which leaves
+/// a factor 2 for the rounding of the f32 lane sum), every cumulative sum `roulette` forms is
+/// exact, hence independent of the order of the additions: blocks can be summed in vector lanes
+/// and only the block where the sum passes `target` scanned one weight at a time. Windows with a
+/// wider spread of weights take `roulette` itself.
+#[inline(always)]
+pub(super) fn roulette_weights(weights: &[Weight], target: f64, total: f64) -> usize {
+    let mut lanes = [Weight::INFINITY; 8];
+    let mut chunks = weights.chunks_exact(8);
+    for chunk in &mut chunks {
+        for lane in 0..8 {
+            let w = chunk[lane];
+            lanes[lane] = if w > 0.0 && w < lanes[lane] {
+                w
+            } else {
+                lanes[lane]
+            };
+        }
+    }
+    let mut smallest = lanes.iter().copied().fold(Weight::INFINITY, Weight::min);
+    for &w in chunks.remainder() {
+        smallest = if w > 0.0 && w < smallest { w } else { smallest };
+    }
+    let exact = total <= f64::from(smallest) * EXACT_SUM_RATIO && weights.len() <= (1 << 20);
+    if !exact {
+        return roulette(weights, target);
+    }
+    let mut acc = 0.0;
+    for (block, chunk) in weights.chunks(ROULETTE_BLOCK).enumerate() {
+        let block_sum = exact_sum(chunk);
+        if acc + block_sum > target {
+            for (offset, &w) in chunk.iter().enumerate() {
+                if w > 0.0 {
+                    acc += f64::from(w);
+                    if acc > target {
+                        return block * ROULETTE_BLOCK + offset;
+                    }
+                }
+            }
+        }
+        acc += block_sum;
+    }
+    weights.iter().rposition(|&w| w > 0.0).unwrap_or(0)
+}
+
+/// Sum of f32 weights in four f64 lanes (exact when [`roulette_weights`] calls it).
+#[inline(always)]
+fn exact_sum(weights: &[Weight]) -> f64 {
+    let mut lanes = [0.0f64; 4];
+    let mut chunks = weights.chunks_exact(4);
+    for chunk in &mut chunks {
+        for lane in 0..4 {
+            lanes[lane] += f64::from(chunk[lane]);
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|&w| f64::from(w)).sum();
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + rest
 }
 
 /// x^β with the common exponents taken exactly (β = 1, 2 give the same bits as a product).
@@ -114,6 +185,7 @@ pub(super) fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
 mod tests {
     use super::*;
     use crate::colony::UnitRng;
+    use proptest::prelude::*;
 
     #[test]
     fn eq_3_1_exploitation_maximum_over_lanes() {
@@ -155,6 +227,71 @@ mod tests {
         assert_eq!(hits[0] + hits[2], 0);
         let share = hits[3] as f64 / 40_000.0;
         assert!((share - 0.75).abs() < 0.01, "share {share}");
+    }
+
+    /// Weights as the colony makes them (τ·η^β ≥ 0 with zeros for forbidden moves), with a
+    /// spread of magnitudes that sometimes exceeds the exact-sum ratio.
+    fn weight_runs() -> impl Strategy<Value = (Vec<Weight>, f64)> {
+        (
+            proptest::collection::vec((0u8..4, 0.0f64..1.0, 1.0f32..2.0), 1..700),
+            0u32..60,
+            -60i32..20,
+            0.0f64..1.0,
+        )
+            .prop_map(|(parts, spread, lowest, unit)| {
+                let weights = parts
+                    .into_iter()
+                    .map(|(zero, position, mantissa)| {
+                        let exponent = lowest + (position * f64::from(spread)) as i32;
+                        if zero == 0 {
+                            0.0
+                        } else {
+                            mantissa * (exponent as Weight).exp2()
+                        }
+                    })
+                    .collect();
+                (weights, unit)
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(3000))]
+
+        /// Eq. (3.2): the blocked roulette draws the position the one-by-one wheel draws.
+        #[test]
+        fn eq_3_2_blocked_roulette_is_the_roulette((weights, unit) in weight_runs()) {
+            let total = f64::from(sum(&weights));
+            prop_assume!(total > 0.0 && total.is_finite());
+            let target = unit * total;
+            prop_assert_eq!(roulette_weights(&weights, target, total), roulette(&weights, target));
+            // At the total itself and just below a cumulative sum, where rounding would show.
+            prop_assert_eq!(roulette_weights(&weights, total, total), roulette(&weights, total));
+            let mut acc = 0.0;
+            for &w in weights.iter().take(200) {
+                acc += f64::from(w);
+                for probe in [acc, acc.next_down(), acc.next_up()] {
+                    prop_assert_eq!(
+                        roulette_weights(&weights, probe, total),
+                        roulette(&weights, probe)
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn eq_3_2_blocked_roulette_takes_the_one_by_one_wheel_for_a_wide_spread() {
+        // 1 and 2^-40: cumulative sums in f64 round, so only the one-by-one order gives the
+        // wheel's answer; both agree here because the fallback is the wheel itself.
+        let mut weights = vec![1.0e-12 as Weight; 100];
+        weights[50] = 1.0;
+        let total = f64::from(sum(&weights));
+        for unit in [0.0, 0.3, 0.999_999_999_99, 0.999_999_999_999_9] {
+            assert_eq!(
+                roulette_weights(&weights, unit * total, total),
+                roulette(&weights, unit * total)
+            );
+        }
     }
 
     #[test]

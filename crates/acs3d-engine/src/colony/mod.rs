@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::EngineError;
 use crate::model::{Path, Scenario};
 
+pub(crate) use eta::SharedExponents;
 pub use random::UnitRng;
 
 /// Where pheromone is stored: on edges between adjacent planes (ACS) or on nodes (paper §3.1).
