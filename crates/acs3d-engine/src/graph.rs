@@ -56,7 +56,7 @@ pub(crate) fn widen_to_rows(mut w: Window, nk: usize) -> Window {
 /// (each row holds `window.k1 - window.k0` consecutive slots). The one window iteration of the
 /// crate: [`for_each_in_window`] visits single candidates with it, and the weighing loops take
 /// whole rows so that each row is one contiguous run.
-#[inline]
+#[inline(always)]
 pub fn for_each_window_row(window: Window, nk: usize, mut f: impl FnMut(usize, usize, usize)) {
     let width = (window.k1 - window.k0) as usize;
     let mut position = 0;

@@ -417,31 +417,39 @@ impl<'a> Acs<'a> {
             scratch_tau,
             ..
         } = self;
-        for_each_window_row(window, nk, |position, i, row_start| {
-            let mask_row = &mask[position..position + width];
-            let tau_row: &[Weight] = match tau.run(sc, mv, position, row_start, width) {
-                Some(row) => row,
-                None => {
-                    tau.gather_backward(sc, a, from, row_start, &mut scratch_tau[..width]);
-                    &scratch_tau[..width]
+        // Forced inline (as `for_each_window_row` and `Pheromone::run` are): left to LLVM, the
+        // AVX2 copy of the construction called this row loop out of line, which made narrow
+        // windows (book-case, 5 × 5) up to 1.4× slower than before that copy existed.
+        for_each_window_row(
+            window,
+            nk,
+            #[inline(always)]
+            |position, i, row_start| {
+                let mask_row = &mask[position..position + width];
+                let tau_row: &[Weight] = match tau.run(sc, mv, position, row_start, width) {
+                    Some(row) => row,
+                    None => {
+                        tau.gather_backward(sc, a, from, row_start, &mut scratch_tau[..width]);
+                        &scratch_tau[..width]
+                    }
+                };
+                let eta_row = match cached {
+                    None => eta.offset_row(sc, source, i, window.k0 as usize, width),
+                    Some(row) => eta.row_entries(row, position, width),
+                };
+                let out = &mut weights[position..position + width];
+                for c in 0..width {
+                    let w = tau_row[c] * eta_row[c];
+                    out[c] = if mask_row[c] != 0 { w } else { 0.0 };
                 }
-            };
-            let eta_row = match cached {
-                None => eta.offset_row(sc, source, i, window.k0 as usize, width),
-                Some(row) => eta.row_entries(row, position, width),
-            };
-            let out = &mut weights[position..position + width];
-            for c in 0..width {
-                let w = tau_row[c] * eta_row[c];
-                out[c] = if mask_row[c] != 0 { w } else { 0.0 };
-            }
-            if track_max {
-                let row_max = max_of(out);
-                if row_max > best.0 {
-                    best = (row_max, position, position + width);
+                if track_max {
+                    let row_max = max_of(out);
+                    if row_max > best.0 {
+                        best = (row_max, position, position + width);
+                    }
                 }
-            }
-        });
+            },
+        );
         (len, best)
     }
 

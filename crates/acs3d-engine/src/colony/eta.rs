@@ -2,9 +2,10 @@
 //! on a uniform grid), else per source window. Rows of η^β are recomputed only when β changes:
 //! for the segment heuristic off uniform grids with `powf` per candidate as it always was, for
 //! the goal heuristic with steady β as 2^(−β·log2 cost) over the whole window in vector loops
-//! (`powers.rs`). While β follows the schedule (it changes every iteration) a goal-heuristic row
-//! instead holds β-independent exponents, filled once per source and run, and is raised to the
-//! β in force into a small set of recent rows shared by the ants of a step.
+//! (`powers.rs`). While β follows the schedule (it changes every iteration) a goal-heuristic
+//! source instead has β-independent exponents, filled once per source and scenario and shared by
+//! every run on it ([`SharedExponents`]), raised to the β in force into a small set of recent
+//! rows shared by the ants of a step.
 
 use super::Heuristic;
 use super::kernels::{Move, Weight, pow};
@@ -273,11 +274,11 @@ impl<'a> EtaCache<'a> {
 
     /// Where η^β of `mv`'s window is, (re)computed when needed. Rows of η^β are recomputed
     /// when β has changed since they were last used (log2 and exp2 of the goal heuristic, or one
-    /// `powf`, per candidate of the source). While β follows the schedule, goal-heuristic rows
-    /// hold exponents instead (log2 and a reference, once per source and run), raised to β
-    /// (one single-precision exp2 per candidate) into the recent row of the source unless it
-    /// holds them for this β already; once β is steady, a row of exponents is raised to β in
-    /// place, once.
+    /// `powf`, per candidate of the source). While β follows the schedule, goal-heuristic
+    /// sources use exponents instead (log2 and a reference, once per source and scenario, in
+    /// [`SharedExponents`]), raised to β (one single-precision exp2 per candidate) into the
+    /// recent row of the source unless it holds them for this β already; once β is steady, the
+    /// exponents of a source first seen on the schedule are raised to β into its row, once.
     pub(super) fn source_row(&mut self, sc: &'a Scenario, mv: &Move, beta: f64) -> EtaRow {
         let Move {
             forward,

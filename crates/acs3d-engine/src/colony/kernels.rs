@@ -1,5 +1,6 @@
-//! Kernels shared by the colonies: the weight type, the roulette wheel, the lane maximum and sum
-//! of a weight run, x^β with exact common exponents, and the cost of a trail.
+//! Kernels shared by the colonies: the weight type, the roulette wheel (and its blocked form for
+//! f32 weights), the lane maximum and sum of a weight run, x^β with exact common exponents, and
+//! the cost of a trail.
 
 use crate::model::{Scenario, Window};
 

@@ -64,7 +64,7 @@ impl Pheromone {
     /// τ of `len` consecutive window entries of a move, starting at window position `position`
     /// whose first target is `row_start`; `None` when they are not stored consecutively (edge τ
     /// seen by a backward ant).
-    #[inline]
+    #[inline(always)]
     pub(super) fn run(
         &self,
         sc: &Scenario,
