@@ -8,11 +8,11 @@
 //! rows shared by the ants of a step.
 
 use super::Heuristic;
+use super::exponents::{ExponentRow, SharedExponents};
 use super::kernels::{Move, Weight, pow};
 use super::powers::{exp2, exponents_of_costs, powers_of_exponents, powers_of_inverse};
 use crate::graph::{RECENT_ETA_ROWS, for_each_in_window, for_each_window_row};
 use crate::model::Scenario;
-use std::sync::OnceLock;
 
 /// The cost behind η for a move (eq. (3.3), or the goal-aware option); `from` and `to` in the
 /// ant's direction.
@@ -385,59 +385,6 @@ struct SourceRow<'a> {
     beta: f64,
     reference: f64,
     exponents: Option<&'a [Weight]>,
-}
-
-/// One source's goal-heuristic exponents e = log2(cost / c) over its window (window order, 0
-/// where the move is not allowed) and the reference r = log2 c ([`exponents_of_costs`]).
-pub(crate) struct ExponentRow {
-    reference: f64,
-    exponents: Box<[Weight]>,
-}
-
-/// The goal heuristic's rows of exponents of a scenario, by (direction, plane, source) as the
-/// per-source rows of [`EtaCache`]. They depend on the scenario alone, not on β or a run, so
-/// the scenario keeps them and every run on it (of a sweep or a tuning, on any thread) shares
-/// them: a row is filled on the first visit of its source in any run, then only read. Filling
-/// is a pure function of the scenario, so which run fills a row changes no result. Only
-/// improved's β schedule uses them; nothing is allocated before.
-#[derive(Default)]
-pub(crate) struct SharedExponents {
-    rows: OnceLock<Box<[OnceLock<ExponentRow>]>>,
-}
-
-impl SharedExponents {
-    fn cells(&self, sc: &Scenario) -> &[OnceLock<ExponentRow>] {
-        self.rows.get_or_init(|| {
-            (0..2 * sc.segments() * sc.slots())
-                .map(|_| OnceLock::new())
-                .collect()
-        })
-    }
-
-    /// The row of `source`, filled by `fill` unless some run has filled it already.
-    fn row_or_fill(
-        &self,
-        source: usize,
-        sc: &Scenario,
-        fill: impl FnOnce() -> ExponentRow,
-    ) -> &ExponentRow {
-        self.cells(sc)[source].get_or_init(fill)
-    }
-
-    /// How many sources' rows some run has filled.
-    pub(crate) fn filled_rows(&self) -> usize {
-        self.rows.get().map_or(0, |cells| {
-            cells.iter().filter(|c| c.get().is_some()).count()
-        })
-    }
-}
-
-impl std::fmt::Debug for SharedExponents {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SharedExponents")
-            .field("filled_rows", &self.filled_rows())
-            .finish()
-    }
 }
 
 /// (β, 2^(−β·r)) in single precision for a row of exponents with reference r (the factor

@@ -150,7 +150,7 @@ fn goal_eta_power_rows_match_powf_on_a_sea_grid_without_offset_table() {
 #[test]
 fn the_memory_estimate_counts_a_shared_exponent_cell_at_its_size() {
     assert!(
-        std::mem::size_of::<std::sync::OnceLock<ExponentRow>>() as u64
+        std::mem::size_of::<std::sync::OnceLock<super::super::exponents::ExponentRow>>() as u64
             <= crate::graph::SHARED_EXPONENT_CELL
     );
 }

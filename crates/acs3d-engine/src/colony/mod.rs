@@ -6,6 +6,7 @@
 mod acs;
 mod book;
 mod eta;
+mod exponents;
 mod kernels;
 mod meetings;
 mod pheromone;
@@ -17,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::EngineError;
 use crate::model::{Path, Scenario};
 
-pub(crate) use eta::SharedExponents;
+pub(crate) use exponents::SharedExponents;
 pub use random::UnitRng;
 
 /// Where pheromone is stored: on edges between adjacent planes (ACS) or on nodes (paper §3.1).
