@@ -305,59 +305,55 @@ impl<'a> EtaCache<'a> {
                 to_start,
                 costs,
             } => {
+                let (reference, exponents) = match held_exponents {
+                    Some(exponents) => (reference, exponents),
+                    None => {
+                        let (target_plane, rest) = if forward {
+                            (a + 1, &to_goal[..])
+                        } else {
+                            (a, &to_start[..])
+                        };
+                        let rest = &rest[target_plane * sc.slots()..][..sc.slots()];
+                        if self.steady {
+                            let costs = &mut costs[..len];
+                            goal_costs(sc, mv, rest, costs);
+                            powers_of_inverse(costs, mask, beta, row);
+                            self.sources[source].beta = beta;
+                            return EtaRow::Source(start);
+                        }
+                        // A source first seen while β follows the schedule: its exponents,
+                        // filled by this run or found filled by another.
+                        let shared = self.shared.row_or_fill(source, sc, || {
+                            let costs = &mut costs[..len];
+                            goal_costs(sc, mv, rest, costs);
+                            let mut exponents = vec![0.0; len].into_boxed_slice();
+                            let reference = exponents_of_costs(costs, mask, &mut exponents);
+                            ExponentRow {
+                                reference,
+                                exponents,
+                            }
+                        });
+                        let held = &mut self.sources[source];
+                        held.reference = shared.reference;
+                        held.exponents = Some(&shared.exponents);
+                        (shared.reference, &shared.exponents[..])
+                    }
+                };
                 let recent_start = (source % RECENT_ROWS) * self.recent_area;
                 let recent = &mut self.recent[recent_start..recent_start + len];
                 let tag = &mut self.recent_tags[source % RECENT_ROWS];
-                if let Some(exponents) = held_exponents {
-                    if !self.steady {
-                        if *tag != (source, beta) {
-                            let beta_scale = exponent_scale(beta, reference);
-                            powers_of_exponents(exponents, mask, beta_scale, recent);
-                            *tag = (source, beta);
-                        }
-                        return EtaRow::Recent(recent_start);
-                    }
-                    // β is steady now: the row of a source first seen on the schedule is
-                    // raised from its exponents, once, as it always was.
-                    let beta_scale = exponent_scale(beta, reference);
-                    powers_of_exponents(exponents, mask, beta_scale, recent);
-                    row.copy_from_slice(recent);
+                if *tag != (source, beta) {
+                    powers_of_exponents(exponents, mask, exponent_scale(beta, reference), recent);
                     *tag = (source, beta);
-                    self.sources[source].beta = beta;
-                    return EtaRow::Source(start);
                 }
-                let (target_plane, rest) = if forward {
-                    (a + 1, &to_goal[..])
-                } else {
-                    (a, &to_start[..])
-                };
-                let rest = &rest[target_plane * sc.slots()..][..sc.slots()];
-                if self.steady {
-                    let costs = &mut costs[..len];
-                    goal_costs(sc, mv, rest, costs);
-                    powers_of_inverse(costs, mask, beta, row);
-                    self.sources[source].beta = beta;
-                    return EtaRow::Source(start);
+                if !self.steady {
+                    return EtaRow::Recent(recent_start);
                 }
-                // A source first seen while β follows the schedule: its exponents, filled by
-                // this run or found filled by another.
-                let exponents = self.shared.row_or_fill(source, sc, || {
-                    let costs = &mut costs[..len];
-                    goal_costs(sc, mv, rest, costs);
-                    let mut exponents = vec![0.0; len].into_boxed_slice();
-                    let reference = exponents_of_costs(costs, mask, &mut exponents);
-                    ExponentRow {
-                        reference,
-                        exponents,
-                    }
-                });
-                let held = &mut self.sources[source];
-                held.reference = exponents.reference;
-                held.exponents = Some(&exponents.exponents);
-                let beta_scale = exponent_scale(beta, exponents.reference);
-                powers_of_exponents(&exponents.exponents, mask, beta_scale, recent);
-                *tag = (source, beta);
-                EtaRow::Recent(recent_start)
+                // β is steady now: the row of a source first seen on the schedule is raised from
+                // its exponents, once, as it always was.
+                row.copy_from_slice(recent);
+                self.sources[source].beta = beta;
+                EtaRow::Source(start)
             }
             RowSource::Powf => {
                 let heuristic = self.heuristic;
