@@ -1,6 +1,5 @@
-//! Friedman's rank test over blocks, Conover's post-hoc comparisons, and the elimination step of
-//! an F-race as irace performs it (Friedman + Conover for three or more candidates, the Wilcoxon
-//! signed-rank test for two).
+//! Friedman's rank test over blocks and Conover's post-hoc comparisons (the F-race's elimination
+//! step that uses them is in [`crate::race`]).
 //!
 //! Data is a matrix of `n` blocks (rows: instances) by `k` treatments (columns: configurations);
 //! lower values are better. Ranks within a row are 1..k with ties given their average rank.
@@ -8,7 +7,6 @@
 //! and irace's `aux2_friedman` (Conover, *Practical Nonparametric Statistics*, 1999, pp. 369-371).
 
 use crate::error::{Result, StatsError, check_sample};
-use crate::paired::wilcoxon_signed_rank;
 use crate::special::{chi2_sf, t_quantile};
 
 /// Ranks of `row` (1-based, ties averaged), as scipy's `rankdata` / R's `rank`.
@@ -70,7 +68,7 @@ pub struct Friedman {
 
 /// Checks that `rows` is a non-empty rectangular matrix of at least `min_columns` columns
 /// without NaN, and returns its number of columns.
-fn check_matrix(rows: &[Vec<f64>], min_columns: usize) -> Result<usize> {
+pub(crate) fn check_matrix(rows: &[Vec<f64>], min_columns: usize) -> Result<usize> {
     let first = rows
         .first()
         .ok_or(StatsError::EmptySample { name: "rows" })?;
@@ -159,101 +157,6 @@ pub fn rank_order(test: &Friedman) -> Vec<usize> {
     order
 }
 
-/// What one elimination step of a race decided.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RaceStep {
-    /// For each column, whether it survives.
-    pub alive: Vec<bool>,
-    /// The column currently judged best.
-    pub best: usize,
-    /// The p-value of the test that was run (0 when the answer was obvious, see
-    /// [`friedman_race_step`]).
-    pub p_value: f64,
-}
-
-/// One F-race elimination step exactly as irace's `aux_friedman` does it, at `alpha = 1 -
-/// conf.level`:
-/// - three or more columns: the Friedman test; if `p < alpha`, keep the best column by rank sum
-///   and, walking the rank order, every column whose rank sum is within Conover's critical
-///   difference of the best, stopping at the first one that is not; otherwise keep all;
-/// - two columns: if one is never worse on any row, the other is dropped without a test;
-///   otherwise the two-sided Wilcoxon signed-rank test (exact unless there are zero differences
-///   or ties) drops the one with the larger pseudo-median difference when `p < alpha`.
-pub fn friedman_race_step(rows: &[Vec<f64>], alpha: f64) -> Result<RaceStep> {
-    let k = check_matrix(rows, 2)?;
-    if !(0.0..=1.0).contains(&alpha) {
-        return Err(StatsError::InvalidProbability {
-            name: "alpha",
-            value: alpha,
-        });
-    }
-    if k == 2 {
-        return two_candidate_step(rows, alpha);
-    }
-    let test = friedman(rows)?;
-    let order = rank_order(&test);
-    let best = order[0];
-    let mut alive = vec![true; k];
-    if test.p_value < alpha {
-        let critical = conover_critical_difference(&test, alpha);
-        alive = vec![false; k];
-        alive[best] = true;
-        for &j in &order[1..] {
-            if (test.rank_sums[j] - test.rank_sums[best]).abs() > critical {
-                break;
-            }
-            alive[j] = true;
-        }
-    }
-    Ok(RaceStep {
-        alive,
-        best,
-        p_value: test.p_value,
-    })
-}
-
-/// irace's two-candidate branch of `aux_friedman`.
-fn two_candidate_step(rows: &[Vec<f64>], alpha: f64) -> Result<RaceStep> {
-    let diffs: Vec<f64> = rows.iter().map(|r| r[0] - r[1]).collect();
-    let first_better = if diffs.iter().all(|&d| d <= 0.0) {
-        // Never worse (irace checks this first, so all-equal rows keep column 0).
-        return Ok(RaceStep {
-            alive: vec![true, false],
-            best: 0,
-            p_value: 0.0,
-        });
-    } else if diffs.iter().all(|&d| d >= 0.0) {
-        return Ok(RaceStep {
-            alive: vec![false, true],
-            best: 1,
-            p_value: 0.0,
-        });
-    } else {
-        // The sign of the Hodges-Lehmann pseudo-median of the non-zero differences
-        // (median of the Walsh averages), as irace decides which one is better.
-        let nonzero: Vec<f64> = diffs.iter().copied().filter(|&d| d != 0.0).collect();
-        let mut walsh = Vec::with_capacity(nonzero.len() * (nonzero.len() + 1) / 2);
-        for i in 0..nonzero.len() {
-            for j in i..nonzero.len() {
-                walsh.push((nonzero[i] + nonzero[j]) / 2.0);
-            }
-        }
-        crate::descriptive::median(&walsh)? <= 0.0
-    };
-    let column = |i: usize| rows.iter().map(|r| r[i]).collect::<Vec<f64>>();
-    let test = wilcoxon_signed_rank(&column(0), &column(1))?;
-    let best = if first_better { 0 } else { 1 };
-    let mut alive = vec![true, true];
-    if test.p_value < alpha {
-        alive[1 - best] = false;
-    }
-    Ok(RaceStep {
-        alive,
-        best,
-        p_value: test.p_value,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -298,43 +201,5 @@ mod tests {
         assert!(friedman(&[]).is_err());
         assert!(friedman(&[vec![1.0]]).is_err());
         assert!(friedman(&[vec![1.0, f64::NAN]]).is_err());
-    }
-
-    #[test]
-    fn race_step_keeps_everything_when_friedman_is_not_significant() {
-        let rows = vec![
-            vec![1.0, 2.0, 3.0],
-            vec![3.0, 1.0, 2.0],
-            vec![2.0, 3.0, 1.0],
-        ];
-        let step = friedman_race_step(&rows, 0.05).unwrap();
-        assert_eq!(step.alive, vec![true, true, true]);
-    }
-
-    #[test]
-    fn race_step_drops_a_clearly_worse_configuration_by_conover() {
-        // Column 2 is worst on all 10 rows; columns 0 and 1 alternate.
-        let rows: Vec<Vec<f64>> = (0..10)
-            .map(|i| {
-                if i % 2 == 0 {
-                    vec![1.0, 2.0, 9.0]
-                } else {
-                    vec![2.0, 1.0, 9.0]
-                }
-            })
-            .collect();
-        let step = friedman_race_step(&rows, 0.05).unwrap();
-        assert_eq!(step.alive, vec![true, true, false]);
-        assert_eq!(step.best, 0);
-    }
-
-    #[test]
-    fn two_candidates_dominated_is_dropped_without_test() {
-        let rows = vec![vec![1.0, 2.0], vec![1.0, 1.0], vec![0.5, 3.0]];
-        let step = friedman_race_step(&rows, 0.05).unwrap();
-        assert_eq!(
-            (step.alive, step.best, step.p_value),
-            (vec![true, false], 0, 0.0)
-        );
     }
 }

@@ -6,6 +6,17 @@
 //! Everything here is a pure function of its inputs (no I/O, no global state). The conventions
 //! follow scipy / numpy / statsmodels, so results can be checked against them: see
 //! `scripts/stats_reference.py` and `tests/data/` for the reference values the tests use.
+//!
+//! Layers, lowest first (a module names only modules of its own layer or below;
+//! `scripts/check-layers.py`, run by `make lint`, checks it):
+//! 1. `error`, `special`: the error type; the special functions (gamma, beta, the t and χ²
+//!    distributions)
+//! 2. `descriptive`, `normal`, `holm`: sample summaries and ranks' building blocks, the normal
+//!    distribution, Holm's correction
+//! 3. `mannwhitney`, `effect`, `bootstrap`, `friedman`: the two-sample and block tests, A12, the
+//!    seeded bootstrap
+//! 4. `paired`: the paired tests (signed-rank, paired t)
+//! 5. `race`: a race's elimination step (F-race, t-race), built on the tests below it
 
 pub mod bootstrap;
 pub mod descriptive;
@@ -16,15 +27,17 @@ pub mod holm;
 pub mod mannwhitney;
 pub mod normal;
 pub mod paired;
+pub mod race;
 pub mod special;
 
 pub use bootstrap::{BootstrapConfig, Interval, bootstrap_median_difference};
 pub use descriptive::{Quartiles, iqr, mean, median, quantile, quartiles, sd};
 pub use effect::{a12, a12_smaller};
 pub use error::{Result, StatsError};
-pub use friedman::{Friedman, RaceStep, friedman, friedman_race_step};
+pub use friedman::{Friedman, friedman};
 pub use holm::holm;
 pub use mannwhitney::{
     Alternative, MannWhitney, Method, mann_whitney_u, mann_whitney_u_with, u_statistic,
 };
-pub use paired::{Adjust, PairedT, SignedRank, paired_t_test, t_race_step, wilcoxon_signed_rank};
+pub use paired::{PairedT, SignedRank, paired_t_test, wilcoxon_signed_rank};
+pub use race::{Adjust, RaceStep, friedman_race_step, t_race_step};

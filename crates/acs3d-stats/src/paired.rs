@@ -1,5 +1,5 @@
-//! Paired two-sample tests: the Wilcoxon signed-rank test and Student's paired t-test, plus the
-//! t-test elimination step of a race as irace's `aux_ttest` performs it.
+//! Paired two-sample tests: the Wilcoxon signed-rank test and Student's paired t-test (the t-test
+//! elimination step of a race is in [`crate::race`]).
 //!
 //! Conventions follow R's `wilcox.test(x, y, paired = TRUE)` (zero differences dropped, exact
 //! null distribution when fewer than 50 non-zero differences and no ties, otherwise the normal
@@ -7,8 +7,7 @@
 //! paired t-test (`t.test(paired = TRUE)`, `scipy.stats.ttest_rel`).
 
 use crate::error::{Result, StatsError, check_sample};
-use crate::friedman::{RaceStep, average_ranks};
-use crate::holm::holm;
+use crate::friedman::average_ranks;
 use crate::mannwhitney::Alternative;
 use crate::special::{t_cdf, t_sf};
 use crate::{mean, normal, sd};
@@ -164,78 +163,6 @@ pub fn paired_t_test(x: &[f64], y: &[f64], alternative: Alternative) -> Result<P
     Ok(PairedT { t, df, p_value })
 }
 
-/// How the p-values of a t-test race step are corrected (irace's `test = "t.none"`, `"t.holm"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Adjust {
-    /// No correction.
-    None,
-    /// Holm's step-down correction.
-    Holm,
-}
-
-/// One race elimination step as irace's `aux_ttest`: the column with the smallest mean is best;
-/// every other column is compared with it by a two-sided paired t-test and dropped when its
-/// (adjusted) p-value is below `alpha`. As in irace, a column with the same mean as the best is
-/// kept without a test (p = 1), and a column is dropped without a test (p = 0) when either
-/// variance is below `10 ε` or the best is never worse on any row.
-pub fn t_race_step(rows: &[Vec<f64>], alpha: f64, adjust: Adjust) -> Result<RaceStep> {
-    let first = rows
-        .first()
-        .ok_or(StatsError::EmptySample { name: "rows" })?;
-    let k = first.len();
-    let column = |j: usize| -> Result<Vec<f64>> {
-        rows.iter()
-            .enumerate()
-            .map(|(row, r)| {
-                r.get(j).copied().ok_or(StatsError::Ragged {
-                    row,
-                    expected: k,
-                    got: r.len(),
-                })
-            })
-            .collect()
-    };
-    let columns: Vec<Vec<f64>> = (0..k).map(column).collect::<Result<_>>()?;
-    for c in &columns {
-        check_sample("rows", c)?;
-    }
-    let means: Vec<f64> = columns.iter().map(|c| mean(c)).collect::<Result<_>>()?;
-    let mut best = 0;
-    for (j, m) in means.iter().enumerate() {
-        if *m < means[best] {
-            best = j;
-        }
-    }
-    let variance = |c: &[f64]| -> f64 { sd(c).map(|s| s * s).unwrap_or(0.0) };
-    let mut p = vec![0.0; k];
-    for j in 0..k {
-        // R's all.equal tolerance: relative difference below 1.5e-8.
-        let scale = means[best].abs().max(f64::MIN_POSITIVE);
-        if (means[j] - means[best]).abs() / scale < 1.5e-8 {
-            p[j] = 1.0;
-            continue;
-        }
-        let (xb, xj) = (&columns[best], &columns[j]);
-        if variance(xb).min(variance(xj)) < 10.0 * f64::EPSILON {
-            continue;
-        }
-        if xb.iter().zip(xj).all(|(b, v)| b <= v) {
-            continue;
-        }
-        p[j] = paired_t_test(xb, xj, Alternative::TwoSided)?.p_value;
-    }
-    if adjust == Adjust::Holm {
-        p = holm(&p)?;
-    }
-    let alive: Vec<bool> = p.iter().map(|&pj| pj >= alpha).collect();
-    let p_value = p.iter().copied().fold(1.0, f64::min);
-    Ok(RaceStep {
-        alive,
-        best,
-        p_value,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -266,22 +193,5 @@ mod tests {
         let t = paired_t_test(&x, &y, Alternative::TwoSided).unwrap();
         assert!((t.t - 7f64.sqrt()).abs() < 1e-14);
         assert_eq!(t.df, 2.0);
-    }
-
-    #[test]
-    fn t_race_step_keeps_the_best_and_drops_a_significantly_worse_column() {
-        let rows: Vec<Vec<f64>> = (0..10)
-            .map(|i| {
-                let e = (i as f64 * 0.37).sin();
-                vec![
-                    1.0 + e,
-                    1.0 + e + 0.01 * (i % 3) as f64,
-                    5.0 + e + 0.1 * (i % 2) as f64,
-                ]
-            })
-            .collect();
-        let step = t_race_step(&rows, 0.05, Adjust::None).unwrap();
-        assert_eq!(step.best, 0);
-        assert!(step.alive[0] && !step.alive[2]);
     }
 }
