@@ -7,7 +7,8 @@
 #   make run        one paper run (improved ACS on paper-seabed)
 #   make test       every test of the workspace (the engine is optimised even in test builds)
 #   make bench      criterion benchmarks (engine and runner)
-#   make lint       rustfmt check + clippy -D warnings
+#   make lint       the layer check, rustfmt check + clippy -D warnings
+#   make layers     the modules of each crate in one direction (scripts/check-layers.py)
 #   make paper      the paper's experiment, comparison and figures -> results/paper/
 #   make ablation   the ablation of the paper's four changes -> results/ablation/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
@@ -17,7 +18,7 @@
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: build sweep sweep-full run test bench lint paper ablation real tuned
+.PHONY: build sweep sweep-full run test layers bench lint paper ablation real tuned
 
 # Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
 build:
@@ -36,13 +37,18 @@ sweep-full: build
 run: build
 	$(ACS3D) run --scenario paper-seabed --variant improved
 
-test:
+test: layers
 	$(CARGO) test --workspace
+
+# The modules of each crate in one direction (the layers written in each lib.rs).
+layers:
+	python3 scripts/test_check_layers.py
+	python3 scripts/check-layers.py
 
 bench:
 	$(CARGO) bench --workspace
 
-lint:
+lint: layers
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 

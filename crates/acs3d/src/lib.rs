@@ -3,6 +3,20 @@
 //! Public are only the modules the binary, the integration tests and the benchmarks use, plus
 //! `geojson` and `progress`, whose items are not all used inside the crate yet (path export for
 //! map coordinates, the progress timer).
+//!
+//! Layers, lowest first (a module names only modules of its own layer or below;
+//! `scripts/check-layers.py`, run by `make lint`, checks it):
+//! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`: exit
+//!    statuses, atomic writes, sizes, progress on stderr, GeoJSON, the parameter registry's view
+//! 2. `lock`, `signals`, `scenario_file`, `rows`: folder locks, Ctrl-C, scenario files, the rows of
+//!    the pinned tables with their headers
+//! 3. `experiment`, `compare`, `plot`: experiment files; the comparison and figures of a folder
+//! 4. `tables`: one run and the rows it contributes
+//! 5. `journal`, `assemble`, `export`: the journal of finished runs, the tables assembled from it,
+//!    one exporter per output format
+//! 6. `sweep`, `tune`: the sweep and the tuner
+//! 7. `merge`, `cli`: merging shards; the command line's definition
+//! 8. `app`: the commands, wired to the layers below
 
 pub mod app;
 mod assemble;

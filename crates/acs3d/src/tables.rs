@@ -1,49 +1,16 @@
-//! The pinned CSV tables (`docs/tables.md`): headers and the rows of one run.
+//! The rows one run contributes to the pinned CSV tables (`docs/tables.md`), and the run itself.
 //!
-//! The row types, their writer and reader are in [`crate::rows`].
+//! The row types, their headers, writer and reader are in [`crate::rows`].
 
 use acs3d_engine::{Algorithm, EngineError, RunRecord, Scenario};
 
 use crate::experiment::Cell;
 use crate::rows::{ConvergenceRow, Num, PathRow, RunRow, TimingRow, num};
 
-/// The columns of `runs.csv` before the parameter columns (one per registry parameter, in
-/// [`crate::registry::axes`] order) and after them.
-const RUNS_LEAD: [&str; 4] = ["run_id", "scenario", "variant", "cell"];
-const RUNS_TAIL: [&str; 9] = [
-    "global_rule",
-    "seed_index",
-    "seed",
-    "best",
-    "best_iteration",
-    "optimum",
-    "gap",
-    "dead_ants",
-    "status",
-];
-
-/// Every column of `runs.csv`, in order.
-pub fn runs_columns() -> Vec<&'static str> {
-    let mut columns = RUNS_LEAD.to_vec();
-    columns.extend(crate::registry::axis_names());
-    columns.extend(RUNS_TAIL);
-    columns
-}
-
-/// The header line of `runs.csv`.
-pub fn runs_header() -> String {
-    runs_columns().join(",")
-}
-
-/// Position of `name` in a `runs.csv` row.
-pub fn runs_column(name: &str) -> Option<usize> {
-    runs_columns().iter().position(|c| *c == name)
-}
-pub const CONVERGENCE_HEADER: &str =
-    "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best";
-pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
-pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z,east,north,elevation_m";
-pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
+pub use crate::rows::{
+    CONVERGENCE_HEADER, PATHS_HEADER, SUMMARY_HEADER, TIMINGS_HEADER, runs_column, runs_columns,
+    runs_header,
+};
 
 /// The rows one run contributes to each table.
 #[derive(Debug, Clone, PartialEq)]

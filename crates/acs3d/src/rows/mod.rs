@@ -19,6 +19,44 @@ pub use cell_key::CellKey;
 use io::{Header, record_of_line};
 pub use io::{line, parse_line, parse_lines, read_each, read_runs, table};
 
+/// The columns of `runs.csv` before the parameter columns (one per registry parameter, in
+/// [`crate::registry::axes`] order) and after them.
+const RUNS_LEAD: [&str; 4] = ["run_id", "scenario", "variant", "cell"];
+const RUNS_TAIL: [&str; 9] = [
+    "global_rule",
+    "seed_index",
+    "seed",
+    "best",
+    "best_iteration",
+    "optimum",
+    "gap",
+    "dead_ants",
+    "status",
+];
+
+/// Every column of `runs.csv`, in order.
+pub fn runs_columns() -> Vec<&'static str> {
+    let mut columns = RUNS_LEAD.to_vec();
+    columns.extend(crate::registry::axis_names());
+    columns.extend(RUNS_TAIL);
+    columns
+}
+
+/// The header line of `runs.csv`.
+pub fn runs_header() -> String {
+    runs_columns().join(",")
+}
+
+/// Position of `name` in a `runs.csv` row.
+pub fn runs_column(name: &str) -> Option<usize> {
+    runs_columns().iter().position(|c| *c == name)
+}
+pub const CONVERGENCE_HEADER: &str =
+    "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best";
+pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
+pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z,east,north,elevation_m";
+pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
+
 /// A float as the tables write it: Rust's shortest round-trip `{}` ("1", not "1.0").
 #[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
 pub struct Num(pub f64);
@@ -56,19 +94,19 @@ pub trait Pinned {
 }
 
 impl Pinned for ConvergenceRow {
-    const HEADER: &'static str = crate::tables::CONVERGENCE_HEADER;
+    const HEADER: &'static str = CONVERGENCE_HEADER;
 }
 
 impl Pinned for PathRow {
-    const HEADER: &'static str = crate::tables::PATHS_HEADER;
+    const HEADER: &'static str = PATHS_HEADER;
 }
 
 impl Pinned for TimingRow {
-    const HEADER: &'static str = crate::tables::TIMINGS_HEADER;
+    const HEADER: &'static str = TIMINGS_HEADER;
 }
 
 impl Pinned for SummaryRow {
-    const HEADER: &'static str = crate::tables::SUMMARY_HEADER;
+    const HEADER: &'static str = SUMMARY_HEADER;
 }
 
 /// One row of `convergence.csv`.
@@ -213,7 +251,7 @@ impl RunRow {
             .map(String::as_str)
     }
 
-    /// The row as `runs.csv` writes it, without its `\n` (columns of [`crate::tables::runs_columns`]).
+    /// The row as `runs.csv` writes it, without its `\n` (columns of [`runs_columns`]).
     pub fn line(&self) -> String {
         let mut fields = vec![
             self.run_id.to_string(),
@@ -266,7 +304,7 @@ impl RunRow {
 
     /// Parses one `runs.csv` line as [`RunRow::line`] writes it.
     pub fn parse_line(line: &str) -> Result<RunRow> {
-        let header = Header::of_columns(&crate::tables::runs_columns());
+        let header = Header::of_columns(&runs_columns());
         let rec = record_of_line(line)?;
         RunRow::from_record(&header, &rec)
     }
@@ -310,7 +348,7 @@ mod tests {
         assert_eq!(line(&row), "s,v,q0=0.9,4,2,1.5,,,,,,,,,,,,,");
         assert_eq!(
             line(&row).split(',').count(),
-            crate::tables::SUMMARY_HEADER.split(',').count()
+            SUMMARY_HEADER.split(',').count()
         );
     }
 }

@@ -6,7 +6,7 @@ use acs3d_stats::{Adjust, RaceStep, friedman_race_step, t_race_step};
 use anyhow::Result;
 use rand_core::Rng;
 
-use super::race::{Configuration, Evaluator, Job, Settings, TestKind};
+use super::jobs::{Configuration, Evaluator, Job, Settings, TestKind};
 
 /// Instances evaluated before the first elimination test (irace's `firstTest`; `eachTest` = 1).
 pub const FIRST_TEST: usize = 5;

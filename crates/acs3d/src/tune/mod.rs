@@ -4,6 +4,7 @@
 pub mod elitist;
 pub mod figures;
 pub mod irace;
+pub mod jobs;
 pub mod model;
 pub mod output;
 pub mod race;

@@ -3,7 +3,12 @@
 //! start of every iteration, plus the soft restart (R/irace.R `similarConfigurations`, R/model.R
 //! `restartConfigurations`) that widens the models again when sampling produced near-duplicates.
 
-use super::space::{Domain, Parameter, Value, sampled_interval};
+use rand_core::Rng;
+
+use super::space::{
+    Domain, Parameter, Value, draw_index, from_sampled, sampled_interval, standard_normal,
+    to_sampled,
+};
 
 /// A configuration's sampling model: a standard deviation per numeric parameter (in the sampled
 /// scale, log where the range is on a log scale) and a probability vector per categorical one
@@ -150,12 +155,62 @@ pub fn restarted_model(model: &Model, space: &[Parameter], new_configurations: u
     }
 }
 
+/// A child of `parent`: truncated normals around the parent's numeric values with the parent
+/// model's deviations, categorical values from its probabilities (irace's `sampleModel`).
+pub fn sample_child(
+    rng: &mut impl Rng,
+    space: &[Parameter],
+    parent: &[Value],
+    model: &Model,
+) -> Vec<Value> {
+    space
+        .iter()
+        .enumerate()
+        .map(|(i, p)| match &p.domain {
+            Domain::Categorical(_) => draw_index(rng, &model.probabilities[i]) as f64,
+            d => {
+                let (lo, hi, _) = sampled_interval(d);
+                let centre = to_sampled(d, parent[i]);
+                // Rejection sampling of the truncated normal; a bounded number of tries, then the
+                // parent's value (only reachable with a vanishing deviation).
+                let mut s = centre;
+                for _ in 0..64 {
+                    let candidate = centre + model.sd[i] * standard_normal(rng);
+                    if (lo..hi).contains(&candidate) {
+                        s = candidate;
+                        break;
+                    }
+                }
+                from_sampled(d, s)
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+    use rand_xoshiro::rand_core::SeedableRng;
 
     fn space() -> Vec<Parameter> {
         super::super::space::example_space(401)
+    }
+
+    #[test]
+    fn samples_stay_inside_their_ranges() {
+        let s = super::super::space::example_space(400);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        let m = initial_model(&s);
+        for _ in 0..2000 {
+            let v = super::super::space::sample_uniform(&mut rng, &s);
+            let c = sample_child(&mut rng, &s, &v, &m);
+            for x in [&v, &c] {
+                assert!((0.01..=1.0).contains(&x[0]));
+                assert!((1.0..=400.0).contains(&x[1]) && x[1].fract() == 0.0);
+                assert!(x[2] == 0.0 || x[2] == 1.0);
+            }
+        }
     }
 
     #[test]

@@ -21,54 +21,12 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 pub use super::elitist::FIRST_TEST;
 use super::elitist::{RaceSetup, extract_elites, instance_order, race};
+pub use super::jobs::{Configuration, Evaluator, Job, Settings, TestKind};
+use super::model::sample_child;
 use super::model::{
     Model, SOFT_RESTART_THRESHOLD, initial_model, restarted_model, similar, updated_model,
 };
-use super::space::{Parameter, Value, pick_parent, sample_child, sample_uniform};
-
-/// The elimination test of a race.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TestKind {
-    /// Friedman + Conover post-hoc (Wilcoxon for two), irace's default `F-test`.
-    Friedman,
-    /// Paired t-tests against the best, no correction (irace's `t-test`).
-    T,
-    /// Paired t-tests against the best, Holm-corrected (irace's `t-test-holm`).
-    THolm,
-}
-
-/// How a variant is raced.
-#[derive(Debug, Clone)]
-pub struct Settings {
-    pub budget: usize,
-    pub test: TestKind,
-    /// `1 - confidence`.
-    pub alpha: f64,
-}
-
-/// One evaluation the racer asks for: configuration `configuration` on instance `instance`,
-/// numbered `id` in the order they are asked for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Job {
-    pub id: usize,
-    pub iteration: usize,
-    pub configuration: usize,
-    pub instance: usize,
-}
-
-/// A configuration met during the tuning.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Configuration {
-    pub id: usize,
-    pub iteration: usize,
-    pub parent: Option<usize>,
-    pub values: Vec<Value>,
-    /// Costs by instance (`None`: not evaluated there).
-    pub costs: Vec<Option<f64>>,
-    /// The instance step (instances seen) of the race of its last iteration at which it was
-    /// eliminated; `None` while it is alive or an elite.
-    pub eliminated_at: Option<usize>,
-}
+use super::space::{Parameter, Value, pick_parent, sample_uniform};
 
 /// Alive configurations per instance step, per iteration (for the race figure).
 #[derive(Debug, Clone, PartialEq)]
@@ -88,10 +46,6 @@ pub struct Outcome {
     /// Iterations in which the soft restart fired.
     pub soft_restarts: Vec<usize>,
 }
-
-/// Runs a batch of jobs (the configurations met so far are given for their values) and returns
-/// the costs in job order.
-pub type Evaluator<'a> = dyn FnMut(&[Job], &[Configuration]) -> Result<Vec<f64>> + 'a;
 
 /// Iterations planned and configurations that survive a race, for `d` parameters.
 pub fn plan(d: usize) -> (usize, usize) {

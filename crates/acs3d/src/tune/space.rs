@@ -115,7 +115,7 @@ pub(super) fn sampled_interval(domain: &Domain) -> (f64, f64, bool) {
 }
 
 /// The value in the parameter's own scale for a sampled coordinate.
-fn from_sampled(domain: &Domain, s: f64) -> f64 {
+pub(super) fn from_sampled(domain: &Domain, s: f64) -> f64 {
     let (_, _, log) = sampled_interval(domain);
     let x = if log { s.exp() } else { s };
     match *domain {
@@ -135,7 +135,7 @@ pub fn round_to_digits(x: f64) -> f64 {
 }
 
 /// The sampled coordinate of a value (integers at the centre of their unit cell).
-fn to_sampled(domain: &Domain, v: f64) -> f64 {
+pub(super) fn to_sampled(domain: &Domain, v: f64) -> f64 {
     let (_, _, log) = sampled_interval(domain);
     let x = match domain {
         Domain::Integer { .. } => v + 0.5,
@@ -151,14 +151,14 @@ pub fn unit(rng: &mut impl Rng) -> f64 {
 
 /// A standard normal deviate (Box-Muller; one of the pair is discarded so each call consumes a
 /// fixed number of draws).
-fn standard_normal(rng: &mut impl Rng) -> f64 {
+pub(super) fn standard_normal(rng: &mut impl Rng) -> f64 {
     let u1 = 1.0 - unit(rng);
     let u2 = unit(rng);
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 /// Index drawn from a probability vector.
-fn draw_index(rng: &mut impl Rng, probabilities: &[f64]) -> usize {
+pub(super) fn draw_index(rng: &mut impl Rng, probabilities: &[f64]) -> usize {
     let total: f64 = probabilities.iter().sum();
     let mut u = unit(rng) * total;
     for (i, p) in probabilities.iter().enumerate() {
@@ -194,38 +194,6 @@ pub fn sample_uniform(rng: &mut impl Rng, space: &[Parameter]) -> Vec<Value> {
             d => {
                 let (lo, hi, _) = sampled_interval(d);
                 from_sampled(d, lo + unit(rng) * (hi - lo))
-            }
-        })
-        .collect()
-}
-
-/// A child of `parent`: truncated normals around the parent's numeric values with the parent
-/// model's deviations, categorical values from its probabilities (irace's `sampleModel`).
-pub fn sample_child(
-    rng: &mut impl Rng,
-    space: &[Parameter],
-    parent: &[Value],
-    model: &super::model::Model,
-) -> Vec<Value> {
-    space
-        .iter()
-        .enumerate()
-        .map(|(i, p)| match &p.domain {
-            Domain::Categorical(_) => draw_index(rng, &model.probabilities[i]) as f64,
-            d => {
-                let (lo, hi, _) = sampled_interval(d);
-                let centre = to_sampled(d, parent[i]);
-                // Rejection sampling of the truncated normal; a bounded number of tries, then the
-                // parent's value (only reachable with a vanishing deviation).
-                let mut s = centre;
-                for _ in 0..64 {
-                    let candidate = centre + model.sd[i] * standard_normal(rng);
-                    if (lo..hi).contains(&candidate) {
-                        s = candidate;
-                        break;
-                    }
-                }
-                from_sampled(d, s)
             }
         })
         .collect()
@@ -267,22 +235,6 @@ mod tests {
 
     fn space() -> Vec<Parameter> {
         example_space(400)
-    }
-
-    #[test]
-    fn samples_stay_inside_their_ranges() {
-        let s = space();
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
-        let m = super::super::model::initial_model(&s);
-        for _ in 0..2000 {
-            let v = sample_uniform(&mut rng, &s);
-            let c = sample_child(&mut rng, &s, &v, &m);
-            for x in [&v, &c] {
-                assert!((0.01..=1.0).contains(&x[0]));
-                assert!((1.0..=400.0).contains(&x[1]) && x[1].fract() == 0.0);
-                assert!(x[2] == 0.0 || x[2] == 1.0);
-            }
-        }
     }
 
     #[test]
