@@ -2,7 +2,7 @@
 //! improved run on the large limited seabed, and the cost per candidate of narrow windows.
 
 use acs3d_engine::{
-    Algorithm, ColonyParams, ScenarioSpec, SeabedSpec, VehicleLimits, builtin, run,
+    Algorithm, ColonyParams, Planner, ScenarioSpec, SeabedSpec, VehicleLimits, builtin,
 };
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -39,11 +39,15 @@ fn builds(c: &mut Criterion) {
     group.bench_function("build-201x201x51-limited", |b| {
         b.iter(|| large.build().expect("builds"))
     });
-    let scenario = large.build().expect("builds");
+    let scenario = Planner::new(large.build().expect("builds"));
     let improved = Algorithm::preset("improved").expect("preset");
     let params = ColonyParams::default();
     group.bench_function("improved-20x400-201x201x51-limited", |b| {
-        b.iter(|| run(black_box(&scenario), &improved, &params, 1).expect("runs"))
+        b.iter(|| {
+            black_box(&scenario)
+                .run(&improved, &params, 1)
+                .expect("runs")
+        })
     });
     group.finish();
 }
@@ -62,17 +66,18 @@ fn narrow_windows(c: &mut Criterion) {
             step_limit: Some(w),
             ..paper
         });
-        let scenario = spec.build().expect("builds");
+        let scenario = Planner::new(spec.build().expect("builds"));
         for variant in ["improved", "basic"] {
             let algorithm = Algorithm::preset(variant).expect("preset");
             let params = ColonyParams::default();
-            let candidates = run(&scenario, &algorithm, &params, 1)
+            let candidates = scenario
+                .run(&algorithm, &params, 1)
                 .expect("runs")
                 .candidates_weighed;
             group.throughput(Throughput::Elements(candidates));
             let side = 2 * w + 1;
             group.bench_function(format!("{variant}-{side}x{side}"), |b| {
-                b.iter(|| run(black_box(&scenario), &algorithm, &params, 1))
+                b.iter(|| black_box(&scenario).run(&algorithm, &params, 1))
             });
         }
     }

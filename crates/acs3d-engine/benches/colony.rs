@@ -5,12 +5,12 @@
 //! the schedule up to t = 116, μ 0.46, q0 0.88, ρ 0.24): η^β per source window, recomputed for
 //! every new β; `improved-segment` is the same with the segment heuristic (offset table).
 
-use acs3d_engine::{Algorithm, ColonyParams, Heuristic, Scenario, builtin, run};
+use acs3d_engine::{Algorithm, ColonyParams, Heuristic, Planner, builtin};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
 
-fn bench_run(c: &mut Criterion, scenario: &Scenario, variant: &str) {
+fn bench_run(c: &mut Criterion, scenario: &Planner, variant: &str) {
     bench_with(c, scenario, variant, variant, &ColonyParams::default());
 }
 
@@ -29,40 +29,35 @@ fn tuned(heuristic: Heuristic) -> ColonyParams {
 
 fn bench_with(
     c: &mut Criterion,
-    scenario: &Scenario,
+    scenario: &Planner,
     variant: &str,
     label: &str,
     params: &ColonyParams,
 ) {
     let algorithm = Algorithm::preset(variant).expect("preset");
-    let candidates = run(scenario, &algorithm, params, 1)
+    let candidates = scenario
+        .run(&algorithm, params, 1)
         .expect("run")
         .candidates_weighed;
-    let mut group = c.benchmark_group(format!("run/{}", scenario.name()));
+    let mut group = c.benchmark_group(format!("run/{}", scenario.scenario().name()));
     group
         .sample_size(20)
         .measurement_time(Duration::from_secs(8))
         .warm_up_time(Duration::from_secs(2));
     group.throughput(Throughput::Elements(candidates));
     group.bench_function(label, |b| {
-        b.iter(|| run(black_box(scenario), &algorithm, params, black_box(1)))
+        b.iter(|| black_box(scenario).run(&algorithm, params, black_box(1)))
     });
     group.finish();
 }
 
 fn colonies(c: &mut Criterion) {
-    let seabed = builtin("paper-seabed")
-        .expect("built-in")
-        .build()
-        .expect("builds");
-    let spheres = builtin("paper-spheres")
-        .expect("built-in")
-        .build()
-        .expect("builds");
-    let book = builtin("book-case")
-        .expect("built-in")
-        .build()
-        .expect("builds");
+    // Through a planner, as the runner runs them: the runs share the scenario's colony caches.
+    let planner =
+        |name: &str| Planner::new(builtin(name).expect("built-in").build().expect("builds"));
+    let seabed = planner("paper-seabed");
+    let spheres = planner("paper-spheres");
+    let book = planner("book-case");
     for variant in ["improved", "basic"] {
         bench_run(c, &seabed, variant);
     }

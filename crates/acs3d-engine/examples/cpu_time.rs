@@ -5,7 +5,7 @@
 //! further `name=value` arguments set registry parameters (`beta=2.29 heuristic=goal`);
 //! variant `build` times the scenario build (allowed sets and exact optimum) instead.
 use acs3d_engine::params::param;
-use acs3d_engine::{Algorithm, ColonyParams, builtin, run};
+use acs3d_engine::{Algorithm, ColonyParams, Planner, builtin};
 
 fn cpu_ns() -> u64 {
     std::fs::read_to_string("/proc/self/schedstat")
@@ -39,13 +39,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{:.1} ms CPU per build", spent / runs as f64 / 1e6);
         return Ok(());
     }
-    let scenario = spec.build()?;
+    let scenario = Planner::new(spec.build()?);
     let algorithm = Algorithm::preset(variant)?;
     let start = cpu_ns();
     let mut candidates = 0;
     let mut costs = 0.0;
     for seed in 0..runs {
-        let record = run(&scenario, &algorithm, &params, seed)?;
+        let record = scenario.run(&algorithm, &params, seed)?;
         candidates += record.candidates_weighed;
         costs += record.best.map_or(0.0, |best| best.cost);
     }

@@ -1,9 +1,38 @@
 //! Windowed allowed sets: per source node a window (bounding box of its allowed targets) and a
 //! byte mask inside it, for both directions; work and memory grow with the windows, not nodes².
 
-use crate::env::Environment;
-use crate::error::EngineError;
-use crate::model::Window;
+use thiserror::Error;
+
+use crate::env::{Environment, Window};
+
+/// What the layered graph refuses: a grid it cannot index, or a scenario above the memory limit.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GraphError {
+    #[error("invalid scenario field grid: {message}")]
+    InvalidGrid { message: String },
+    #[error(
+        "scenario {scenario} needs an estimated {} to build and run, above the limit of {} (max_memory)",
+        size(*estimate_bytes),
+        size(*limit_bytes)
+    )]
+    TooLarge {
+        scenario: String,
+        estimate_bytes: u64,
+        limit_bytes: u64,
+    },
+}
+
+/// A byte count for messages: GiB or MiB with one decimal, or bytes below 1 MiB.
+fn size(bytes: u64) -> String {
+    const MIB: u64 = 1 << 20;
+    if bytes >= 1 << 30 {
+        format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64)
+    } else if bytes >= MIB {
+        format!("{:.1} MiB", bytes as f64 / MIB as f64)
+    } else {
+        format!("{bytes} bytes")
+    }
+}
 
 /// Watches a long scenario build; the engine calls it and does no I/O itself.
 pub trait BuildProgress {
@@ -250,9 +279,9 @@ pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u
 }
 
 /// Refuses a scenario estimated to need more than `limit` bytes.
-pub(crate) fn check_memory(name: &str, estimate: u64, limit: u64) -> Result<(), EngineError> {
+pub(crate) fn check_memory(name: &str, estimate: u64, limit: u64) -> Result<(), GraphError> {
     if estimate > limit {
-        return Err(EngineError::TooLarge {
+        return Err(GraphError::TooLarge {
             scenario: name.to_string(),
             estimate_bytes: estimate,
             limit_bytes: limit,
@@ -437,6 +466,13 @@ pub fn position_in(window: Window, nk: usize, to: usize) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn memory_sizes_in_messages_use_the_largest_fitting_unit() {
+        assert_eq!(size(512), "512 bytes");
+        assert_eq!(size(3 << 19), "1.5 MiB");
+        assert_eq!(size(4 << 30), "4.0 GiB");
+    }
 
     #[test]
     fn window_rows_and_candidates_are_visited_in_row_major_order() {

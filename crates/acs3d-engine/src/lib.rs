@@ -2,6 +2,22 @@
 //!
 //! No I/O, no CLI, no threads: a run is a pure function of (scenario, parameters, seed).
 //!
+//! Layers, lowest first (a module names only modules of its own layer or below;
+//! `scripts/check-layers.py`, run by `make lint` and `make test`, checks it):
+//! 1. `terrain`: height grids, their parsers and their errors
+//! 2. `geometry`, `profile`, `sea`: segment tests against spheres and terrain; sea-level grids and
+//!    the frame along a start→goal line
+//! 3. `env`: the environment seam (geometry, segment test, edge cost, layers, the objective, the
+//!    window type), each kind with its own spec and vehicle limits
+//! 4. `graph`: windowed allowed sets, the memory estimate and the build options
+//! 5. `model`: the built layered graph over an environment ([`Scenario`]), paths
+//! 6. `optimum`: the exact optimum over a built graph
+//! 7. `scenario`: scenarios by kind and name, and their build (environment, graph, optimum)
+//! 8. `colony`: the colonies, their parameters and the caches shared by runs on one scenario
+//! 9. `params`: the parameter registry (names, ranges, validation) over the colonies' parameters
+//! 10. `run`: the validated entry point of a run, and the [`Planner`] that shares caches
+//! 11. `error`: [`EngineError`], either a scenario's or a colony's error
+//!
 //! ```
 //! use acs3d_engine::{Algorithm, ColonyParams, builtin, run};
 //!
@@ -23,13 +39,20 @@ pub mod model;
 pub mod optimum;
 pub mod params;
 pub mod profile;
+pub mod run;
 pub mod scenario;
 pub mod sea;
 pub mod terrain;
 
-pub use colony::{Algorithm, ColonyParams, Heuristic, IterationRecord, RunRecord, run};
-pub use env::{Environment, Layer, VehicleLimits};
-pub use error::{EngineError, TerrainError};
-pub use graph::{BuildOptions, BuildProgress, DEFAULT_MAX_MEMORY_BYTES};
-pub use model::{Objective, Path, Scenario, TableOrientation};
-pub use scenario::{BUILTIN, ScenarioSpec, SeaSpec, SeabedSpec, SphereSpec, builtin};
+pub use colony::{Algorithm, ColonyError, ColonyParams, Heuristic, IterationRecord, RunRecord};
+pub use env::sea::SeaSpec;
+pub use env::seabed::SeabedSpec;
+pub use env::spheres::SphereSpec;
+pub use env::{EnvError, Environment, Layer, Objective, TableOrientation, VehicleLimits};
+pub use error::EngineError;
+pub use graph::{BuildOptions, BuildProgress, DEFAULT_MAX_MEMORY_BYTES, GraphError};
+pub use model::{Path, Scenario};
+pub use run::{Planner, run};
+pub use scenario::{BUILTIN, ScenarioError, ScenarioSpec, builtin};
+pub use sea::SeaError;
+pub use terrain::TerrainError;

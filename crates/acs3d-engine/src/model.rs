@@ -1,89 +1,19 @@
 //! The layered 3-D model (paper §2): planes along a travel axis, a node grid per plane, allowed sets, cost.
 //!
 //! [`Scenario`] is the built graph over an [`Environment`]: what a colony reads (slots, windows,
-//! masks, costs) is here; geometry stays in the environment.
+//! masks, costs) is here; geometry stays in the environment. The exact optimum is solved over it
+//! by `optimum.rs` and stored with it by `scenario.rs`, the layer that builds scenarios.
 
 use std::sync::Arc;
 
-use crate::env::{Environment, Layer, euclid};
-use crate::error::EngineError;
-use crate::graph::{self, AllowedSets, BuildOptions};
-
-/// What a path costs (paper eq. (2.2)–(2.3), or the book program's fitness).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Objective {
-    /// Sum of Euclidean segment lengths in physical units (eq. (2.2)–(2.3)).
-    Length,
-    /// The teaching program's fitness, in grid units with heights unscaled:
-    /// F = Σ_{j=2..21} [√(1 + Δy_j² + Δh_j²) + |h_j|] (docs/algorithm.md, "The book program").
-    BookFitness,
-}
-
-/// How the seabed table's rows and columns map onto the travel and lateral axes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TableOrientation {
-    /// H(x, y) = row x, column y: the paper's reading, where its start and goal lie on the seabed.
-    RowIsTravel,
-    /// H(y, x) = row y, column x: the book program's reading.
-    RowIsLateral,
-}
-
-/// Which physical axis (0 = x, 1 = y, 2 = z) each model axis is written as.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct AxisMap {
-    pub travel: usize,
-    pub lateral: usize,
-    pub vertical: usize,
-}
-
-pub use crate::env::Obstacles;
-
-/// The bounding box, in target grid indices (half-open), of one node's allowed set.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Window {
-    pub i0: u16,
-    pub i1: u16,
-    pub k0: u16,
-    pub k1: u16,
-}
-
-impl Window {
-    pub fn is_empty(&self) -> bool {
-        self.i0 >= self.i1 || self.k0 >= self.k1
-    }
-
-    /// How many candidates a colony weighs from this node.
-    pub fn area(&self) -> usize {
-        if self.is_empty() {
-            0
-        } else {
-            (self.i1 - self.i0) as usize * (self.k1 - self.k0) as usize
-        }
-    }
-}
+use crate::env::{AxisMap, Environment, Layer, Objective, Obstacles, ScenarioMeta, Window, euclid};
+use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
 
 /// A path: one grid slot per plane, start to goal, with its cost under the scenario's objective.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Path {
     pub slots: Vec<u32>,
     pub cost: f64,
-}
-
-/// What a scenario kind hands to [`Scenario::assemble`] besides its environment.
-pub(crate) struct ScenarioMeta {
-    pub name: String,
-    pub description: String,
-    pub unit: &'static str,
-    pub axes: AxisMap,
-    /// Grid indices (i, k) of the start on plane 0 and of the goal on the last plane.
-    pub start: (usize, usize),
-    pub goal: (usize, usize),
-    pub step_limit: Option<usize>,
-    pub final_jump_unchecked: bool,
-    pub objective: Objective,
-    pub obstacles: Obstacles,
 }
 
 /// A built scenario: the layered graph with its allowed sets, shared read-only by every run.
@@ -104,17 +34,6 @@ pub struct Scenario {
     offset_cost: Option<Vec<f64>>,
     optimum: Option<Path>,
     memory_estimate: u64,
-    /// The goal heuristic's exponents, filled as runs first need them (colony/eta.rs): a cache
-    /// of a function of the fields above, shared by clones and by every run on the scenario.
-    goal_exponents: Arc<crate::colony::SharedExponents>,
-}
-
-impl std::fmt::Debug for ScenarioMeta {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ScenarioMeta")
-            .field("name", &self.name)
-            .finish_non_exhaustive()
-    }
 }
 
 impl Scenario {
@@ -122,12 +41,11 @@ impl Scenario {
         env: Arc<dyn Environment>,
         meta: ScenarioMeta,
         options: &BuildOptions<'_>,
-    ) -> Result<Self, EngineError> {
+    ) -> Result<Self, GraphError> {
         let (ni, nk) = env.grid();
         let planes = env.planes();
         if planes < 2 || ni == 0 || nk == 0 {
-            return Err(EngineError::InvalidScenario {
-                field: "grid".into(),
+            return Err(GraphError::InvalidGrid {
                 message: format!(
                     "needs at least 2 planes and a non-empty grid, got {planes} planes of {ni} × {nk}"
                 ),
@@ -135,8 +53,7 @@ impl Scenario {
         }
         // Windows hold 16-bit grid indices.
         if ni >= u16::MAX as usize || nk >= u16::MAX as usize {
-            return Err(EngineError::InvalidScenario {
-                field: "grid".into(),
+            return Err(GraphError::InvalidGrid {
                 message: format!("{ni} × {nk} nodes per plane: each axis must stay below 65535"),
             });
         }
@@ -146,8 +63,7 @@ impl Scenario {
         let segments = planes - 1;
         let nodes = planes
             .checked_mul(slots)
-            .ok_or_else(|| EngineError::InvalidScenario {
-                field: "grid".into(),
+            .ok_or_else(|| GraphError::InvalidGrid {
                 message: format!("{planes} planes of {ni} × {nk} nodes overflow"),
             })?;
         // Per-node tables first: they are linear in the nodes, and the estimate needs activity.
@@ -176,7 +92,7 @@ impl Scenario {
         }
         let sets = graph::build(env.as_ref(), &active, options.progress);
         let offset_cost = env.offset_costs();
-        let mut scenario = Scenario {
+        let scenario = Scenario {
             meta: Arc::new(meta),
             env,
             planes,
@@ -191,9 +107,7 @@ impl Scenario {
             offset_cost,
             optimum: None,
             memory_estimate,
-            goal_exponents: Arc::default(),
         };
-        scenario.optimum = crate::optimum::solve(&scenario);
         Ok(scenario)
     }
 
@@ -234,10 +148,6 @@ impl Scenario {
     }
 
     /// The estimate of build plus one run's memory that the build checked against its limit.
-    pub(crate) fn goal_exponents(&self) -> &crate::colony::SharedExponents {
-        &self.goal_exponents
-    }
-
     pub fn memory_estimate_bytes(&self) -> u64 {
         self.memory_estimate
     }
@@ -459,5 +369,12 @@ impl Scenario {
     /// The exact optimum (dynamic programme over the planes), if any path is feasible.
     pub fn optimum(&self) -> Option<&Path> {
         self.optimum.as_ref()
+    }
+
+    /// The scenario with its exact optimum, solved by the layer above (`optimum.rs`) once the
+    /// graph is built.
+    pub(crate) fn with_optimum(mut self, optimum: Option<Path>) -> Self {
+        self.optimum = optimum;
+        self
     }
 }

@@ -13,7 +13,7 @@ use std::fmt;
 
 use thiserror::Error;
 
-use crate::colony::{Algorithm, ColonyParams, Heuristic, Uses};
+use crate::colony::{Algorithm, ColonyError, ColonyParams, Heuristic, Uses};
 
 /// A value a parameter does not take: the parameter, the value as given and what it must be.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -463,9 +463,121 @@ impl Param {
     }
 }
 
+/// The registry validates colony parameters: it is where their ranges are written.
+impl ColonyParams {
+    /// Refuses values outside their ranges (the registry's [`PARAMS`]), naming the
+    /// parameter and the value.
+    pub fn validate(&self) -> Result<(), ColonyError> {
+        for param in PARAMS {
+            let value = (param.get)(self);
+            if param.check(value).is_err() {
+                return Err(ColonyError::InvalidParameter {
+                    name: param.name,
+                    value: value.to_string(),
+                    reason: param.reason,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn parameters_out_of_range_are_refused_by_name() {
+        let cases: Vec<(ColonyParams, &str)> = vec![
+            (
+                ColonyParams {
+                    q0: 1.5,
+                    ..Default::default()
+                },
+                "q0",
+            ),
+            (
+                ColonyParams {
+                    q0: -0.1,
+                    ..Default::default()
+                },
+                "q0",
+            ),
+            (
+                ColonyParams {
+                    rho: 0.0,
+                    ..Default::default()
+                },
+                "rho",
+            ),
+            (
+                ColonyParams {
+                    rho: 1.1,
+                    ..Default::default()
+                },
+                "rho",
+            ),
+            (
+                ColonyParams {
+                    mu: 0.0,
+                    ..Default::default()
+                },
+                "mu",
+            ),
+            (
+                ColonyParams {
+                    ants: 0,
+                    ..Default::default()
+                },
+                "ants",
+            ),
+            (
+                ColonyParams {
+                    iterations: 0,
+                    ..Default::default()
+                },
+                "iterations",
+            ),
+            (
+                ColonyParams {
+                    critical_t: 0,
+                    ..Default::default()
+                },
+                "critical_t",
+            ),
+            (
+                ColonyParams {
+                    beta: -1.0,
+                    ..Default::default()
+                },
+                "beta",
+            ),
+            (
+                ColonyParams {
+                    beta: f64::NAN,
+                    ..Default::default()
+                },
+                "beta",
+            ),
+        ];
+        for (params, name) in cases {
+            match params.validate() {
+                Err(ColonyError::InvalidParameter { name: got, .. }) => assert_eq!(got, name),
+                other => panic!("{name}: expected an error, got {other:?}"),
+            }
+        }
+        assert!(
+            ColonyParams {
+                q0: 1.0,
+                rho: 1.0,
+                mu: 1.0,
+                beta: 0.0,
+                ..Default::default()
+            }
+            .validate()
+            .is_ok()
+        );
+    }
 
     #[test]
     fn every_default_lies_in_its_range() {

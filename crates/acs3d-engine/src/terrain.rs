@@ -3,7 +3,48 @@
 //!
 //! Over 500 lines because both grid readers share one header parser and its tests live here.
 
-use crate::error::TerrainError;
+use thiserror::Error;
+
+/// What is wrong with a terrain table (CSV matrix or ESRI ASCII grid).
+///
+/// Lines and columns are 1-based, as an editor shows them.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum TerrainError {
+    #[error("terrain is empty: no numeric rows")]
+    Empty,
+    #[error("terrain line {line}: {found} values, expected {expected} (ragged table)")]
+    Ragged {
+        line: usize,
+        expected: usize,
+        found: usize,
+    },
+    #[error("terrain line {line}, column {column}: '{text}' is not a number")]
+    NonNumeric {
+        line: usize,
+        column: usize,
+        text: String,
+    },
+    #[error("terrain line {line}, column {column}: value '{text}' is not finite")]
+    NotFinite {
+        line: usize,
+        column: usize,
+        text: String,
+    },
+    #[error("ESRI ASCII header, line {line}: {message}")]
+    AscHeader { line: usize, message: String },
+    #[error(
+        "ESRI ASCII grid: cell at row {row}, column {column} is NODATA ({value}); fill it or crop the grid"
+    )]
+    NoData {
+        row: usize,
+        column: usize,
+        value: f64,
+    },
+    #[error(
+        "terrain grid: {found} values, expected rows × columns = {expected} (ESRI ASCII: nrows × ncols)"
+    )]
+    AscCount { expected: usize, found: usize },
+}
 
 /// A rectangular table of heights in metres above the deepest cell (the minimum is 0).
 ///

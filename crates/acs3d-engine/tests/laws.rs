@@ -3,7 +3,8 @@
 use acs3d_engine::colony::{BetaMode, Ends, GlobalRule, MeetRule, PheromoneStore, Switches};
 use acs3d_engine::geometry::Sphere;
 use acs3d_engine::{
-    Algorithm, ColonyParams, EngineError, Heuristic, Scenario, ScenarioSpec, SphereSpec, run,
+    Algorithm, ColonyError, ColonyParams, EnvError, Heuristic, Scenario, ScenarioError,
+    ScenarioSpec, SphereSpec, run,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -13,7 +14,7 @@ fn tiny_spheres(
     segments: usize,
     spheres: Vec<(f64, f64, f64, f64)>,
     step_limit: Option<usize>,
-) -> Result<Scenario, EngineError> {
+) -> Result<Scenario, ScenarioError> {
     let spec = SphereSpec {
         name: "tiny".into(),
         half_width: 2.0,
@@ -114,7 +115,7 @@ proptest! {
     ) {
         let sc = match tiny_spheres(2, 4, spheres, limit) {
             Ok(sc) => sc,
-            Err(EngineError::InvalidScenario { .. }) => return Ok(()), // start or goal inside a sphere
+            Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => return Ok(()), // start or goal inside a sphere
             Err(e) => panic!("{e}"),
         };
         let brute = brute_force(&sc);
@@ -141,7 +142,7 @@ proptest! {
     ) {
         let sc = match tiny_spheres(4, 6, spheres, limit) {
             Ok(sc) => sc,
-            Err(EngineError::InvalidScenario { .. }) => return Ok(()),
+            Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => return Ok(()),
             Err(e) => panic!("{e}"),
         };
         let params = ColonyParams {
@@ -153,7 +154,7 @@ proptest! {
             ..ColonyParams::default()
         };
         match run(&sc, &algorithm, &params, seed) {
-            Err(EngineError::NoFeasiblePath { .. }) => prop_assert!(sc.optimum().is_none()),
+            Err(ColonyError::NoFeasiblePath { .. }) => prop_assert!(sc.optimum().is_none()),
             Err(e) => panic!("{e}"),
             Ok(record) => {
                 let optimum = sc.optimum().unwrap().cost;
@@ -234,7 +235,7 @@ fn a_scenario_without_a_feasible_path_is_reported_not_panicked() {
         1,
     )
     .unwrap_err();
-    assert!(matches!(err, EngineError::NoFeasiblePath { .. }), "{err}");
+    assert!(matches!(err, ColonyError::NoFeasiblePath { .. }), "{err}");
 }
 
 /// A tiny seabed: a random 5 × 4 terrain (travel × lateral), levels 1 … 5 of 200 m.
@@ -242,8 +243,8 @@ fn tiny_seabed(
     heights: Vec<f64>,
     book_rules: bool,
     step_limit: Option<usize>,
-) -> Result<Scenario, EngineError> {
-    use acs3d_engine::model::Objective;
+) -> Result<Scenario, ScenarioError> {
+    use acs3d_engine::Objective;
     use acs3d_engine::terrain::Terrain;
     use acs3d_engine::{SeabedSpec, TableOrientation};
     let terrain = Terrain::from_elevations(5, 4, heights)?;
@@ -280,7 +281,7 @@ proptest! {
     ) {
         let sc = match tiny_seabed(heights, book_rules, limit) {
             Ok(sc) => sc,
-            Err(EngineError::InvalidScenario { .. }) => return Ok(()),
+            Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => return Ok(()),
             Err(e) => panic!("{e}"),
         };
         let brute = brute_force(&sc);

@@ -4,8 +4,8 @@
 use acs3d_engine::geometry::Sphere;
 use acs3d_engine::terrain::Terrain;
 use acs3d_engine::{
-    Algorithm, ColonyParams, EngineError, Objective, Scenario, ScenarioSpec, SeabedSpec,
-    SphereSpec, TableOrientation, VehicleLimits, builtin, run,
+    Algorithm, ColonyParams, EnvError, Objective, Scenario, ScenarioError, ScenarioSpec,
+    SeabedSpec, SphereSpec, TableOrientation, VehicleLimits, builtin, run,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -73,7 +73,7 @@ fn limits_strategy() -> impl Strategy<Value = VehicleLimits> {
         })
 }
 
-fn tiny_seabed(heights: Vec<f64>, limits: VehicleLimits) -> Result<Scenario, EngineError> {
+fn tiny_seabed(heights: Vec<f64>, limits: VehicleLimits) -> Result<Scenario, ScenarioError> {
     let spec = SeabedSpec {
         name: "tiny-seabed".into(),
         terrain: Terrain::from_elevations(5, 4, heights)?,
@@ -91,7 +91,7 @@ fn tiny_seabed(heights: Vec<f64>, limits: VehicleLimits) -> Result<Scenario, Eng
 fn tiny_spheres(
     spheres: Vec<(f64, f64, f64, f64)>,
     limits: VehicleLimits,
-) -> Result<Scenario, EngineError> {
+) -> Result<Scenario, ScenarioError> {
     let spec = SphereSpec {
         name: "tiny".into(),
         half_width: 2.0,
@@ -143,7 +143,7 @@ proptest! {
     ) {
         match tiny_seabed(heights, limits) {
             Ok(sc) => check_exact(&sc, &limits)?,
-            Err(EngineError::InvalidScenario { .. }) => {}
+            Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => {}
             Err(e) => panic!("{e}"),
         }
     }
@@ -155,7 +155,7 @@ proptest! {
     ) {
         match tiny_spheres(spheres, limits) {
             Ok(sc) => check_exact(&sc, &limits)?,
-            Err(EngineError::InvalidScenario { .. }) => {}
+            Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => {}
             Err(e) => panic!("{e}"),
         }
     }
@@ -169,7 +169,7 @@ proptest! {
     ) {
         let sc = match tiny_seabed(heights, limits) {
             Ok(sc) => sc,
-            Err(EngineError::InvalidScenario { .. }) => return Ok(()),
+            Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => return Ok(()),
             Err(e) => panic!("{e}"),
         };
         if sc.optimum().is_none() {

@@ -1,12 +1,13 @@
 //! The built-in scenarios as docs/algorithm.md defines them, and the exact obstacle tests against sampling.
 
+use acs3d_engine::env::Obstacles;
 use acs3d_engine::geometry::{
     Sphere, TablePoint, segment_clears_sphere, segment_clears_terrain, segment_point_distance,
 };
-use acs3d_engine::model::Obstacles;
 use acs3d_engine::terrain::book_terrain;
 use acs3d_engine::{
-    EngineError, Objective, ScenarioSpec, SeabedSpec, SphereSpec, TableOrientation, builtin,
+    EnvError, Objective, ScenarioError, ScenarioSpec, SeabedSpec, SphereSpec, TableOrientation,
+    builtin,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -83,7 +84,7 @@ fn the_book_orientation_is_available_but_buries_the_papers_goal() {
     // paper's coordinates only fit the H(x, y) reading.
     let spec = SeabedSpec::paper(TableOrientation::RowIsLateral);
     match ScenarioSpec::Seabed(spec.clone()).build() {
-        Err(EngineError::InvalidScenario { field, message }) => {
+        Err(ScenarioError::Env(EnvError::InvalidScenario { field, message })) => {
             assert_eq!(field, "goal");
             assert!(message.contains("1450"), "{message}");
         }
@@ -151,7 +152,7 @@ fn bad_scenarios_are_refused_naming_the_field() {
     let mut off_grid = SphereSpec::paper();
     off_grid.start = (21, 3);
     assert!(
-        matches!(ScenarioSpec::Spheres(off_grid).build(), Err(EngineError::InvalidScenario { field, .. }) if field == "start")
+        matches!(ScenarioSpec::Spheres(off_grid).build(), Err(ScenarioError::Env(EnvError::InvalidScenario { field, .. })) if field == "start")
     );
     let mut inside = SphereSpec::paper();
     inside.spheres.push(Sphere {
@@ -159,21 +160,21 @@ fn bad_scenarios_are_refused_naming_the_field() {
         radius: 1.0,
     });
     assert!(
-        matches!(ScenarioSpec::Spheres(inside).build(), Err(EngineError::InvalidScenario { field, .. }) if field == "goal")
+        matches!(ScenarioSpec::Spheres(inside).build(), Err(ScenarioError::Env(EnvError::InvalidScenario { field, .. })) if field == "goal")
     );
     let mut buried = SeabedSpec::paper(TableOrientation::RowIsTravel);
     buried.start = (1, 10, 3); // 600 m < 800 m of seabed
     assert!(
-        matches!(ScenarioSpec::Seabed(buried).build(), Err(EngineError::InvalidScenario { field, .. }) if field == "start")
+        matches!(ScenarioSpec::Seabed(buried).build(), Err(ScenarioError::Env(EnvError::InvalidScenario { field, .. })) if field == "start")
     );
     let mut wrong_plane = SeabedSpec::paper(TableOrientation::RowIsTravel);
     wrong_plane.goal = (20, 4, 5);
     assert!(
-        matches!(ScenarioSpec::Seabed(wrong_plane).build(), Err(EngineError::InvalidScenario { field, .. }) if field == "goal")
+        matches!(ScenarioSpec::Seabed(wrong_plane).build(), Err(ScenarioError::Env(EnvError::InvalidScenario { field, .. })) if field == "goal")
     );
     assert!(matches!(
         builtin("atlantis"),
-        Err(EngineError::UnknownScenario(_))
+        Err(ScenarioError::UnknownScenario(_))
     ));
 }
 

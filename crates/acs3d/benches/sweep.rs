@@ -29,14 +29,14 @@ fn main() {
     // The bare engine: the same runs, one after the other, no runner.
     let exp = Experiment::load(&exp_path).expect("experiment");
     let t = Instant::now();
-    let scenario = exp.scenarios[0].spec.build().expect("scenario");
+    let planner = acs3d_engine::Planner::new(exp.scenarios[0].spec.build().expect("scenario"));
     let build = t.elapsed().as_secs_f64();
     let engine_once = || {
         let t = Instant::now();
         for r in exp.runs() {
             let v = &exp.variants[r.variant];
             let cell = &exp.cells[r.variant][r.cell];
-            execute(&scenario, &v.algorithm, cell, r.seed).expect("run");
+            execute(&planner, &v.algorithm, cell, r.seed).expect("run");
         }
         t.elapsed().as_secs_f64()
     };

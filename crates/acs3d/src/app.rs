@@ -353,8 +353,9 @@ fn run(args: &RunArgs) -> Result<()> {
         .resolve(&algorithm, &args.variant)
         .map_err(input)?;
     let loaded = load_scenario(&args.scenario)?;
-    let scenario = build(&loaded, &args.scenario)?;
-    acs3d_engine::colony::check_supported(&scenario, &algorithm).map_err(bad_input)?;
+    let planner = acs3d_engine::Planner::new(build(&loaded, &args.scenario)?);
+    let scenario = planner.scenario();
+    acs3d_engine::colony::check_supported(scenario, &algorithm).map_err(bad_input)?;
     if let Some(dir) = &args.out {
         check_run_out(dir, args.force)?;
     }
@@ -371,7 +372,7 @@ fn run(args: &RunArgs) -> Result<()> {
         args.seed
     );
     let t = Instant::now();
-    let record = execute(&scenario, &algorithm, &cell, args.seed).map_err(bad_input)?;
+    let record = execute(&planner, &algorithm, &cell, args.seed).map_err(bad_input)?;
     let wall = t.elapsed().as_secs_f64();
     if let Some(dir) = &args.out {
         let label = RunLabel {
@@ -383,7 +384,7 @@ fn run(args: &RunArgs) -> Result<()> {
             seed_index: 0,
             seed: args.seed,
         };
-        let rows = run_rows(&label, &scenario, record.as_ref(), wall);
+        let rows = run_rows(&label, scenario, record.as_ref(), wall);
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         write_atomic(
             &dir.join(RUN_CONVERGENCE),
@@ -416,7 +417,7 @@ fn run(args: &RunArgs) -> Result<()> {
         gap: record.as_ref().and_then(|r| r.gap()),
         dead_ants: record.as_ref().map_or(0, |r| r.dead_ants),
         wall_seconds: wall,
-        path: best.map(|b| nodes(&scenario, &b.slots)).unwrap_or_default(),
+        path: best.map(|b| nodes(scenario, &b.slots)).unwrap_or_default(),
     };
     if let Some(file) = &args.geojson {
         match report.best {

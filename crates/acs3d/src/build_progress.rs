@@ -4,7 +4,7 @@ use std::io::IsTerminal;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use acs3d_engine::{BuildOptions, BuildProgress, EngineError, Scenario, ScenarioSpec};
+use acs3d_engine::{BuildOptions, BuildProgress, Scenario, ScenarioError, ScenarioSpec};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Builds shorter than this show nothing.
@@ -50,7 +50,7 @@ pub fn build(
     spec: &ScenarioSpec,
     quiet: bool,
     max_memory_bytes: u64,
-) -> Result<Scenario, EngineError> {
+) -> Result<Scenario, ScenarioError> {
     if quiet || !std::io::stderr().is_terminal() {
         return spec.build_with(&BuildOptions {
             max_memory_bytes,

@@ -9,7 +9,7 @@ use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use acs3d_engine::Scenario;
+use acs3d_engine::{Planner, Scenario};
 use anyhow::{Context, Result, anyhow};
 use rayon::prelude::*;
 
@@ -88,8 +88,9 @@ pub fn default_out(name: &str, shard: Option<Shard>) -> PathBuf {
     }
 }
 
-/// Builds each scenario once (in parallel) and checks every variant can run on it.
-fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Scenario>> {
+/// Builds each scenario once (in parallel), checks every variant can run on it, and keeps it with
+/// the caches its runs share.
+fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Planner>> {
     let built: Vec<Result<Scenario>> = exp
         .scenarios
         .par_iter()
@@ -107,7 +108,7 @@ fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Scenario
             }
         }
     }
-    Ok(scenarios)
+    Ok(scenarios.into_iter().map(Planner::new).collect())
 }
 
 /// Longest experiment name: it becomes a folder name (at most 255 bytes on common file systems),
@@ -382,9 +383,9 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
             }
             let variant = &exp.variants[spec.variant];
             let cell = &exp.cells[spec.variant][spec.cell];
-            let scenario = &scenarios[spec.scenario];
+            let planner = &scenarios[spec.scenario];
             let t = Instant::now();
-            let record = execute(scenario, &variant.algorithm, cell, spec.seed)
+            let record = execute(planner, &variant.algorithm, cell, spec.seed)
                 .map_err(|e| anyhow!("run {}: {e}", spec.id))?;
             let wall = t.elapsed().as_secs_f64();
             let label = RunLabel {
@@ -396,7 +397,7 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
                 seed_index: spec.seed_index,
                 seed: spec.seed,
             };
-            let rows = run_rows(&label, scenario, record.as_ref(), wall);
+            let rows = run_rows(&label, planner.scenario(), record.as_ref(), wall);
             journal::write_entry(&out, spec.id, &meta.spec_hash, &rows)?;
             progress.inc();
             Ok(())

@@ -2,7 +2,7 @@
 //!
 //! The row types, their headers, writer and reader are in [`crate::rows`].
 
-use acs3d_engine::{Algorithm, EngineError, RunRecord, Scenario};
+use acs3d_engine::{Algorithm, ColonyError, Planner, RunRecord, Scenario};
 
 use crate::experiment::Cell;
 use crate::rows::{ConvergenceRow, Num, PathRow, RunRow, TimingRow, num};
@@ -34,14 +34,14 @@ pub struct RunLabel<'a> {
 
 /// Runs the colony; a scenario without any feasible path is `Ok(None)` (status `no_path`).
 pub fn execute(
-    scenario: &Scenario,
+    planner: &Planner,
     algorithm: &Algorithm,
     cell: &Cell,
     seed: u64,
-) -> Result<Option<RunRecord>, EngineError> {
-    match acs3d_engine::run(scenario, algorithm, &cell.params, seed) {
+) -> Result<Option<RunRecord>, ColonyError> {
+    match planner.run(algorithm, &cell.params, seed) {
         Ok(record) => Ok(Some(record)),
-        Err(EngineError::NoFeasiblePath { .. }) => Ok(None),
+        Err(ColonyError::NoFeasiblePath { .. }) => Ok(None),
         Err(e) => Err(e),
     }
 }

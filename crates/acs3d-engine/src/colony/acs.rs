@@ -11,8 +11,8 @@ use super::meetings::{Meetings, splice};
 use super::pheromone::Pheromone;
 use super::random::UnitRng;
 use super::{
-    BetaMode, Colony, ColonyParams, Ends, GlobalRule, IterationRecord, MeetRule, RunRecord,
-    Switches, Uses,
+    BetaMode, Colony, ColonyCaches, ColonyParams, Ends, GlobalRule, IterationRecord, MeetRule,
+    RunRecord, Switches, Uses,
 };
 use crate::graph::for_each_in_window;
 use crate::model::{Path, Scenario};
@@ -32,8 +32,15 @@ impl Colony for Switches {
         }
     }
 
-    fn run(&self, sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> RunRecord {
-        Acs::new(sc, *self, p, optimum).run(seed)
+    fn run(
+        &self,
+        sc: &Scenario,
+        caches: &ColonyCaches,
+        p: &ColonyParams,
+        seed: u64,
+        optimum: f64,
+    ) -> RunRecord {
+        Acs::new(sc, caches, *self, p, optimum).run(seed)
     }
 }
 
@@ -66,7 +73,13 @@ pub(super) struct Acs<'a> {
 }
 
 impl<'a> Acs<'a> {
-    pub(super) fn new(sc: &'a Scenario, sw: Switches, p: &'a ColonyParams, optimum: f64) -> Self {
+    pub(super) fn new(
+        sc: &'a Scenario,
+        caches: &'a ColonyCaches,
+        sw: Switches,
+        p: &'a ColonyParams,
+        optimum: f64,
+    ) -> Self {
         let backward = match sw.ends {
             Ends::StartOnly => 0,
             Ends::TwoEnded => (p.ants as f64 * p.backward_share).floor() as usize,
@@ -81,7 +94,7 @@ impl<'a> Acs<'a> {
                 steps: 0,
             })
             .collect();
-        let eta = EtaCache::new(sc, p.heuristic);
+        let eta = EtaCache::new(sc, &caches.goal_exponents, p.heuristic);
         let tau0 = p.tau0.unwrap_or_else(|| greedy_tau0(sc, p, optimum));
         Acs {
             sc,

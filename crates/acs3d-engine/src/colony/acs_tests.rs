@@ -1,7 +1,7 @@
 //! Tests of the ACS colony: joins (eq. (3.10)), the all-ants deposit (eq. (3.6)–(3.7)), η and τ0.
 
 use super::*;
-use crate::colony::{BetaMode, Heuristic};
+use crate::colony::{BetaMode, ColonyCaches, Heuristic};
 
 #[test]
 fn eq_3_9_local_update_moves_tau_towards_tau0() {
@@ -21,7 +21,9 @@ fn eq_3_5_global_update_evaporates_and_deposits() {
 
 fn colony_on<'a>(sc: &'a Scenario, sw: Switches, p: &'a ColonyParams) -> Acs<'a> {
     let optimum = sc.optimum().expect("feasible").cost;
-    Acs::new(sc, sw, p, optimum)
+    // Each colony gets its own caches: the tests of one colony see no other run's fills.
+    let caches = Box::leak(Box::default());
+    Acs::new(sc, caches, sw, p, optimum)
 }
 
 /// Cost of the moves of a trail between two planes, summed in start-to-goal order.
@@ -190,8 +192,8 @@ fn a_goal_run_is_the_same_whatever_runs_filled_the_shared_exponents() {
     };
     let fresh = spec.build().unwrap();
     let optimum = fresh.optimum().expect("feasible").cost;
-    let alone = Switches::IMPROVED.run(&fresh, &params, 5, optimum);
-    let shared = spec.build().unwrap();
+    let alone = Switches::IMPROVED.run(&fresh, &ColonyCaches::default(), &params, 5, optimum);
+    let shared = ColonyCaches::default();
     for (seed, beta, critical_t) in [(1, 1.7, 60), (2, 5.2, 10)] {
         let other = ColonyParams {
             beta,
@@ -199,10 +201,10 @@ fn a_goal_run_is_the_same_whatever_runs_filled_the_shared_exponents() {
             q0: 0.4,
             ..params.clone()
         };
-        Switches::IMPROVED.run(&shared, &other, seed, optimum);
+        Switches::IMPROVED.run(&fresh, &shared, &other, seed, optimum);
     }
-    assert!(shared.goal_exponents().filled_rows() > 0);
-    let after_others = Switches::IMPROVED.run(&shared, &params, 5, optimum);
+    assert!(shared.goal_exponents.filled_rows() > 0);
+    let after_others = Switches::IMPROVED.run(&fresh, &shared, &params, 5, optimum);
     assert_eq!(alone.iterations, after_others.iterations);
     assert_eq!(alone.best, after_others.best);
 }

@@ -2,9 +2,10 @@
 
 use super::kernels::roulette;
 use super::random::UnitRng;
-use super::{Colony, ColonyParams, IterationRecord, RunRecord, Uses};
+use super::{Colony, ColonyCaches, ColonyParams, IterationRecord, RunRecord, Uses};
+use crate::env::Objective;
 use crate::graph::for_each_in_window;
-use crate::model::{Objective, Path, Scenario};
+use crate::model::{Path, Scenario};
 
 /// The book program: only on scenarios with its fitness and grid, and with none of the ACS
 /// parameters.
@@ -21,7 +22,14 @@ impl Colony for Book {
         false
     }
 
-    fn run(&self, sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> RunRecord {
+    fn run(
+        &self,
+        sc: &Scenario,
+        _caches: &ColonyCaches,
+        p: &ColonyParams,
+        seed: u64,
+        optimum: f64,
+    ) -> RunRecord {
         run(sc, p, seed, optimum)
     }
 }

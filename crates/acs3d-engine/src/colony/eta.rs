@@ -111,7 +111,11 @@ pub(super) struct EtaCache<'a> {
 }
 
 impl<'a> EtaCache<'a> {
-    pub(super) fn new(sc: &'a Scenario, heuristic: Heuristic) -> EtaCache<'a> {
+    pub(super) fn new(
+        sc: &'a Scenario,
+        shared: &'a SharedExponents,
+        heuristic: Heuristic,
+    ) -> EtaCache<'a> {
         let offset_lengths = match heuristic {
             Heuristic::Segment => sc.offset_lengths(),
             Heuristic::Goal => None,
@@ -145,7 +149,7 @@ impl<'a> EtaCache<'a> {
             },
             rows: Vec::new(),
             sources: Vec::new(),
-            shared: sc.goal_exponents(),
+            shared,
             steady: true,
             recent: Vec::new(),
             recent_tags: Vec::new(),

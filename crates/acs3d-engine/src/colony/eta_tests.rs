@@ -23,7 +23,8 @@ enum Filling {
 /// EXPONENT_ROW_ERROR·(1 + x) for rows from exponents, x = log2 of the row's largest η^β over
 /// this one's. Returns the largest error seen (relative, divided by 1 + x for exponents).
 fn goal_rows_match_powf_of_eta(sc: &Scenario, seed: u64, filling: Filling) -> f64 {
-    let mut cache = EtaCache::new(sc, Heuristic::Goal);
+    let shared = SharedExponents::default();
+    let mut cache = EtaCache::new(sc, &shared, Heuristic::Goal);
     let (segments, slots, nk) = (sc.segments(), sc.slots(), sc.grid().1);
     let (mut checked, mut worst) = (0, 0.0f64);
     let passes: &[bool] = match filling {
@@ -140,7 +141,7 @@ fn goal_eta_power_rows_match_powf_on_the_uniform_grids() {
 
 #[test]
 fn goal_eta_power_rows_match_powf_on_a_sea_grid_without_offset_table() {
-    let sc = ScenarioSpec::Sea(crate::env::sea::tests::salish_spec())
+    let sc = ScenarioSpec::Sea(crate::env::sea::SeaSpec::salish_sea())
         .build()
         .unwrap();
     assert!(sc.offset_lengths().is_none(), "the general path is tested");

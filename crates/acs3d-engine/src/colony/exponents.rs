@@ -1,9 +1,10 @@
 //! The goal heuristic's β-independent exponents of a scenario, shared by every run on it: one
 //! lazily filled row per source and direction (reading 17 of docs/algorithm.md).
 
+use std::sync::OnceLock;
+
 use super::kernels::Weight;
 use crate::model::Scenario;
-use std::sync::OnceLock;
 
 /// One source's goal-heuristic exponents e = log2(cost / c) over its window (window order; the
 /// entries of moves that are not allowed are masked when a row is raised) and the reference
@@ -15,8 +16,8 @@ pub(crate) struct ExponentRow {
 
 /// The goal heuristic's rows of exponents of a scenario, by (direction, plane, source) as the
 /// per-source rows of `EtaCache` (`eta.rs`). They depend on the scenario alone, not on β or a
-/// run, so the scenario keeps them and every run on it (of a sweep or a tuning, on any thread) shares
-/// them: a row is filled on the first visit of its source in any run, then only read. Filling
+/// run, so the scenario's [`super::ColonyCaches`] keep them and every run on it (of a sweep or a
+/// tuning, on any thread) shares them: a row is filled on the first visit of its source in any run, then only read. Filling
 /// is a pure function of the scenario, so which run fills a row changes no result. Only
 /// improved's β schedule uses them; nothing is allocated before.
 #[derive(Default)]

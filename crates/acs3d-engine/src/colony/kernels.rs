@@ -2,7 +2,8 @@
 //! f32 weights), the lane maximum and sum of a weight run, x^β with exact common exponents, and
 //! the cost of a trail.
 
-use crate::model::{Scenario, Window};
+use crate::env::Window;
+use crate::model::Scenario;
 
 /// One move to weigh: direction, segment, source, and the source's window and mask.
 #[derive(Clone, Copy)]

@@ -1,5 +1,6 @@
 //! Colony parameters, the variant switches and presets, the colony seam and its registry, run
-//! records, and the `run` entry point.
+//! records, and the caches that the runs on one scenario share (the validated entry point that
+//! runs a colony is `run.rs`, above the parameter registry).
 //!
 //! About 500 lines only because its unit tests (from `#[cfg(test)]` on) live here; the code is ~350.
 
@@ -15,11 +16,41 @@ mod random;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::EngineError;
+use thiserror::Error;
+
 use crate::model::{Path, Scenario};
 
-pub(crate) use exponents::SharedExponents;
+use exponents::SharedExponents;
 pub use random::UnitRng;
+
+/// Why a colony cannot run: a parameter out of range, a variant the scenario does not support,
+/// or a scenario without any feasible path.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ColonyError {
+    #[error("invalid parameter {name} = {value}: {reason}")]
+    InvalidParameter {
+        name: &'static str,
+        value: String,
+        reason: &'static str,
+    },
+    #[error("variant {variant} cannot run on scenario {scenario}: {reason}")]
+    UnsupportedVariant {
+        variant: String,
+        scenario: String,
+        reason: &'static str,
+    },
+    #[error("scenario {scenario} has no feasible path from start to goal")]
+    NoFeasiblePath { scenario: String },
+}
+
+/// What the runs of colonies on one scenario share, filled as runs first need it and then only
+/// read (a function of the scenario alone, so which run fills it changes no result): today the
+/// goal heuristic's exponents (`exponents.rs`). Held on the colony side, beside the scenario
+/// (`crate::run::Planner`), not by it.
+#[derive(Debug, Default)]
+pub struct ColonyCaches {
+    pub(crate) goal_exponents: SharedExponents,
+}
 
 /// Where pheromone is stored: on edges between adjacent planes (ACS) or on nodes (paper §3.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -152,9 +183,16 @@ pub trait Colony {
     fn unsupported(&self, scenario: &Scenario) -> Option<&'static str>;
     /// Whether the colony reads this group of parameters.
     fn uses(&self, what: Uses) -> bool;
-    /// One run with validated parameters on a supported scenario whose optimum is `optimum`.
-    fn run(&self, scenario: &Scenario, params: &ColonyParams, seed: u64, optimum: f64)
-    -> RunRecord;
+    /// One run with validated parameters on a supported scenario whose optimum is `optimum`,
+    /// with the caches that every run on this scenario shares.
+    fn run(
+        &self,
+        scenario: &Scenario,
+        caches: &ColonyCaches,
+        params: &ColonyParams,
+        seed: u64,
+        optimum: f64,
+    ) -> RunRecord;
 }
 
 /// The registry of presets: the names `--variant` and the experiment files accept.
@@ -177,12 +215,12 @@ impl Algorithm {
         }
     }
 
-    pub fn preset(name: &str) -> Result<Algorithm, EngineError> {
+    pub fn preset(name: &str) -> Result<Algorithm, ColonyError> {
         PRESETS
             .iter()
             .find(|(preset, _)| *preset == name)
             .map(|&(_, algorithm)| algorithm)
-            .ok_or_else(|| EngineError::InvalidParameter {
+            .ok_or_else(|| ColonyError::InvalidParameter {
                 name: "variant",
                 value: name.to_string(),
                 reason: "must be basic, improved, improved-literal or book",
@@ -245,22 +283,6 @@ impl Default for ColonyParams {
 }
 
 impl ColonyParams {
-    /// Refuses values outside their ranges (the registry's, [`crate::params::PARAMS`]), naming the
-    /// parameter and the value.
-    pub fn validate(&self) -> Result<(), EngineError> {
-        for param in crate::params::PARAMS {
-            let value = (param.get)(self);
-            if param.check(value).is_err() {
-                return Err(EngineError::InvalidParameter {
-                    name: param.name,
-                    value: value.to_string(),
-                    reason: param.reason,
-                });
-            }
-        }
-        Ok(())
-    }
-
     /// β in force at iteration `it` (0-based): eq. (3.4) read with q = it and the critical moment t,
     /// β(it) = β·(2 − it/t) for it < t, else β; with β = 2 this is (4t − 2·it)/t.
     pub fn beta_at(&self, mode: BetaMode, it: usize) -> f64 {
@@ -319,28 +341,10 @@ pub fn relative_gap(cost: f64, optimum: f64) -> f64 {
     }
 }
 
-/// One run: a pure function of (scenario, algorithm, parameters, seed).
-pub fn run(
-    scenario: &Scenario,
-    algorithm: &Algorithm,
-    params: &ColonyParams,
-    seed: u64,
-) -> Result<RunRecord, EngineError> {
-    params.validate()?;
-    check_supported(scenario, algorithm)?;
-    let optimum = scenario
-        .optimum()
-        .ok_or_else(|| EngineError::NoFeasiblePath {
-            scenario: scenario.name().to_string(),
-        })?
-        .cost;
-    Ok(algorithm.colony().run(scenario, params, seed, optimum))
-}
-
 /// Refuses a variant the scenario cannot support, with the colony's reason.
-pub fn check_supported(scenario: &Scenario, algorithm: &Algorithm) -> Result<(), EngineError> {
+pub fn check_supported(scenario: &Scenario, algorithm: &Algorithm) -> Result<(), ColonyError> {
     match algorithm.colony().unsupported(scenario) {
-        Some(reason) => Err(EngineError::UnsupportedVariant {
+        Some(reason) => Err(ColonyError::UnsupportedVariant {
             variant: algorithm.preset_name().unwrap_or("acs").into(),
             scenario: scenario.name().to_string(),
             reason,
@@ -369,99 +373,6 @@ mod tests {
     }
 
     #[test]
-    fn parameters_out_of_range_are_refused_by_name() {
-        let cases: Vec<(ColonyParams, &str)> = vec![
-            (
-                ColonyParams {
-                    q0: 1.5,
-                    ..Default::default()
-                },
-                "q0",
-            ),
-            (
-                ColonyParams {
-                    q0: -0.1,
-                    ..Default::default()
-                },
-                "q0",
-            ),
-            (
-                ColonyParams {
-                    rho: 0.0,
-                    ..Default::default()
-                },
-                "rho",
-            ),
-            (
-                ColonyParams {
-                    rho: 1.1,
-                    ..Default::default()
-                },
-                "rho",
-            ),
-            (
-                ColonyParams {
-                    mu: 0.0,
-                    ..Default::default()
-                },
-                "mu",
-            ),
-            (
-                ColonyParams {
-                    ants: 0,
-                    ..Default::default()
-                },
-                "ants",
-            ),
-            (
-                ColonyParams {
-                    iterations: 0,
-                    ..Default::default()
-                },
-                "iterations",
-            ),
-            (
-                ColonyParams {
-                    critical_t: 0,
-                    ..Default::default()
-                },
-                "critical_t",
-            ),
-            (
-                ColonyParams {
-                    beta: -1.0,
-                    ..Default::default()
-                },
-                "beta",
-            ),
-            (
-                ColonyParams {
-                    beta: f64::NAN,
-                    ..Default::default()
-                },
-                "beta",
-            ),
-        ];
-        for (params, name) in cases {
-            match params.validate() {
-                Err(EngineError::InvalidParameter { name: got, .. }) => assert_eq!(got, name),
-                other => panic!("{name}: expected an error, got {other:?}"),
-            }
-        }
-        assert!(
-            ColonyParams {
-                q0: 1.0,
-                rho: 1.0,
-                mu: 1.0,
-                beta: 0.0,
-                ..Default::default()
-            }
-            .validate()
-            .is_ok()
-        );
-    }
-
-    #[test]
     fn presets_are_the_documented_switches() {
         assert_eq!(
             Algorithm::preset("basic").unwrap(),
@@ -482,7 +393,7 @@ mod tests {
 
     #[test]
     fn the_refusal_of_an_unknown_preset_names_every_preset() {
-        let Err(EngineError::InvalidParameter { reason, .. }) = Algorithm::preset("fancy") else {
+        let Err(ColonyError::InvalidParameter { reason, .. }) = Algorithm::preset("fancy") else {
             panic!("an unknown preset is refused");
         };
         for &(name, _) in PRESETS {
@@ -504,7 +415,7 @@ mod tests {
         assert!(book.unsupported(&book_case).is_none());
         assert!(basic.unsupported(&seabed).is_none());
         match check_supported(&seabed, &Algorithm::Book) {
-            Err(EngineError::UnsupportedVariant { variant, .. }) => assert_eq!(variant, "book"),
+            Err(ColonyError::UnsupportedVariant { variant, .. }) => assert_eq!(variant, "book"),
             other => panic!("book on paper-seabed: {other:?}"),
         }
     }

@@ -1,6 +1,6 @@
 //! Vehicle limits: the largest heading off the travel axis and the largest pitch of a segment.
 
-use crate::error::EngineError;
+use super::EnvError;
 
 /// Relative tolerance of the limit test, so that a segment exactly at a limit is allowed.
 pub const LIMIT_TOLERANCE: f64 = 1e-9;
@@ -23,7 +23,7 @@ impl VehicleLimits {
     };
 
     /// Refuses a limit outside 0 < v ≤ 90 degrees, naming the key.
-    pub fn validate(&self) -> Result<(), EngineError> {
+    pub fn validate(&self) -> Result<(), EnvError> {
         for (field, value) in [
             ("max_heading_deg", self.max_heading_deg),
             ("max_pitch_deg", self.max_pitch_deg),
@@ -31,7 +31,7 @@ impl VehicleLimits {
             if let Some(v) = value
                 && !(v > 0.0 && v <= 90.0)
             {
-                return Err(EngineError::InvalidScenario {
+                return Err(EnvError::InvalidScenario {
                     field: field.into(),
                     message: format!("{v} must lie in (0, 90] degrees"),
                 });
@@ -88,11 +88,11 @@ impl VehicleLimits {
         climb: f64,
         segments: usize,
         unit: &str,
-    ) -> Result<(), EngineError> {
+    ) -> Result<(), EnvError> {
         if let Some(max_dy) = self.max_lateral(travel)
             && sideways.abs() > max_dy
         {
-            return Err(EngineError::InvalidScenario {
+            return Err(EnvError::InvalidScenario {
                 field: "max_heading_deg".into(),
                 message: format!(
                     "the goal is {:.1} {unit} sideways of the start over {segments} planes; max_heading {}° allows {:.1} {unit}",
@@ -110,7 +110,7 @@ impl VehicleLimits {
         if let Some(t) = Self::tan_of(self.max_pitch_deg)
             && climb.abs() > horizontal * t * (1.0 + LIMIT_TOLERANCE)
         {
-            return Err(EngineError::InvalidScenario {
+            return Err(EnvError::InvalidScenario {
                 field: "max_pitch_deg".into(),
                 message: format!(
                     "the goal is {:.3} {unit} above or below the start over {:.1} {unit} of travel in {segments} planes; max_pitch {}° allows {:.3} {unit}",
@@ -207,7 +207,7 @@ mod tests {
             .validate()
             .unwrap_err();
             assert!(
-                matches!(&err, EngineError::InvalidScenario { field, .. } if field == key),
+                matches!(&err, EnvError::InvalidScenario { field, .. } if field == key),
                 "{err}"
             );
         }

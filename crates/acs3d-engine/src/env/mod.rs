@@ -12,11 +12,109 @@ pub mod spheres;
 
 use std::fmt;
 
+use thiserror::Error;
+
 use crate::geometry::Sphere;
-use crate::model::Window;
-use crate::terrain::Terrain;
+use crate::sea::SeaError;
+use crate::terrain::{Terrain, TerrainError};
 
 pub use limits::VehicleLimits;
+
+/// What a scenario kind refuses in its spec: a bad terrain, a bad sea-level grid or frame, or a
+/// field out of range. Each message names the field and the value.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum EnvError {
+    #[error(transparent)]
+    Terrain(#[from] TerrainError),
+    #[error(transparent)]
+    Sea(#[from] SeaError),
+    #[error("invalid scenario field {field}: {message}")]
+    InvalidScenario { field: String, message: String },
+}
+
+/// The error of a scenario field out of range.
+pub(crate) fn invalid(field: &str, message: String) -> EnvError {
+    EnvError::InvalidScenario {
+        field: field.to_string(),
+        message,
+    }
+}
+
+/// What a path costs (paper eq. (2.2)–(2.3), or the book program's fitness).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Objective {
+    /// Sum of Euclidean segment lengths in physical units (eq. (2.2)–(2.3)).
+    Length,
+    /// The teaching program's fitness, in grid units with heights unscaled:
+    /// F = Σ_{j=2..21} [√(1 + Δy_j² + Δh_j²) + |h_j|] (docs/algorithm.md, "The book program").
+    BookFitness,
+}
+
+/// How the seabed table's rows and columns map onto the travel and lateral axes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TableOrientation {
+    /// H(x, y) = row x, column y: the paper's reading, where its start and goal lie on the seabed.
+    RowIsTravel,
+    /// H(y, x) = row y, column x: the book program's reading.
+    RowIsLateral,
+}
+
+/// Which physical axis (0 = x, 1 = y, 2 = z) each model axis is written as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AxisMap {
+    pub travel: usize,
+    pub lateral: usize,
+    pub vertical: usize,
+}
+
+/// The bounding box, in target grid indices (half-open), of one node's allowed set.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Window {
+    pub i0: u16,
+    pub i1: u16,
+    pub k0: u16,
+    pub k1: u16,
+}
+
+impl Window {
+    pub fn is_empty(&self) -> bool {
+        self.i0 >= self.i1 || self.k0 >= self.k1
+    }
+
+    /// How many candidates a colony weighs from this node.
+    pub fn area(&self) -> usize {
+        if self.is_empty() {
+            0
+        } else {
+            (self.i1 - self.i0) as usize * (self.k1 - self.k0) as usize
+        }
+    }
+}
+
+/// What a scenario kind hands to the layered graph besides its environment (`model.rs`).
+pub(crate) struct ScenarioMeta {
+    pub name: String,
+    pub description: String,
+    pub unit: &'static str,
+    pub axes: AxisMap,
+    /// Grid indices (i, k) of the start on plane 0 and of the goal on the last plane.
+    pub start: (usize, usize),
+    pub goal: (usize, usize),
+    pub step_limit: Option<usize>,
+    pub final_jump_unchecked: bool,
+    pub objective: Objective,
+    pub obstacles: Obstacles,
+}
+
+impl std::fmt::Debug for ScenarioMeta {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ScenarioMeta")
+            .field("name", &self.name)
+            .finish_non_exhaustive()
+    }
+}
 
 /// One scenario kind's geometry on a layered grid of `planes()` planes of `grid()` nodes each.
 ///
@@ -125,7 +223,7 @@ pub enum Obstacles {
     },
     Seabed {
         terrain: Terrain,
-        orientation: crate::model::TableOrientation,
+        orientation: TableOrientation,
         /// Kilometres between table cells, on both horizontal axes.
         cell_km: f64,
         clearance_m: f64,

@@ -7,12 +7,22 @@
 
 use std::sync::Arc;
 
+use super::{AxisMap, EnvError, Objective, Obstacles, ScenarioMeta, VehicleLimits, Window};
 use super::{Environment, Layer, euclid, lattice_offset_lengths, limits::PreparedLimits};
-use crate::error::EngineError;
-use crate::graph::BuildOptions;
-use crate::model::{AxisMap, Objective, Obstacles, Scenario, ScenarioMeta, Window};
-use crate::scenario::SeaSpec;
-use crate::sea::{SeaError, SeaFrame, SeaGrid};
+use crate::sea::SeaPoint;
+use crate::sea::{CellUnits, FrameSpec, SeaError, SeaFrame, SeaGrid};
+use crate::terrain::{GeoGrid, SALISH_SEA_ASC, parse_esri_ascii_georeferenced};
+
+/// A sea-level seabed: a georeferenced grid of elevations in metres (negative below the sea
+/// surface), the frame along its start→goal line, and vehicle limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeaSpec {
+    pub name: String,
+    pub grid: GeoGrid,
+    pub cell_units: CellUnits,
+    pub frame: FrameSpec,
+    pub limits: VehicleLimits,
+}
 
 /// The sea seabed: grid (original values), frame, limits; lateral index `half` is the line.
 #[derive(Debug)]
@@ -244,10 +254,43 @@ impl Environment for SeaEnv {
     }
 }
 
+impl SeaSpec {
+    /// The shipped real example (`experiments/scenarios/salish-sea.toml`): the Pacific off Vancouver Island
+    /// to the east end of the Strait of Juan de Fuca under 45° heading and 30° pitch.
+    pub fn salish_sea() -> SeaSpec {
+        let geo = parse_esri_ascii_georeferenced(SALISH_SEA_ASC).expect("the shipped grid parses");
+        let p = geo.placement;
+        let at = |col: f64, row: f64, depth_m: f64| SeaPoint {
+            east: p.west + col * p.dx,
+            north: p.south + row * p.dy,
+            depth_m,
+        };
+        SeaSpec {
+            name: "salish-sea".into(),
+            grid: geo,
+            cell_units: CellUnits::Degrees,
+            frame: FrameSpec {
+                start: at(2.0, 19.0, 20.0),
+                goal: at(62.0, 12.0, 20.0),
+                depth_m: [5.0, 65.0],
+                level_m: 20.0,
+                plane_spacing_m: None,
+                lateral_spacing_m: 1000.0,
+                corridor_m: 30_000.0,
+                clearance_m: 2.0,
+            },
+            limits: VehicleLimits {
+                max_heading_deg: Some(45.0),
+                max_pitch_deg: Some(30.0),
+            },
+        }
+    }
+}
+
 /// Refuses a goal that the pitch limit cannot reach. The goal lies on the line, so the heading
 /// limit alone never rules it out; the steepest climb a segment can make is over its longest
 /// horizontal run, the plane spacing and a sideways step bounded by the heading and the corridor.
-fn check_reachable(spec: &SeaSpec, frame: &SeaFrame) -> Result<(), EngineError> {
+fn check_reachable(spec: &SeaSpec, frame: &SeaFrame) -> Result<(), EnvError> {
     let limits = spec.limits.prepared();
     let dx = frame.plane_spacing_m();
     let across = 2.0 * frame.offset_of_lateral(frame.laterals() - 1);
@@ -272,8 +315,8 @@ fn check_reachable(spec: &SeaSpec, frame: &SeaFrame) -> Result<(), EngineError> 
     Ok(())
 }
 
-/// Validates a sea spec and builds its scenario: nodes, allowed sets and the exact optimum.
-pub(crate) fn build(spec: &SeaSpec, options: &BuildOptions<'_>) -> Result<Scenario, EngineError> {
+/// Validates a sea spec and builds its environment, for the layered graph (`scenario.rs`).
+pub(crate) fn build(spec: &SeaSpec) -> Result<(Arc<dyn Environment>, ScenarioMeta), EnvError> {
     spec.limits.validate()?;
     let grid = SeaGrid::new(&spec.grid, spec.cell_units)?;
     let frame = SeaFrame::new(&grid, &spec.frame)?;
@@ -333,9 +376,5 @@ pub(crate) fn build(spec: &SeaSpec, options: &BuildOptions<'_>) -> Result<Scenar
         objective: Objective::Length,
         obstacles: Obstacles::Sea,
     };
-    Scenario::assemble(Arc::new(env), meta, options)
+    Ok((Arc::new(env), meta))
 }
-
-#[cfg(test)]
-#[path = "sea_tests.rs"]
-pub(crate) mod tests;

@@ -3,22 +3,19 @@
 //! Allowed targets are found per source and target column by one threshold level: a segment that
 //! clears the surface still clears it when its far end is raised (the segment rises at every
 //! interior point), so the lowest clear level of a column, found by bisection, decides the rest.
-//!
-//! About 500 lines only because its unit tests (from `#[cfg(test)]` on) live here; the code is ~460.
 
 use std::sync::{Arc, Mutex};
 
+mod spec;
+
+pub use spec::SeabedSpec;
+
 use super::{
-    Environment, Layer, lattice_candidate_window, lattice_offset_lengths, limits::PreparedLimits,
+    AxisMap, EnvError, Environment, Layer, Objective, Obstacles, ScenarioMeta, TableOrientation,
+    Window, invalid, lattice_candidate_window, lattice_offset_lengths, limits::PreparedLimits,
 };
-use crate::error::EngineError;
 use crate::geometry::{TablePoint, segment_clears_terrain};
-use crate::graph::BuildOptions;
-use crate::model::{
-    AxisMap, Objective, Obstacles, Scenario, ScenarioMeta, TableOrientation, Window,
-};
 use crate::profile::SegmentProfile;
-use crate::scenario::{SeabedSpec, invalid};
 use crate::terrain::Terrain;
 
 /// The seabed as an environment: model axes (travel, lateral, vertical) = (x, y, z) in km.
@@ -306,11 +303,8 @@ impl Environment for SeabedEnv {
     }
 }
 
-/// Validates a seabed spec and builds its scenario: nodes, allowed sets and the exact optimum.
-pub(crate) fn build(
-    spec: &SeabedSpec,
-    options: &BuildOptions<'_>,
-) -> Result<Scenario, EngineError> {
+/// Validates a seabed spec and builds its environment, for the layered graph (`scenario.rs`).
+pub(crate) fn build(spec: &SeabedSpec) -> Result<(Arc<dyn Environment>, ScenarioMeta), EnvError> {
     let (travel_len, lateral_len) = match spec.orientation {
         TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
         TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
@@ -460,54 +454,5 @@ pub(crate) fn build(
             clearance_m: spec.clearance_m,
         },
     };
-    Scenario::assemble(Arc::new(env), meta, options)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The threshold search gives the same verdicts as testing every target of every window.
-    #[test]
-    fn threshold_levels_match_the_test_of_every_target() {
-        for spec in [
-            SeabedSpec::paper(TableOrientation::RowIsTravel),
-            SeabedSpec {
-                clearance_m: 150.0,
-                start: (1, 10, 12),
-                goal: (21, 4, 12),
-                ..SeabedSpec::paper(TableOrientation::RowIsLateral)
-            },
-        ] {
-            let sc = build(&spec, &BuildOptions::default()).expect("builds");
-            let env = sc.environment();
-            let (ni, nk) = sc.grid();
-            let slots = ni * nk;
-            let mut free = vec![false; slots];
-            let mut fast = Vec::new();
-            for a in 0..sc.segments() {
-                for (to, f) in free.iter_mut().enumerate() {
-                    *f = sc.is_active(a + 1, to);
-                }
-                for from in (0..slots).filter(|&s| sc.is_active(a, s)) {
-                    let from_ik = sc.grid_index(from);
-                    let window = env.candidate_window(a, from_ik);
-                    env.allowed_targets(a, from_ik, window, &free, &mut fast);
-                    let mut position = 0;
-                    for ti in window.i0 as usize..window.i1 as usize {
-                        for tk in window.k0 as usize..window.k1 as usize {
-                            let slow =
-                                free[ti * nk + tk] && env.segment_allowed(a, from_ik, (ti, tk));
-                            assert_eq!(
-                                fast[position] == 1,
-                                slow,
-                                "plane {a} from {from} to ({ti}, {tk})"
-                            );
-                            position += 1;
-                        }
-                    }
-                }
-            }
-        }
-    }
+    Ok((Arc::new(env), meta))
 }

@@ -4,15 +4,63 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
+use super::{AxisMap, EnvError, Objective, Obstacles, ScenarioMeta, Window, invalid};
 use super::{
     Environment, Layer, LayerSphere, euclid, lattice_candidate_window, lattice_offset_lengths,
     limits::PreparedLimits,
 };
-use crate::error::EngineError;
+use crate::env::VehicleLimits;
 use crate::geometry::{Sphere, segment_clears_sphere};
-use crate::graph::BuildOptions;
-use crate::model::{AxisMap, Objective, Obstacles, Scenario, ScenarioMeta, Window};
-use crate::scenario::{SphereSpec, invalid};
+
+/// Spherical obstacles in the paper's cube (§2, eq. (2.1)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SphereSpec {
+    pub name: String,
+    /// Half-width l of the square plane ABCD.
+    pub half_width: f64,
+    /// Divisions m of each plane axis: (m + 1)² nodes per plane.
+    pub divisions: usize,
+    /// Length h of the cube along the travel axis.
+    pub length: f64,
+    /// Segments N of every path: planes y_j = j·h/N, j = 0 … N.
+    pub segments: usize,
+    pub spheres: Vec<Sphere>,
+    /// Safety margin added to every radius.
+    pub margin: f64,
+    /// Grid indices (i, k) of the start on plane 0 and of the goal on plane N.
+    pub start: (usize, usize),
+    pub goal: (usize, usize),
+    pub step_limit: Option<usize>,
+    /// `max_heading_deg` and `max_pitch_deg`; unlimited by default.
+    pub limits: VehicleLimits,
+}
+
+impl SphereSpec {
+    /// The paper's §2 cube with our three spheres (docs/algorithm.md, "Equations", (2.1)).
+    pub fn paper() -> Self {
+        let sphere = |x: f64, y: f64, z: f64, r: f64| Sphere {
+            centre: Vector3::new(x, y, z),
+            radius: r,
+        };
+        SphereSpec {
+            name: "paper-spheres".into(),
+            half_width: 10.0,
+            divisions: 20,
+            length: 21.0,
+            segments: 21,
+            spheres: vec![
+                sphere(1.0, 5.0, 0.5, 2.5),
+                sphere(-1.5, 10.5, -0.5, 3.5),
+                sphere(0.5, 16.0, 1.5, 3.0),
+            ],
+            margin: 0.0,
+            start: (10, 10),
+            goal: (10, 10),
+            step_limit: None,
+            limits: VehicleLimits::NONE,
+        }
+    }
+}
 
 /// The sphere cube as an environment: model axes (travel, lateral, vertical) = (y, x, z).
 #[derive(Debug)]
@@ -115,10 +163,7 @@ impl Environment for SpheresEnv {
 }
 
 /// Validates a sphere spec and builds its scenario: nodes, allowed sets and the exact optimum.
-pub(crate) fn build(
-    spec: &SphereSpec,
-    options: &BuildOptions<'_>,
-) -> Result<Scenario, EngineError> {
+pub(crate) fn build(spec: &SphereSpec) -> Result<(Arc<dyn Environment>, ScenarioMeta), EnvError> {
     if !(spec.half_width.is_finite() && spec.half_width > 0.0) {
         return Err(invalid(
             "half_width",
@@ -228,5 +273,5 @@ pub(crate) fn build(
             margin: spec.margin,
         },
     };
-    Scenario::assemble(Arc::new(env), meta, options)
+    Ok((Arc::new(env), meta))
 }

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use acs3d_engine::{Algorithm, Scenario};
+use acs3d_engine::{Algorithm, Planner};
 use anyhow::{Context, Result, anyhow};
 use sha2::{Digest, Sha256};
 
@@ -69,7 +69,7 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         .map(Path::to_path_buf)
         .unwrap_or_default();
     // Every scenario is built once per tune.
-    let mut scenarios: Vec<Scenario> = Vec::new();
+    let mut scenarios: Vec<Planner> = Vec::new();
     for source in &spec.scenarios {
         let loaded = scenario_file::load(source, &base)?;
         let scenario = loaded
@@ -83,11 +83,11 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
             acs3d_engine::colony::check_supported(&scenario, algorithm)
                 .map_err(|e| input(format!("{}: variant {name}: {e}", opts.file.display())))?;
         }
-        scenarios.push(scenario);
+        scenarios.push(Planner::new(scenario));
     }
     for name in &opts.required_scenarios {
-        if !scenarios.iter().any(|s| s.name() == name) {
-            let known: Vec<&str> = scenarios.iter().map(Scenario::name).collect();
+        if !scenarios.iter().any(|s| s.scenario().name() == name) {
+            let known: Vec<&str> = scenarios.iter().map(|s| s.scenario().name()).collect();
             return Err(input(format!(
                 "--require-improvement-on {name}: not a scenario of {} ({})",
                 opts.file.display(),
@@ -239,7 +239,7 @@ fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptio
 struct EvalContext<'a> {
     spec: &'a TuneSpec,
     spec_hash: &'a str,
-    scenarios: &'a [Scenario],
+    scenarios: &'a [Planner],
     dir: &'a Path,
     variant: &'a str,
     algorithm: &'a Algorithm,
@@ -293,7 +293,8 @@ impl EvalContext<'_> {
     fn one(&self, job: &Job, configuration: &Configuration) -> Result<f64> {
         let id = self.id_offset + job.id;
         let (s, seed_index) = instance(self.spec, self.scenarios.len(), job.instance);
-        let scenario = &self.scenarios[s];
+        let planner = &self.scenarios[s];
+        let scenario = planner.scenario();
         let seed = run_seed(self.spec.master_seed, seed_index);
         let mut params = self.spec.fixed.clone();
         space::apply(&mut params, self.space, &configuration.values);
@@ -319,7 +320,7 @@ impl EvalContext<'_> {
                 return Ok(cost_of(&rows.runs));
             }
         }
-        let record = execute(scenario, self.algorithm, &cell, seed)
+        let record = execute(planner, self.algorithm, &cell, seed)
             .map_err(|e| input(format!("variant {}: {e}", self.variant)))?;
         let mut rows = run_rows(&label, scenario, record.as_ref(), 0.0);
         // Racing needs only the run's row: convergence and paths are not journalled.

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use acs3d_engine::Scenario;
+use acs3d_engine::Planner;
 use anyhow::Result;
 
 use super::space::{format_value, toml_value};
@@ -23,7 +23,7 @@ pub fn configuration_key(variant: &str, id: usize) -> crate::rows::CellKey {
 pub fn write_all(
     dir: &Path,
     spec: &TuneSpec,
-    scenarios: &[Scenario],
+    scenarios: &[Planner],
     outcomes: &[VariantOutcome],
 ) -> Result<()> {
     write_atomic(
@@ -45,7 +45,7 @@ pub fn write_all(
     Ok(())
 }
 
-fn evaluations(spec: &TuneSpec, scenarios: &[Scenario], outcomes: &[VariantOutcome]) -> String {
+fn evaluations(spec: &TuneSpec, scenarios: &[Planner], outcomes: &[VariantOutcome]) -> String {
     let mut s =
         String::from("variant,iteration,configuration,instance,scenario,seed_index,seed,cost\n");
     for (name, _, _, outcome) in outcomes {
@@ -57,7 +57,7 @@ fn evaluations(spec: &TuneSpec, scenarios: &[Scenario], outcomes: &[VariantOutco
                 job.iteration,
                 job.configuration,
                 job.instance,
-                scenarios[sc].name(),
+                scenarios[sc].scenario().name(),
                 run_seed(spec.master_seed, seed_index)
             );
         }

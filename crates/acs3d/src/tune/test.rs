@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use acs3d_engine::Scenario;
+use acs3d_engine::Planner;
 use acs3d_stats::{Alternative, Method, a12_smaller, holm, mann_whitney_u_with, median};
 use anyhow::{Result, anyhow};
 
@@ -42,7 +42,7 @@ impl TestRow {
 pub fn test_elites(
     dir: &Path,
     spec: &TuneSpec,
-    scenarios: &[Scenario],
+    scenarios: &[Planner],
     outcomes: &[VariantOutcome],
     threads: usize,
 ) -> Result<Vec<TestRow>> {
@@ -75,7 +75,7 @@ pub fn test_elites(
             let _ = writeln!(
                 csv,
                 "{name},{},{seed_index},{},{gap}",
-                scenarios[s].name(),
+                scenarios[s].scenario().name(),
                 run_seed(spec.master_seed, seed_index)
             );
         }
@@ -89,7 +89,7 @@ pub fn test_elites(
             let test = mann_whitney_u_with(x, y, Alternative::Less, Method::Auto)?;
             raw_p.push(test.p);
             rows.push(TestRow {
-                scenario: scenario.name().to_string(),
+                scenario: scenario.scenario().name().to_string(),
                 variant: name.clone(),
                 median: median(x)?,
                 baseline_median: median(y)?,

@@ -1,11 +1,10 @@
-//! Tests of the sea environment: optimum against brute force, fast allowed sets against the
-//! direct test, map coordinates against the original grid, bad input.
+//! Tests of the sea environment through the engine's public API: optimum against brute force,
+//! fast allowed sets against the direct test, map coordinates against the original grid, bad
+//! input, and colonies on the real example.
 
-use super::*;
-use crate::env::VehicleLimits;
-use crate::scenario::ScenarioSpec;
-use crate::sea::{CellUnits, FrameSpec, SeaPoint};
-use crate::terrain::{GeoGrid, GridPlacement, SALISH_SEA_ASC, parse_esri_ascii_georeferenced};
+use acs3d_engine::sea::{CellUnits, FrameSpec, SeaPoint};
+use acs3d_engine::terrain::{GeoGrid, GridPlacement};
+use acs3d_engine::{Scenario, ScenarioSpec, SeaSpec, VehicleLimits};
 
 /// An 8 × 5-cell metre grid, cells `dx` × `dy`, with a ridge 30 m below the surface at column 4
 /// and a land cell (+5 m) and a NODATA cell off the line.
@@ -200,40 +199,12 @@ fn file_elevation(geo: &GeoGrid, east: f64, north: f64) -> f64 {
     south * (1.0 - fv) + north * fv
 }
 
-/// The real example (experiments/scenarios/salish-sea.toml): the Pacific off Vancouver Island
-/// to the east end of the Strait of Juan de Fuca under 45° heading and 30° pitch.
-pub(crate) fn salish_spec() -> SeaSpec {
-    let geo = parse_esri_ascii_georeferenced(SALISH_SEA_ASC).unwrap();
-    let p = geo.placement;
-    let at = |col: f64, row: f64, depth_m: f64| SeaPoint {
-        east: p.west + col * p.dx,
-        north: p.south + row * p.dy,
-        depth_m,
-    };
-    SeaSpec {
-        name: "salish-sea".into(),
-        grid: geo,
-        cell_units: CellUnits::Degrees,
-        frame: FrameSpec {
-            start: at(2.0, 19.0, 20.0),
-            goal: at(62.0, 12.0, 20.0),
-            depth_m: [5.0, 65.0],
-            level_m: 20.0,
-            plane_spacing_m: None,
-            lateral_spacing_m: 1000.0,
-            corridor_m: 30_000.0,
-            clearance_m: 2.0,
-        },
-        limits: limits(Some(45.0), Some(30.0)),
-    }
-}
-
 /// The optimum in map coordinates keeps clearance_m from the original grid's bilinear surface,
 /// by dense sampling computed from the file's values, and never passes over land. Pinned: the
 /// environment finds the same optimum as the sea module's own layered search (149 838.745 m).
 #[test]
 fn salish_sea_optimum_in_map_coordinates_keeps_clearance_from_the_original_grid() {
-    let spec = salish_spec();
+    let spec = SeaSpec::salish_sea();
     let geo = spec.grid.clone();
     let sc = ScenarioSpec::Sea(spec).build().unwrap();
     let best = sc.optimum().expect("a route through the strait");
@@ -246,7 +217,7 @@ fn salish_sea_optimum_in_map_coordinates_keeps_clearance_from_the_original_grid(
     // Degrees to metres at the centre latitude, as documented (equirectangular).
     let p = geo.placement;
     let centre = p.south + 0.5 * (geo.rows() - 1) as f64 * p.dy;
-    let per_degree = crate::sea::EARTH_RADIUS_M * std::f64::consts::PI / 180.0;
+    let per_degree = acs3d_engine::sea::EARTH_RADIUS_M * std::f64::consts::PI / 180.0;
     let (mx, my) = (per_degree * centre.to_radians().cos(), per_degree);
     let points: Vec<[f64; 3]> = best
         .slots
@@ -346,8 +317,8 @@ fn sea_bad_input_names_what_is_wrong() {
 /// limits and the exact seabed test) and no shorter than the exact optimum.
 #[test]
 fn colony_paths_on_the_real_example_are_feasible_and_no_shorter_than_the_optimum() {
-    use crate::{Algorithm, ColonyParams, run};
-    let sc = ScenarioSpec::Sea(salish_spec()).build().unwrap();
+    use acs3d_engine::{Algorithm, ColonyParams, run};
+    let sc = ScenarioSpec::Sea(SeaSpec::salish_sea()).build().unwrap();
     let optimum = sc.optimum().expect("feasible").cost;
     let env = sc.environment();
     let params = ColonyParams {
