@@ -15,6 +15,7 @@
 //! ```
 
 pub mod colony;
+pub mod currents;
 pub mod env;
 pub mod error;
 pub mod geometry;

@@ -9,6 +9,7 @@ mod assemble;
 mod build_progress;
 mod cli;
 pub mod compare;
+pub mod currents_file;
 mod error;
 pub mod experiment;
 mod export;

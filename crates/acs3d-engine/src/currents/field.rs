@@ -1,0 +1,200 @@
+//! The gridded current field: u and v on strictly increasing x, y and depth axes, bilinear in
+//! x and y, linear in depth, missing values (land, below the seabed) never interpolated across.
+
+use super::CurrentError;
+
+/// Horizontal currents `u` (towards +x, east) and `v` (towards +y, north) in m/s on a grid of
+/// `x` × `y` (metres, map coordinates) × `depth` (metres below the surface, positive down).
+///
+/// Values are stored depth-major: index `(k · ny + j) · nx + i` for depth `k`, row `j`, column
+/// `i`; NaN marks a missing value. A model's fill values on land and below its seabed become
+/// NaN, and any interpolation that would touch one gives "no current": the point is refused
+/// rather than given a current made up from water on one side and nothing on the other.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurrentField {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    depth: Vec<f64>,
+    u: Vec<f64>,
+    v: Vec<f64>,
+}
+
+fn check_axis(axis: &'static str, values: &[f64], min_len: usize) -> Result<(), CurrentError> {
+    if values.len() < min_len {
+        return Err(CurrentError::InvalidAxis {
+            axis,
+            reason: format!("{} values, at least {min_len} needed", values.len()),
+        });
+    }
+    if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
+        return Err(CurrentError::InvalidAxis {
+            axis,
+            reason: format!("value {bad} is not finite"),
+        });
+    }
+    if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
+        return Err(CurrentError::InvalidAxis {
+            axis,
+            reason: format!("not strictly increasing ({} then {})", w[0], w[1]),
+        });
+    }
+    Ok(())
+}
+
+/// Where `p` falls on an increasing axis: the lower index and the fraction towards the next
+/// value, or `None` outside `[first, last]`. On a one-value axis only that value is inside.
+fn locate(axis: &[f64], p: f64) -> Option<(usize, f64)> {
+    let (first, last) = (axis[0], axis[axis.len() - 1]);
+    if !(first..=last).contains(&p) {
+        return None;
+    }
+    if axis.len() == 1 {
+        return Some((0, 0.0));
+    }
+    // The last index whose value is ≤ p, kept below the end so that i + 1 exists.
+    let i = (axis.partition_point(|&a| a <= p).max(1) - 1).min(axis.len() - 2);
+    Some((i, (p - axis[i]) / (axis[i + 1] - axis[i])))
+}
+
+impl CurrentField {
+    /// Checks the axes (x and y at least 2 values for bilinear interpolation, depth at least 1;
+    /// all finite and strictly increasing, depth ≥ 0) and the value counts. Values must be
+    /// finite or NaN (missing).
+    ///
+    /// One depth level stands for the whole water column (a surface or depth-averaged field).
+    pub fn new(
+        x: Vec<f64>,
+        y: Vec<f64>,
+        depth: Vec<f64>,
+        u: Vec<f64>,
+        v: Vec<f64>,
+    ) -> Result<Self, CurrentError> {
+        check_axis("x", &x, 2)?;
+        check_axis("y", &y, 2)?;
+        check_axis("depth", &depth, 1)?;
+        if depth[0] < 0.0 {
+            return Err(CurrentError::InvalidAxis {
+                axis: "depth",
+                reason: format!(
+                    "first level {} m is above the surface (depth is positive down)",
+                    depth[0]
+                ),
+            });
+        }
+        let expected = x.len() * y.len() * depth.len();
+        for (component, values) in [("u", &u), ("v", &v)] {
+            if values.len() != expected {
+                return Err(CurrentError::Count {
+                    component,
+                    expected,
+                    found: values.len(),
+                });
+            }
+            if let Some(index) = values.iter().position(|v| v.is_infinite()) {
+                return Err(CurrentError::NotFinite {
+                    component,
+                    index,
+                    value: values[index],
+                });
+            }
+        }
+        Ok(Self { x, y, depth, u, v })
+    }
+
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    pub fn depth(&self) -> &[f64] {
+        &self.depth
+    }
+
+    /// The current at grid node (column i, row j, level k); `None` where missing.
+    pub fn value(&self, i: usize, j: usize, k: usize) -> Option<[f64; 2]> {
+        let index = (k * self.y.len() + j) * self.x.len() + i;
+        let (u, v) = (self.u[index], self.v[index]);
+        (!u.is_nan() && !v.is_nan()).then_some([u, v])
+    }
+
+    /// Refuses node depths the field does not cover: deeper than its deepest level (above the
+    /// shallowest level the shallowest holds, see [`CurrentField::at`]; a one-level field
+    /// covers every depth).
+    pub fn check_depths(&self, min_m: f64, max_m: f64) -> Result<(), CurrentError> {
+        let (first_m, last_m) = (self.depth[0], self.depth[self.depth.len() - 1]);
+        let covered = |d: f64| d >= 0.0 && (self.depth.len() == 1 || d <= last_m);
+        if covered(min_m) && covered(max_m) {
+            Ok(())
+        } else {
+            Err(CurrentError::DepthsOutside {
+                min_m,
+                max_m,
+                first_m,
+                last_m,
+            })
+        }
+    }
+
+    /// The largest current speed |c| at any node with data (0 for a field without data).
+    pub fn max_speed(&self) -> f64 {
+        self.u
+            .iter()
+            .zip(&self.v)
+            .map(|(u, v)| u.hypot(*v))
+            .filter(|s| !s.is_nan())
+            .fold(0.0, f64::max)
+    }
+
+    /// Bilinear in (x, y) on level k; `None` if a corner with a non-zero weight is missing
+    /// (a point exactly on a grid line next to land keeps the water value on its own line).
+    fn on_level(&self, (i, fx): (usize, f64), (j, fy): (usize, f64), k: usize) -> Option<[f64; 2]> {
+        let corners = [
+            (i, j, (1.0 - fx) * (1.0 - fy)),
+            (i + 1, j, fx * (1.0 - fy)),
+            (i, j + 1, (1.0 - fx) * fy),
+            (i + 1, j + 1, fx * fy),
+        ];
+        let mut sum = [0.0, 0.0];
+        for (ci, cj, weight) in corners {
+            if weight != 0.0 {
+                let c = self.value(ci, cj, k)?;
+                sum[0] += weight * c[0];
+                sum[1] += weight * c[1];
+            }
+        }
+        Some(sum)
+    }
+
+    /// The current at (east, north) metres and `depth` metres below the surface: bilinear in
+    /// x and y, linear between the two levels around `depth`. Between the surface and the
+    /// shallowest level the shallowest level holds (models put their first level at or just
+    /// under the surface); a one-level field holds at every depth. `None` above the surface, outside the grid, below the deepest level,
+    /// or where a value the interpolation needs is missing.
+    pub fn at(&self, east: f64, north: f64, depth: f64) -> Option<[f64; 2]> {
+        if !(depth >= 0.0) {
+            return None;
+        }
+        let cx = locate(&self.x, east)?;
+        let cy = locate(&self.y, north)?;
+        if self.depth.len() == 1 {
+            return self.on_level(cx, cy, 0);
+        }
+        let (k, fz) = locate(&self.depth, depth.max(self.depth[0]))?;
+        // Linear in depth; a level with weight 0 is not needed (as for corners above).
+        if fz == 0.0 {
+            return self.on_level(cx, cy, k);
+        }
+        let lower = self.on_level(cx, cy, k + 1)?;
+        if fz == 1.0 {
+            return Some(lower);
+        }
+        let upper = self.on_level(cx, cy, k)?;
+        Some([
+            upper[0] + fz * (lower[0] - upper[0]),
+            upper[1] + fz * (lower[1] - upper[1]),
+        ])
+    }
+}

@@ -1,0 +1,442 @@
+//! CF-NetCDF current files: u and v found by `standard_name`, projection axes in metres, a
+//! depth axis, packed values decoded, one time step chosen; the result is an engine
+//! [`CurrentField`].
+//!
+//! NetCDF-3 classic and NetCDF-4 (HDF5) are both read by the pure-Rust `netcdf-reader` crate,
+//! so the default build needs no system library (docs/currents.md says why this reader). The
+//! CF decoding (which variable, which axis, masking and unpacking) is done here, on the raw
+//! stored numbers, so that its rules are ours and tested against an independent reader.
+
+mod axes;
+mod time;
+#[cfg(test)]
+mod tests;
+
+use std::path::Path;
+
+use acs3d_engine::currents::{CurrentError, CurrentField};
+use netcdf_reader::{NcFile, NcSliceInfo, NcSliceInfoElem, NcVariable};
+use thiserror::Error;
+
+use axes::{Axis, AxisKind};
+pub use time::{format_iso8601, parse_iso8601};
+
+/// CF standard names of the horizontal current components along the grid's x and y axes.
+pub const U_STANDARD_NAME: &str = "x_sea_water_velocity";
+pub const V_STANDARD_NAME: &str = "y_sea_water_velocity";
+/// Geographic alternatives, accepted when the grid is a projection whose x is east.
+const U_EASTWARD: &str = "eastward_sea_water_velocity";
+const V_NORTHWARD: &str = "northward_sea_water_velocity";
+
+/// Which time step to take: by index along the time axis or by an ISO 8601 instant that must
+/// be one of the file's times (to the second).
+#[derive(Debug, Clone, PartialEq)]
+pub enum TimeSelector {
+    Index(usize),
+    Iso(String),
+}
+
+/// What to read from a currents file; the variable names override the `standard_name` search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurrentsRequest {
+    pub time: TimeSelector,
+    pub u_name: Option<String>,
+    pub v_name: Option<String>,
+}
+
+impl Default for CurrentsRequest {
+    fn default() -> Self {
+        Self {
+            time: TimeSelector::Index(0),
+            u_name: None,
+            v_name: None,
+        }
+    }
+}
+
+/// A decoded current field and where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Currents {
+    pub field: CurrentField,
+    /// The names of the u and v variables read.
+    pub u_name: String,
+    pub v_name: String,
+    /// The time step taken and its time in seconds since 1970-01-01Z (`None`: no time axis).
+    pub time_index: usize,
+    pub time_s: Option<f64>,
+}
+
+/// What a currents file can be refused for; each message is one line naming the file.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CfError {
+    #[error("currents file {path}: cannot read it: {message}")]
+    Read { path: String, message: String },
+    #[error("currents file {path}: not a NetCDF file ({message})")]
+    NotNetcdf { path: String, message: String },
+    #[error(
+        "currents file {path}: no variable has standard_name {standard_name} (name the variable with {key})"
+    )]
+    NoStandardName {
+        path: String,
+        standard_name: &'static str,
+        key: &'static str,
+    },
+    #[error("currents file {path}: no variable named {name}")]
+    NoVariable { path: String, name: String },
+    #[error("currents file {path}: variable {variable}: {message}")]
+    Variable {
+        path: String,
+        variable: String,
+        message: String,
+    },
+    #[error(
+        "currents file {path}: axis {variable} is geographic ({units}); currents need projection coordinates in metres"
+    )]
+    Degrees {
+        path: String,
+        variable: String,
+        units: String,
+    },
+    #[error("currents file {path}: time index {index} is outside the file's {count} time steps")]
+    TimeIndex {
+        path: String,
+        index: usize,
+        count: usize,
+    },
+    #[error(
+        "currents file {path}: time {requested} is not one of the file's {count} times ({first} … {last})"
+    )]
+    TimeNotInFile {
+        path: String,
+        requested: String,
+        count: usize,
+        first: String,
+        last: String,
+    },
+    #[error("currents file {path}: time '{text}': {reason}")]
+    BadTime {
+        path: String,
+        text: String,
+        reason: String,
+    },
+    #[error("currents file {path}: {source}")]
+    Field { path: String, source: CurrentError },
+}
+
+/// Reads a currents file from disk (see [`decode_currents`]).
+pub fn read_currents(path: &Path, request: &CurrentsRequest) -> Result<Currents, CfError> {
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| CfError::Read {
+        path: shown.clone(),
+        message: e.to_string(),
+    })?;
+    decode_currents(&shown, &bytes, request)
+}
+
+/// Decodes the bytes of a CF-NetCDF file (`path` only names it in messages).
+pub fn decode_currents(
+    path: &str,
+    bytes: &[u8],
+    request: &CurrentsRequest,
+) -> Result<Currents, CfError> {
+    let file = NcFile::from_bytes(bytes).map_err(|e| CfError::NotNetcdf {
+        path: path.to_string(),
+        message: e.to_string(),
+    })?;
+    let reader = Reader { path, file: &file };
+    let u = reader.find(request.u_name.as_deref(), &[U_STANDARD_NAME, U_EASTWARD], "u")?;
+    let v = reader.find(request.v_name.as_deref(), &[V_STANDARD_NAME, V_NORTHWARD], "v")?;
+    let dims = reader.dimensions(u)?;
+    let v_dims: Vec<&str> = v.dimensions().iter().map(|d| d.name.as_str()).collect();
+    let u_dims: Vec<&str> = u.dimensions().iter().map(|d| d.name.as_str()).collect();
+    if u_dims != v_dims {
+        return Err(reader.variable_error(
+            v,
+            format!("dimensions {v_dims:?} differ from {}'s {u_dims:?}", u.name()),
+        ));
+    }
+    let (time_index, time_s) = reader.time_step(dims.time.as_ref(), &request.time)?;
+    let [x, y] = [&dims.x, &dims.y];
+    let depth = dims.depth.as_ref();
+    let nz = depth.map_or(1, |d| d.values.len());
+    let (nx, ny) = (x.values.len(), y.values.len());
+    let mut components = Vec::new();
+    for var in [u, v] {
+        let raw = reader.slab(var, dims.time.is_some().then_some(time_index))?;
+        let decode = reader.decoder(var)?;
+        // Reorder to increasing x, y and depth: the file's order may run either way.
+        let mut out = vec![f64::NAN; nx * ny * nz];
+        for k in 0..nz {
+            let fk = depth.map_or(k, |d| d.file_index(k));
+            for j in 0..ny {
+                let fj = y.file_index(j);
+                for i in 0..nx {
+                    let fi = x.file_index(i);
+                    out[(k * ny + j) * nx + i] = decode.apply(raw[(fk * ny + fj) * nx + fi]);
+                }
+            }
+        }
+        components.push(out);
+    }
+    let v_values = components.pop().unwrap_or_default();
+    let u_values = components.pop().unwrap_or_default();
+    let depths = depth.map_or_else(|| vec![0.0], |d| d.sorted());
+    let field = CurrentField::new(x.sorted(), y.sorted(), depths, u_values, v_values).map_err(
+        |source| CfError::Field {
+            path: path.to_string(),
+            source,
+        },
+    )?;
+    Ok(Currents {
+        field,
+        u_name: u.name().to_string(),
+        v_name: v.name().to_string(),
+        time_index,
+        time_s,
+    })
+}
+
+/// The axes of a current variable: x and y always, depth and time when it has them.
+struct Dimensions {
+    x: Axis,
+    y: Axis,
+    depth: Option<Axis>,
+    time: Option<Axis>,
+}
+
+/// How stored numbers become m/s: masked raw values, then scale, offset and unit.
+struct Decoder {
+    fill: Vec<f64>,
+    valid: (f64, f64),
+    scale: f64,
+    offset: f64,
+    to_mps: f64,
+}
+
+impl Decoder {
+    /// CF order: a raw value equal to a fill or missing value, or outside the valid range, is
+    /// missing; others are unpacked as raw · scale_factor + add_offset.
+    fn apply(&self, raw: f64) -> f64 {
+        if raw.is_nan() || self.fill.contains(&raw) || raw < self.valid.0 || raw > self.valid.1 {
+            f64::NAN
+        } else {
+            (raw * self.scale + self.offset) * self.to_mps
+        }
+    }
+}
+
+struct Reader<'a> {
+    path: &'a str,
+    file: &'a NcFile,
+}
+
+fn attribute_text(var: &NcVariable, name: &str) -> Option<String> {
+    var.attribute(name)
+        .and_then(|a| a.value.as_string())
+        .map(|s| s.trim().to_string())
+}
+
+fn attribute_number(var: &NcVariable, name: &str) -> Option<f64> {
+    var.attribute(name).and_then(|a| a.value.as_f64())
+}
+
+impl Reader<'_> {
+    fn variable_error(&self, var: &NcVariable, message: String) -> CfError {
+        CfError::Variable {
+            path: self.path.to_string(),
+            variable: var.name().to_string(),
+            message,
+        }
+    }
+
+    fn variables(&self) -> Result<&[NcVariable], CfError> {
+        self.file.variables().map_err(|e| CfError::NotNetcdf {
+            path: self.path.to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    /// The variable named `name`, else the first with one of `standard_names` (in order).
+    fn find(
+        &self,
+        name: Option<&str>,
+        standard_names: &[&'static str],
+        key: &'static str,
+    ) -> Result<&NcVariable, CfError> {
+        let vars = self.variables()?;
+        if let Some(name) = name {
+            return vars
+                .iter()
+                .find(|v| v.name() == name)
+                .ok_or_else(|| CfError::NoVariable {
+                    path: self.path.to_string(),
+                    name: name.to_string(),
+                });
+        }
+        standard_names
+            .iter()
+            .find_map(|sn| {
+                vars.iter()
+                    .find(|v| attribute_text(v, "standard_name").as_deref() == Some(sn))
+            })
+            .ok_or(CfError::NoStandardName {
+                path: self.path.to_string(),
+                standard_name: standard_names[0],
+                key,
+            })
+    }
+
+    /// Every dimension of `var` classified by its coordinate variable; CF order (T, Z, Y, X)
+    /// with T and Z optional.
+    fn dimensions(&self, var: &NcVariable) -> Result<Dimensions, CfError> {
+        let mut axes = Vec::new();
+        for dim in var.dimensions() {
+            let coord = self
+                .variables()?
+                .iter()
+                .find(|c| c.name() == dim.name && c.ndim() == 1)
+                .ok_or_else(|| {
+                    self.variable_error(
+                        var,
+                        format!("dimension {} has no coordinate variable", dim.name),
+                    )
+                })?;
+            let values = self.read_all(coord)?;
+            axes.push(Axis::classify(coord, values).map_err(|e| e.into_cf(self.path))?);
+        }
+        let kinds: Vec<AxisKind> = axes.iter().map(|a| a.kind).collect();
+        let mut it = axes.into_iter();
+        let order_error = || {
+            self.variable_error(
+                var,
+                format!("dimensions must be [time,] [depth,] y, x; found {kinds:?}"),
+            )
+        };
+        let (mut time, mut depth) = (None, None);
+        let mut next = it.next();
+        if next.as_ref().is_some_and(|a| a.kind == AxisKind::Time) {
+            time = next;
+            next = it.next();
+        }
+        if next.as_ref().is_some_and(|a| a.kind == AxisKind::Depth) {
+            depth = next;
+            next = it.next();
+        }
+        let (Some(y), Some(x), None) = (next, it.next(), it.next()) else {
+            return Err(order_error());
+        };
+        if y.kind != AxisKind::Y || x.kind != AxisKind::X {
+            return Err(order_error());
+        }
+        Ok(Dimensions { x, y, depth, time })
+    }
+
+    fn read_all(&self, var: &NcVariable) -> Result<Vec<f64>, CfError> {
+        let data = self
+            .file
+            .read_variable_as_f64(var.name())
+            .map_err(|e| self.variable_error(var, e.to_string()))?;
+        Ok(data.iter().copied().collect())
+    }
+
+    /// The raw numbers of `var` at one time index (all of it without a time axis), in the
+    /// file's order.
+    fn slab(&self, var: &NcVariable, time: Option<usize>) -> Result<Vec<f64>, CfError> {
+        let selections = (0..var.ndim())
+            .map(|d| match (d, time) {
+                (0, Some(t)) => NcSliceInfoElem::Index(t as u64),
+                _ => NcSliceInfoElem::Slice {
+                    start: 0,
+                    end: u64::MAX,
+                    step: 1,
+                },
+            })
+            .collect();
+        let data = self
+            .file
+            .read_variable_slice_as_f64(var.name(), &NcSliceInfo { selections })
+            .map_err(|e| self.variable_error(var, e.to_string()))?;
+        Ok(data.iter().copied().collect())
+    }
+
+    fn decoder(&self, var: &NcVariable) -> Result<Decoder, CfError> {
+        let to_mps = match attribute_text(var, "units").as_deref() {
+            Some("m/s" | "m s-1" | "m s^-1" | "m.s-1" | "meter second-1" | "meters second-1")
+            | Some("metre second-1" | "metres second-1" | "meter/second" | "meters/second") => 1.0,
+            Some("cm/s" | "cm s-1" | "cm.s-1" | "centimeter second-1") => 0.01,
+            Some(other) => {
+                return Err(self.variable_error(
+                    var,
+                    format!("units '{other}' are not a speed in m/s or cm/s"),
+                ));
+            }
+            None => return Err(self.variable_error(var, "has no units".to_string())),
+        };
+        let mut fill: Vec<f64> = ["_FillValue", "missing_value"]
+            .iter()
+            .filter_map(|name| var.attribute(name).and_then(|a| a.value.as_f64_vec()))
+            .flatten()
+            .collect();
+        if var.attribute("_FillValue").is_none() {
+            fill.extend(axes::default_fill(var.dtype()));
+        }
+        let mut valid = (f64::NEG_INFINITY, f64::INFINITY);
+        if let Some(range) = var.attribute("valid_range").and_then(|a| a.value.as_f64_vec()) {
+            if let [lo, hi] = range[..] {
+                valid = (lo, hi);
+            }
+        }
+        if let Some(lo) = attribute_number(var, "valid_min") {
+            valid.0 = lo;
+        }
+        if let Some(hi) = attribute_number(var, "valid_max") {
+            valid.1 = hi;
+        }
+        Ok(Decoder {
+            fill,
+            valid,
+            scale: attribute_number(var, "scale_factor").unwrap_or(1.0),
+            offset: attribute_number(var, "add_offset").unwrap_or(0.0),
+            to_mps,
+        })
+    }
+
+    /// The time index asked for and its time (seconds since the epoch).
+    fn time_step(
+        &self,
+        time: Option<&Axis>,
+        selector: &TimeSelector,
+    ) -> Result<(usize, Option<f64>), CfError> {
+        let times = time.map(|t| t.values.clone()).unwrap_or_default();
+        let count = times.len().max(1);
+        let path = self.path.to_string();
+        match selector {
+            TimeSelector::Index(index) if *index < count => {
+                Ok((*index, times.get(*index).copied()))
+            }
+            TimeSelector::Index(index) => Err(CfError::TimeIndex {
+                path,
+                index: *index,
+                count,
+            }),
+            TimeSelector::Iso(text) => {
+                let wanted = parse_iso8601(text).map_err(|reason| CfError::BadTime {
+                    path: path.clone(),
+                    text: text.clone(),
+                    reason,
+                })?;
+                let found = times.iter().position(|t| (t - wanted).abs() < 0.5);
+                match found {
+                    Some(index) => Ok((index, Some(times[index]))),
+                    None => Err(CfError::TimeNotInFile {
+                        path,
+                        requested: format_iso8601(wanted),
+                        count: times.len(),
+                        first: times.first().map_or("none".into(), |t| format_iso8601(*t)),
+                        last: times.last().map_or("none".into(), |t| format_iso8601(*t)),
+                    }),
+                }
+            }
+        }
+    }
+}
