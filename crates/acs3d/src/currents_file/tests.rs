@@ -1,0 +1,183 @@
+//! The CF reader against values decoded by netCDF4-python (Unidata's C library), on the
+//! fixtures of `scripts/data/cf_fixture.py`, in NetCDF-3 classic and NetCDF-4; and every
+//! refusal with its one-line message.
+
+use std::path::PathBuf;
+
+use serde_json::Value;
+
+use super::*;
+
+fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/currents").join(name)
+}
+
+fn expected() -> Value {
+    let text = std::fs::read_to_string(fixture("expected.json")).expect("expected.json");
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+fn read(name: &str, request: &CurrentsRequest) -> Result<Currents, CfError> {
+    read_currents(&fixture(name), request)
+}
+
+fn at_time(index: usize) -> CurrentsRequest {
+    CurrentsRequest {
+        time: TimeSelector::Index(index),
+        ..CurrentsRequest::default()
+    }
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect()
+}
+
+/// netCDF4-python unpacks in float32 (the type of scale_factor); we unpack in f64. Their
+/// difference is below 1e-7 m/s, far below the packing step of 1e-3 m/s.
+const UNPACK_TOL: f64 = 1e-6;
+
+#[test]
+fn both_formats_decode_every_value_as_netcdf4_python_does() {
+    let all = expected();
+    for (name, format) in [("tiny-classic.nc", "NETCDF3_CLASSIC"), ("tiny-nc4.nc", "NETCDF4")] {
+        let want = &all["files"][name];
+        assert_eq!(want["file_format"], format);
+        let (xs, ys) = (numbers(&want["X"]), numbers(&want["Y"]));
+        let (nx, ny, nz) = (xs.len(), ys.len(), numbers(&want["depth"]).len());
+        let times = numbers(&want["time"]);
+        let mut masked = 0;
+        for (t, &time) in times.iter().enumerate() {
+            let got = read(name, &at_time(t)).expect("reads");
+            assert_eq!((got.time_index, got.time_s), (t, Some(time)));
+            assert_eq!((got.u_name.as_str(), got.v_name.as_str()), ("water_u", "water_v"));
+            // The file's Y decreases; the field's increases.
+            let mut sorted_y = ys.clone();
+            sorted_y.reverse();
+            assert_eq!((got.field.x(), got.field.y()), (&xs[..], &sorted_y[..]));
+            for (c, component) in ["water_u", "water_v"].into_iter().enumerate() {
+                let values = want[component][t].as_array().expect("time step");
+                assert_eq!(values.len(), nx * ny * nz);
+                for (n, value) in values.iter().enumerate() {
+                    let (k, fj, i) = (n / (nx * ny), n / nx % ny, n % nx);
+                    let ours = got.field.value(i, ny - 1 - fj, k).map(|uv| uv[c]);
+                    match (value.as_f64(), ours) {
+                        (None, None) => masked += 1,
+                        (Some(w), Some(o)) => assert!((w - o).abs() < UNPACK_TOL, "{name} {n}"),
+                        other => panic!("{name} {component} t{t} #{n}: {other:?}"),
+                    }
+                }
+            }
+        }
+        // Land (one column at every depth) and one column below the seabed, per component.
+        assert_eq!(masked, times.len() * 2 * (nz + ny));
+    }
+}
+
+#[test]
+fn a_time_is_chosen_by_index_or_by_iso_8601() {
+    let want = numbers(&expected()["files"]["tiny-nc4.nc"]["time"]);
+    for text in ["2016-01-14T01:00:00Z", "2016-01-14 01:00", "2016-01-14T02:00+01:00"] {
+        let request = CurrentsRequest {
+            time: TimeSelector::Iso(text.to_string()),
+            ..CurrentsRequest::default()
+        };
+        let got = read("tiny-nc4.nc", &request).expect("reads");
+        assert_eq!((got.time_index, got.time_s), (1, Some(want[1])), "{text}");
+        assert_eq!(got.field, read("tiny-nc4.nc", &at_time(1)).expect("reads").field);
+    }
+    assert_eq!(format_iso8601(want[0]), "2016-01-14T00:00:00Z");
+}
+
+#[test]
+fn variable_names_override_the_standard_name_search() {
+    let request = CurrentsRequest {
+        u_name: Some("water_u".into()),
+        v_name: Some("water_v".into()),
+        ..CurrentsRequest::default()
+    };
+    let by_name = read("unnamed.nc", &request).expect("found by name");
+    let by_standard_name = read("tiny-classic.nc", &CurrentsRequest::default()).expect("reads");
+    assert_eq!(by_name.field, by_standard_name.field);
+}
+
+fn message(name: &str, request: &CurrentsRequest) -> String {
+    let err = read(name, request).expect_err("refused");
+    let text = err.to_string();
+    assert!(!text.contains('\n'), "one line: {text}");
+    assert!(text.contains(name), "names the file: {text}");
+    text
+}
+
+#[test]
+fn bad_files_and_requests_are_refused_in_one_line_naming_the_file() {
+    let text = message("expected.json", &CurrentsRequest::default());
+    assert!(text.contains("not a NetCDF file"), "{text}");
+    let text = message("no-such-file.nc", &CurrentsRequest::default());
+    assert!(text.contains("cannot read it"), "{text}");
+    let text = message("unnamed.nc", &CurrentsRequest::default());
+    assert!(
+        text.ends_with("no variable has standard_name x_sea_water_velocity (name the variable with u)"),
+        "{text}"
+    );
+    let request = CurrentsRequest {
+        v_name: Some("speed".into()),
+        ..CurrentsRequest::default()
+    };
+    assert!(message("tiny-classic.nc", &request).ends_with("no variable named speed"));
+    let text = message("degrees.nc", &CurrentsRequest::default());
+    assert!(
+        text.ends_with("axis Y is geographic (degrees_north); currents need projection coordinates in metres"),
+        "{text}"
+    );
+    let text = message("tiny-nc4.nc", &at_time(2));
+    assert!(text.ends_with("time index 2 is outside the file's 2 time steps"), "{text}");
+    let request = CurrentsRequest {
+        time: TimeSelector::Iso("2016-01-14T00:30:00Z".into()),
+        ..CurrentsRequest::default()
+    };
+    let text = message("tiny-classic.nc", &request);
+    assert!(
+        text.ends_with(
+            "time 2016-01-14T00:30:00Z is not one of the file's 2 times (2016-01-14T00:00:00Z … 2016-01-14T01:00:00Z)"
+        ),
+        "{text}"
+    );
+    let request = CurrentsRequest {
+        time: TimeSelector::Iso("14 Jan 2016".into()),
+        ..CurrentsRequest::default()
+    };
+    assert!(message("tiny-classic.nc", &request).contains("time '14 Jan 2016'"));
+}
+
+#[test]
+fn truncated_and_garbled_files_are_refused_without_panicking() {
+    let bytes = std::fs::read(fixture("tiny-nc4.nc")).expect("fixture");
+    let classic = std::fs::read(fixture("tiny-classic.nc")).expect("fixture");
+    for data in [&bytes[..], &classic[..]] {
+        for cut in [0, 3, 4, 8, 64, data.len() / 2, data.len() - 1] {
+            let result = decode_currents("cut.nc", &data[..cut], &CurrentsRequest::default());
+            assert!(result.is_err(), "a file cut at {cut} bytes must be refused");
+        }
+    }
+}
+
+#[test]
+fn decoding_masks_raw_fill_and_out_of_range_values_then_unpacks() {
+    let decoder = Decoder {
+        fill: vec![-32767.0, 9999.0],
+        valid: (-1000.0, 1000.0),
+        scale: 0.01,
+        offset: 0.5,
+        to_mps: 0.01,
+    };
+    assert!(decoder.apply(-32767.0).is_nan());
+    assert!(decoder.apply(9999.0).is_nan());
+    assert!(decoder.apply(1000.5).is_nan());
+    assert!(decoder.apply(f64::NAN).is_nan());
+    // (100 · 0.01 + 0.5) cm/s = 0.015 m/s.
+    assert!((decoder.apply(100.0) - 0.015).abs() < 1e-15);
+}
