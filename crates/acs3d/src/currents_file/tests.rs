@@ -181,3 +181,42 @@ fn decoding_masks_raw_fill_and_out_of_range_values_then_unpacks() {
     // (100 · 0.01 + 0.5) cm/s = 0.015 m/s.
     assert!((decoder.apply(100.0) - 0.015).abs() < 1e-15);
 }
+
+#[test]
+fn the_shipped_norkyst_crop_decodes_as_netcdf4_python_decodes_the_original_file() {
+    let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data");
+    let text = std::fs::read_to_string(data.join("norkyst-800m-crop-check.json")).expect("check");
+    let check: Value = serde_json::from_str(&text).expect("valid JSON");
+    let times = numbers(&check["time"]);
+    for (t, &time) in times.iter().enumerate() {
+        let got = read_currents(&data.join("norkyst-800m-crop.nc"), &at_time(t)).expect("reads");
+        let field = &got.field;
+        assert_eq!((got.u_name.as_str(), got.v_name.as_str(), got.time_s), ("u", "v", Some(time)));
+        assert_eq!(field.x(), &numbers(&check["X"])[..]);
+        assert_eq!(field.y(), &numbers(&check["Y"])[..]);
+        assert_eq!(field.depth(), &numbers(&check["depth"])[..]);
+        let masked = numbers(&check["masked_u_per_time_and_level"][t]);
+        let (nx, ny) = (field.x().len(), field.y().len());
+        for (k, &want) in masked.iter().enumerate() {
+            let ours = (0..ny)
+                .flat_map(|j| (0..nx).map(move |i| (i, j)))
+                .filter(|&(i, j)| field.value(i, j, k).is_none())
+                .count();
+            assert_eq!(ours as f64, want, "masked at time {t}, level {k}");
+        }
+    }
+    let points = check["points"].as_array().expect("points");
+    for p in points {
+        let index = |key: &str| p[key].as_u64().expect("index") as usize;
+        let got = read_currents(&data.join("norkyst-800m-crop.nc"), &at_time(index("t")))
+            .expect("reads");
+        let ours = got.field.value(index("i"), index("j"), index("k"));
+        match (p["u"].as_f64(), p["v"].as_f64(), ours) {
+            (None, None, None) => {}
+            (Some(u), Some(v), Some([ou, ov])) => {
+                assert!((u - ou).abs() < UNPACK_TOL && (v - ov).abs() < UNPACK_TOL, "{p}");
+            }
+            other => panic!("{p}: {other:?}"),
+        }
+    }
+}
