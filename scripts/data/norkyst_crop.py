@@ -12,7 +12,8 @@
 Writes `norkyst-800m-crop.nc` (NetCDF-3 classic, so that the pure-Rust default build reads it
 through the simplest path; the source is NetCDF-4) and `norkyst-800m-crop-check.json`: values
 that netCDF4-python decodes from the ORIGINAL file at sample points of the crop, and the number
-of masked values per level, which the runner's tests compare with what it decodes from the crop.
+of cells per level where u or v is masked, which the runner's tests compare with what it
+decodes from the crop.
 
 The crop keeps every time step and depth level and the variables u, v (packed int16 numbers
 copied unchanged, with their scale_factor, add_offset and _FillValue), h, X, Y, depth, time and
@@ -80,9 +81,12 @@ def check(src):
         masked = bool(np.ma.is_masked(uu) or np.ma.is_masked(vv))
         points.append({"t": t, "k": k, "j": j, "i": i,
                        "u": None if masked else float(uu), "v": None if masked else float(vv)})
-    window = u[:, :, Y0:Y0 + NY, X0:X0 + NX]
-    masked = [[int(np.ma.count_masked(window[t, k])) for k in range(window.shape[1])]
-              for t in range(window.shape[0])]
+    # u and v come from a staggered grid and are masked at slightly different cells; a cell
+    # has a current only where both have a value.
+    window = [np.ma.getmaskarray(w[:, :, Y0:Y0 + NY, X0:X0 + NX]) for w in (u, v)]
+    either = window[0] | window[1]
+    masked = [[int(either[t, k].sum()) for k in range(either.shape[1])]
+              for t in range(either.shape[0])]
     return {
         "layout": "crop indices: t time, k depth level, j row (Y increasing), i column (X "
                   "increasing); u, v decoded by netCDF4-python from the original file",
@@ -92,7 +96,7 @@ def check(src):
         "time": src["time"][:].tolist(),
         "h_min": float(src["h"][Y0:Y0 + NY, X0:X0 + NX].min()),
         "h_max": float(src["h"][Y0:Y0 + NY, X0:X0 + NX].max()),
-        "masked_u_per_time_and_level": masked,
+        "masked_u_or_v_per_time_and_level": masked,
         "points": points,
     }
 

@@ -10,13 +10,30 @@ use super::CurrentError;
 /// `i`; NaN marks a missing value. A model's fill values on land and below its seabed become
 /// NaN, and any interpolation that would touch one gives "no current": the point is refused
 /// rather than given a current made up from water on one side and nothing on the other.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct CurrentField {
     x: Vec<f64>,
     y: Vec<f64>,
     depth: Vec<f64>,
     u: Vec<f64>,
     v: Vec<f64>,
+}
+
+impl PartialEq for CurrentField {
+    /// Missing values (NaN) equal each other, so that two reads of one file compare equal.
+    fn eq(&self, other: &Self) -> bool {
+        let same = |a: &[f64], b: &[f64]| {
+            a.len() == b.len()
+                && a.iter()
+                    .zip(b)
+                    .all(|(x, y)| x == y || (x.is_nan() && y.is_nan()))
+        };
+        self.x == other.x
+            && self.y == other.y
+            && self.depth == other.depth
+            && same(&self.u, &other.u)
+            && same(&self.v, &other.v)
+    }
 }
 
 fn check_axis(axis: &'static str, values: &[f64], min_len: usize) -> Result<(), CurrentError> {

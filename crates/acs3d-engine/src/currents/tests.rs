@@ -138,7 +138,11 @@ fn eq_c2_names_the_impassable_piece() {
         cost(1.0, 4).segment_time(&Coast { edge: 800.0 }, a, b),
         Err(Impassable::NoCurrentData { piece: 3 })
     );
-    assert!(cost(1.0, 4).segment_time(&Coast { edge: 900.0 }, a, b).is_ok());
+    assert!(
+        cost(1.0, 4)
+            .segment_time(&Coast { edge: 900.0 }, a, b)
+            .is_ok()
+    );
 }
 
 #[test]
@@ -180,7 +184,15 @@ fn time_cost_refuses_bad_speed_and_samples() {
 /// A 3 × 2 × 3 field whose u is `1 + x/100 + 2·y/100 + depth/10` and v is `−u`, with one
 /// missing node at (column 2, row 1, level 2).
 fn linear_field() -> CurrentField {
-    let (x, y, depth) = (vec![0.0, 100.0, 300.0], vec![0.0, 100.0], vec![0.0, 10.0, 30.0]);
+    linear_field_with_missing_at(2 * 3 * 3 - 1)
+}
+
+fn linear_field_with_missing_at(missing: usize) -> CurrentField {
+    let (x, y, depth) = (
+        vec![0.0, 100.0, 300.0],
+        vec![0.0, 100.0],
+        vec![0.0, 10.0, 30.0],
+    );
     let (mut u, mut v) = (Vec::new(), Vec::new());
     for &d in &depth {
         for &yy in &y {
@@ -191,8 +203,7 @@ fn linear_field() -> CurrentField {
             }
         }
     }
-    let last = u.len() - 1;
-    u[last] = f64::NAN;
+    u[missing] = f64::NAN;
     CurrentField::new(x, y, depth, u, v).expect("valid field")
 }
 
@@ -206,6 +217,21 @@ fn field_reproduces_grid_values_and_interpolates_linear_data_exactly() {
     assert_eq!(f.at(100.0, 0.0, 10.0), Some([3.0, -3.0]));
     let c = f.at(150.0, 50.0, 5.0).expect("water");
     assert!(close(c[0], linear(150.0, 50.0, 5.0)) && close(c[1], -c[0]));
+}
+
+#[test]
+fn fields_with_missing_values_compare_equal_to_themselves_only() {
+    let f = linear_field();
+    assert_eq!(f, f.clone());
+    let (x, y, depth) = (f.x().to_vec(), f.y().to_vec(), f.depth().to_vec());
+    let n = x.len() * y.len() * depth.len();
+    let mut u: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    let v = u.clone();
+    let other = CurrentField::new(x.clone(), y.clone(), depth.clone(), u.clone(), v.clone());
+    u[3] = f64::NAN;
+    let holed = CurrentField::new(x, y, depth, u, v);
+    assert_ne!(other.expect("valid"), holed.expect("valid"));
+    assert_ne!(f, linear_field_with_missing_at(0));
 }
 
 #[test]
@@ -265,8 +291,8 @@ fn field_holds_the_shallowest_level_up_to_the_surface() {
     assert_eq!(f.at(0.5, 0.5, 0.0), Some([1.0, 0.0]));
     assert_eq!(f.at(0.5, 0.5, 3.0), Some([2.0, 0.0]));
     // One level stands for the whole column.
-    let surface = CurrentField::new(x.clone(), x, vec![0.0], vec![0.5; 4], vec![0.25; 4])
-        .expect("valid");
+    let surface =
+        CurrentField::new(x.clone(), x, vec![0.0], vec![0.5; 4], vec![0.25; 4]).expect("valid");
     assert_eq!(surface.at(0.5, 0.5, 250.0), Some([0.5, 0.25]));
     assert_eq!(surface.check_depths(0.0, 5000.0), Ok(()));
     assert!(close(surface.max_speed(), 0.5f64.hypot(0.25)));
@@ -284,7 +310,11 @@ fn field_refuses_bad_axes_and_counts() {
             .contains("not strictly increasing")
     );
     let err = CurrentField::new(ok(), ok(), vec![-1.0], vec![0.0; 4], vec![0.0; 4]);
-    assert!(err.expect_err("air").to_string().contains("above the surface"));
+    assert!(
+        err.expect_err("air")
+            .to_string()
+            .contains("above the surface")
+    );
     let err = CurrentField::new(ok(), ok(), vec![0.0], vec![0.0; 3], vec![0.0; 4]);
     assert!(matches!(
         err,
@@ -299,8 +329,18 @@ fn field_refuses_bad_axes_and_counts() {
         err,
         Err(CurrentError::NotFinite { component: "v", .. })
     ));
-    let err = CurrentField::new(ok(), vec![0.0, f64::NAN], vec![0.0], vec![0.0; 4], vec![0.0; 4]);
-    assert!(err.expect_err("nan axis").to_string().contains("not finite"));
+    let err = CurrentField::new(
+        ok(),
+        vec![0.0, f64::NAN],
+        vec![0.0],
+        vec![0.0; 4],
+        vec![0.0; 4],
+    );
+    assert!(
+        err.expect_err("nan axis")
+            .to_string()
+            .contains("not finite")
+    );
 }
 
 fn unit(d: [f64; 3]) -> Option<[f64; 3]> {

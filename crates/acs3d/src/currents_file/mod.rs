@@ -8,9 +8,9 @@
 //! stored numbers, so that its rules are ours and tested against an independent reader.
 
 mod axes;
-mod time;
 #[cfg(test)]
 mod tests;
+mod time;
 
 use std::path::Path;
 
@@ -144,15 +144,26 @@ pub fn decode_currents(
         message: e.to_string(),
     })?;
     let reader = Reader { path, file: &file };
-    let u = reader.find(request.u_name.as_deref(), &[U_STANDARD_NAME, U_EASTWARD], "u")?;
-    let v = reader.find(request.v_name.as_deref(), &[V_STANDARD_NAME, V_NORTHWARD], "v")?;
+    let u = reader.find(
+        request.u_name.as_deref(),
+        &[U_STANDARD_NAME, U_EASTWARD],
+        "u",
+    )?;
+    let v = reader.find(
+        request.v_name.as_deref(),
+        &[V_STANDARD_NAME, V_NORTHWARD],
+        "v",
+    )?;
     let dims = reader.dimensions(u)?;
     let v_dims: Vec<&str> = v.dimensions().iter().map(|d| d.name.as_str()).collect();
     let u_dims: Vec<&str> = u.dimensions().iter().map(|d| d.name.as_str()).collect();
     if u_dims != v_dims {
         return Err(reader.variable_error(
             v,
-            format!("dimensions {v_dims:?} differ from {}'s {u_dims:?}", u.name()),
+            format!(
+                "dimensions {v_dims:?} differ from {}'s {u_dims:?}",
+                u.name()
+            ),
         ));
     }
     let (time_index, time_s) = reader.time_step(dims.time.as_ref(), &request.time)?;
@@ -381,7 +392,10 @@ impl Reader<'_> {
             fill.extend(axes::default_fill(var.dtype()));
         }
         let mut valid = (f64::NEG_INFINITY, f64::INFINITY);
-        if let Some(range) = var.attribute("valid_range").and_then(|a| a.value.as_f64_vec()) {
+        if let Some(range) = var
+            .attribute("valid_range")
+            .and_then(|a| a.value.as_f64_vec())
+        {
             if let [lo, hi] = range[..] {
                 valid = (lo, hi);
             }

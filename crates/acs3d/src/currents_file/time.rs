@@ -41,7 +41,8 @@ fn number<T: std::str::FromStr>(text: &str, what: &str) -> Result<T, String> {
     if text.is_empty() || !text.bytes().all(|b| b.is_ascii_digit()) {
         return Err(format!("{what} '{text}' is not a number"));
     }
-    text.parse().map_err(|_| format!("{what} '{text}' is out of range"))
+    text.parse()
+        .map_err(|_| format!("{what} '{text}' is out of range"))
 }
 
 /// Parses `YYYY-MM-DD`, optionally followed by `T` or a space and `hh:mm[:ss[.fff]]`, and an
@@ -76,7 +77,8 @@ pub fn parse_iso8601(text: &str) -> Result<f64, String> {
             Some(s) => {
                 let whole = s.split('.').next().unwrap_or("");
                 number::<u32>(whole, "second")?;
-                s.parse().map_err(|_| format!("second '{s}' is not a number"))?
+                s.parse()
+                    .map_err(|_| format!("second '{s}' is not a number"))?
             }
             None => 0.0,
         };
@@ -96,7 +98,11 @@ fn split_zone(rest: &str) -> Result<(&str, f64), String> {
         return Ok((clock.trim(), 0.0));
     }
     // A sign after the clock's first character starts an offset (the clock has none).
-    match rest.char_indices().skip(1).find(|(_, c)| *c == '+' || *c == '-') {
+    match rest
+        .char_indices()
+        .skip(1)
+        .find(|(_, c)| *c == '+' || *c == '-')
+    {
         Some((at, sign)) => {
             let zone = &rest[at + 1..];
             let (h, m) = zone.split_once(':').unwrap_or((zone, "0"));
@@ -136,7 +142,11 @@ pub fn parse_cf_time_units(units: &str) -> Result<(f64, f64), String> {
         "minutes" | "minute" | "mins" | "min" => 60.0,
         "hours" | "hour" | "hrs" | "hr" | "h" => 3600.0,
         "days" | "day" | "d" => 86_400.0,
-        other => return Err(format!("time unit '{other}' is not seconds, minutes, hours or days")),
+        other => {
+            return Err(format!(
+                "time unit '{other}' is not seconds, minutes, hours or days"
+            ));
+        }
     };
     Ok((per_unit, parse_iso8601(reference)?))
 }
@@ -150,8 +160,14 @@ mod tests {
         assert_eq!(parse_iso8601("1970-01-01"), Ok(0.0));
         assert_eq!(parse_iso8601("2016-01-14T00:00:00Z"), Ok(1_452_729_600.0));
         assert_eq!(parse_iso8601("2016-01-14 01:00"), Ok(1_452_733_200.0));
-        assert_eq!(parse_iso8601("2016-01-14T02:00:00+01:00"), Ok(1_452_733_200.0));
-        assert_eq!(parse_iso8601("2016-01-14T00:00:00-00:30"), Ok(1_452_731_400.0));
+        assert_eq!(
+            parse_iso8601("2016-01-14T02:00:00+01:00"),
+            Ok(1_452_733_200.0)
+        );
+        assert_eq!(
+            parse_iso8601("2016-01-14T00:00:00-00:30"),
+            Ok(1_452_731_400.0)
+        );
         assert_eq!(parse_iso8601("2000-02-29T12:00:00.5Z"), Ok(951_825_600.5));
         assert_eq!(parse_iso8601("1969-12-31T23:59:59Z"), Ok(-1.0));
         assert_eq!(parse_iso8601("1970-01-01 00:00:00 UTC"), Ok(0.0));
@@ -160,8 +176,16 @@ mod tests {
     #[test]
     fn iso8601_refuses_what_is_not_a_calendar_instant() {
         for bad in [
-            "", "2016", "2016-13-01", "2015-02-29", "2016-01-32", "2016-01-14T24:00", "2016-01-1x",
-            "2016-01-14T00", "2016-01-14T00:00+25:00", "yesterday",
+            "",
+            "2016",
+            "2016-13-01",
+            "2015-02-29",
+            "2016-01-32",
+            "2016-01-14T24:00",
+            "2016-01-1x",
+            "2016-01-14T00",
+            "2016-01-14T00:00+25:00",
+            "yesterday",
         ] {
             assert!(parse_iso8601(bad).is_err(), "{bad}");
         }
