@@ -50,6 +50,8 @@ pub enum EngineError {
     Terrain(#[from] TerrainError),
     #[error("{0}")]
     Sea(#[from] crate::sea::SeaError),
+    #[error("{0}")]
+    Currents(#[from] crate::currents::CurrentError),
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {
         name: &'static str,

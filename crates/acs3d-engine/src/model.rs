@@ -18,6 +18,9 @@ pub enum Objective {
     /// The teaching program's fitness, in grid units with heights unscaled:
     /// F = Σ_{j=2..21} [√(1 + Δy_j² + Δh_j²) + |h_j|] (docs/algorithm.md, "The book program").
     BookFitness,
+    /// Sum of segment times in seconds through a current field (docs/currents.md, eq. (C2));
+    /// sea-level seabeds with currents only.
+    Time,
 }
 
 /// How the seabed table's rows and columns map onto the travel and lateral axes.

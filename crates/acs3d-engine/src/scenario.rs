@@ -44,6 +44,8 @@ pub struct SeaSpec {
     pub cell_units: CellUnits,
     pub frame: FrameSpec,
     pub limits: VehicleLimits,
+    /// Currents and the time objective; `None`: the length objective.
+    pub currents: Option<crate::currents::TimeObjective>,
 }
 
 /// Spherical obstacles in the paper's cube (§2, eq. (2.1)).

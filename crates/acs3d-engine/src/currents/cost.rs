@@ -31,11 +31,11 @@ pub enum Impassable {
 pub fn ground_speed(c: [f64; 2], e: [f64; 3], speed: f64) -> Result<f64, Impassable> {
     let along = c[0] * e[0] + c[1] * e[1];
     let discriminant = speed * speed - (c[0] * c[0] + c[1] * c[1]) + along * along;
-    if !(discriminant >= 0.0) {
+    if discriminant.is_nan() || discriminant < 0.0 {
         return Err(Impassable::TooStrong { piece: 0 });
     }
     let s = along + discriminant.sqrt();
-    if !(s > 0.0) {
+    if s.is_nan() || s <= 0.0 {
         return Err(Impassable::NoHeadway { piece: 0 });
     }
     Ok(s)

@@ -191,7 +191,7 @@ impl CurrentField {
     /// under the surface); a one-level field holds at every depth. `None` above the surface, outside the grid, below the deepest level,
     /// or where a value the interpolation needs is missing.
     pub fn at(&self, east: f64, north: f64, depth: f64) -> Option<[f64; 2]> {
-        if !(depth >= 0.0) {
+        if depth.is_nan() || depth < 0.0 {
             return None;
         }
         let cx = locate(&self.x, east)?;

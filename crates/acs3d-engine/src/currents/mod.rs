@@ -51,6 +51,14 @@ pub enum CurrentError {
     },
 }
 
+/// The time objective of a scenario: the current field and how a segment's time is taken.
+/// The field's x and y are the scenario grid's own map coordinates in metres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeObjective {
+    pub field: CurrentField,
+    pub cost: TimeCost,
+}
+
 /// Anything that gives the horizontal current `[u east, v north]` (m/s) at a point
 /// `[east, north, elevation]` (m), or `None` where there is none (land, below the seabed,
 /// outside the data): such a point can't be crossed.

@@ -8,11 +8,17 @@
 use std::sync::Arc;
 
 use super::{Environment, Layer, euclid, lattice_offset_lengths, limits::PreparedLimits};
+use crate::currents::TimeObjective;
 use crate::error::EngineError;
 use crate::graph::BuildOptions;
 use crate::model::{AxisMap, Objective, Obstacles, Scenario, ScenarioMeta, Window};
 use crate::scenario::SeaSpec;
 use crate::sea::{SeaError, SeaFrame, SeaGrid};
+
+use sea_currents::check_currents;
+
+#[path = "sea_currents.rs"]
+mod sea_currents;
 
 /// The sea seabed: grid (original values), frame, limits; lateral index `half` is the line.
 #[derive(Debug)]
@@ -28,6 +34,8 @@ pub struct SeaEnv {
     travel: Vec<f64>,
     lateral: Vec<f64>,
     vertical: Vec<f64>,
+    /// Currents and the time objective (`None`: length); see `sea_currents.rs`.
+    currents: Option<TimeObjective>,
 }
 
 impl SeaEnv {
@@ -159,7 +167,7 @@ impl Environment for SeaEnv {
     }
 
     fn segment_allowed(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> bool {
-        self.within_limits(a, from, to) && self.clears(a, from, to)
+        self.within_limits(a, from, to) && self.clears(a, from, to) && self.passable(a, from, to)
     }
 
     /// Per target column one bisection: raising a segment's far end (a shallower level) keeps
@@ -194,21 +202,33 @@ impl Environment for SeaEnv {
                 lo
             };
             for tk in k0..k1 {
+                // The currents' test is not monotone in the level: taken per target, last.
                 out.push(u8::from(
                     tk < threshold
                         && target_free[ti * nk + tk]
-                        && self.within_limits(a, from, (ti, tk)),
+                        && self.within_limits(a, from, (ti, tk))
+                        && self.passable(a, from, (ti, tk)),
                 ));
             }
         }
     }
 
     fn edge_cost(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> f64 {
-        euclid(self.position(a, fi, fk), self.position(a + 1, ti, tk))
+        match self.currents {
+            // Only allowed segments are costed, and those are passable.
+            Some(_) => self
+                .travel_time(a, (fi, fk), (ti, tk))
+                .unwrap_or(f64::INFINITY),
+            None => euclid(self.position(a, fi, fk), self.position(a + 1, ti, tk)),
+        }
     }
 
-    /// The offset table holds only when the start and goal sit exactly on lattice nodes.
+    /// The offset table holds only when the start and goal sit exactly on lattice nodes, and
+    /// never under currents (a segment's time depends on where it lies).
     fn offset_costs(&self) -> Option<Vec<f64>> {
+        if self.currents.is_some() {
+            return None;
+        }
         let last = self.last_plane();
         let on_lattice = |plane: usize, (i, k): (usize, usize)| {
             self.position(plane, i, k) == [self.travel[plane], self.lateral[i], self.vertical[k]]
@@ -286,6 +306,9 @@ pub(crate) fn build(spec: &SeaSpec, options: &BuildOptions<'_>) -> Result<Scenar
         .into());
     }
     check_reachable(spec, &frame)?;
+    if let Some(currents) = &spec.currents {
+        check_currents(spec, &grid, &frame, currents)?;
+    }
     let (ni, nk) = (frame.laterals(), frame.levels());
     let half = ni / 2;
     // The endpoints' slots: on the line, at the level nearest their depth.
@@ -309,6 +332,7 @@ pub(crate) fn build(spec: &SeaSpec, options: &BuildOptions<'_>) -> Result<Scenar
         half,
         start_slot,
         goal_slot,
+        currents: spec.currents.clone(),
     };
     let (dx, dy) = env.grid.spacing_m();
     let meta = ScenarioMeta {
@@ -320,7 +344,7 @@ pub(crate) fn build(spec: &SeaSpec, options: &BuildOptions<'_>) -> Result<Scenar
             env.frame.planes(),
             env.frame.plane_spacing_m(),
         ),
-        unit: "km",
+        unit: if env.currents.is_some() { "s" } else { "km" },
         axes: AxisMap {
             travel: 0,
             lateral: 1,
@@ -330,7 +354,11 @@ pub(crate) fn build(spec: &SeaSpec, options: &BuildOptions<'_>) -> Result<Scenar
         goal: goal_slot,
         step_limit: None,
         final_jump_unchecked: false,
-        objective: Objective::Length,
+        objective: if env.currents.is_some() {
+            Objective::Time
+        } else {
+            Objective::Length
+        },
         obstacles: Obstacles::Sea,
     };
     Scenario::assemble(Arc::new(env), meta, options)

@@ -31,7 +31,7 @@ fn ridge_geo(dx: f64, dy: f64) -> GeoGrid {
     GeoGrid::new(5, 8, values, placement).expect("valid grid")
 }
 
-fn ridge_spec(dx: f64, dy: f64, limits: VehicleLimits) -> SeaSpec {
+pub(super) fn ridge_spec(dx: f64, dy: f64, limits: VehicleLimits) -> SeaSpec {
     SeaSpec {
         name: "ridge".into(),
         grid: ridge_geo(dx, dy),
@@ -55,6 +55,7 @@ fn ridge_spec(dx: f64, dy: f64, limits: VehicleLimits) -> SeaSpec {
             clearance_m: 3.0,
         },
         limits,
+        currents: None,
     }
 }
 
@@ -66,7 +67,7 @@ fn limits(heading: Option<f64>, pitch: Option<f64>) -> VehicleLimits {
 }
 
 /// The best cost over every path, by enumeration over whole next planes with the direct test.
-fn brute_force(sc: &Scenario, plane: usize, slot: usize) -> Option<f64> {
+pub(super) fn brute_force(sc: &Scenario, plane: usize, slot: usize) -> Option<f64> {
     let env = sc.environment();
     if plane == sc.segments() {
         return (slot == sc.goal_slot()).then_some(0.0);
@@ -225,6 +226,7 @@ pub(crate) fn salish_spec() -> SeaSpec {
             clearance_m: 2.0,
         },
         limits: limits(Some(45.0), Some(30.0)),
+        currents: None,
     }
 }
 

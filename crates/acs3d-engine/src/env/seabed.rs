@@ -253,7 +253,8 @@ impl Environment for SeabedEnv {
 
     fn edge_cost(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> f64 {
         match self.objective {
-            Objective::Length => {
+            // `build` refuses Time (a table seabed has no currents).
+            Objective::Length | Objective::Time => {
                 super::euclid(self.position(a, fi, fk), self.position(a + 1, ti, tk))
             }
             Objective::BookFitness => {
@@ -277,7 +278,7 @@ impl Environment for SeabedEnv {
 
     fn offset_costs(&self) -> Option<Vec<f64>> {
         match self.objective {
-            Objective::Length => {
+            Objective::Length | Objective::Time => {
                 lattice_offset_lengths(&self.travel, &self.lateral, &self.vertical)
             }
             Objective::BookFitness => None,
@@ -311,6 +312,12 @@ pub(crate) fn build(
     spec: &SeabedSpec,
     options: &BuildOptions<'_>,
 ) -> Result<Scenario, EngineError> {
+    if spec.objective == Objective::Time {
+        return Err(invalid(
+            "objective",
+            "time needs currents, which only a datum = \"sea-level\" seabed takes".to_string(),
+        ));
+    }
     let (travel_len, lateral_len) = match spec.orientation {
         TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
         TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
@@ -434,7 +441,7 @@ pub(crate) fn build(
             }
         ),
         unit: match spec.objective {
-            Objective::Length => "km",
+            Objective::Length | Objective::Time => "km",
             Objective::BookFitness => "grid units",
         },
         axes: AxisMap {

@@ -1,0 +1,251 @@
+//! Currents in a sea-level seabed: the time objective's segment test and cost (eqs. (C1),
+//! (C2) of [`crate::currents`]) and its build checks (metre grid, node depths inside the field,
+//! start and goal in the current).
+
+use super::SeaEnv;
+use crate::currents::{Currents, TimeObjective};
+use crate::error::EngineError;
+use crate::scenario::{SeaSpec, invalid};
+use crate::sea::{CellUnits, SeaFrame, SeaGrid};
+
+impl SeaEnv {
+    /// A node in the field's coordinates: the grid's map metres, elevation up.
+    fn field_point(&self, plane: usize, i: usize, k: usize) -> [f64; 3] {
+        let [x, y, z] = self.metres(plane, i, k);
+        let (east, north) = self.grid.to_map(x, y);
+        [east, north, z]
+    }
+
+    /// Seconds from (plane a, from) to (plane a + 1, to), always in the start → goal direction;
+    /// `None` without currents or where a piece is impassable.
+    pub(super) fn travel_time(
+        &self,
+        a: usize,
+        (fi, fk): (usize, usize),
+        (ti, tk): (usize, usize),
+    ) -> Option<f64> {
+        let t = self.currents.as_ref()?;
+        let (p, q) = (self.field_point(a, fi, fk), self.field_point(a + 1, ti, tk));
+        t.cost.segment_time(&t.field, p, q).ok()
+    }
+
+    /// Without currents every segment is passable; with them, one whose time exists.
+    pub(super) fn passable(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> bool {
+        self.currents.is_none() || self.travel_time(a, from, to).is_some()
+    }
+}
+
+/// Refuses currents on a geographic grid (the field's x and y are metres), node depths the
+/// field does not cover, and a start or goal without a current.
+pub(super) fn check_currents(
+    spec: &SeaSpec,
+    grid: &SeaGrid,
+    frame: &SeaFrame,
+    currents: &TimeObjective,
+) -> Result<(), EngineError> {
+    if spec.cell_units != CellUnits::Metres {
+        return Err(invalid(
+            "currents",
+            "a current field needs cell_units = \"metres\": its x and y are the grid's map coordinates in metres".into(),
+        ));
+    }
+    let depths = (0..frame.levels())
+        .map(|k| frame.depth_of_level(k))
+        .chain([spec.frame.start.depth_m, spec.frame.goal.depth_m]);
+    let (min, max) = depths.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
+        (lo.min(d), hi.max(d))
+    });
+    currents.field.check_depths(min, max)?;
+    for (name, p) in [("start", frame.start()), ("goal", frame.goal())] {
+        let (east, north) = grid.to_map(p[0], p[1]);
+        if currents.field.current([east, north, p[2]]).is_none() {
+            return Err(invalid(
+                "currents",
+                format!(
+                    "the {name} (east {east}, north {north}, depth {} m) has no current: land, below the field's seabed or outside it",
+                    -p[2]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::ridge_spec;
+    use crate::currents::{CurrentField, TimeCost, TimeObjective};
+    use crate::env::VehicleLimits;
+    use crate::model::Objective;
+    use crate::scenario::{ScenarioSpec, SeaSpec};
+    use crate::sea::CellUnits;
+    use crate::{Algorithm, ColonyParams, EngineError, run};
+
+    /// One current everywhere over the ridge grid (8 × 5 cells of 1 km, 0 … 200 m deep).
+    fn uniform(u: f64, v: f64, speed: f64) -> TimeObjective {
+        let field = CurrentField::new(
+            vec![0.0, 7000.0],
+            vec![0.0, 4000.0],
+            vec![0.0, 200.0],
+            vec![u; 8],
+            vec![v; 8],
+        )
+        .expect("valid field");
+        TimeObjective {
+            field,
+            cost: TimeCost::new(speed, 4).expect("valid cost"),
+        }
+    }
+
+    fn ridge(currents: Option<TimeObjective>) -> SeaSpec {
+        SeaSpec {
+            currents,
+            ..ridge_spec(1000.0, 1000.0, VehicleLimits::NONE)
+        }
+    }
+
+    fn build(spec: SeaSpec) -> Result<crate::Scenario, EngineError> {
+        ScenarioSpec::Sea(spec).build()
+    }
+
+    /// The best cost over every path by enumeration, paying each segment's start → goal cost.
+    fn brute_force(sc: &crate::Scenario, plane: usize, slot: usize) -> Option<f64> {
+        let env = sc.environment();
+        if plane == sc.segments() {
+            return (slot == sc.goal_slot()).then_some(0.0);
+        }
+        let from = sc.grid_index(slot);
+        (0..sc.slots())
+            .filter(|&to| {
+                let (i, k) = sc.grid_index(to);
+                let active = if plane + 1 == sc.segments() {
+                    to == sc.goal_slot()
+                } else {
+                    env.node_free(plane + 1, i, k)
+                };
+                active && env.segment_allowed(plane, from, (i, k))
+            })
+            .filter_map(|to| {
+                let cost = env.edge_cost(plane, from, sc.grid_index(to));
+                brute_force(sc, plane + 1, to).map(|rest| rest + cost)
+            })
+            .min_by(f64::total_cmp)
+    }
+
+    #[test]
+    fn eq_c2_still_water_times_are_the_shortest_route_over_the_speed() {
+        let length = build(ridge(None)).expect("builds");
+        let time = build(ridge(Some(uniform(0.0, 0.0, 2.0)))).expect("builds");
+        assert_eq!(
+            (time.objective(), length.objective()),
+            (Objective::Time, Objective::Length)
+        );
+        let (l, t) = (
+            length.optimum().expect("feasible").cost,
+            time.optimum().expect("feasible").cost,
+        );
+        // Lengths are in km, times in s at 2 m/s.
+        assert!((t - l * 1000.0 / 2.0).abs() <= 1e-9 * t, "{t} s vs {l} km");
+    }
+
+    #[test]
+    fn eq_c2_the_optimum_under_currents_is_the_best_of_every_path() {
+        // A current across and along the line: costs differ by direction and by position.
+        let sc = build(ridge(Some(uniform(0.4, -0.3, 1.0)))).expect("builds");
+        let optimum = sc.optimum().expect("feasible").cost;
+        let brute = brute_force(&sc, 0, sc.start_slot()).expect("a path");
+        assert!(
+            (optimum - brute).abs() <= 1e-9 * optimum,
+            "{optimum} vs {brute}"
+        );
+        assert!(sc.offset_lengths().is_none());
+    }
+
+    #[test]
+    fn eq_c2_a_following_current_is_faster_than_a_head_current() {
+        let with = build(ridge(Some(uniform(0.5, 0.0, 1.0)))).expect("builds");
+        let against = build(ridge(Some(uniform(-0.5, 0.0, 1.0)))).expect("builds");
+        let still = build(ridge(Some(uniform(0.0, 0.0, 1.0)))).expect("builds");
+        let cost = |sc: &crate::Scenario| sc.optimum().expect("feasible").cost;
+        assert!(cost(&with) < cost(&still) && cost(&still) < cost(&against));
+        // No path is shorter than the still-water optimum's (its time at V = 1 m/s is its
+        // length), and no piece is crossed faster than V + |c| over the ground (eq. (C1)).
+        let shortest_m = cost(&still);
+        assert!(cost(&with) >= shortest_m / 1.5 * (1.0 - 1e-12));
+    }
+
+    #[test]
+    fn eq_c1_a_cross_current_stronger_than_the_vehicle_leaves_no_route() {
+        let sc = build(ridge(Some(uniform(0.0, 3.0, 1.0)))).expect("builds");
+        assert!(sc.optimum().is_none());
+        // The same across-the-line current at 0.9 of the vehicle's speed leaves one.
+        assert!(
+            build(ridge(Some(uniform(0.0, 0.9, 1.0))))
+                .expect("builds")
+                .optimum()
+                .is_some()
+        );
+    }
+
+    #[test]
+    fn colonies_run_on_the_time_objective_and_never_beat_the_optimum() {
+        let sc = build(ridge(Some(uniform(0.3, 0.2, 1.2)))).expect("builds");
+        let params = ColonyParams {
+            ants: 8,
+            iterations: 15,
+            ..ColonyParams::default()
+        };
+        let algorithm = Algorithm::preset("improved").expect("preset");
+        let record = run(&sc, &algorithm, &params, 3).expect("runs");
+        let best = record.best.as_ref().expect("a path");
+        assert_eq!(sc.path_cost(&best.slots), Some(best.cost));
+        assert!(best.cost >= sc.optimum().expect("feasible").cost * (1.0 - 1e-12));
+    }
+
+    #[test]
+    fn currents_bad_input_names_what_is_wrong() {
+        let geographic = SeaSpec {
+            cell_units: CellUnits::Degrees,
+            currents: Some(uniform(0.0, 0.0, 1.0)),
+            ..ridge_spec(0.01, 0.01, VehicleLimits::NONE)
+        };
+        let shallow = {
+            let mut t = uniform(0.0, 0.0, 1.0);
+            t.field = CurrentField::new(
+                vec![0.0, 7000.0],
+                vec![0.0, 4000.0],
+                vec![0.0, 50.0],
+                vec![0.0; 8],
+                vec![0.0; 8],
+            )
+            .expect("valid");
+            ridge(Some(t))
+        };
+        let dry_start = {
+            let mut t = uniform(0.0, 0.0, 1.0);
+            let mut u = vec![0.0; 8];
+            u[0] = f64::NAN; // the south-west corner at the surface
+            u[4] = f64::NAN; // and at 200 m
+            t.field = CurrentField::new(
+                vec![0.0, 1000.0],
+                vec![0.0, 4000.0],
+                vec![0.0, 200.0],
+                u,
+                vec![0.0; 8],
+            )
+            .expect("valid");
+            ridge(Some(t))
+        };
+        for (spec, needle) in [
+            (geographic, "cell_units = \"metres\""),
+            (shallow, "outside the current field's depths 0 … 50 m"),
+            (
+                dry_start,
+                "the start (east 500, north 2000, depth 60 m) has no current",
+            ),
+        ] {
+            let err = build(spec).map(|_| ()).expect_err(needle).to_string();
+            assert!(err.contains(needle), "{needle}: {err}");
+        }
+    }
+}
