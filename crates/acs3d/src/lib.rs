@@ -23,6 +23,7 @@ pub mod plot;
 pub mod progress;
 mod registry;
 mod rows;
+mod scenario_currents;
 mod scenario_file;
 mod signals;
 pub mod sweep;

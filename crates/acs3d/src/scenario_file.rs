@@ -8,6 +8,7 @@
 
 use std::path::Path;
 
+use acs3d_engine::currents::TimeObjective;
 use acs3d_engine::geometry::Sphere;
 use acs3d_engine::sea::{CellUnits, FrameSpec, SeaPoint};
 use acs3d_engine::terrain::{
@@ -22,6 +23,7 @@ use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
 use crate::error::{bad_input_in, input, toml_error};
+use crate::scenario_currents;
 
 /// A scenario spec and where it came from.
 #[derive(Debug, Clone)]
@@ -95,18 +97,30 @@ pub fn load_file(path: &Path) -> Result<LoadedScenario> {
             ScenarioSpec::Spheres(file.into_spec(stem))
         }
         "seabed" if sea_level_datum(path, &table)? => {
-            let file: SeaFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
+            let mut file: SeaFile =
+                toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
             let rel = file.terrain.as_deref().ok_or_else(|| {
                 input(format!(
-                    "{}: datum = \"sea-level\" needs terrain = \"FILE.asc\" (an ESRI ASCII grid)",
+                    "{}: datum = \"sea-level\" needs terrain = \"FILE.asc\" (an ESRI ASCII grid) or \"FILE.nc\" (CF-NetCDF)",
                     path.display()
                 ))
             })?;
             let terrain_path = path.parent().unwrap_or(Path::new(".")).join(rel);
-            let (grid, bytes) = read_geo_grid(&terrain_path)?;
+            let time = scenario_currents::time_objective(path, file.currents_keys())?;
+            let land = time.as_ref().map(|(t, _)| &t.field);
+            let (grid, bytes) = if scenario_currents::is_netcdf(&terrain_path) {
+                scenario_currents::read_netcdf_terrain(&terrain_path, land)?
+            } else {
+                read_geo_grid(&terrain_path)?
+            };
             hasher.update(b"\0terrain\0");
             hasher.update(&bytes);
-            ScenarioSpec::Sea(file.into_spec(path, stem, grid)?)
+            let currents = time.map(|(objective, bytes)| {
+                hasher.update(b"\0currents\0");
+                hasher.update(&bytes);
+                objective
+            });
+            ScenarioSpec::Sea(file.into_spec(path, stem, grid, currents)?)
         }
         "seabed" => {
             let file: SeabedFile =
@@ -424,10 +438,29 @@ struct SeaFile {
     clearance_m: Option<f64>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    currents: Option<scenario_currents::CurrentsKey>,
+    objective: Option<scenario_currents::ObjectiveKey>,
+    speed_mps: Option<f64>,
+    current_samples: Option<usize>,
 }
 
 impl SeaFile {
-    fn into_spec(self, path: &Path, stem: String, grid: GeoGrid) -> Result<SeaSpec> {
+    fn currents_keys(&mut self) -> scenario_currents::CurrentsKeys {
+        scenario_currents::CurrentsKeys {
+            currents: self.currents.take(),
+            objective: self.objective,
+            speed_mps: self.speed_mps,
+            current_samples: self.current_samples,
+        }
+    }
+
+    fn into_spec(
+        self,
+        path: &Path,
+        stem: String,
+        grid: GeoGrid,
+        currents: Option<TimeObjective>,
+    ) -> Result<SeaSpec> {
         let missing = |key: &str, form: &str| {
             input(format!(
                 "{}: datum = \"sea-level\" needs {key} = {form}",
@@ -483,6 +516,7 @@ impl SeaFile {
                 max_heading_deg: self.max_heading_deg,
                 max_pitch_deg: self.max_pitch_deg,
             },
+            currents,
         })
     }
 }

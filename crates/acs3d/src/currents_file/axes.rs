@@ -55,7 +55,7 @@ fn text(var: &NcVariable, name: &str) -> String {
 }
 
 /// Metres per unit of a length unit, `None` if it is not one we take.
-fn metres_per(units: &str) -> Option<f64> {
+pub(super) fn metres_per(units: &str) -> Option<f64> {
     match units {
         "m" | "meter" | "metre" | "meters" | "metres" => Some(1.0),
         "km" | "kilometer" | "kilometre" | "kilometers" | "kilometres" => Some(1000.0),

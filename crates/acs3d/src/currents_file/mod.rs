@@ -8,6 +8,7 @@
 //! stored numbers, so that its rules are ours and tested against an independent reader.
 
 mod axes;
+mod sea_floor;
 #[cfg(test)]
 mod tests;
 mod time;
@@ -19,6 +20,7 @@ use netcdf_reader::{NcFile, NcSliceInfo, NcSliceInfoElem, NcVariable};
 use thiserror::Error;
 
 use axes::{Axis, AxisKind};
+pub use sea_floor::{SEA_FLOOR_STANDARD_NAME, decode_sea_floor, read_sea_floor};
 pub use time::{format_iso8601, parse_iso8601};
 
 /// CF standard names of the horizontal current components along the grid's x and y axes.
@@ -69,42 +71,42 @@ pub struct Currents {
 /// What a currents file can be refused for; each message is one line naming the file.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum CfError {
-    #[error("currents file {path}: cannot read it: {message}")]
+    #[error("NetCDF file {path}: cannot read it: {message}")]
     Read { path: String, message: String },
-    #[error("currents file {path}: not a NetCDF file ({message})")]
+    #[error("NetCDF file {path}: not a NetCDF file ({message})")]
     NotNetcdf { path: String, message: String },
     #[error(
-        "currents file {path}: no variable has standard_name {standard_name} (name the variable with {key})"
+        "NetCDF file {path}: no variable has standard_name {standard_name} (name the variable with {key})"
     )]
     NoStandardName {
         path: String,
         standard_name: &'static str,
         key: &'static str,
     },
-    #[error("currents file {path}: no variable named {name}")]
+    #[error("NetCDF file {path}: no variable named {name}")]
     NoVariable { path: String, name: String },
-    #[error("currents file {path}: variable {variable}: {message}")]
+    #[error("NetCDF file {path}: variable {variable}: {message}")]
     Variable {
         path: String,
         variable: String,
         message: String,
     },
     #[error(
-        "currents file {path}: axis {variable} is geographic ({units}); currents need projection coordinates in metres"
+        "NetCDF file {path}: axis {variable} is geographic ({units}); currents need projection coordinates in metres"
     )]
     Degrees {
         path: String,
         variable: String,
         units: String,
     },
-    #[error("currents file {path}: time index {index} is outside the file's {count} time steps")]
+    #[error("NetCDF file {path}: time index {index} is outside the file's {count} time steps")]
     TimeIndex {
         path: String,
         index: usize,
         count: usize,
     },
     #[error(
-        "currents file {path}: time {requested} is not one of the file's {count} times ({first} … {last})"
+        "NetCDF file {path}: time {requested} is not one of the file's {count} times ({first} … {last})"
     )]
     TimeNotInFile {
         path: String,
@@ -113,13 +115,13 @@ pub enum CfError {
         first: String,
         last: String,
     },
-    #[error("currents file {path}: time '{text}': {reason}")]
+    #[error("NetCDF file {path}: time '{text}': {reason}")]
     BadTime {
         path: String,
         text: String,
         reason: String,
     },
-    #[error("currents file {path}: {source}")]
+    #[error("NetCDF file {path}: {source}")]
     Field { path: String, source: CurrentError },
 }
 
@@ -174,7 +176,7 @@ pub fn decode_currents(
     let mut components = Vec::new();
     for var in [u, v] {
         let raw = reader.slab(var, dims.time.is_some().then_some(time_index))?;
-        let decode = reader.decoder(var)?;
+        let decode = reader.decoder(var, metres_per_second, "a speed in m/s or cm/s")?;
         // Reorder to increasing x, y and depth: the file's order may run either way.
         let mut out = vec![f64::NAN; nx * ny * nz];
         for k in 0..nz {
@@ -215,13 +217,23 @@ struct Dimensions {
     time: Option<Axis>,
 }
 
-/// How stored numbers become m/s: masked raw values, then scale, offset and unit.
+/// m/s per unit of a speed unit, `None` if it is not one we take.
+fn metres_per_second(units: &str) -> Option<f64> {
+    match units {
+        "m/s" | "m s-1" | "m s^-1" | "m.s-1" | "meter second-1" | "meters second-1"
+        | "metre second-1" | "metres second-1" | "meter/second" | "meters/second" => Some(1.0),
+        "cm/s" | "cm s-1" | "cm.s-1" | "centimeter second-1" => Some(0.01),
+        _ => None,
+    }
+}
+
+/// How stored numbers become m/s (or metres): masked raw values, then scale, offset and unit.
 struct Decoder {
     fill: Vec<f64>,
     valid: (f64, f64),
     scale: f64,
     offset: f64,
-    to_mps: f64,
+    unit_factor: f64,
 }
 
 impl Decoder {
@@ -231,7 +243,7 @@ impl Decoder {
         if raw.is_nan() || self.fill.contains(&raw) || raw < self.valid.0 || raw > self.valid.1 {
             f64::NAN
         } else {
-            (raw * self.scale + self.offset) * self.to_mps
+            (raw * self.scale + self.offset) * self.unit_factor
         }
     }
 }
@@ -370,17 +382,18 @@ impl Reader<'_> {
         Ok(data.iter().copied().collect())
     }
 
-    fn decoder(&self, var: &NcVariable) -> Result<Decoder, CfError> {
-        let to_mps = match attribute_text(var, "units").as_deref() {
-            Some("m/s" | "m s-1" | "m s^-1" | "m.s-1" | "meter second-1" | "meters second-1")
-            | Some("metre second-1" | "metres second-1" | "meter/second" | "meters/second") => 1.0,
-            Some("cm/s" | "cm s-1" | "cm.s-1" | "centimeter second-1") => 0.01,
-            Some(other) => {
-                return Err(self.variable_error(
-                    var,
-                    format!("units '{other}' are not a speed in m/s or cm/s"),
-                ));
-            }
+    /// The decoder of `var`, whose `units` must be one that `per_unit` converts (to m/s for
+    /// currents, metres for depths); `what` names the quantity in the message.
+    fn decoder(
+        &self,
+        var: &NcVariable,
+        per_unit: fn(&str) -> Option<f64>,
+        what: &str,
+    ) -> Result<Decoder, CfError> {
+        let unit_factor = match attribute_text(var, "units") {
+            Some(units) => per_unit(&units).ok_or_else(|| {
+                self.variable_error(var, format!("units '{units}' are not {what}"))
+            })?,
             None => return Err(self.variable_error(var, "has no units".to_string())),
         };
         let mut fill: Vec<f64> = ["_FillValue", "missing_value"]
@@ -411,7 +424,7 @@ impl Reader<'_> {
             valid,
             scale: attribute_number(var, "scale_factor").unwrap_or(1.0),
             offset: attribute_number(var, "add_offset").unwrap_or(0.0),
-            to_mps,
+            unit_factor,
         })
     }
 

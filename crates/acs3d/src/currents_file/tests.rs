@@ -194,7 +194,7 @@ fn decoding_masks_raw_fill_and_out_of_range_values_then_unpacks() {
         valid: (-1000.0, 1000.0),
         scale: 0.01,
         offset: 0.5,
-        to_mps: 0.01,
+        unit_factor: 0.01,
     };
     assert!(decoder.apply(-32767.0).is_nan());
     assert!(decoder.apply(9999.0).is_nan());
@@ -247,4 +247,45 @@ fn the_shipped_norkyst_crop_decodes_as_netcdf4_python_decodes_the_original_file(
             other => panic!("{p}: {other:?}"),
         }
     }
+}
+
+#[test]
+fn the_sea_floor_becomes_elevations_with_land_where_the_surface_has_no_current() {
+    let want = &expected()["files"]["tiny-classic.nc"];
+    let h = numbers(&want["h"]);
+    let (xs, ys) = (numbers(&want["X"]), numbers(&want["Y"]));
+    let (nx, ny) = (xs.len(), ys.len());
+    let bare = read_sea_floor(&fixture("tiny-classic.nc"), None).expect("reads");
+    assert_eq!((bare.rows(), bare.cols()), (ny, nx));
+    let p = bare.placement;
+    // The file's Y decreases, so its first row is already the northernmost.
+    assert_eq!((p.west, p.south, p.dx, p.dy), (xs[0], ys[ny - 1], 800.0, 800.0));
+    for r in 0..ny {
+        for c in 0..nx {
+            assert_eq!(bare.value(r, c), Some(-h[r * nx + c]), "row {r}, column {c}");
+        }
+    }
+    // The fixture's land is the north-west corner (at every depth).
+    let field = read("tiny-classic.nc", &CurrentsRequest::default()).expect("reads").field;
+    let masked = read_sea_floor(&fixture("tiny-nc4.nc"), Some(&field)).expect("reads");
+    assert_eq!(masked.value(0, 0), None);
+    let wet = (0..ny).flat_map(|r| (0..nx).map(move |c| (r, c)));
+    assert_eq!(wet.filter(|&(r, c)| masked.value(r, c).is_some()).count(), nx * ny - 1);
+    let text = read_sea_floor(&fixture("degrees.nc"), None).expect_err("degrees").to_string();
+    assert!(text.contains("axis Y is geographic"), "{text}");
+}
+
+#[test]
+fn the_norkyst_sea_floor_has_land_exactly_where_u_or_v_is_filled_at_the_surface() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/norkyst-800m-crop.nc");
+    let field = read_currents(&path, &CurrentsRequest::default()).expect("reads").field;
+    let grid = read_sea_floor(&path, Some(&field)).expect("reads");
+    let cells: Vec<Option<f64>> = (0..grid.rows())
+        .flat_map(|r| (0..grid.cols()).map(move |c| (r, c)))
+        .map(|(r, c)| grid.value(r, c))
+        .collect();
+    assert_eq!(cells.iter().filter(|v| v.is_none()).count(), 209);
+    let deepest = cells.iter().flatten().copied().fold(0.0, f64::min);
+    assert!((deepest + 377.542_388_916_015_6).abs() < 1e-9, "{deepest}");
+    assert_eq!((grid.placement.dx, grid.placement.dy), (800.0, 800.0));
 }
