@@ -50,7 +50,7 @@ pub enum EngineError {
     Terrain(#[from] TerrainError),
     #[error("{0}")]
     Sea(#[from] crate::sea::SeaError),
-    #[error("{0}")]
+    #[error(transparent)]
     Currents(#[from] crate::currents::CurrentError),
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {

@@ -6,9 +6,7 @@
 
 use std::path::Path;
 
-use acs3d_engine::currents::{
-    CurrentField, DEFAULT_CURRENT_SAMPLES, TimeCost, TimeObjective,
-};
+use acs3d_engine::currents::{CurrentField, DEFAULT_CURRENT_SAMPLES, TimeCost, TimeObjective};
 use acs3d_engine::terrain::GeoGrid;
 use anyhow::Result;
 use serde::Deserialize;
@@ -87,9 +85,15 @@ pub(crate) fn time_objective(
             "{shown}: objective = \"time\" needs speed_mps (the vehicle's speed through the water)"
         ))
     })?;
-    let cost = TimeCost::new(speed, keys.current_samples.unwrap_or(DEFAULT_CURRENT_SAMPLES))
-        .map_err(|e| input(format!("{shown}: {e}")))?;
-    let path = scenario.parent().unwrap_or(Path::new(".")).join(&currents.file);
+    let cost = TimeCost::new(
+        speed,
+        keys.current_samples.unwrap_or(DEFAULT_CURRENT_SAMPLES),
+    )
+    .map_err(|e| input(format!("{shown}: {e}")))?;
+    let path = scenario
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join(&currents.file);
     let request = CurrentsRequest {
         time: match currents.time {
             None => TimeSelector::Index(0),
@@ -99,7 +103,9 @@ pub(crate) fn time_objective(
         u_name: currents.u,
         v_name: currents.v,
     };
-    let field = read_currents(&path, &request).map_err(|e| input(e.to_string()))?.field;
+    let field = read_currents(&path, &request)
+        .map_err(|e| input(e.to_string()))?
+        .field;
     // Read twice (decode, then hash): the files are small and this keeps the reader pure.
     let bytes = std::fs::read(&path).map_err(|e| input(format!("{}: {e}", path.display())))?;
     Ok(Some((TimeObjective { field, cost }, bytes)))
@@ -111,12 +117,20 @@ pub(crate) fn is_netcdf(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("nc") || e.eq_ignore_ascii_case("nc4"))
 }
 
-/// A NetCDF terrain: its sea floor, land where `land` has no surface current; with its bytes.
+/// A NetCDF terrain: its sea floor, land where the currents have no surface current; with its
+/// bytes. Ocean models give land a shallow depth rather than a fill value, so without currents
+/// land could not be told from water, and such a terrain is refused.
 pub(crate) fn read_netcdf_terrain(
     path: &Path,
     land: Option<&CurrentField>,
 ) -> Result<(GeoGrid, Vec<u8>)> {
-    let grid = read_sea_floor(path, land).map_err(|e| input(e.to_string()))?;
+    let Some(field) = land else {
+        return Err(input(format!(
+            "terrain file {}: a NetCDF sea floor needs currents (land is where they are missing)",
+            path.display()
+        )));
+    };
+    let grid = read_sea_floor(path, Some(field)).map_err(|e| input(e.to_string()))?;
     let bytes = std::fs::read(path).map_err(|e| input(format!("{}: {e}", path.display())))?;
     Ok((grid, bytes))
 }

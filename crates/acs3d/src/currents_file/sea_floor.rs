@@ -51,7 +51,11 @@ pub fn decode_sea_floor(
     let (xs, ys) = (dims.x.sorted(), dims.y.sorted());
     let (nx, ny) = (xs.len(), ys.len());
     let spacing = |axis: &[f64], name: &str| -> Result<f64, CfError> {
-        let step = if axis.len() >= 2 { axis[1] - axis[0] } else { 0.0 };
+        let step = if axis.len() >= 2 {
+            axis[1] - axis[0]
+        } else {
+            0.0
+        };
         let even = step > 0.0
             && axis
                 .windows(2)

@@ -259,26 +259,42 @@ fn the_sea_floor_becomes_elevations_with_land_where_the_surface_has_no_current()
     assert_eq!((bare.rows(), bare.cols()), (ny, nx));
     let p = bare.placement;
     // The file's Y decreases, so its first row is already the northernmost.
-    assert_eq!((p.west, p.south, p.dx, p.dy), (xs[0], ys[ny - 1], 800.0, 800.0));
+    assert_eq!(
+        (p.west, p.south, p.dx, p.dy),
+        (xs[0], ys[ny - 1], 800.0, 800.0)
+    );
     for r in 0..ny {
         for c in 0..nx {
-            assert_eq!(bare.value(r, c), Some(-h[r * nx + c]), "row {r}, column {c}");
+            assert_eq!(
+                bare.value(r, c),
+                Some(-h[r * nx + c]),
+                "row {r}, column {c}"
+            );
         }
     }
     // The fixture's land is the north-west corner (at every depth).
-    let field = read("tiny-classic.nc", &CurrentsRequest::default()).expect("reads").field;
+    let field = read("tiny-classic.nc", &CurrentsRequest::default())
+        .expect("reads")
+        .field;
     let masked = read_sea_floor(&fixture("tiny-nc4.nc"), Some(&field)).expect("reads");
     assert_eq!(masked.value(0, 0), None);
     let wet = (0..ny).flat_map(|r| (0..nx).map(move |c| (r, c)));
-    assert_eq!(wet.filter(|&(r, c)| masked.value(r, c).is_some()).count(), nx * ny - 1);
-    let text = read_sea_floor(&fixture("degrees.nc"), None).expect_err("degrees").to_string();
+    assert_eq!(
+        wet.filter(|&(r, c)| masked.value(r, c).is_some()).count(),
+        nx * ny - 1
+    );
+    let text = read_sea_floor(&fixture("degrees.nc"), None)
+        .expect_err("degrees")
+        .to_string();
     assert!(text.contains("axis Y is geographic"), "{text}");
 }
 
 #[test]
 fn the_norkyst_sea_floor_has_land_exactly_where_u_or_v_is_filled_at_the_surface() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/norkyst-800m-crop.nc");
-    let field = read_currents(&path, &CurrentsRequest::default()).expect("reads").field;
+    let field = read_currents(&path, &CurrentsRequest::default())
+        .expect("reads")
+        .field;
     let grid = read_sea_floor(&path, Some(&field)).expect("reads");
     let cells: Vec<Option<f64>> = (0..grid.rows())
         .flat_map(|r| (0..grid.cols()).map(move |c| (r, c)))
