@@ -165,7 +165,7 @@ pub(super) fn default_fill(dtype: &NcType) -> Option<f64> {
         NcType::Byte => Some(-127.0),
         NcType::Short => Some(-32767.0),
         NcType::Int => Some(-2_147_483_647.0),
-        NcType::Float => Some(f64::from(9.969_209_968_386_869e36_f32)),
+        NcType::Float => Some(f64::from(9.969_21e36_f32)),
         NcType::Double => Some(9.969_209_968_386_869e36),
         NcType::UByte => Some(255.0),
         NcType::UShort => Some(65535.0),

@@ -408,10 +408,9 @@ impl Reader<'_> {
         if let Some(range) = var
             .attribute("valid_range")
             .and_then(|a| a.value.as_f64_vec())
+            && let [lo, hi] = range[..]
         {
-            if let [lo, hi] = range[..] {
-                valid = (lo, hi);
-            }
+            valid = (lo, hi);
         }
         if let Some(lo) = attribute_number(var, "valid_min") {
             valid.0 = lo;
