@@ -2,7 +2,8 @@
 //!
 //! Public are only the modules the binary, the integration tests and the benchmarks use, plus
 //! `geojson` and `progress`, whose items are not all used inside the crate yet (path export for
-//! map coordinates, the progress timer).
+//! map coordinates, the progress timer), and `currents_file` (CF-NetCDF currents and sea floors
+//! from bytes or files, for tools beside the scenario loader).
 
 pub mod app;
 mod assemble;

@@ -1,5 +1,6 @@
-//! The currents keys of a sea-level scenario file: `currents = { file, time, u, v }`,
-//! `objective`, `speed_mps`, `current_samples`, and a NetCDF `terrain` read as the sea floor.
+//! The inputs of a sea-level scenario file besides its frame: the terrain (an ESRI ASCII grid,
+//! or a NetCDF sea floor) and the currents keys `currents = { file, time, u, v }`, `objective`,
+//! `speed_mps`, `current_samples`.
 //!
 //! `objective` defaults to `"time"` when `currents` is given and to `"length"` otherwise;
 //! `"time"` needs `currents` and `speed_mps`, and `currents` are used only by `"time"`.
@@ -7,9 +8,10 @@
 use std::path::Path;
 
 use acs3d_engine::currents::{CurrentField, DEFAULT_CURRENT_SAMPLES, TimeCost, TimeObjective};
-use acs3d_engine::terrain::GeoGrid;
+use acs3d_engine::terrain::{GeoGrid, parse_esri_ascii_georeferenced};
 use anyhow::Result;
 use serde::Deserialize;
+use sha2::{Digest, Sha256};
 
 use crate::currents_file::{CurrentsRequest, TimeSelector, read_currents, read_sea_floor};
 use crate::error::input;
@@ -47,12 +49,45 @@ pub(crate) struct CurrentsKeys {
     pub current_samples: Option<usize>,
 }
 
+/// The terrain grid and the time objective (`None`: length) of the sea-level file `scenario`,
+/// with the bytes of their files added to `hasher`.
+pub(crate) fn sea_inputs(
+    scenario: &Path,
+    terrain: &Path,
+    keys: CurrentsKeys,
+    hasher: &mut Sha256,
+) -> Result<(GeoGrid, Option<TimeObjective>)> {
+    let time = time_objective(scenario, keys)?;
+    let land = time.as_ref().map(|(t, _)| &t.field);
+    let (grid, bytes) = if is_netcdf(terrain) {
+        read_netcdf_terrain(terrain, land)?
+    } else {
+        read_geo_grid(terrain)?
+    };
+    hasher.update(b"\0terrain\0");
+    hasher.update(&bytes);
+    let currents = time.map(|(objective, bytes)| {
+        hasher.update(b"\0currents\0");
+        hasher.update(&bytes);
+        objective
+    });
+    Ok((grid, currents))
+}
+
+/// Reads a georeferenced ESRI ASCII grid (NODATA kept) for a sea-level seabed, with its bytes.
+fn read_geo_grid(path: &Path) -> Result<(GeoGrid, Vec<u8>)> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| input(format!("cannot read terrain file {}: {e}", path.display())))?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|_| input(format!("terrain file {}: not UTF-8 text", path.display())))?;
+    let grid = parse_esri_ascii_georeferenced(text)
+        .map_err(|e| input(format!("terrain file {}: {e}", path.display())))?;
+    Ok((grid, bytes))
+}
+
 /// The time objective of a scenario file (`None`: length), and the bytes of the currents file
 /// for the scenario's digest. `scenario` names the file in messages; paths are relative to it.
-pub(crate) fn time_objective(
-    scenario: &Path,
-    keys: CurrentsKeys,
-) -> Result<Option<(TimeObjective, Vec<u8>)>> {
+fn time_objective(scenario: &Path, keys: CurrentsKeys) -> Result<Option<(TimeObjective, Vec<u8>)>> {
     let shown = scenario.display();
     let objective = keys.objective.unwrap_or(if keys.currents.is_some() {
         ObjectiveKey::Time
@@ -112,7 +147,7 @@ pub(crate) fn time_objective(
 }
 
 /// Whether a terrain path names a NetCDF file (read as a sea floor, not as an ESRI grid).
-pub(crate) fn is_netcdf(path: &Path) -> bool {
+fn is_netcdf(path: &Path) -> bool {
     path.extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("nc") || e.eq_ignore_ascii_case("nc4"))
 }
@@ -120,10 +155,7 @@ pub(crate) fn is_netcdf(path: &Path) -> bool {
 /// A NetCDF terrain: its sea floor, land where the currents have no surface current; with its
 /// bytes. Ocean models give land a shallow depth rather than a fill value, so without currents
 /// land could not be told from water, and such a terrain is refused.
-pub(crate) fn read_netcdf_terrain(
-    path: &Path,
-    land: Option<&CurrentField>,
-) -> Result<(GeoGrid, Vec<u8>)> {
+fn read_netcdf_terrain(path: &Path, land: Option<&CurrentField>) -> Result<(GeoGrid, Vec<u8>)> {
     let Some(field) = land else {
         return Err(input(format!(
             "terrain file {}: a NetCDF sea floor needs currents (land is where they are missing)",

@@ -11,9 +11,7 @@ use std::path::Path;
 use acs3d_engine::currents::TimeObjective;
 use acs3d_engine::geometry::Sphere;
 use acs3d_engine::sea::{CellUnits, FrameSpec, SeaPoint};
-use acs3d_engine::terrain::{
-    GeoGrid, Terrain, parse_csv_matrix, parse_esri_ascii, parse_esri_ascii_georeferenced,
-};
+use acs3d_engine::terrain::{GeoGrid, Terrain, parse_csv_matrix, parse_esri_ascii};
 use acs3d_engine::{
     Objective, ScenarioSpec, SeaSpec, SeabedSpec, SphereSpec, TableOrientation, VehicleLimits,
     builtin,
@@ -106,20 +104,9 @@ pub fn load_file(path: &Path) -> Result<LoadedScenario> {
                 ))
             })?;
             let terrain_path = path.parent().unwrap_or(Path::new(".")).join(rel);
-            let time = scenario_currents::time_objective(path, file.currents_keys())?;
-            let land = time.as_ref().map(|(t, _)| &t.field);
-            let (grid, bytes) = if scenario_currents::is_netcdf(&terrain_path) {
-                scenario_currents::read_netcdf_terrain(&terrain_path, land)?
-            } else {
-                read_geo_grid(&terrain_path)?
-            };
-            hasher.update(b"\0terrain\0");
-            hasher.update(&bytes);
-            let currents = time.map(|(objective, bytes)| {
-                hasher.update(b"\0currents\0");
-                hasher.update(&bytes);
-                objective
-            });
+            let keys = file.currents_keys();
+            let (grid, currents) =
+                scenario_currents::sea_inputs(path, &terrain_path, keys, &mut hasher)?;
             ScenarioSpec::Sea(file.into_spec(path, stem, grid, currents)?)
         }
         "seabed" => {
@@ -175,17 +162,6 @@ fn sea_level_datum(path: &Path, table: &toml::Table) -> Result<bool> {
         }
     }
     Ok(sea)
-}
-
-/// Reads a georeferenced ESRI ASCII grid (NODATA kept) for a sea-level seabed, with its bytes.
-fn read_geo_grid(path: &Path) -> Result<(GeoGrid, Vec<u8>)> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| input(format!("cannot read terrain file {}: {e}", path.display())))?;
-    let text = std::str::from_utf8(&bytes)
-        .map_err(|_| input(format!("terrain file {}: not UTF-8 text", path.display())))?;
-    let grid = parse_esri_ascii_georeferenced(text)
-        .map_err(|e| input(format!("terrain file {}: {e}", path.display())))?;
-    Ok((grid, bytes))
 }
 
 /// Lower-case hex of bytes.
