@@ -10,6 +10,9 @@ Writes, into the folder given:
   degrees.nc        the same currents on a longitude/latitude grid (must be refused where
                     metres are needed)
   unnamed.nc        the same currents without standard_name (found only by name)
+  nofill.nc         NetCDF-3 without _FillValue: u's fills are the NetCDF default fill, v's
+                    are a missing_value, and v has a valid_range that one raw value (1500)
+                    lies outside
   expected.json     every value decoded by netCDF4-python (an independent reader: the Unidata
                     C library), for the Rust reader's tests to compare against
 
@@ -47,7 +50,7 @@ def raw_currents():
     return u, v
 
 
-def write(path, fmt, degrees=False, unnamed=False):
+def write(path, fmt, degrees=False, unnamed=False, nofill=False):
     ds = netCDF4.Dataset(path, "w", format=fmt)
     ds.Conventions = "CF-1.6"
     ds.title = "acs3d test fixture: made-up currents"
@@ -92,8 +95,15 @@ def write(path, fmt, degrees=False, unnamed=False):
                  "scale_factor": np.float32(SCALE), "add_offset": np.float32(OFFSET)}
         if unnamed:
             del attrs["standard_name"]
-        var(name, "i2", ("time", "depth", "Y", "X"), attrs, data,
-            fill_value=np.int16(FILL), **chunk)
+        fill = np.int16(FILL)
+        if nofill:
+            fill = False  # no _FillValue attribute: FILL is then the NetCDF default fill
+            if name == "water_v":
+                attrs["missing_value"] = np.int16(FILL)
+                attrs["valid_range"] = np.array([-1000, 1000], dtype=np.int16)
+                data = data.copy()
+                data[0, 0, 1, 1] = 1500
+        var(name, "i2", ("time", "depth", "Y", "X"), attrs, data, fill_value=fill, **chunk)
     ds.close()
 
 
@@ -126,11 +136,13 @@ def main():
         write(os.path.join(folder, name), fmt)
     write(os.path.join(folder, "degrees.nc"), "NETCDF3_CLASSIC", degrees=True)
     write(os.path.join(folder, "unnamed.nc"), "NETCDF3_CLASSIC", unnamed=True)
+    write(os.path.join(folder, "nofill.nc"), "NETCDF3_CLASSIC", nofill=True)
     expected = {
         "layout": "water_u/water_v: per time step, depth × y × x flattened as in the file "
                   "(y decreasing); null = masked",
         "files": {name: decoded(os.path.join(folder, name)) for name in files},
     }
+    expected["files"]["nofill.nc"] = decoded(os.path.join(folder, "nofill.nc"))
     a, b = (expected["files"][n] for n in files)
     assert {k: v for k, v in a.items() if k != "file_format"} == \
            {k: v for k, v in b.items() if k != "file_format"}, "formats decode alike"

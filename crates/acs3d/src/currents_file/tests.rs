@@ -42,6 +42,47 @@ fn numbers(v: &Value) -> Vec<f64> {
 /// difference is below 1e-7 m/s, far below the packing step of 1e-3 m/s.
 const UNPACK_TOL: f64 = 1e-6;
 
+/// Compares every value of `name` with netCDF4-python's; returns how many both mask.
+fn decode_like_netcdf4_python(name: &str) -> usize {
+    let all = expected();
+    let want = &all["files"][name];
+    let (xs, ys) = (numbers(&want["X"]), numbers(&want["Y"]));
+    let (nx, ny, nz) = (xs.len(), ys.len(), numbers(&want["depth"]).len());
+    let times = numbers(&want["time"]);
+    let mut masked = 0;
+    for (t, &time) in times.iter().enumerate() {
+        let got = read(name, &at_time(t)).expect("reads");
+        assert_eq!((got.time_index, got.time_s), (t, Some(time)));
+        assert_eq!(
+            (got.u_name.as_str(), got.v_name.as_str()),
+            ("water_u", "water_v")
+        );
+        // The file's Y decreases; the field's increases.
+        let mut sorted_y = ys.clone();
+        sorted_y.reverse();
+        assert_eq!((got.field.x(), got.field.y()), (&xs[..], &sorted_y[..]));
+        for (c, component) in ["water_u", "water_v"].into_iter().enumerate() {
+            let values = want[component][t].as_array().expect("time step");
+            assert_eq!(values.len(), nx * ny * nz);
+            for (n, value) in values.iter().enumerate() {
+                let (k, fj, i) = (n / (nx * ny), n / nx % ny, n % nx);
+                // A cell has a current only where both components have a value.
+                let cell = got.field.value(i, ny - 1 - fj, k);
+                match (value.as_f64(), cell.map(|uv| uv[c])) {
+                    (None, None) => masked += 1,
+                    (Some(w), Some(o)) => assert!((w - o).abs() < UNPACK_TOL, "{name} {n}"),
+                    (Some(_), None) => {
+                        let other = want[["water_v", "water_u"][c]][t][n].as_f64();
+                        assert!(other.is_none(), "{name} {component} t{t} #{n}: lost");
+                    }
+                    other => panic!("{name} {component} t{t} #{n}: {other:?}"),
+                }
+            }
+        }
+    }
+    masked
+}
+
 #[test]
 fn both_formats_decode_every_value_as_netcdf4_python_does() {
     let all = expected();
@@ -49,40 +90,18 @@ fn both_formats_decode_every_value_as_netcdf4_python_does() {
         ("tiny-classic.nc", "NETCDF3_CLASSIC"),
         ("tiny-nc4.nc", "NETCDF4"),
     ] {
-        let want = &all["files"][name];
-        assert_eq!(want["file_format"], format);
-        let (xs, ys) = (numbers(&want["X"]), numbers(&want["Y"]));
-        let (nx, ny, nz) = (xs.len(), ys.len(), numbers(&want["depth"]).len());
-        let times = numbers(&want["time"]);
-        let mut masked = 0;
-        for (t, &time) in times.iter().enumerate() {
-            let got = read(name, &at_time(t)).expect("reads");
-            assert_eq!((got.time_index, got.time_s), (t, Some(time)));
-            assert_eq!(
-                (got.u_name.as_str(), got.v_name.as_str()),
-                ("water_u", "water_v")
-            );
-            // The file's Y decreases; the field's increases.
-            let mut sorted_y = ys.clone();
-            sorted_y.reverse();
-            assert_eq!((got.field.x(), got.field.y()), (&xs[..], &sorted_y[..]));
-            for (c, component) in ["water_u", "water_v"].into_iter().enumerate() {
-                let values = want[component][t].as_array().expect("time step");
-                assert_eq!(values.len(), nx * ny * nz);
-                for (n, value) in values.iter().enumerate() {
-                    let (k, fj, i) = (n / (nx * ny), n / nx % ny, n % nx);
-                    let ours = got.field.value(i, ny - 1 - fj, k).map(|uv| uv[c]);
-                    match (value.as_f64(), ours) {
-                        (None, None) => masked += 1,
-                        (Some(w), Some(o)) => assert!((w - o).abs() < UNPACK_TOL, "{name} {n}"),
-                        other => panic!("{name} {component} t{t} #{n}: {other:?}"),
-                    }
-                }
-            }
-        }
-        // Land (one column at every depth) and one column below the seabed, per component.
-        assert_eq!(masked, times.len() * 2 * (nz + ny));
+        assert_eq!(all["files"][name]["file_format"], format);
+        // Land (one column at every depth) and one column below the seabed, per component,
+        // at each of the 2 times.
+        assert_eq!(decode_like_netcdf4_python(name), 2 * 2 * (3 + 3), "{name}");
     }
+}
+
+#[test]
+fn default_fill_missing_value_and_valid_range_mask_as_netcdf4_python_masks() {
+    // u: the NetCDF default fill without _FillValue (12 values); v: missing_value (12) and one
+    // raw value outside valid_range, whose cell then has no current.
+    assert_eq!(decode_like_netcdf4_python("nofill.nc"), 12 + 13);
 }
 
 #[test]
