@@ -107,6 +107,8 @@ pub struct Scenario {
     offset_cost: Option<Vec<f64>>,
     optimum: Option<Path>,
     memory_estimate: u64,
+    /// [`Environment::cost_per_distance`], read once.
+    cost_per_distance: f64,
     /// The goal heuristic's exponents, filled as runs first need them (colony/eta.rs): a cache
     /// of a function of the fields above, shared by clones and by every run on the scenario.
     goal_exponents: Arc<crate::colony::SharedExponents>,
@@ -179,6 +181,7 @@ impl Scenario {
         }
         let sets = graph::build(env.as_ref(), &active, options.progress);
         let offset_cost = env.offset_costs();
+        let cost_per_distance = env.cost_per_distance();
         let mut scenario = Scenario {
             meta: Arc::new(meta),
             env,
@@ -194,6 +197,7 @@ impl Scenario {
             offset_cost,
             optimum: None,
             memory_estimate,
+            cost_per_distance,
             goal_exponents: Arc::default(),
         };
         scenario.optimum = crate::optimum::solve(&scenario);
@@ -426,6 +430,12 @@ impl Scenario {
             self.model_position(plane_a, slot_a),
             self.model_position(plane_b, slot_b),
         )
+    }
+
+    /// A lower bound, in the objective's unit, of the cost from one node to another: their
+    /// distance (eq. (2.2)) times [`Environment::cost_per_distance`]. The goal heuristic's rest.
+    pub fn rest_cost(&self, plane_a: usize, slot_a: usize, plane_b: usize, slot_b: usize) -> f64 {
+        self.distance(plane_a, slot_a, plane_b, slot_b) * self.cost_per_distance
     }
 
     /// Cost of the move from `from` on plane `a` to `to` on plane `a + 1` under the objective.

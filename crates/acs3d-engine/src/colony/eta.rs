@@ -33,9 +33,9 @@ fn heuristic_cost(
     match heuristic {
         Heuristic::Segment => segment,
         Heuristic::Goal if forward => {
-            segment + sc.distance(a + 1, to, sc.segments(), sc.goal_slot())
+            segment + sc.rest_cost(a + 1, to, sc.segments(), sc.goal_slot())
         }
-        Heuristic::Goal => segment + sc.distance(a, to, 0, sc.start_slot()),
+        Heuristic::Goal => segment + sc.rest_cost(a, to, 0, sc.start_slot()),
     }
 }
 
@@ -134,10 +134,10 @@ impl<'a> EtaCache<'a> {
                     RowSource::Goal {
                         to_goal: nodes
                             .clone()
-                            .map(|node| sc.distance(node / slots, node % slots, segments, goal))
+                            .map(|node| sc.rest_cost(node / slots, node % slots, segments, goal))
                             .collect(),
                         to_start: nodes
-                            .map(|node| sc.distance(node / slots, node % slots, 0, start))
+                            .map(|node| sc.rest_cost(node / slots, node % slots, 0, start))
                             .collect(),
                         costs: vec![0.0; slots],
                     }

@@ -86,6 +86,13 @@ pub trait Environment: fmt::Debug + Send + Sync {
     /// What the figures draw besides the path, as plain data in model coordinates.
     fn layers(&self) -> Vec<Layer>;
 
+    /// The objective's cost per model unit of straight-line distance, as a lower bound of the
+    /// cost of covering it (the goal heuristic adds the distance still to go): 1 when costs are
+    /// lengths; seconds per km at the fastest ground speed under currents.
+    fn cost_per_distance(&self) -> f64 {
+        1.0
+    }
+
     /// Map coordinates of a node for GIS tools: (east, north) in the grid's own map units and
     /// the elevation in metres. `None`: the scenario's own (x, y, z) serve.
     fn map_position(&self, _plane: usize, _i: usize, _k: usize) -> Option<[f64; 3]> {

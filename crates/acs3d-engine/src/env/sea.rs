@@ -240,6 +240,13 @@ impl Environment for SeaEnv {
         }
     }
 
+    /// Under currents: seconds per km at the fastest ground speed, V + max |c| (eq. (C1)).
+    fn cost_per_distance(&self) -> f64 {
+        self.currents
+            .as_ref()
+            .map_or(1.0, |t| 1000.0 / (t.cost.speed_mps() + t.field.max_speed()))
+    }
+
     fn map_position(&self, plane: usize, i: usize, k: usize) -> Option<[f64; 3]> {
         let [x, y, z] = self.metres(plane, i, k);
         let (east, north) = self.grid.to_map(x, y);

@@ -203,6 +203,51 @@ mod tests {
     }
 
     #[test]
+    fn eq_c1_the_goal_heuristic_rest_is_a_time_bound_at_the_fastest_ground_speed() {
+        for (u, v, speed) in [
+            (0.0, 0.0, 1.0),
+            (0.5, 0.0, 1.0),
+            (-0.3, 0.4, 1.2),
+            (0.0, 0.9, 1.0),
+        ] {
+            let sc = build(ridge(Some(uniform(u, v, speed)))).expect("builds");
+            let fastest = speed + f64::hypot(u, v);
+            let (start, goal, last) = (sc.start_slot(), sc.goal_slot(), sc.segments());
+            let rest = sc.rest_cost(0, start, last, goal);
+            let km = sc.distance(0, start, last, goal);
+            assert!((rest - km * 1000.0 / fastest).abs() <= 1e-12 * rest);
+            // No route covers the straight line faster than V + |c|.
+            assert!(
+                rest <= sc.optimum().expect("feasible").cost,
+                "({u}, {v}, {speed})"
+            );
+        }
+        // Without currents the rest is the distance itself.
+        let sc = build(ridge(None)).expect("builds");
+        let (start, goal, last) = (sc.start_slot(), sc.goal_slot(), sc.segments());
+        assert_eq!(
+            sc.rest_cost(0, start, last, goal),
+            sc.distance(0, start, last, goal)
+        );
+    }
+
+    #[test]
+    fn colonies_with_the_goal_heuristic_run_on_the_time_objective() {
+        let sc = build(ridge(Some(uniform(0.3, 0.2, 1.2)))).expect("builds");
+        let params = ColonyParams {
+            ants: 8,
+            iterations: 15,
+            heuristic: crate::Heuristic::Goal,
+            ..ColonyParams::default()
+        };
+        let algorithm = Algorithm::preset("improved").expect("preset");
+        let record = run(&sc, &algorithm, &params, 5).expect("runs");
+        let best = record.best.as_ref().expect("a path");
+        assert_eq!(sc.path_cost(&best.slots), Some(best.cost));
+        assert!(best.cost >= sc.optimum().expect("feasible").cost * (1.0 - 1e-12));
+    }
+
+    #[test]
     fn currents_bad_input_names_what_is_wrong() {
         let geographic = SeaSpec {
             cell_units: CellUnits::Degrees,
