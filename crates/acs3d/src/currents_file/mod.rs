@@ -175,7 +175,8 @@ pub fn decode_currents(
     let (nx, ny) = (x.values.len(), y.values.len());
     let mut components = Vec::new();
     for var in [u, v] {
-        let raw = reader.slab(var, dims.time.is_some().then_some(time_index))?;
+        let time = dims.time.is_some().then_some(time_index);
+        let raw = reader.slab(var, time, nx * ny * nz)?;
         let decode = reader.decoder(var, metres_per_second, "a speed in m/s or cm/s")?;
         // Reorder to increasing x, y and depth: the file's order may run either way.
         let mut out = vec![f64::NAN; nx * ny * nz];
@@ -317,7 +318,11 @@ impl Reader<'_> {
             let coord = self
                 .variables()?
                 .iter()
-                .find(|c| c.name() == dim.name && c.ndim() == 1)
+                .find(|c| {
+                    c.name() == dim.name
+                        && c.dimensions().len() == 1
+                        && c.dimensions()[0].name == dim.name
+                })
                 .ok_or_else(|| {
                     self.variable_error(
                         var,
@@ -363,8 +368,13 @@ impl Reader<'_> {
     }
 
     /// The raw numbers of `var` at one time index (all of it without a time axis), in the
-    /// file's order.
-    fn slab(&self, var: &NcVariable, time: Option<usize>) -> Result<Vec<f64>, CfError> {
+    /// file's order; there must be `expected` of them (the product of its other axes).
+    fn slab(
+        &self,
+        var: &NcVariable,
+        time: Option<usize>,
+        expected: usize,
+    ) -> Result<Vec<f64>, CfError> {
         let selections = (0..var.ndim())
             .map(|d| match (d, time) {
                 (0, Some(t)) => NcSliceInfoElem::Index(t as u64),
@@ -379,6 +389,12 @@ impl Reader<'_> {
             .file
             .read_variable_slice_as_f64(var.name(), &NcSliceInfo { selections })
             .map_err(|e| self.variable_error(var, e.to_string()))?;
+        if data.len() != expected {
+            return Err(self.variable_error(
+                var,
+                format!("holds {} values where its axes give {expected}", data.len()),
+            ));
+        }
         Ok(data.iter().copied().collect())
     }
 

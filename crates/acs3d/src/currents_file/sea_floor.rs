@@ -47,7 +47,6 @@ pub fn decode_sea_floor(
         |units| axes::metres_per(&units.to_ascii_lowercase()),
         "metres",
     )?;
-    let raw = reader.slab(var, None)?;
     let (xs, ys) = (dims.x.sorted(), dims.y.sorted());
     let (nx, ny) = (xs.len(), ys.len());
     let spacing = |axis: &[f64], name: &str| -> Result<f64, CfError> {
@@ -69,12 +68,15 @@ pub fn decode_sea_floor(
             ))
         }
     };
+    // Spacings first: they refuse axes of fewer than 2 values, which have no first value.
+    let (dx, dy) = (spacing(&xs, "x")?, spacing(&ys, "y")?);
     let placement = GridPlacement {
         west: xs[0],
         south: ys[0],
-        dx: spacing(&xs, "x")?,
-        dy: spacing(&ys, "y")?,
+        dx,
+        dy,
     };
+    let raw = reader.slab(var, None, nx * ny)?;
     // File order of a GeoGrid: the northernmost row first.
     let mut values = Vec::with_capacity(nx * ny);
     for row in 0..ny {

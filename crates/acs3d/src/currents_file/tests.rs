@@ -324,3 +324,30 @@ fn the_norkyst_sea_floor_has_land_exactly_where_u_or_v_is_filled_at_the_surface(
     assert!((deepest + 377.542_388_916_015_6).abs() < 1e-9, "{deepest}");
     assert_eq!((grid.placement.dx, grid.placement.dy), (800.0, 800.0));
 }
+
+/// Corrupted files (1 … 4 bytes flipped at seeded positions) decode or are refused, never
+/// panic: the reader's and the crate's checks together, over both formats.
+#[test]
+fn corrupted_files_are_decoded_or_refused_without_panicking() {
+    for name in ["tiny-classic.nc", "tiny-nc4.nc"] {
+        let bytes = std::fs::read(fixture(name)).expect("fixture");
+        let mut state: u64 = 19;
+        let mut refused = 0;
+        for trial in 0..1500 {
+            let mut data = bytes.clone();
+            for _ in 0..=(trial % 4) {
+                // A linear congruential generator: deterministic positions and masks.
+                state = state
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                let at = (state >> 33) as usize % data.len();
+                data[at] ^= ((state >> 20) as u8) | 1;
+            }
+            refused += usize::from(decode_currents(name, &data, &at_time(0)).is_err());
+        }
+        assert!(
+            refused > 100,
+            "{name}: only {refused} of 1500 corruptions refused"
+        );
+    }
+}
