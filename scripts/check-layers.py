@@ -285,23 +285,30 @@ class Crate:
                 yield module, line_no, target, path
 
     def _layers(self, lib: Path) -> dict[str, int]:
-        layers: dict[str, int] = {}
+        # A layer is a numbered line and its indented continuation lines; its modules are the
+        # names in backticks before the first colon.
+        texts: list[tuple[int, str]] = []
         in_block = False
         for line in lib.read_text().splitlines():
             if LAYER_HEADER.match(line):
                 in_block = True
                 continue
-            if in_block:
-                m = LAYER_LINE.match(line)
-                if m:
-                    # The modules of a layer are the names in backticks before its first colon.
-                    names = m.group(2).split(":", 1)[0]
-                    for name in re.findall(r"`(\w+)`", names):
-                        if name in layers:
-                            raise SystemExit(f"check-layers: {lib}: `{name}` is in two layers")
-                        layers[name] = int(m.group(1))
-                elif layers and not line.startswith("//!   "):
-                    in_block = False
+            if not in_block:
+                continue
+            m = LAYER_LINE.match(line)
+            if m:
+                texts.append((int(m.group(1)), m.group(2)))
+            elif texts and line.startswith("//!   "):
+                number, text = texts[-1]
+                texts[-1] = (number, text + " " + line[3:].strip())
+            elif texts:
+                in_block = False
+        layers: dict[str, int] = {}
+        for number, text in texts:
+            for name in re.findall(r"`(\w+)`", text.split(":", 1)[0]):
+                if name in layers:
+                    raise SystemExit(f"check-layers: {lib}: `{name}` is in two layers")
+                layers[name] = number
         return layers
 
 

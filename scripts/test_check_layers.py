@@ -20,8 +20,8 @@ LIB = """\
 //!
 //! Layers, lowest first (checked):
 //! 1. `low`: the bottom
-//! 2. `mid`, `other`: the middle,
-//!    over two lines
+//! 2. `mid`,
+//!    `other`: the middle, over two lines (a name on the second)
 //! 3. `top`: the top
 pub mod low;
 pub mod mid;

@@ -4,6 +4,7 @@
 use thiserror::Error;
 
 use crate::colony::ColonyError;
+use crate::currents::CurrentError;
 use crate::env::EnvError;
 use crate::graph::GraphError;
 use crate::scenario::ScenarioError;
@@ -29,4 +30,4 @@ macro_rules! through_scenario {
     )*};
 }
 
-through_scenario!(EnvError, GraphError, TerrainError, SeaError);
+through_scenario!(EnvError, GraphError, TerrainError, SeaError, CurrentError);

@@ -5,8 +5,8 @@
 //! Layers, lowest first (a module names only modules of its own layer or below;
 //! `scripts/check-layers.py`, run by `make lint` and `make test`, checks it):
 //! 1. `terrain`: height grids, their parsers and their errors
-//! 2. `geometry`, `profile`, `sea`: segment tests against spheres and terrain; sea-level grids and
-//!    the frame along a start→goal line
+//! 2. `geometry`, `profile`, `sea`, `currents`: segment tests against spheres and terrain;
+//!    sea-level grids and the frame along a start→goal line; current fields and the time cost
 //! 3. `env`: the environment seam (geometry, segment test, edge cost, layers, the objective, the
 //!    window type), each kind with its own spec and vehicle limits
 //! 4. `graph`: windowed allowed sets, the memory estimate and the build options
@@ -31,6 +31,7 @@
 //! ```
 
 pub mod colony;
+pub mod currents;
 pub mod env;
 pub mod error;
 pub mod geometry;

@@ -4,6 +4,7 @@
 
 use thiserror::Error;
 
+use crate::currents::CurrentError;
 use crate::env::sea::SeaSpec;
 use crate::env::seabed::SeabedSpec;
 use crate::env::spheres::SphereSpec;
@@ -26,6 +27,12 @@ pub enum ScenarioError {
 
 impl From<TerrainError> for ScenarioError {
     fn from(e: TerrainError) -> Self {
+        ScenarioError::Env(e.into())
+    }
+}
+
+impl From<CurrentError> for ScenarioError {
+    fn from(e: CurrentError) -> Self {
         ScenarioError::Env(e.into())
     }
 }

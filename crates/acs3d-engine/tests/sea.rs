@@ -2,60 +2,12 @@
 //! fast allowed sets against the direct test, map coordinates against the original grid, bad
 //! input, and colonies on the real example.
 
-use acs3d_engine::sea::{CellUnits, FrameSpec, SeaPoint};
-use acs3d_engine::terrain::{GeoGrid, GridPlacement};
+use acs3d_engine::terrain::GeoGrid;
 use acs3d_engine::{Scenario, ScenarioSpec, SeaSpec, VehicleLimits};
 
-/// An 8 × 5-cell metre grid, cells `dx` × `dy`, with a ridge 30 m below the surface at column 4
-/// and a land cell (+5 m) and a NODATA cell off the line.
-fn ridge_geo(dx: f64, dy: f64) -> GeoGrid {
-    let mut values = Vec::new();
-    for file_row in 0..5 {
-        for c in 0..8 {
-            let v = match (file_row, c) {
-                (0, 6) => None,
-                (4, 2) => Some(5.0),
-                (_, 4) => Some(-30.0),
-                _ => Some(-120.0 - 5.0 * c as f64),
-            };
-            values.push(v);
-        }
-    }
-    let placement = GridPlacement {
-        west: 0.0,
-        south: 0.0,
-        dx,
-        dy,
-    };
-    GeoGrid::new(5, 8, values, placement).expect("valid grid")
-}
+mod common;
 
-fn ridge_spec(dx: f64, dy: f64, limits: VehicleLimits) -> SeaSpec {
-    SeaSpec {
-        name: "ridge".into(),
-        grid: ridge_geo(dx, dy),
-        cell_units: CellUnits::Metres,
-        frame: FrameSpec {
-            start: SeaPoint {
-                east: 0.5 * dx,
-                north: 2.0 * dy,
-                depth_m: 60.0,
-            },
-            goal: SeaPoint {
-                east: 6.5 * dx,
-                north: 2.1 * dy,
-                depth_m: 80.0,
-            },
-            depth_m: [10.0, 100.0],
-            level_m: 30.0,
-            plane_spacing_m: Some(1.5 * dx),
-            lateral_spacing_m: 0.4 * dy,
-            corridor_m: 0.8 * dy,
-            clearance_m: 3.0,
-        },
-        limits,
-    }
-}
+use common::{ridge_geo, ridge_spec};
 
 fn limits(heading: Option<f64>, pitch: Option<f64>) -> VehicleLimits {
     VehicleLimits {

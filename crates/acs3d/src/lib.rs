@@ -2,15 +2,18 @@
 //!
 //! Public are only the modules the binary, the integration tests and the benchmarks use, plus
 //! `geojson` and `progress`, whose items are not all used inside the crate yet (path export for
-//! map coordinates, the progress timer).
+//! map coordinates, the progress timer), and `currents_file` (CF-NetCDF currents and sea floors
+//! from bytes or files, for tools beside the scenario loader).
 //!
 //! Layers, lowest first (a module names only modules of its own layer or below;
 //! `scripts/check-layers.py`, run by `make lint`, checks it):
-//! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`: exit
-//!    statuses, atomic writes, sizes, progress on stderr, GeoJSON, the parameter registry's view
-//! 2. `lock`, `signals`, `scenario_file`, `rows`: folder locks, Ctrl-C, scenario files, the rows of
-//!    the pinned tables with their headers
-//! 3. `experiment`, `compare`, `plot`: experiment files; the comparison and figures of a folder
+//! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`,
+//!    `currents_file`: exit statuses, atomic writes, sizes, progress on stderr, GeoJSON, the
+//!    parameter registry's view, CF-NetCDF currents and sea floors
+//! 2. `lock`, `signals`, `rows`, `scenario_currents`: folder locks, Ctrl-C, the rows of the pinned
+//!    tables with their headers, the sea-level inputs of a scenario file (grids, currents)
+//! 3. `scenario_file`, `experiment`, `compare`, `plot`: scenario and experiment files; the
+//!    comparison and figures of a folder
 //! 4. `tables`: one run and the rows it contributes
 //! 5. `journal`, `assemble`, `export`: the journal of finished runs, the tables assembled from it,
 //!    one exporter per output format
@@ -23,6 +26,7 @@ mod assemble;
 mod build_progress;
 mod cli;
 pub mod compare;
+pub mod currents_file;
 mod error;
 pub mod experiment;
 mod export;
@@ -36,6 +40,7 @@ pub mod plot;
 pub mod progress;
 mod registry;
 mod rows;
+mod scenario_currents;
 mod scenario_file;
 mod signals;
 pub mod sweep;

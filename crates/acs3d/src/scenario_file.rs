@@ -8,11 +8,10 @@
 
 use std::path::Path;
 
+use acs3d_engine::currents::TimeObjective;
 use acs3d_engine::geometry::Sphere;
 use acs3d_engine::sea::{CellUnits, FrameSpec, SeaPoint};
-use acs3d_engine::terrain::{
-    GeoGrid, Terrain, parse_csv_matrix, parse_esri_ascii, parse_esri_ascii_georeferenced,
-};
+use acs3d_engine::terrain::{GeoGrid, Terrain, parse_csv_matrix, parse_esri_ascii};
 use acs3d_engine::{
     Objective, ScenarioSpec, SeaSpec, SeabedSpec, SphereSpec, TableOrientation, VehicleLimits,
     builtin,
@@ -22,6 +21,7 @@ use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
 use crate::error::{bad_input_in, input, toml_error};
+use crate::scenario_currents;
 
 /// A scenario spec and where it came from.
 #[derive(Debug, Clone)]
@@ -95,18 +95,19 @@ pub fn load_file(path: &Path) -> Result<LoadedScenario> {
             ScenarioSpec::Spheres(file.into_spec(stem))
         }
         "seabed" if sea_level_datum(path, &table)? => {
-            let file: SeaFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
+            let mut file: SeaFile =
+                toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
             let rel = file.terrain.as_deref().ok_or_else(|| {
                 input(format!(
-                    "{}: datum = \"sea-level\" needs terrain = \"FILE.asc\" (an ESRI ASCII grid)",
+                    "{}: datum = \"sea-level\" needs terrain = \"FILE.asc\" (an ESRI ASCII grid) or \"FILE.nc\" (CF-NetCDF)",
                     path.display()
                 ))
             })?;
             let terrain_path = path.parent().unwrap_or(Path::new(".")).join(rel);
-            let (grid, bytes) = read_geo_grid(&terrain_path)?;
-            hasher.update(b"\0terrain\0");
-            hasher.update(&bytes);
-            ScenarioSpec::Sea(file.into_spec(path, stem, grid)?)
+            let keys = file.currents_keys();
+            let (grid, currents) =
+                scenario_currents::sea_inputs(path, &terrain_path, keys, &mut hasher)?;
+            ScenarioSpec::Sea(file.into_spec(path, stem, grid, currents)?)
         }
         "seabed" => {
             let file: SeabedFile =
@@ -161,17 +162,6 @@ fn sea_level_datum(path: &Path, table: &toml::Table) -> Result<bool> {
         }
     }
     Ok(sea)
-}
-
-/// Reads a georeferenced ESRI ASCII grid (NODATA kept) for a sea-level seabed, with its bytes.
-fn read_geo_grid(path: &Path) -> Result<(GeoGrid, Vec<u8>)> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| input(format!("cannot read terrain file {}: {e}", path.display())))?;
-    let text = std::str::from_utf8(&bytes)
-        .map_err(|_| input(format!("terrain file {}: not UTF-8 text", path.display())))?;
-    let grid = parse_esri_ascii_georeferenced(text)
-        .map_err(|e| input(format!("terrain file {}: {e}", path.display())))?;
-    Ok((grid, bytes))
 }
 
 /// Lower-case hex of bytes.
@@ -424,10 +414,29 @@ struct SeaFile {
     clearance_m: Option<f64>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    currents: Option<scenario_currents::CurrentsKey>,
+    objective: Option<scenario_currents::ObjectiveKey>,
+    speed_mps: Option<f64>,
+    current_samples: Option<usize>,
 }
 
 impl SeaFile {
-    fn into_spec(self, path: &Path, stem: String, grid: GeoGrid) -> Result<SeaSpec> {
+    fn currents_keys(&mut self) -> scenario_currents::CurrentsKeys {
+        scenario_currents::CurrentsKeys {
+            currents: self.currents.take(),
+            objective: self.objective,
+            speed_mps: self.speed_mps,
+            current_samples: self.current_samples,
+        }
+    }
+
+    fn into_spec(
+        self,
+        path: &Path,
+        stem: String,
+        grid: GeoGrid,
+        currents: Option<TimeObjective>,
+    ) -> Result<SeaSpec> {
         let missing = |key: &str, form: &str| {
             input(format!(
                 "{}: datum = \"sea-level\" needs {key} = {form}",
@@ -483,6 +492,7 @@ impl SeaFile {
                 max_heading_deg: self.max_heading_deg,
                 max_pitch_deg: self.max_pitch_deg,
             },
+            currents,
         })
     }
 }

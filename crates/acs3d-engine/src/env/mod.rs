@@ -14,6 +14,7 @@ use std::fmt;
 
 use thiserror::Error;
 
+use crate::currents::CurrentError;
 use crate::geometry::Sphere;
 use crate::sea::SeaError;
 use crate::terrain::{Terrain, TerrainError};
@@ -28,6 +29,8 @@ pub enum EnvError {
     Terrain(#[from] TerrainError),
     #[error(transparent)]
     Sea(#[from] SeaError),
+    #[error(transparent)]
+    Currents(#[from] CurrentError),
     #[error("invalid scenario field {field}: {message}")]
     InvalidScenario { field: String, message: String },
 }
@@ -49,6 +52,9 @@ pub enum Objective {
     /// The teaching program's fitness, in grid units with heights unscaled:
     /// F = Σ_{j=2..21} [√(1 + Δy_j² + Δh_j²) + |h_j|] (docs/algorithm.md, "The book program").
     BookFitness,
+    /// Sum of segment times in seconds through a current field (docs/currents.md, eq. (C2));
+    /// sea-level seabeds with currents only.
+    Time,
 }
 
 /// How the seabed table's rows and columns map onto the travel and lateral axes.
@@ -183,6 +189,13 @@ pub trait Environment: fmt::Debug + Send + Sync {
 
     /// What the figures draw besides the path, as plain data in model coordinates.
     fn layers(&self) -> Vec<Layer>;
+
+    /// The objective's cost per model unit of straight-line distance, as a lower bound of the
+    /// cost of covering it (the goal heuristic adds the distance still to go): 1 when costs are
+    /// lengths; seconds per km at the fastest ground speed under currents.
+    fn cost_per_distance(&self) -> f64 {
+        1.0
+    }
 
     /// Map coordinates of a node for GIS tools: (east, north) in the grid's own map units and
     /// the elevation in metres. `None`: the scenario's own (x, y, z) serve.

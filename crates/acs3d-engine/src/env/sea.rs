@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use super::{AxisMap, EnvError, Objective, Obstacles, ScenarioMeta, VehicleLimits, Window};
 use super::{Environment, Layer, euclid, lattice_offset_lengths, limits::PreparedLimits};
+use crate::currents::TimeObjective;
 use crate::sea::SeaPoint;
 use crate::sea::{CellUnits, FrameSpec, SeaError, SeaFrame, SeaGrid};
 use crate::terrain::{GeoGrid, SALISH_SEA_ASC, parse_esri_ascii_georeferenced};
@@ -22,7 +23,14 @@ pub struct SeaSpec {
     pub cell_units: CellUnits,
     pub frame: FrameSpec,
     pub limits: VehicleLimits,
+    /// Currents and the time objective; `None`: the length objective.
+    pub currents: Option<TimeObjective>,
 }
+
+use sea_currents::check_currents;
+
+#[path = "sea_currents.rs"]
+mod sea_currents;
 
 /// The sea seabed: grid (original values), frame, limits; lateral index `half` is the line.
 #[derive(Debug)]
@@ -38,6 +46,8 @@ pub struct SeaEnv {
     travel: Vec<f64>,
     lateral: Vec<f64>,
     vertical: Vec<f64>,
+    /// Currents and the time objective (`None`: length); see `sea_currents.rs`.
+    currents: Option<TimeObjective>,
 }
 
 impl SeaEnv {
@@ -169,7 +179,7 @@ impl Environment for SeaEnv {
     }
 
     fn segment_allowed(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> bool {
-        self.within_limits(a, from, to) && self.clears(a, from, to)
+        self.within_limits(a, from, to) && self.clears(a, from, to) && self.passable(a, from, to)
     }
 
     /// Per target column one bisection: raising a segment's far end (a shallower level) keeps
@@ -204,21 +214,33 @@ impl Environment for SeaEnv {
                 lo
             };
             for tk in k0..k1 {
+                // The currents' test is not monotone in the level: taken per target, last.
                 out.push(u8::from(
                     tk < threshold
                         && target_free[ti * nk + tk]
-                        && self.within_limits(a, from, (ti, tk)),
+                        && self.within_limits(a, from, (ti, tk))
+                        && self.passable(a, from, (ti, tk)),
                 ));
             }
         }
     }
 
     fn edge_cost(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> f64 {
-        euclid(self.position(a, fi, fk), self.position(a + 1, ti, tk))
+        match self.currents {
+            // Only allowed segments are costed, and those are passable.
+            Some(_) => self
+                .travel_time(a, (fi, fk), (ti, tk))
+                .unwrap_or(f64::INFINITY),
+            None => euclid(self.position(a, fi, fk), self.position(a + 1, ti, tk)),
+        }
     }
 
-    /// The offset table holds only when the start and goal sit exactly on lattice nodes.
+    /// The offset table holds only when the start and goal sit exactly on lattice nodes, and
+    /// never under currents (a segment's time depends on where it lies).
     fn offset_costs(&self) -> Option<Vec<f64>> {
+        if self.currents.is_some() {
+            return None;
+        }
         let last = self.last_plane();
         let on_lattice = |plane: usize, (i, k): (usize, usize)| {
             self.position(plane, i, k) == [self.travel[plane], self.lateral[i], self.vertical[k]]
@@ -228,6 +250,13 @@ impl Environment for SeaEnv {
         } else {
             None
         }
+    }
+
+    /// Under currents: seconds per km at the fastest ground speed, V + max |c| (eq. (C1)).
+    fn cost_per_distance(&self) -> f64 {
+        self.currents
+            .as_ref()
+            .map_or(1.0, |t| 1000.0 / (t.cost.speed_mps() + t.field.max_speed()))
     }
 
     fn map_position(&self, plane: usize, i: usize, k: usize) -> Option<[f64; 3]> {
@@ -283,6 +312,7 @@ impl SeaSpec {
                 max_heading_deg: Some(45.0),
                 max_pitch_deg: Some(30.0),
             },
+            currents: None,
         }
     }
 }
@@ -329,6 +359,9 @@ pub(crate) fn build(spec: &SeaSpec) -> Result<(Arc<dyn Environment>, ScenarioMet
         .into());
     }
     check_reachable(spec, &frame)?;
+    if let Some(currents) = &spec.currents {
+        check_currents(spec, &grid, &frame, currents)?;
+    }
     let (ni, nk) = (frame.laterals(), frame.levels());
     let half = ni / 2;
     // The endpoints' slots: on the line, at the level nearest their depth.
@@ -352,6 +385,7 @@ pub(crate) fn build(spec: &SeaSpec) -> Result<(Arc<dyn Environment>, ScenarioMet
         half,
         start_slot,
         goal_slot,
+        currents: spec.currents.clone(),
     };
     let (dx, dy) = env.grid.spacing_m();
     let meta = ScenarioMeta {
@@ -363,7 +397,7 @@ pub(crate) fn build(spec: &SeaSpec) -> Result<(Arc<dyn Environment>, ScenarioMet
             env.frame.planes(),
             env.frame.plane_spacing_m(),
         ),
-        unit: "km",
+        unit: if env.currents.is_some() { "s" } else { "km" },
         axes: AxisMap {
             travel: 0,
             lateral: 1,
@@ -373,7 +407,11 @@ pub(crate) fn build(spec: &SeaSpec) -> Result<(Arc<dyn Environment>, ScenarioMet
         goal: goal_slot,
         step_limit: None,
         final_jump_unchecked: false,
-        objective: Objective::Length,
+        objective: if env.currents.is_some() {
+            Objective::Time
+        } else {
+            Objective::Length
+        },
         obstacles: Obstacles::Sea,
     };
     Ok((Arc::new(env), meta))

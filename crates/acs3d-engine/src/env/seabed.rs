@@ -250,7 +250,8 @@ impl Environment for SeabedEnv {
 
     fn edge_cost(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> f64 {
         match self.objective {
-            Objective::Length => {
+            // `build` refuses Time (a table seabed has no currents).
+            Objective::Length | Objective::Time => {
                 super::euclid(self.position(a, fi, fk), self.position(a + 1, ti, tk))
             }
             Objective::BookFitness => {
@@ -274,7 +275,7 @@ impl Environment for SeabedEnv {
 
     fn offset_costs(&self) -> Option<Vec<f64>> {
         match self.objective {
-            Objective::Length => {
+            Objective::Length | Objective::Time => {
                 lattice_offset_lengths(&self.travel, &self.lateral, &self.vertical)
             }
             Objective::BookFitness => None,
@@ -305,6 +306,12 @@ impl Environment for SeabedEnv {
 
 /// Validates a seabed spec and builds its environment, for the layered graph (`scenario.rs`).
 pub(crate) fn build(spec: &SeabedSpec) -> Result<(Arc<dyn Environment>, ScenarioMeta), EnvError> {
+    if spec.objective == Objective::Time {
+        return Err(invalid(
+            "objective",
+            "time needs currents, which only a datum = \"sea-level\" seabed takes".to_string(),
+        ));
+    }
     let (travel_len, lateral_len) = match spec.orientation {
         TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
         TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
@@ -428,7 +435,7 @@ pub(crate) fn build(spec: &SeabedSpec) -> Result<(Arc<dyn Environment>, Scenario
             }
         ),
         unit: match spec.objective {
-            Objective::Length => "km",
+            Objective::Length | Objective::Time => "km",
             Objective::BookFitness => "grid units",
         },
         axes: AxisMap {

@@ -1,0 +1,72 @@
+//! Currents in a sea-level seabed: the time objective's segment test and cost (eqs. (C1),
+//! (C2) of [`crate::currents`]) and its build checks (metre grid, node depths inside the field,
+//! start and goal in the current).
+
+use super::SeaEnv;
+use super::SeaSpec;
+use crate::currents::{Currents, TimeObjective};
+use crate::env::{EnvError, invalid};
+use crate::sea::{CellUnits, SeaFrame, SeaGrid};
+
+impl SeaEnv {
+    /// A node in the field's coordinates: the grid's map metres, elevation up.
+    fn field_point(&self, plane: usize, i: usize, k: usize) -> [f64; 3] {
+        let [x, y, z] = self.metres(plane, i, k);
+        let (east, north) = self.grid.to_map(x, y);
+        [east, north, z]
+    }
+
+    /// Seconds from (plane a, from) to (plane a + 1, to), always in the start → goal direction;
+    /// `None` without currents or where a piece is impassable.
+    pub(super) fn travel_time(
+        &self,
+        a: usize,
+        (fi, fk): (usize, usize),
+        (ti, tk): (usize, usize),
+    ) -> Option<f64> {
+        let t = self.currents.as_ref()?;
+        let (p, q) = (self.field_point(a, fi, fk), self.field_point(a + 1, ti, tk));
+        t.cost.segment_time(&t.field, p, q).ok()
+    }
+
+    /// Without currents every segment is passable; with them, one whose time exists.
+    pub(super) fn passable(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> bool {
+        self.currents.is_none() || self.travel_time(a, from, to).is_some()
+    }
+}
+
+/// Refuses currents on a geographic grid (the field's x and y are metres), node depths the
+/// field does not cover, and a start or goal without a current.
+pub(super) fn check_currents(
+    spec: &SeaSpec,
+    grid: &SeaGrid,
+    frame: &SeaFrame,
+    currents: &TimeObjective,
+) -> Result<(), EnvError> {
+    if spec.cell_units != CellUnits::Metres {
+        return Err(invalid(
+            "currents",
+            "a current field needs cell_units = \"metres\": its x and y are the grid's map coordinates in metres".into(),
+        ));
+    }
+    let depths = (0..frame.levels())
+        .map(|k| frame.depth_of_level(k))
+        .chain([spec.frame.start.depth_m, spec.frame.goal.depth_m]);
+    let (min, max) = depths.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
+        (lo.min(d), hi.max(d))
+    });
+    currents.field.check_depths(min, max)?;
+    for (name, p) in [("start", frame.start()), ("goal", frame.goal())] {
+        let (east, north) = grid.to_map(p[0], p[1]);
+        if currents.field.current([east, north, p[2]]).is_none() {
+            return Err(invalid(
+                "currents",
+                format!(
+                    "the {name} (east {east}, north {north}, depth {} m) has no current: land, below the field's seabed or outside it",
+                    -p[2]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
