@@ -6,7 +6,7 @@
 //! copied from another experiment or renamed to another run is detected and redone:
 //!
 //! ```text
-//! acs3d-journal 3 run 17 spec <spec_hash>
+//! acs3d-journal 4 run 17 spec <spec_hash>
 //! runs 1
 //! <runs.csv row>
 //! convergence 400
@@ -91,8 +91,8 @@ pub fn write_meta(dir: &Path, meta: &Meta) -> Result<()> {
 }
 
 /// The format version written in the first line of every entry; entries of another version are
-/// redone. 3: paths rows carry `east,north,elevation_m`.
-pub const FORMAT: u32 = 3;
+/// redone. 3: paths rows carry `east,north,elevation_m`; 4: convergence rows carry `evaluations`.
+pub const FORMAT: u32 = 4;
 
 /// The bytes of run `id`'s journal entry, for the experiment with this spec hash.
 pub fn encode(id: usize, spec_hash: &str, rows: &RunRows) -> String {
@@ -271,6 +271,7 @@ mod tests {
                     ants_finished: 1,
                     beta: Num(2.0),
                     join_best: 0,
+                    evaluations: Some(it as u64 + 1),
                 })
                 .collect(),
             paths: vec![],

@@ -39,8 +39,7 @@ pub fn runs_header() -> String {
 pub fn runs_column(name: &str) -> Option<usize> {
     runs_columns().iter().position(|c| *c == name)
 }
-pub const CONVERGENCE_HEADER: &str =
-    "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best";
+pub const CONVERGENCE_HEADER: &str = "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best,evaluations";
 pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
 pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z,east,north,elevation_m";
 pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
@@ -142,6 +141,7 @@ pub fn run_rows(
                     ants_finished: rec.ants_finished as u64,
                     beta: Num(rec.beta),
                     join_best: u8::from(rec.join_best),
+                    evaluations: Some(rec.evaluations),
                 })
                 .collect()
         })

@@ -157,7 +157,7 @@ fn run_json_and_out_tables() {
     let conv = std::fs::read_to_string(t.path().join("r/convergence.csv")).unwrap();
     assert_eq!(
         conv.lines().next().unwrap(),
-        "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best"
+        "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best,evaluations"
     );
     assert_eq!(conv.lines().count(), 16);
     let path = std::fs::read_to_string(t.path().join("r/paths.csv")).unwrap();

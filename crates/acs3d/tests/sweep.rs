@@ -188,7 +188,7 @@ fn csv_headers_are_pinned() {
     );
     assert_eq!(
         header("convergence.csv"),
-        "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best"
+        "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best,evaluations"
     );
     assert_eq!(
         header("convergence_summary.csv"),

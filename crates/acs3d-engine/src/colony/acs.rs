@@ -105,6 +105,8 @@ impl<'a> Acs<'a> {
         let mut best: Option<Path> = None;
         let mut best_iteration = None;
         let mut dead_ants = 0u64;
+        // Forward and backward ants together are `p.ants` constructions per iteration.
+        let mut evaluations = 0u64;
         let mut joined = Path {
             slots: vec![0; self.sc.planes()],
             cost: 0.0,
@@ -113,6 +115,7 @@ impl<'a> Acs<'a> {
             let beta = self.p.beta_at(self.sw.beta, it);
             self.eta.refresh(self.sc, beta, self.beta_is_steady(it));
             dead_ants += self.construct(&mut rng, it as u32, beta);
+            evaluations += self.ants.len() as u64;
 
             let mut finished = 0u32;
             let mut sum = 0.0;
@@ -161,6 +164,7 @@ impl<'a> Acs<'a> {
                 ants_finished: finished,
                 beta,
                 join_best,
+                evaluations,
             });
         }
         RunRecord {

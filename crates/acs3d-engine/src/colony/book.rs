@@ -61,12 +61,14 @@ fn run(sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> RunRecord {
     let mut best_iteration = None;
     let mut dead_ants = 0u64;
     let mut candidates = 0u64;
+    let mut evaluations = 0u64;
     let mut records = Vec::with_capacity(p.iterations);
     for it in 0..p.iterations {
         let mut finished = 0u32;
         let mut sum = 0.0;
         let mut iteration_best: Option<Path> = None;
         for _ant in 0..p.ants {
+            evaluations += 1;
             let mut slot = sc.start_slot();
             trail[0] = slot as u32;
             let mut alive = true;
@@ -145,6 +147,7 @@ fn run(sc: &Scenario, p: &ColonyParams, seed: u64, optimum: f64) -> RunRecord {
             ants_finished: finished,
             beta: 1.0,
             join_best: false,
+            evaluations,
         });
     }
     RunRecord {

@@ -285,6 +285,10 @@ pub struct IterationRecord {
     pub beta: f64,
     /// A join of a forward and a backward ant set a new best-so-far.
     pub join_best: bool,
+    /// Ant constructions started so far in the run, this iteration's included (a dead ant
+    /// counts; a join of two ants' halves is not a construction): the budget axis of anytime
+    /// analysis, comparable across variants.
+    pub evaluations: u64,
 }
 
 /// The outcome of one run.

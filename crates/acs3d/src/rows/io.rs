@@ -217,6 +217,7 @@ pub fn read_each<T: DeserializeOwned + Pinned>(
         .clone();
     if let Some(missing) = T::HEADER
         .split(',')
+        .filter(|c| !T::ADDED.contains(c))
         .find(|c| !headers.iter().any(|h| h == *c))
     {
         bail!(

@@ -53,10 +53,14 @@ pub fn value(x: Option<Num>) -> Option<f64> {
 /// is read as rows of this type (extra columns are ignored).
 pub trait Pinned {
     const HEADER: &'static str;
+    /// Columns of [`Pinned::HEADER`] that a table written before they existed may lack (their
+    /// fields read as `None`).
+    const ADDED: &'static [&'static str] = &[];
 }
 
 impl Pinned for ConvergenceRow {
     const HEADER: &'static str = crate::tables::CONVERGENCE_HEADER;
+    const ADDED: &'static [&'static str] = &["evaluations"];
 }
 
 impl Pinned for PathRow {
@@ -82,6 +86,10 @@ pub struct ConvergenceRow {
     pub ants_finished: u64,
     pub beta: Num,
     pub join_best: u8,
+    /// Ant constructions so far, this iteration's included (docs/tables.md); `None` only when
+    /// read from a table written before the column existed.
+    #[serde(default)]
+    pub evaluations: Option<u64>,
 }
 
 /// One row of `paths.csv`.
@@ -287,9 +295,10 @@ mod tests {
             ants_finished: 7,
             beta: Num(2.0),
             join_best: 1,
+            evaluations: Some(20),
         };
         let text = line(&row);
-        assert_eq!(text, "3,0,,24,0.30000000000000004,7,2,1");
+        assert_eq!(text, "3,0,,24,0.30000000000000004,7,2,1,20");
         let back: ConvergenceRow = parse_line(&text).unwrap();
         assert_eq!(back, row);
         assert_eq!(line(&Num(1e21)), format!("{}", 1e21));
