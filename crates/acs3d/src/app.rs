@@ -146,6 +146,34 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 }
             }
         }
+        Command::Anytime(a) => {
+            require_folder(&a.dir)?;
+            let settings = crate::anytime::Settings {
+                epsilons: match &a.targets {
+                    Some(list) => crate::anytime::parse_targets(list)?,
+                    None => crate::anytime::default_epsilons(),
+                },
+                draws: a.draws,
+                seed: a.seed,
+            };
+            crate::anytime::check(&settings)?;
+            let report = {
+                let _lock = FolderLock::acquire(&a.dir)?;
+                crate::anytime::anytime(&a.dir, &settings)?
+            };
+            writeln!(stdout.lock(), "{}", report.summary())?;
+        }
+        Command::Export(a) => {
+            require_folder(&a.dir)?;
+            let crate::cli::ExportFormat::Iohprofiler = a.format;
+            let n = crate::ioh::export(&a.dir, &a.out, a.force)?;
+            writeln!(
+                stdout.lock(),
+                "export: {} in IOHprofiler format -> {}",
+                plural(n, "run"),
+                a.out.display()
+            )?;
+        }
         Command::Plot(a) => {
             require_folder(&a.dir)?;
             let options = crate::plot::PlotOptions {

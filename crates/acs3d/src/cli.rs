@@ -37,6 +37,49 @@ pub enum Command {
     Plot(PlotArgs),
     /// Tune each variant's parameters by iterated racing (irace's scheme) on training seeds.
     Tune(TuneArgs),
+    /// Anytime analysis: ERT per gap target and runtime ECDFs (DIR/anytime.csv,
+    /// DIR/anytime_ecdf.csv, DIR/figures/anytime_*), from convergence.csv.
+    Anytime(AnytimeArgs),
+    /// Export a sweep folder for other tools: IOHprofiler's format (IOHanalyzer, iohinspector).
+    Export(ExportArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct AnytimeArgs {
+    /// A sweep folder (runs.csv and convergence.csv, which `acs3d sweep` writes).
+    pub dir: PathBuf,
+    /// Gap targets ε, comma separated (target cost = optimum · (1 + ε), 0 ≤ ε ≤ 100); default
+    /// 10^0, 10^-0.2, …, 10^-4 and 0.
+    #[arg(long, value_name = "LIST")]
+    pub targets: Option<String>,
+    /// Simulated restarts per bootstrap range of the ERT.
+    #[arg(long, default_value_t = 1000)]
+    pub draws: usize,
+    /// Seed of the bootstrap (target k uses seed + k).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// Formats of `acs3d export`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportFormat {
+    /// IOHexperimenter's Analyzer layout (JSON + .dat per scenario and algorithm).
+    Iohprofiler,
+}
+
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// A sweep folder (runs.csv and convergence.csv).
+    pub dir: PathBuf,
+    /// The format.
+    #[arg(long, value_enum)]
+    pub format: ExportFormat,
+    /// The folder to write (new or empty, unless --force).
+    #[arg(long, value_name = "OUT")]
+    pub out: PathBuf,
+    /// Write into a non-empty folder: each exported algorithm folder replaces the one of its name.
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Debug, Args)]

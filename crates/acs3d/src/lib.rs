@@ -4,6 +4,7 @@
 //! `geojson` and `progress`, whose items are not all used inside the crate yet (path export for
 //! map coordinates, the progress timer).
 
+pub mod anytime;
 pub mod app;
 mod assemble;
 mod build_progress;
@@ -14,6 +15,7 @@ pub mod experiment;
 mod export;
 mod fsutil;
 pub mod geojson;
+mod ioh;
 mod journal;
 pub mod lock;
 mod memory_size;
@@ -26,4 +28,5 @@ mod scenario_file;
 mod signals;
 pub mod sweep;
 pub mod tables;
+pub mod traces;
 pub mod tune;

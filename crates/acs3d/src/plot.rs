@@ -33,7 +33,7 @@ mod grid;
 mod heatmap;
 mod index;
 mod layout;
-mod legend;
+pub(crate) mod legend;
 mod paths;
 mod read;
 mod sweep;
