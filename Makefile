@@ -12,12 +12,13 @@
 #   make ablation   the ablation of the paper's four changes -> results/ablation/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
 #   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
+#   make anytime    ERT and runtime ECDFs of results/paper (needs its convergence.csv: make paper first)
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
 
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: build sweep sweep-full run test bench lint paper ablation real tuned
+.PHONY: build sweep sweep-full run test bench lint paper ablation real tuned anytime
 
 # Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
 build:
@@ -67,5 +68,12 @@ real: build
 # tuning in results/tune/ is continued from its journal, so this only re-runs the test.
 tuned: build
 	$(ACS3D) tune experiments/tune.toml --out results/tune --test
+
+# docs/anytime.md. Writes results/paper/anytime*.csv and figures/anytime_* beside the committed
+# files (not committed: .gitignore lists them). convergence.csv is not committed either, so
+# `make paper` must have run in this clone.
+anytime: build
+	@test -f results/paper/convergence.csv || { echo "make: results/paper/convergence.csv is missing (it is not committed): run make paper first" >&2; exit 2; }
+	$(ACS3D) anytime results/paper
 
 include scripts/slurm/slurm.mk

@@ -15,7 +15,7 @@ pub mod experiment;
 mod export;
 mod fsutil;
 pub mod geojson;
-mod ioh;
+pub mod ioh;
 mod journal;
 pub mod lock;
 mod memory_size;
