@@ -18,11 +18,16 @@ fn main() -> anyhow::Result<()> {
     conv.push('\n');
     let mut state: u64 = 0x2545_F491_4F6C_DD1D;
     let mut next = move || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     let mut id = 0u64;
-    for (scenario, optimum) in [("paper-seabed", 22.53896130301116), ("paper-spheres", 23.92820323027551)] {
+    for (scenario, optimum) in [
+        ("paper-seabed", 22.53896130301116),
+        ("paper-spheres", 23.92820323027551),
+    ] {
         for (variant, cells) in [("basic", 12), ("improved", 36)] {
             for cell in 0..cells {
                 for seed in 0..20u64 {
@@ -43,7 +48,13 @@ fn main() -> anyhow::Result<()> {
                             _ => String::new(),
                         }
                     };
-                    runs.push_str(&columns.iter().map(|c| field(c)).collect::<Vec<_>>().join(","));
+                    runs.push_str(
+                        &columns
+                            .iter()
+                            .map(|c| field(c))
+                            .collect::<Vec<_>>()
+                            .join(","),
+                    );
                     runs.push('\n');
                     let mut gap = 0.3 + next() * 0.5;
                     for it in 0..400u64 {
@@ -54,7 +65,11 @@ fn main() -> anyhow::Result<()> {
                             }
                         }
                         let best = optimum * (1.0 + gap);
-                        let _ = writeln!(conv, "{id},{it},{best},{best},{best},20,2,0,{}", (it + 1) * 20);
+                        let _ = writeln!(
+                            conv,
+                            "{id},{it},{best},{best},{best},20,2,0,{}",
+                            (it + 1) * 20
+                        );
                     }
                     id += 1;
                 }
@@ -67,11 +82,28 @@ fn main() -> anyhow::Result<()> {
         "synthetic folder: {id} runs × 400 iterations; {} threads",
         rayon::current_num_threads()
     );
+    // The parts, then the whole command (which reads the folder again).
+    let t = Instant::now();
+    let traces = acs3d::traces::load(dir.path(), "anytime")?;
+    let read = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    acs3d::anytime::compute::tables(&traces, &acs3d::anytime::Settings::default())?;
+    println!(
+        "  read {read:.2} s, ERT + ranges + ECDFs {:.2} s",
+        t.elapsed().as_secs_f64()
+    );
     let t = Instant::now();
     let report = acs3d::anytime::anytime(dir.path(), &acs3d::anytime::Settings::default())?;
-    println!("anytime: {:.2} s ({})", t.elapsed().as_secs_f64(), report.summary());
+    println!(
+        "anytime: {:.2} s ({})",
+        t.elapsed().as_secs_f64(),
+        report.summary()
+    );
     let t = Instant::now();
     let n = acs3d::ioh::export(dir.path(), &dir.path().join("ioh"), false)?;
-    println!("export --format iohprofiler: {:.2} s ({n} runs)", t.elapsed().as_secs_f64());
+    println!(
+        "export --format iohprofiler: {:.2} s ({n} runs)",
+        t.elapsed().as_secs_f64()
+    );
     Ok(())
 }

@@ -19,7 +19,6 @@ use serde::Deserialize;
 use serde_json::json;
 
 use crate::error::input;
-use crate::fsutil::write_atomic;
 use crate::rows::Pinned;
 use crate::traces::{Trace, Traces};
 
@@ -249,7 +248,10 @@ pub fn export(dir: &Path, out: &Path, force: bool) -> Result<usize> {
                 std::fs::create_dir_all(p)
                     .with_context(|| format!("cannot create {}", p.display()))?;
             }
-            write_atomic(&path, text.as_bytes())?;
+            // Inside the staging folder, renamed as a whole below: no per-file rename or fsync
+            // (192 fsyncs were most of the export's time on a sweep folder).
+            std::fs::write(&path, text.as_bytes())
+                .with_context(|| format!("cannot write {}", path.display()))?;
         }
         Ok(())
     })();

@@ -11,10 +11,9 @@ use std::path::Path;
 
 use acs3d_engine::colony::relative_gap;
 use anyhow::{Context, Result, anyhow};
-use serde::Deserialize;
 
 use crate::error::input;
-use crate::rows::{CellKey, Num, Pinned};
+use crate::rows::{CellKey, Num};
 
 /// Gaps at most this large count as 0 (optimal): rounding, not a worse path.
 pub const OPTIMAL_TOLERANCE: f64 = 1e-12;
@@ -92,18 +91,88 @@ impl Traces {
 }
 
 /// The columns of `convergence.csv` a trace needs (`evaluations` is absent in older tables).
-#[derive(Debug, Deserialize)]
+#[derive(Debug)]
 struct Point {
     run_id: u64,
     iteration: u64,
     best_so_far: Option<Num>,
-    #[serde(default)]
     evaluations: Option<u64>,
 }
 
-impl Pinned for Point {
-    const HEADER: &'static str = "run_id,iteration,best_so_far,evaluations";
-    const ADDED: &'static [&'static str] = &["evaluations"];
+/// Streams the [`Point`]s of `convergence.csv` with their line numbers. Columns by header name
+/// (extra columns ignored), as `rows::read_each`, but on byte records with the four column
+/// positions found once: a sweep's 768 000 rows are read several times faster than through serde.
+fn each_point(path: &Path, mut each: impl FnMut(u64, Point) -> Result<()>) -> Result<()> {
+    let mut reader = csv::ReaderBuilder::new()
+        .from_path(path)
+        .with_context(|| format!("{}: cannot open", path.display()))?;
+    let headers = reader
+        .byte_headers()
+        .with_context(|| format!("{}: cannot read the header", path.display()))?
+        .clone();
+    let column = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h.trim_ascii() == name.as_bytes())
+    };
+    let required = |name: &str| {
+        column(name).ok_or_else(|| {
+            anyhow!(
+                "{}: line 1: missing column `{name}` in the header",
+                path.display()
+            )
+        })
+    };
+    let (c_run, c_it, c_best) = (
+        required("run_id")?,
+        required("iteration")?,
+        required("best_so_far")?,
+    );
+    let c_evals = column("evaluations");
+    let mut rec = csv::ByteRecord::new();
+    while reader
+        .read_byte_record(&mut rec)
+        .with_context(|| format!("{}: malformed CSV", path.display()))?
+    {
+        let line = rec.position().map_or(0, |p| p.line());
+        let text = |c: usize, name: &str| -> Result<&str> {
+            std::str::from_utf8(rec.get(c).unwrap_or_default())
+                .map(str::trim)
+                .map_err(|_| {
+                    anyhow!(
+                        "{}: line {line}, column `{name}`: not UTF-8",
+                        path.display()
+                    )
+                })
+        };
+        fn value<T: std::str::FromStr>(path: &Path, line: u64, name: &str, s: &str) -> Result<T> {
+            s.parse().map_err(|_| {
+                anyhow!(
+                    "{}: line {line}, column `{name}`: `{s}` is not a valid value",
+                    path.display()
+                )
+            })
+        }
+        let optional = |c: usize, name: &str| -> Result<Option<&str>> {
+            let s = text(c, name)?;
+            Ok((!s.is_empty()).then_some(s))
+        };
+        let point = Point {
+            run_id: value(path, line, "run_id", text(c_run, "run_id")?)?,
+            iteration: value(path, line, "iteration", text(c_it, "iteration")?)?,
+            best_so_far: optional(c_best, "best_so_far")?
+                .map(|s| value(path, line, "best_so_far", s).map(Num))
+                .transpose()?,
+            evaluations: match c_evals {
+                Some(c) => optional(c, "evaluations")?
+                    .map(|s| value(path, line, "evaluations", s))
+                    .transpose()?,
+                None => None,
+            },
+        };
+        each(line, point)?;
+    }
+    Ok(())
 }
 
 struct Pending {
@@ -201,7 +270,7 @@ fn read(runs_csv: &Path, convergence: &Path) -> Result<Traces> {
         return Err(anyhow!("{}: no runs", runs_csv.display()));
     }
     // A run without rows (a scenario without any path) keeps ants × iterations as its budget.
-    crate::rows::read_each(convergence, |line, p: Point| {
+    each_point(convergence, |line, p: Point| {
         let at = || format!("{}: line {line}", convergence.display());
         let &i = index_of.get(&p.run_id).ok_or_else(|| {
             anyhow!(
