@@ -141,12 +141,18 @@ fn ert_rows(
     Ok(rows)
 }
 
-/// The ECDF of a set of runs at each budget: (budget, pairs, reached, share, log precision).
-pub fn ecdf_points(
-    runs: &[&Trace],
-    epsilons: &[f64],
-    budgets: &[u64],
-) -> Result<Vec<(u64, u64, u64, f64, Option<f64>)>> {
+/// The ECDFs of a set of runs at one budget.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EcdfPoint {
+    pub evaluations: u64,
+    pub pairs: u64,
+    pub reached: u64,
+    pub share: f64,
+    pub log_precision: Option<f64>,
+}
+
+/// The ECDF of a set of runs at each budget.
+pub fn ecdf_points(runs: &[&Trace], epsilons: &[f64], budgets: &[u64]) -> Result<Vec<EcdfPoint>> {
     let mut hits: Vec<Option<u64>> = Vec::with_capacity(runs.len() * epsilons.len());
     for t in runs {
         hits.extend(epsilons.iter().map(|&e| t.first_hit(e)));
@@ -162,7 +168,13 @@ pub fn ecdf_points(
                 .sum::<f64>()
                 / runs.len() as f64
         });
-        points.push((b, hits.len() as u64, reached, share, precision));
+        points.push(EcdfPoint {
+            evaluations: b,
+            pairs: hits.len() as u64,
+            reached,
+            share,
+            log_precision: precision,
+        });
     }
     Ok(points)
 }
@@ -171,15 +183,15 @@ fn ecdf_rows(label: (&str, &str, &str), runs: &[&Trace], epsilons: &[f64]) -> Re
     let max = runs.iter().map(|t| t.budget).max().unwrap_or(0);
     Ok(ecdf_points(runs, epsilons, &budget_grid(max))?
         .into_iter()
-        .map(|(evaluations, pairs, reached, share, precision)| EcdfRow {
+        .map(|p| EcdfRow {
             scenario: label.0.to_string(),
             variant: label.1.to_string(),
             cell: label.2.to_string(),
-            evaluations,
-            pairs,
-            reached,
-            share: Num(share),
-            log_precision: num(precision),
+            evaluations: p.evaluations,
+            pairs: p.pairs,
+            reached: p.reached,
+            share: Num(p.share),
+            log_precision: num(p.log_precision),
         })
         .collect())
 }

@@ -77,13 +77,15 @@ fn series<'a>(traces: &'a Traces, groups: &[usize], variants: &[String]) -> Vec<
     out
 }
 
+/// One curve: label, colour, points as (log10 x, y).
+struct Line(String, RGBColor, Vec<(f64, f64)>);
+
 struct Curves {
     title: String,
     subtitle: String,
     x_desc: String,
     y_desc: String,
-    /// (label, colour, points as (log10 x, y)).
-    lines: Vec<(String, RGBColor, Vec<(f64, f64)>)>,
+    lines: Vec<Line>,
     /// y is a log10 too (ERT).
     y_log: bool,
 }
@@ -163,7 +165,7 @@ impl Figure for Curves {
             .axis_style(RGBColor(60, 60, 60))
             .draw()
             .map_err(draw_err)?;
-        for (_, colour, points) in &self.lines {
+        for Line(_, colour, points) in &self.lines {
             chart
                 .draw_series(LineSeries::new(
                     points.iter().copied(),
@@ -174,7 +176,7 @@ impl Figure for Curves {
         let entries: Vec<Entry> = self
             .lines
             .iter()
-            .map(|(label, colour, _)| Entry {
+            .map(|Line(label, colour, _)| Entry {
                 label: label.clone(),
                 detail: None,
                 swatch: Swatch::Line(*colour, 3),
@@ -208,9 +210,9 @@ fn ecdf_figure(title: String, series: &[Series<'_>], settings: &Settings) -> Res
     for s in series {
         let points: Vec<(u64, f64)> = ecdf_points(&s.runs, &settings.epsilons, &grid)?
             .into_iter()
-            .map(|p| (p.0, p.3))
+            .map(|p| (p.evaluations, p.share))
             .collect();
-        lines.push((s.label.clone(), s.colour, steps(&points)));
+        lines.push(Line(s.label.clone(), s.colour, steps(&points)));
     }
     Ok(Curves {
         title,
@@ -290,7 +292,7 @@ pub fn write_all(
                 }
             }
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
-            lines.push((serie.label.clone(), serie.colour, points));
+            lines.push(Line(serie.label.clone(), serie.colour, points));
         }
         let figure = Curves {
             title: format!("{scenario} — expected running time"),
