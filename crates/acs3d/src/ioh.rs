@@ -319,6 +319,39 @@ mod tests {
         );
     }
 
+    proptest::proptest! {
+        /// A `.dat` run as iohinspector reads it: starts at evaluation 1, evaluations rise,
+        /// raw_y never rises (it is the best-so-far), ends at the budget, and every improvement
+        /// of the trace is a row.
+        #[test]
+        fn dat_rows_are_a_best_so_far_trajectory(
+            ants in 1u64..30,
+            iterations in 1u64..50,
+            drops in proptest::collection::vec((0u64..50, 0.0f64..1.0), 0..12),
+        ) {
+            let mut steps: Vec<(u64, f64)> = Vec::new();
+            let mut gap = 2.0;
+            let mut its: Vec<(u64, f64)> = drops.into_iter().filter(|d| d.0 < iterations).collect();
+            its.sort_by_key(|d| d.0);
+            its.dedup_by_key(|d| d.0);
+            for (it, factor) in its {
+                gap *= factor;
+                steps.push(((it + 1) * ants, gap));
+            }
+            steps.dedup_by(|b, a| b.1 >= a.1);
+            let t = trace(ants * iterations, &steps);
+            let rows = dat_rows(&t);
+            proptest::prop_assert_eq!(rows[0].0, 1);
+            proptest::prop_assert_eq!(rows.last().unwrap().0, ants * iterations);
+            for w in rows.windows(2) {
+                proptest::prop_assert!(w[0].0 < w[1].0 && w[1].1 <= w[0].1);
+            }
+            for s in &t.steps {
+                proptest::prop_assert!(rows.contains(&(s.evaluations, s.gap)));
+            }
+        }
+    }
+
     #[test]
     fn the_placeholder_is_written_with_an_exponent() {
         assert_eq!(y_text(NO_VALUE_YET), "1.7976931348623157e308");

@@ -261,6 +261,67 @@ mod tests {
         assert_eq!(precision_bounds(&[0.5, 0.0]), None);
     }
 
+    fn run(budget: u64, steps: &[(u64, f64)]) -> Trace {
+        Trace {
+            run_id: 0,
+            seed_index: 0,
+            group: 0,
+            budget,
+            steps: steps
+                .iter()
+                .map(|&(evaluations, gap)| crate::traces::Step { evaluations, gap })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn ert_rows_target_is_optimum_times_one_plus_epsilon_and_infinity_is_empty() {
+        let a = run(100, &[(10, 0.5), (40, 0.0)]);
+        let b = run(100, &[(20, 0.2)]);
+        let settings = Settings {
+            epsilons: vec![1.0, 0.2, 0.0],
+            draws: 50,
+            seed: 1,
+        };
+        let rows = ert_rows(("s", "v", "default"), 4.0, &[&a, &b], &settings).unwrap();
+        // target = optimum · (1 + ε)
+        assert_eq!(
+            rows.iter().map(|r| r.target.0).collect::<Vec<_>>(),
+            vec![8.0, 4.8, 4.0]
+        );
+        // ε = 1: both hit (10, 20) -> 15; ε = 0.2: a at 40, b at 20 -> 30; ε = 0: a at 40, b
+        // spends its budget -> 140 / 1.
+        assert_eq!(rows[0].ert, Some(Num(15.0)));
+        assert_eq!(rows[1].ert, Some(Num(30.0)));
+        assert_eq!(rows[2].ert, Some(Num(140.0)));
+        assert_eq!(rows[2].successes, 1);
+        let none = Settings {
+            epsilons: vec![0.0],
+            ..settings
+        };
+        let rows = ert_rows(("s", "v", "default"), 4.0, &[&b], &none).unwrap();
+        assert_eq!(
+            (rows[0].ert, rows[0].ert_low, rows[0].ert_high),
+            (None, None, None)
+        );
+    }
+
+    #[test]
+    fn ecdf_points_count_pairs_and_average_log_precision() {
+        let a = run(100, &[(10, 0.5), (40, 0.0)]);
+        let b = run(100, &[(20, 0.01)]);
+        let points = ecdf_points(&[&a, &b], &[1.0, 0.01, 0.0], &[5, 10, 20, 40]).unwrap();
+        assert_eq!(points[0].reached, 0);
+        assert_eq!(points[0].pairs, 6);
+        assert_eq!(points[1].reached, 1); // a reaches ε = 1
+        assert_eq!(points[2].reached, 3); // b reaches 1 and 0.01
+        assert_eq!(points[3].reached, 5); // a reaches all three
+        // log precision over [0.01, 1] at 20: a at 0.5 -> 1 − log(50)/2, b at 0.01 -> 1
+        let want = ((1.0 - 50f64.log10() / 2.0) + 1.0) / 2.0;
+        assert!((points[2].log_precision.unwrap() - want).abs() < 1e-15);
+        assert_eq!(points[0].log_precision, Some(0.0));
+    }
+
     #[test]
     fn budget_grid_is_twenty_steps_a_decade_ending_at_the_budget() {
         let g = budget_grid(120);
