@@ -323,8 +323,7 @@ fn read(runs_csv: &Path, convergence: &Path) -> Result<Traces> {
             }
         }
         Ok(())
-    })
-    .with_context(|| format!("reading {}", convergence.display()))?;
+    })?;
     Ok(Traces { groups, runs })
 }
 
