@@ -186,9 +186,13 @@ def main():
         pooled.setdefault((key[1], key[2]), []).extend(group)
     for (variant, cell), group in pooled.items():
         ecdf_rows.extend(ecdf(group, ("*", variant, cell)))
-    out = {"generator": "scripts/anytime_reference.py", "numpy": np.__version__,
-           "ert": ert_rows, "ecdf": ecdf_rows}
-    (DATA / "reference.json").write_text(json.dumps(out, indent=1) + "\n")
+    # One row per line: a reviewable diff when the reference changes.
+    def rows(name, items):
+        return f' "{name}": [\n' + ",\n".join("  " + json.dumps(r) for r in items) + "\n ]"
+    head = json.dumps({"generator": "scripts/anytime_reference.py", "numpy": np.__version__})
+    text = head[:-1] + ",\n" + rows("ert", ert_rows) + ",\n" + rows("ecdf", ecdf_rows) + "\n}\n"
+    json.loads(text)
+    (DATA / "reference.json").write_text(text)
     print(f"{len(ert_rows)} ERT rows, {len(ecdf_rows)} ECDF rows -> {DATA / 'reference.json'}")
 
 

@@ -6,7 +6,9 @@
 //! `None` if it never did) and its whole budget. Everything is a pure function of its inputs; the
 //! bootstrap draws come from one `Xoshiro256PlusPlus::seed_from_u64(seed)` stream with Lemire's
 //! exactly uniform indices (as [`crate::bootstrap`]), so a range is the same on every platform
-//! and for any number of threads of the caller.
+//! and for any number of threads of the caller. The independent reference is
+//! `scripts/anytime_reference.py` (its own Xoshiro256++ and numpy's quantiles), checked through
+//! `acs3d anytime` in `crates/acs3d/tests/anytime.rs`.
 
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
