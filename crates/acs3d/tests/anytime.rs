@@ -78,17 +78,19 @@ fn ert_ranges_and_ecdfs_match_the_python_reference() {
         serde_json::from_str(&std::fs::read_to_string(fixture().join("reference.json")).unwrap())
             .unwrap();
     // the pinned headers, as docs/tables.md states them
-    let tables_md = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/tables.md"),
-    )
-    .unwrap();
+    let tables_md =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/tables.md"))
+            .unwrap();
     for (file, header) in [
         ("anytime.csv", acs3d::anytime::ERT_HEADER),
         ("anytime_ecdf.csv", acs3d::anytime::ECDF_HEADER),
     ] {
         let text = std::fs::read_to_string(t.path().join(file)).unwrap();
         assert_eq!(text.lines().next(), Some(header), "{file}");
-        assert!(tables_md.contains(&format!("`{header}`")), "docs/tables.md pins {file}");
+        assert!(
+            tables_md.contains(&format!("`{header}`")),
+            "docs/tables.md pins {file}"
+        );
     }
     let erts = read_csv(&t.path().join("anytime.csv"));
     compare_rows("anytime.csv", &erts, reference["ert"].as_array().unwrap());

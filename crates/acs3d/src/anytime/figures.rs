@@ -21,6 +21,8 @@ use acs3d_stats::ert::{Outcome, ert};
 pub const MAX_CURVES: usize = 7;
 
 struct Series<'a> {
+    /// The variant, when the curve pools its cells.
+    pooled: Option<String>,
     label: String,
     colour: RGBColor,
     runs: Vec<&'a Trace>,
@@ -47,6 +49,7 @@ fn series<'a>(traces: &'a Traces, groups: &[usize], variants: &[String]) -> Vec<
                     grp.variant.clone()
                 };
                 Series {
+                    pooled: None,
                     label,
                     // distinct colours by curve when one variant has several cells
                     colour: if distinct_cells > 1 {
@@ -62,12 +65,10 @@ fn series<'a>(traces: &'a Traces, groups: &[usize], variants: &[String]) -> Vec<
     let mut out: Vec<Series<'a>> = Vec::new();
     for &g in groups {
         let v = &traces.groups[g].variant;
-        match out
-            .iter_mut()
-            .find(|s| s.label.starts_with(&format!("{v} ")))
-        {
+        match out.iter_mut().find(|s| s.pooled.as_ref() == Some(v)) {
             Some(s) => s.runs.extend(runs_of(g)),
             None => out.push(Series {
+                pooled: Some(v.clone()),
                 label: format!("{v} (all cells)"),
                 colour: colour(v),
                 runs: runs_of(g).collect(),
