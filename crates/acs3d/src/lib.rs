@@ -12,15 +12,17 @@
 //!    parameter registry's view, CF-NetCDF currents and sea floors
 //! 2. `lock`, `signals`, `rows`, `scenario_currents`: folder locks, Ctrl-C, the rows of the pinned
 //!    tables with their headers, the sea-level inputs of a scenario file (grids, currents)
-//! 3. `scenario_file`, `experiment`, `compare`, `plot`: scenario and experiment files; the
-//!    comparison and figures of a folder
-//! 4. `tables`: one run and the rows it contributes
-//! 5. `journal`, `assemble`, `export`: the journal of finished runs, the tables assembled from it,
+//! 3. `scenario_file`, `experiment`, `compare`, `plot`, `traces`: scenario and experiment files;
+//!    the comparison and figures of a folder; the best-so-far traces of its runs by evaluations
+//! 4. `anytime`, `ioh`: ERT and runtime ECDFs of a folder; its IOHprofiler export
+//! 5. `tables`: one run and the rows it contributes
+//! 6. `journal`, `assemble`, `export`: the journal of finished runs, the tables assembled from it,
 //!    one exporter per output format
-//! 6. `sweep`, `tune`: the sweep and the tuner
-//! 7. `merge`, `cli`: merging shards; the command line's definition
-//! 8. `app`: the commands, wired to the layers below
+//! 7. `sweep`, `tune`: the sweep and the tuner
+//! 8. `merge`, `cli`: merging shards; the command line's definition
+//! 9. `app`: the commands, wired to the layers below
 
+pub mod anytime;
 pub mod app;
 mod assemble;
 mod build_progress;
@@ -32,6 +34,7 @@ pub mod experiment;
 mod export;
 mod fsutil;
 pub mod geojson;
+pub mod ioh;
 mod journal;
 pub mod lock;
 mod memory_size;
@@ -45,4 +48,5 @@ mod scenario_file;
 mod signals;
 pub mod sweep;
 pub mod tables;
+pub mod traces;
 pub mod tune;

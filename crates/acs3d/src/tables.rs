@@ -109,6 +109,7 @@ pub fn run_rows(
                     ants_finished: rec.ants_finished as u64,
                     beta: Num(rec.beta),
                     join_best: u8::from(rec.join_best),
+                    evaluations: Some(rec.evaluations),
                 })
                 .collect()
         })

@@ -51,8 +51,7 @@ pub fn runs_header() -> String {
 pub fn runs_column(name: &str) -> Option<usize> {
     runs_columns().iter().position(|c| *c == name)
 }
-pub const CONVERGENCE_HEADER: &str =
-    "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best";
+pub const CONVERGENCE_HEADER: &str = "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best,evaluations";
 pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
 pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z,east,north,elevation_m";
 pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
@@ -91,10 +90,14 @@ pub fn value(x: Option<Num>) -> Option<f64> {
 /// is read as rows of this type (extra columns are ignored).
 pub trait Pinned {
     const HEADER: &'static str;
+    /// Columns of [`Pinned::HEADER`] that a table written before they existed may lack (their
+    /// fields read as `None`).
+    const ADDED: &'static [&'static str] = &[];
 }
 
 impl Pinned for ConvergenceRow {
     const HEADER: &'static str = CONVERGENCE_HEADER;
+    const ADDED: &'static [&'static str] = &["evaluations"];
 }
 
 impl Pinned for PathRow {
@@ -120,6 +123,10 @@ pub struct ConvergenceRow {
     pub ants_finished: u64,
     pub beta: Num,
     pub join_best: u8,
+    /// Ant constructions so far, this iteration's included (docs/tables.md); `None` only when
+    /// read from a table written before the column existed.
+    #[serde(default)]
+    pub evaluations: Option<u64>,
 }
 
 /// One row of `paths.csv`.
@@ -325,9 +332,10 @@ mod tests {
             ants_finished: 7,
             beta: Num(2.0),
             join_best: 1,
+            evaluations: Some(20),
         };
         let text = line(&row);
-        assert_eq!(text, "3,0,,24,0.30000000000000004,7,2,1");
+        assert_eq!(text, "3,0,,24,0.30000000000000004,7,2,1,20");
         let back: ConvergenceRow = parse_line(&text).unwrap();
         assert_eq!(back, row);
         assert_eq!(line(&Num(1e21)), format!("{}", 1e21));
