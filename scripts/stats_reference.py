@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
-"""Reference values for the acs3d-stats tests (Mann-Whitney U, normal tail, Holm, quantiles).
+"""Reference values for the acs3d-stats tests (Mann-Whitney U, Fisher's exact test, normal tail,
+Holm, quantiles).
 
 The generated JSON is committed, so CI needs no Python. To regenerate:
 
     pip install scipy numpy statsmodels mpmath
-    python3 scripts/stats_reference.py
+    python3 scripts/stats_reference.py [NAME...]
 
-which rewrites crates/acs3d-stats/tests/data/{mannwhitney,holm,normal,descriptive}_reference.json.
+which rewrites crates/acs3d-stats/tests/data/{mannwhitney,fisher,holm,normal,descriptive}_reference.json
+(only the NAMEs given, e.g. `fisher`, when there are any; fisher needs scipy alone).
 All random data comes from numpy.random.default_rng with the fixed seeds below, so the output is
 reproducible for a given scipy/numpy/statsmodels version (recorded in each file's "versions").
+Fisher's exact test: scipy.stats.fisher_exact on crafted 2x2 tables (zeros, all successes, ties,
+400 vs 400, far tails) and seeded random ones, all three alternatives.
 The Mann-Whitney references follow scipy.stats.mannwhitneyu with its defaults
 (use_continuity=True, method="auto"), plus a few cases with method forced to "exact" or
 "asymptotic".
@@ -16,20 +20,25 @@ The Mann-Whitney references follow scipy.stats.mannwhitneyu with its defaults
 
 import json
 import pathlib
+import sys
 
-import mpmath
 import numpy as np
 import scipy
 import scipy.stats
-import statsmodels
-from statsmodels.stats.multitest import multipletests
+
+try:  # not needed for `fisher` alone
+    import mpmath
+    import statsmodels
+    from statsmodels.stats.multitest import multipletests
+except ImportError:
+    mpmath = statsmodels = multipletests = None
 
 OUT = pathlib.Path(__file__).resolve().parent.parent / "crates/acs3d-stats/tests/data"
 VERSIONS = {
     "scipy": scipy.__version__,
     "numpy": np.__version__,
-    "statsmodels": statsmodels.__version__,
-    "mpmath": mpmath.__version__,
+    "statsmodels": statsmodels.__version__ if statsmodels else None,
+    "mpmath": mpmath.__version__ if mpmath else None,
 }
 ALTERNATIVES = ["two-sided", "less", "greater"]
 
@@ -105,6 +114,57 @@ def mannwhitney_cases():
     return cases
 
 
+def fisher_case(name, table):
+    case = {"name": name, "table": table}
+    for alt in ALTERNATIVES:
+        res = scipy.stats.fisher_exact(table, alternative=alt)
+        case["p_" + alt.replace("-", "_")] = float(res.pvalue)
+        odds = float(res.statistic)
+        case["odds_ratio"] = None if np.isnan(odds) else ("inf" if np.isinf(odds) else odds)
+    return case
+
+
+def fisher_cases():
+    """[[ok_variant, fail_variant], [ok_baseline, fail_baseline]] and other crafted tables."""
+    crafted = [
+        ("all zero", [[0, 0], [0, 0]]),
+        ("empty row", [[0, 0], [3, 4]]),
+        ("all success", [[30, 0], [30, 0]]),
+        ("all success, unequal n", [[12, 0], [40, 0]]),
+        ("all failure", [[0, 30], [0, 30]]),
+        ("zero cell", [[30, 0], [25, 5]]),
+        ("zero cell other row", [[20, 10], [30, 0]]),
+        ("two zero cells", [[10, 0], [0, 10]]),
+        ("two zero cells reversed", [[0, 10], [10, 0]]),
+        ("one run each", [[1, 0], [0, 1]]),
+        ("one run each, same", [[1, 0], [1, 0]]),
+        ("symmetric tie", [[3, 1], [1, 3]]),
+        ("at the mode", [[5, 5], [5, 5]]),
+        ("classic tea", [[8, 2], [1, 5]]),
+        ("scipy example", [[74, 31], [43, 32]]),
+        ("30 vs 30 one failure more", [[29, 1], [28, 2]]),
+        ("30 vs 30 few fail vs many", [[28, 2], [15, 15]]),
+        ("30 vs 30 reversed", [[15, 15], [28, 2]]),
+        ("unequal rows", [[9, 1], [30, 20]]),
+        ("400 vs 400 close", [[390, 10], [380, 20]]),
+        ("400 vs 400 far", [[400, 0], [200, 200]]),
+        ("400 vs 400 extreme", [[400, 0], [0, 400]]),
+        ("400 vs 400 at half", [[200, 200], [200, 200]]),
+        ("400 vs 400 near half", [[210, 190], [190, 210]]),
+        ("400 vs 1000", [[300, 100], [700, 300]]),
+        ("1000 vs 1000", [[600, 400], [550, 450]]),
+    ]
+    cases = [fisher_case(name, t) for name, t in crafted]
+    rng = np.random.default_rng(20261218)
+    for n1, n2 in [(3, 3), (5, 8), (10, 10), (10, 30), (30, 30), (50, 20), (100, 100), (400, 400)]:
+        for _ in range(6):
+            s1 = rng.uniform(0.0, 1.0)
+            s2 = min(1.0, max(0.0, s1 + rng.normal(0.0, 0.3)))
+            a, c = int(rng.binomial(n1, s1)), int(rng.binomial(n2, s2))
+            cases.append(fisher_case(f"random n1={n1} n2={n2}", [[a, n1 - a], [c, n2 - c]]))
+    return cases
+
+
 def holm_cases():
     rng = np.random.default_rng(7)
     cases = []
@@ -143,12 +203,23 @@ def descriptive_cases():
 def dump(name, payload):
     OUT.mkdir(parents=True, exist_ok=True)
     path = OUT / name
-    path.write_text(json.dumps({"versions": VERSIONS, "cases": payload}, indent=1) + "\n")
+    versions = {k: v for k, v in VERSIONS.items() if v is not None}
+    path.write_text(json.dumps({"versions": versions, "cases": payload}, indent=1) + "\n")
     print(f"wrote {path} ({len(payload)} cases)")
 
 
+GENERATORS = {
+    "mannwhitney": mannwhitney_cases,
+    "fisher": fisher_cases,
+    "holm": holm_cases,
+    "normal": normal_cases,
+    "descriptive": descriptive_cases,
+}
+
 if __name__ == "__main__":
-    dump("mannwhitney_reference.json", mannwhitney_cases())
-    dump("holm_reference.json", holm_cases())
-    dump("normal_reference.json", normal_cases())
-    dump("descriptive_reference.json", descriptive_cases())
+    names = sys.argv[1:] or list(GENERATORS)
+    unknown = [n for n in names if n not in GENERATORS]
+    if unknown:
+        sys.exit(f"unknown reference {unknown[0]!r} (expected one of {', '.join(GENERATORS)})")
+    for name in names:
+        dump(f"{name}_reference.json", GENERATORS[name]())

@@ -1,9 +1,12 @@
-//! Seeded percentile bootstrap of the difference of medians of two independent samples.
+//! Seeded percentile bootstrap of the difference of medians (or of means) of two independent
+//! samples.
 //!
 //! Each of `resamples` replicates draws `n1` values from `x` and then `n2` values from `y`,
 //! uniformly with replacement, from one `Xoshiro256PlusPlus::seed_from_u64(seed)` stream
 //! (indices by Lemire's multiply-and-reject method, so they are exactly uniform), and records
-//! `median(x*) - median(y*)`. The interval is the `(1 - level)/2` and `(1 + level)/2` quantiles of
+//! `median(x*) - median(y*)` ([`bootstrap_median_difference`]) or `mean(x*) - mean(y*)`
+//! ([`bootstrap_mean_difference`]; with 0/1 outcomes, the difference of success shares). The
+//! interval is the `(1 - level)/2` and `(1 + level)/2` quantiles of
 //! the replicates, linearly interpolated (numpy's default). The same inputs and seed give the same
 //! interval on every platform. A replicate `∞ - ∞` (both medians infinite) counts as 0.
 
@@ -37,7 +40,7 @@ impl Default for BootstrapConfig {
 /// A confidence interval around a point estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Interval {
-    /// The statistic on the original samples, `median(x) - median(y)`.
+    /// The statistic on the original samples, `median(x) - median(y)` (or of the means).
     pub estimate: f64,
     /// Lower bound.
     pub low: f64,
@@ -61,12 +64,27 @@ pub(crate) fn uniform_below<R: Rng>(rng: &mut R, n: u64) -> u64 {
     (m >> 64) as u64
 }
 
-fn resampled_median<R: Rng>(rng: &mut R, x: &[f64], buf: &mut Vec<f64>) -> f64 {
+/// Draws `x.len()` values of `x` with replacement into `buf` and returns `statistic(buf)`.
+fn resampled<R: Rng>(
+    rng: &mut R,
+    x: &[f64],
+    buf: &mut Vec<f64>,
+    statistic: fn(&mut [f64]) -> f64,
+) -> f64 {
     buf.clear();
     let n = x.len() as u64;
     buf.extend((0..x.len()).map(|_| x[uniform_below(rng, n) as usize]));
+    statistic(buf)
+}
+
+fn sorted_median(buf: &mut [f64]) -> f64 {
     buf.sort_by(f64::total_cmp);
     quantile_sorted(buf, 0.5)
+}
+
+/// `Σ xᵢ / n`, summed in order (the resample is never empty).
+fn plain_mean(buf: &mut [f64]) -> f64 {
+    buf.iter().sum::<f64>() / buf.len() as f64
 }
 
 fn difference(a: f64, b: f64) -> f64 {
@@ -80,6 +98,27 @@ pub fn bootstrap_median_difference(
     y: &[f64],
     config: &BootstrapConfig,
 ) -> Result<Interval> {
+    let estimate = |x: &[f64], y: &[f64]| Ok(difference(crate::median(x)?, crate::median(y)?));
+    bootstrap_difference(x, y, config, sorted_median, estimate)
+}
+
+/// Percentile bootstrap interval of `mean(x) - mean(y)`, see the module docs.
+pub fn bootstrap_mean_difference(
+    x: &[f64],
+    y: &[f64],
+    config: &BootstrapConfig,
+) -> Result<Interval> {
+    let estimate = |x: &[f64], y: &[f64]| Ok(difference(crate::mean(x)?, crate::mean(y)?));
+    bootstrap_difference(x, y, config, plain_mean, estimate)
+}
+
+fn bootstrap_difference(
+    x: &[f64],
+    y: &[f64],
+    config: &BootstrapConfig,
+    statistic: fn(&mut [f64]) -> f64,
+    estimate: impl Fn(&[f64], &[f64]) -> Result<f64>,
+) -> Result<Interval> {
     check_sample("x", x)?;
     check_sample("y", y)?;
     if !(config.level > 0.0 && config.level < 1.0) {
@@ -92,15 +131,15 @@ pub fn bootstrap_median_difference(
     let mut buf = Vec::with_capacity(x.len().max(y.len()));
     let mut reps: Vec<f64> = (0..config.resamples)
         .map(|_| {
-            let mx = resampled_median(&mut rng, x, &mut buf);
-            let my = resampled_median(&mut rng, y, &mut buf);
+            let mx = resampled(&mut rng, x, &mut buf, statistic);
+            let my = resampled(&mut rng, y, &mut buf, statistic);
             difference(mx, my)
         })
         .collect();
     reps.sort_by(f64::total_cmp);
     let tail = (1.0 - config.level) / 2.0;
     Ok(Interval {
-        estimate: difference(crate::median(x)?, crate::median(y)?),
+        estimate: estimate(x, y)?,
         low: quantile_sorted(&reps, tail),
         high: quantile_sorted(&reps, 1.0 - tail),
         level: config.level,
@@ -123,6 +162,27 @@ mod tests {
             "{counts:?}"
         );
         assert_eq!(uniform_below(&mut rng, 1), 0);
+    }
+
+    #[test]
+    fn mean_difference_interval_of_shares_brackets_the_share_difference() {
+        // 0/1 outcomes: mean = share of successes; 27/30 − 15/30 = 0.4.
+        let x: Vec<f64> = (0..30).map(|i| f64::from(u8::from(i < 27))).collect();
+        let y: Vec<f64> = (0..30).map(|i| f64::from(u8::from(i < 15))).collect();
+        let cfg = BootstrapConfig::default();
+        let a = bootstrap_mean_difference(&x, &y, &cfg).unwrap();
+        assert!((a.estimate - 0.4).abs() < 1e-15, "{a:?}");
+        assert!(
+            a.low > 0.1 && a.low < 0.4 && a.high > 0.4 && a.high < 0.7,
+            "{a:?}"
+        );
+        assert_eq!(a, bootstrap_mean_difference(&x, &y, &cfg).unwrap());
+        // Every replicate of a constant sample has the same mean: here the interval is a point.
+        let c = bootstrap_mean_difference(&[1.0; 4], &[0.0; 6], &cfg).unwrap();
+        assert_eq!((c.low, c.estimate, c.high), (1.0, 1.0, 1.0));
+        // Not the median: the medians of these outcomes are 1 and (0 + 1)/2, a difference of 0.5.
+        let m = bootstrap_median_difference(&x, &y, &cfg).unwrap();
+        assert_eq!(m.estimate, 0.5);
     }
 
     #[test]

@@ -63,6 +63,12 @@ pub enum StatsError {
         /// Size of the second sample.
         n2: usize,
     },
+    /// A contingency table whose total is too large for an exact test.
+    #[error("the table's total exceeds {max}, too large for an exact test")]
+    TableTooLarge {
+        /// The largest total accepted.
+        max: u64,
+    },
 }
 
 /// Result alias for this crate.

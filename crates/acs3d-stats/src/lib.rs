@@ -1,5 +1,6 @@
 //! Small, self-contained statistics for comparing colonies: Mann-Whitney U, Vargha-Delaney A12,
-//! a seeded bootstrap of the median difference, Holm's correction, descriptive statistics, and the
+//! Fisher's exact test of a 2×2 table, a seeded bootstrap of the median (or mean) difference,
+//! Holm's correction, descriptive statistics, and the
 //! racing tests (Friedman with Conover's post-hoc, Wilcoxon signed-rank, paired t) with the
 //! chi-squared and t distributions they need.
 //!
@@ -13,8 +14,8 @@
 //!    distributions)
 //! 2. `descriptive`, `normal`, `holm`: sample summaries and ranks' building blocks, the normal
 //!    distribution, Holm's correction
-//! 3. `mannwhitney`, `effect`, `bootstrap`, `friedman`: the two-sample and block tests, A12, the
-//!    seeded bootstrap
+//! 3. `mannwhitney`, `effect`, `bootstrap`, `friedman`, `fisher`: the two-sample and block tests,
+//!    A12, the seeded bootstrap, Fisher's exact test (its `Alternative` is Mann-Whitney's)
 //! 4. `paired`: the paired tests (signed-rank, paired t)
 //! 5. `race`: a race's elimination step (F-race, t-race), built on the tests below it
 
@@ -22,6 +23,7 @@ pub mod bootstrap;
 pub mod descriptive;
 pub mod effect;
 pub mod error;
+pub mod fisher;
 pub mod friedman;
 pub mod holm;
 pub mod mannwhitney;
@@ -30,10 +32,13 @@ pub mod paired;
 pub mod race;
 pub mod special;
 
-pub use bootstrap::{BootstrapConfig, Interval, bootstrap_median_difference};
+pub use bootstrap::{
+    BootstrapConfig, Interval, bootstrap_mean_difference, bootstrap_median_difference,
+};
 pub use descriptive::{Quartiles, iqr, mean, median, quantile, quartiles, sd};
 pub use effect::{a12, a12_smaller};
 pub use error::{Result, StatsError};
+pub use fisher::{FisherExact, fisher_exact};
 pub use friedman::{Friedman, friedman};
 pub use holm::holm;
 pub use mannwhitney::{

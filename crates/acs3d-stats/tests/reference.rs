@@ -2,7 +2,9 @@
 //! `scripts/stats_reference.py` into `tests/data/*.json` (regenerate with
 //! `python3 scripts/stats_reference.py`).
 
-use acs3d_stats::{Alternative, Method, holm, mann_whitney_u_with, normal, quartiles};
+use acs3d_stats::{
+    Alternative, Method, fisher_exact, holm, mann_whitney_u_with, normal, quartiles,
+};
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -74,6 +76,60 @@ fn mann_whitney_matches_scipy() {
     }
     eprintln!(
         "mann-whitney: max relative error vs scipy {worst:e} over {} cases",
+        cases.len()
+    );
+}
+
+#[derive(Deserialize)]
+struct FisherCase {
+    name: String,
+    table: [[u64; 2]; 2],
+    p_two_sided: f64,
+    p_less: f64,
+    p_greater: f64,
+    /// A number, `"inf"`, or null for NaN.
+    odds_ratio: serde_json::Value,
+}
+
+#[test]
+fn fisher_exact_matches_scipy_to_1e_12_relative() {
+    let cases: Vec<FisherCase> = load("fisher_reference.json");
+    assert!(cases.len() >= 70);
+    let mut worst: f64 = 0.0;
+    for c in &cases {
+        for (alt, want) in [
+            (Alternative::TwoSided, c.p_two_sided),
+            (Alternative::Less, c.p_less),
+            (Alternative::Greater, c.p_greater),
+        ] {
+            let r = fisher_exact(c.table, alt).unwrap();
+            let rel = if want == 0.0 {
+                r.p.abs()
+            } else {
+                ((r.p - want) / want).abs()
+            };
+            assert!(
+                rel <= 1e-12,
+                "{} {:?} {alt:?}: p = {:e}, scipy {want:e}",
+                c.name,
+                c.table,
+                r.p
+            );
+            worst = worst.max(rel);
+            match &c.odds_ratio {
+                serde_json::Value::Null => assert!(r.odds_ratio.is_nan(), "{}", c.name),
+                serde_json::Value::String(s) if s == "inf" => {
+                    assert_eq!(r.odds_ratio, f64::INFINITY, "{}", c.name)
+                }
+                v => {
+                    let want = v.as_f64().expect("a number");
+                    assert!((r.odds_ratio - want).abs() <= 1e-15 * want, "{}", c.name);
+                }
+            }
+        }
+    }
+    eprintln!(
+        "fisher: max relative error vs scipy {worst:e} over {} tables",
         cases.len()
     );
 }
