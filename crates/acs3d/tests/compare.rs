@@ -156,7 +156,7 @@ fn clearly_better_variant_is_better_on_every_metric_and_cells_pair_by_parameters
     let b: Vec<f64> = (0..10).map(|s| 120.0 + s as f64).collect();
     assert_eq!(fin.median_variant, acs3d_stats::median(&v).unwrap());
     assert_eq!(fin.median_baseline, 124.5);
-    assert_eq!(fin.u, 0.0);
+    assert_eq!(fin.u, Some(0.0));
     assert_eq!(
         fin.p_one_sided,
         mann_whitney_u(&v, &b, Alternative::Less).unwrap().p
@@ -329,7 +329,10 @@ fn censored_hit1_ranks_last_and_mixed_censoring_still_compares() {
     let b = [15.0, 15.0, 20.0, 20.0, 20.0, 20.0, 20.0, 20.0];
     assert_eq!(r.median_variant, 6.5);
     assert_eq!(r.median_baseline, 20.0);
-    assert_eq!(r.u, mann_whitney_u(&v, &b, Alternative::Less).unwrap().u);
+    assert_eq!(
+        r.u,
+        Some(mann_whitney_u(&v, &b, Alternative::Less).unwrap().u)
+    );
     assert_eq!(
         r.p_one_sided,
         mann_whitney_u(&v, &b, Alternative::Less).unwrap().p

@@ -19,6 +19,8 @@ pub(super) struct Run {
     pub(super) params: Vec<String>,
     pub(super) iterations: f64,
     pub(super) best: Option<f64>,
+    /// `status` is `ok` (else `no_path`).
+    pub(super) found_path: bool,
     pub(super) optimum: f64,
     pub(super) hit1: Option<f64>,
     pub(super) max_iteration: Option<f64>,
@@ -27,10 +29,19 @@ pub(super) struct Run {
     pub(super) missing: u64,
 }
 
-pub(super) fn read_runs(path: &Path) -> Result<Vec<Run>> {
+/// The runs of `runs.csv`; with `need_status` (the metric `success`), a `status` other than `ok`
+/// and `no_path` is refused.
+pub(super) fn read_runs(path: &Path, need_status: bool) -> Result<Vec<Run>> {
     let mut runs = Vec::new();
     for row in crate::rows::read_runs(path)? {
         let at = || format!("{}: run {}", path.display(), row.run_id);
+        if need_status && row.status != "ok" && row.status != "no_path" {
+            return Err(input(format!(
+                "{}, column `status`: `{}`, expected ok or no_path",
+                at(),
+                row.status
+            )));
+        }
         let iterations = row
             .param("iterations")
             .and_then(|v| v.parse::<f64>().ok())
@@ -62,6 +73,7 @@ pub(super) fn read_runs(path: &Path) -> Result<Vec<Run>> {
         }
         runs.push(Run {
             run_id: row.run_id,
+            found_path: row.status == "ok",
             best: if row.status == "no_path" {
                 None
             } else {

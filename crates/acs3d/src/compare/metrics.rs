@@ -1,9 +1,73 @@
-//! The value of a metric for one run, and whether that value is censored.
+//! The metrics compare knows, the value of a metric for one run, and whether that value is
+//! censored.
 
-use super::Metric;
+use std::fmt;
+use std::str::FromStr;
+
+use anyhow::{Result, anyhow};
+
 use super::load::Run;
 
-/// Value of `metric` for `run`, and whether it is censored.
+/// A per-run quantity to compare. Smaller is better for `final`, `hit1` and `auc`; for `success`
+/// (1 for a run that found a path, else 0) larger is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Metric {
+    /// Final best cost (`best` of `runs.csv`).
+    #[value(name = "final")]
+    Final,
+    /// First iteration within 1 % of the optimum (censored runs rank last).
+    #[value(name = "hit1")]
+    Hit1,
+    /// Area under the relative gap curve.
+    #[value(name = "auc")]
+    Auc,
+    /// Whether the run found a path (`status` `ok`), tested with Fisher's exact test.
+    #[value(name = "success")]
+    Success,
+}
+
+impl Metric {
+    /// The default selection (the report `comparison.csv`), in report order. `success` is not in
+    /// it, so the committed reports stay what they are; it is chosen with `--metric success`.
+    pub const ALL: [Metric; 3] = [Metric::Final, Metric::Hit1, Metric::Auc];
+
+    /// Every metric, in report order.
+    pub const CHOICES: [Metric; 4] = [Metric::Final, Metric::Hit1, Metric::Auc, Metric::Success];
+
+    /// The name used on the command line and in the tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::Final => "final",
+            Metric::Hit1 => "hit1",
+            Metric::Auc => "auc",
+            Metric::Success => "success",
+        }
+    }
+
+    /// Whether a smaller value is better (all but `success`).
+    pub fn smaller_is_better(self) -> bool {
+        self != Metric::Success
+    }
+}
+
+impl fmt::Display for Metric {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Metric {
+    type Err = anyhow::Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Metric::CHOICES
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| anyhow!("unknown metric `{s}` (expected final, hit1, auc or success)"))
+    }
+}
+
+/// Value of `metric` for `run`, and whether it is censored (`success` never is: a run without a
+/// path is an observed failure, 0).
 pub(super) fn metric_value(run: &Run, metric: Metric) -> (f64, bool) {
     match metric {
         Metric::Final => match run.best {
@@ -23,5 +87,6 @@ pub(super) fn metric_value(run: &Run, metric: Metric) -> (f64, bool) {
             Some(m) => (run.gap_sum + run.missing as f64 * m, false),
             None => (f64::INFINITY, true),
         },
+        Metric::Success => (f64::from(u8::from(run.found_path)), false),
     }
 }

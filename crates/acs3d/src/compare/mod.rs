@@ -20,7 +20,7 @@
 //! `basic@<baseline cell>`; otherwise it is the baseline's name. Variant cells that match no
 //! baseline cell are listed in [`CompareReport::unmatched`].
 //!
-//! # Metrics (smaller is better for all three)
+//! # Metrics (smaller is better for the first three)
 //! * `final`: `best` of `runs.csv`; a run without a path (`status = no_path`) counts as `+∞`.
 //! * `hit1`: the first `iteration` at which `best_so_far ≤ 1.01 × optimum`. A run that never gets
 //!   there is censored and counts as its `iterations` budget, one more than the last possible
@@ -28,6 +28,8 @@
 //! * `auc`: `Σ_t (best_so_far_t − optimum) / optimum` over the run's rows of `convergence.csv`;
 //!   an iteration with no best-so-far yet counts as the largest gap seen in that run (the first
 //!   one, since the best-so-far only improves); a run that never has a best-so-far counts as `+∞`.
+//! * `success` (only with `--metric success`, never in the default selection): 1 for a run whose
+//!   `status` is `ok`, 0 for `no_path` (any other status is refused); larger is better.
 //!
 //! # Statistics of one comparison
 //! `n`, median and IQR of each side (numpy's linear quartiles); the Mann-Whitney U of the variant
@@ -35,19 +37,22 @@
 //! A12 as the probability that the variant is better (smaller) than the baseline, ties counting
 //! one half; a seeded percentile bootstrap 95 % interval (2000 resamples) of
 //! `median(variant) − median(baseline)`, its seed derived from [`CompareOptions::bootstrap_seed`]
-//! and the comparison's names so it does not depend on the other rows.
+//! and the comparison's names so it does not depend on the other rows. For `success`: the shares
+//! in place of the medians, Fisher's exact test of `[[ok_v, no_path_v], [ok_b, no_path_b]]`
+//! (two-sided, and one-sided "variant succeeds more often", scipy's `greater`), no U, A12 of the
+//! 0/1 outcomes (`= (1 + share_v − share_b) / 2`) and the bootstrap interval of the share
+//! difference.
 //!
 //! Holm's correction runs over **every** comparison in the report (all scenarios, cells, variants
-//! and metrics), on the one-sided "smaller" p-values (`p_holm`), and separately on the one-sided
-//! "larger" p-values. The verdict is `better` when `p_holm < α` and
-//! `median_variant < median_baseline`; `worse` when the Holm-adjusted "larger" p is `< α` and
-//! `median_variant > median_baseline`; else `no significant difference`.
+//! and metrics), on the one-sided "better" p-values (`p_holm`), and separately on the one-sided
+//! "worse" p-values. The verdict is `better` when `p_holm < α` and the variant is ahead
+//! (`median_variant < median_baseline`; `>` for `success`); `worse` when the Holm-adjusted "worse"
+//! p is `< α` and the variant is behind; else `no significant difference`.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 
-use anyhow::{Result, anyhow, bail};
+use anyhow::{Result, bail};
 
 use crate::fsutil::write_atomic;
 
@@ -57,6 +62,7 @@ mod metrics;
 mod render;
 mod stats;
 
+pub use metrics::Metric;
 pub use render::COMPARISON_COLUMNS;
 
 /// The parameter columns of `runs.csv` that a variant cell must share with its baseline cell
@@ -75,57 +81,14 @@ pub const REQUIRED_A12: f64 = 0.71;
 /// Relative distance to the optimum that counts as a hit for [`Metric::Hit1`].
 pub const HIT_TOLERANCE: f64 = 0.01;
 
-/// A per-run quantity to compare; smaller is better for all of them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
-pub enum Metric {
-    /// Final best cost (`best` of `runs.csv`).
-    #[value(name = "final")]
-    Final,
-    /// First iteration within 1 % of the optimum (censored runs rank last).
-    #[value(name = "hit1")]
-    Hit1,
-    /// Area under the relative gap curve.
-    #[value(name = "auc")]
-    Auc,
-}
-
-impl Metric {
-    /// All metrics, in report order.
-    pub const ALL: [Metric; 3] = [Metric::Final, Metric::Hit1, Metric::Auc];
-
-    /// The name used on the command line and in the tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            Metric::Final => "final",
-            Metric::Hit1 => "hit1",
-            Metric::Auc => "auc",
-        }
-    }
-}
-
-impl fmt::Display for Metric {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Metric {
-    type Err = anyhow::Error;
-    fn from_str(s: &str) -> Result<Self> {
-        Metric::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| anyhow!("unknown metric `{s}` (expected final, hit1 or auc)"))
-    }
-}
-
 /// Settings of [`compare`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompareOptions {
     /// The variant every other variant is compared with (default `basic`).
     pub baseline: String,
-    /// Metrics to compare (default all three). An empty list means all three, or `final` alone
-    /// when the folder has no `convergence.csv` (a committed folder).
+    /// Metrics to compare (default [`Metric::ALL`], without `success`). An empty list means
+    /// those three, or `final` alone when the folder has no `convergence.csv` (a committed
+    /// folder).
     pub metrics: Vec<Metric>,
     /// Where the report goes: `REPORT.csv` and `REPORT.md`; default [`report_stem`].
     pub report: Option<PathBuf>,
@@ -197,33 +160,40 @@ pub struct ComparisonRow {
     pub n_variant: usize,
     /// Runs (seeds) of the baseline.
     pub n_baseline: usize,
-    /// Median of the variant.
+    /// Runs of the variant that found a path (`status` `ok`).
+    pub successes_variant: usize,
+    /// Runs of the baseline that found a path.
+    pub successes_baseline: usize,
+    /// Median of the variant; for `success`, its share of runs that found a path.
     pub median_variant: f64,
-    /// Median of the baseline.
+    /// Median of the baseline; for `success`, its share.
     pub median_baseline: f64,
-    /// Interquartile range of the variant.
+    /// Interquartile range of the variant (for `success`, of its 0/1 outcomes).
     pub iqr_variant: f64,
-    /// Interquartile range of the baseline.
+    /// Interquartile range of the baseline (for `success`, of its 0/1 outcomes).
     pub iqr_baseline: f64,
     /// Censored runs of the variant (no hit for `hit1`, no path / no curve otherwise).
     pub censored_variant: usize,
     /// Censored runs of the baseline.
     pub censored_baseline: usize,
-    /// Mann-Whitney U of the variant (scipy's `U1` with the variant as the first sample).
-    pub u: f64,
-    /// Two-sided Mann-Whitney p.
+    /// Mann-Whitney U of the variant (scipy's `U1` with the variant as the first sample); `None`
+    /// for `success`.
+    pub u: Option<f64>,
+    /// Two-sided Mann-Whitney p (Fisher's exact test for `success`).
     pub p_two_sided: f64,
-    /// One-sided p for "the variant is smaller (better)".
+    /// One-sided p for "the variant is better": smaller, or for `success` a larger share.
     pub p_one_sided: f64,
     /// Holm-adjusted `p_one_sided` over every comparison of the report.
     pub p_holm: f64,
-    /// One-sided p for "the variant is larger (worse)".
+    /// One-sided p for "the variant is worse": larger, or for `success` a smaller share.
     pub p_one_sided_worse: f64,
     /// Holm-adjusted `p_one_sided_worse` over every comparison of the report.
     pub p_holm_worse: f64,
-    /// Probability that the variant is better (smaller) than the baseline, ties counting 1/2.
+    /// Probability that the variant is better than the baseline (smaller; for `success`, a path
+    /// where the baseline has none), ties counting 1/2.
     pub a12: f64,
-    /// Lower end of the bootstrap 95 % interval of `median_variant − median_baseline`.
+    /// Lower end of the bootstrap 95 % interval of `median_variant − median_baseline` (for
+    /// `success`, of the share difference).
     pub ci_low: f64,
     /// Upper end of that interval.
     pub ci_high: f64,
@@ -346,9 +316,9 @@ impl CompareReport {
     }
 }
 
-/// The report's file name without extension: `comparison` for all three metrics in their order,
-/// else `comparison-<metric>-…`, so that a report of another selection never replaces the
-/// committed `comparison.csv`.
+/// The report's file name without extension: `comparison` for the default three metrics in their
+/// order, else `comparison-<metric>-…` (`comparison-success`, …), so that a report of another
+/// selection never replaces the committed `comparison.csv`.
 pub fn report_stem(metrics: &[Metric]) -> String {
     if metrics == Metric::ALL {
         "comparison".to_string()
@@ -396,7 +366,8 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     }
     options.metrics = metrics;
 
-    let mut runs = load::read_runs(&dir.join("runs.csv"))?;
+    let need_status = options.metrics.contains(&Metric::Success);
+    let mut runs = load::read_runs(&dir.join("runs.csv"), need_status)?;
     if options
         .metrics
         .iter()

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use anyhow::{Result, anyhow};
 
-use super::{CompareOptions, ComparisonRow, UnmatchedCell};
+use super::{CompareOptions, ComparisonRow, Metric, UnmatchedCell};
 
 /// The text of one cell of a row.
 type Text = fn(&ComparisonRow) -> String;
@@ -69,24 +69,42 @@ pub const COLUMNS: [Column; 17] = [
         "median_variant",
         |r| r.median_variant.to_string(),
         Some(Shown("median (IQR) variant", true, |r| {
-            format!("{} ({})", fmt_num(r.median_variant), fmt_num(r.iqr_variant))
+            if r.metric == Metric::Success {
+                format!(
+                    "{} ({}/{})",
+                    fmt_num(r.median_variant),
+                    r.successes_variant,
+                    r.n_variant
+                )
+            } else {
+                format!("{} ({})", fmt_num(r.median_variant), fmt_num(r.iqr_variant))
+            }
         })),
     ),
     col(
         "median_baseline",
         |r| r.median_baseline.to_string(),
         Some(Shown("median (IQR) baseline", true, |r| {
-            format!(
-                "{} ({})",
-                fmt_num(r.median_baseline),
-                fmt_num(r.iqr_baseline)
-            )
+            if r.metric == Metric::Success {
+                format!(
+                    "{} ({}/{})",
+                    fmt_num(r.median_baseline),
+                    r.successes_baseline,
+                    r.n_baseline
+                )
+            } else {
+                format!(
+                    "{} ({})",
+                    fmt_num(r.median_baseline),
+                    fmt_num(r.iqr_baseline)
+                )
+            }
         })),
     ),
     col(
         "u",
-        |r| r.u.to_string(),
-        Some(Shown("U", true, |r| fmt_num(r.u))),
+        |r| r.u.map_or(String::new(), |u| u.to_string()),
+        Some(Shown("U", true, |r| r.u.map_or(String::new(), fmt_num))),
     ),
     col(
         "p_two_sided",
@@ -211,10 +229,22 @@ pub(super) fn markdown(
         s.push('\n');
         s
     };
+    let success = options.metrics.contains(&Metric::Success);
+    let (test, direction) = if success {
+        (
+            "Mann-Whitney U (variant first), one-sided: variant smaller; `success`: Fisher's exact \
+             test, one-sided: variant succeeds more often.",
+            "Smaller is better for every metric but `success`.",
+        )
+    } else {
+        (
+            "Mann-Whitney U (variant first), one-sided: variant smaller.",
+            "Smaller is better for every metric.",
+        )
+    };
     let mut out = format!(
-        "# Comparison with `{}`\n\nMann-Whitney U (variant first), one-sided: variant smaller. \
-         Holm over all {} comparisons, α = {}. A12 = P(variant better than baseline). \
-         Smaller is better for every metric.\n\n",
+        "# Comparison with `{}`\n\n{test} Holm over all {} comparisons, α = {}. \
+         A12 = P(variant better than baseline). {direction}\n\n",
         options.baseline,
         rows.len(),
         options.alpha
@@ -240,6 +270,13 @@ pub(super) fn markdown(
          optimum; runs that never get there count as the iteration budget. `auc`: sum over \
          iterations of the relative gap.\n",
     );
+    if success {
+        out.push_str(
+            "`success`: share of runs that found a path (status ok), shown as share (ok/n); its \
+             A12 is that of the 0/1 outcomes, (1 + share difference) / 2, its interval that of \
+             the share difference; no U.\n",
+        );
+    }
     let censored: usize = rows
         .iter()
         .map(|r| r.censored_variant + r.censored_baseline)
