@@ -190,9 +190,10 @@ pub struct CompareArgs {
     /// Significance level of the Holm-adjusted p-values.
     #[arg(long, default_value_t = 0.05)]
     pub alpha: f64,
-    /// Metrics to compare; default all (only final when convergence.csv is absent, as in a
-    /// committed folder). The report is DIR/comparison.csv|md for the default selection, else
-    /// DIR/comparison-<metrics>.csv|md, so a committed report is not replaced by another one.
+    /// Metrics to compare; default final, hit1 and auc (only final when convergence.csv is
+    /// absent, as in a committed folder); success (share of runs with a path, Fisher's exact
+    /// test) only when named. The report is DIR/comparison.csv|md for the default selection,
+    /// else DIR/comparison-<metrics>.csv|md, so a committed report is not replaced by another one.
     #[arg(long = "metric", value_name = "METRIC", value_enum)]
     pub metrics: Vec<crate::compare::Metric>,
     /// Write the report to FILE.csv and FILE.md instead.
