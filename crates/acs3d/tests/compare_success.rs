@@ -205,6 +205,9 @@ fn success_is_corrected_together_with_final_and_is_not_in_the_default_selection(
     )
     .unwrap();
     assert!(default.rows.iter().all(|r| r.metric == Metric::Final));
+    // …and its Markdown says nothing of success (the committed reports keep their bytes).
+    assert!(!default.markdown.contains("success") && !default.markdown.contains("Fisher"));
+    assert!(alone.markdown.contains("Fisher"));
 }
 
 #[test]
