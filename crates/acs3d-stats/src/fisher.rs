@@ -9,14 +9,17 @@
 //!
 //! * [`Alternative::Less`]: `p = P(X ≤ a)`; [`Alternative::Greater`]: `p = P(X ≥ a)` (row 1 has
 //!   the larger share in column 1: odds ratio > 1).
-//! * [`Alternative::TwoSided`]: scipy's rule with `γ = 1 + 10⁻¹⁴`: `p = 1` when `P(X = a)` equals
+//! * [`Alternative::TwoSided`]: scipy's rule with `γ = 1 + 10⁻¹⁴` (scipy 1.17's `epsilon`; R's
+//!   `fisher.test` uses `1 + 10⁻⁷`, which gives the same p unless two probabilities agree to
+//!   within 10⁻⁷ without being equal): `p = 1` when `P(X = a)` equals
 //!   the mode's probability to 10⁻¹⁴ relative; otherwise the whole tail on `a`'s side of the mode
 //!   plus the terms of the other side with `P(X = x) < γ · P(X = a)` (`≤` when `a` is above the
 //!   mode, as scipy's search does), capped at 1.
 //! * A row or column that sums to 0 gives `p = 1` and an odds ratio of NaN, as in scipy.
 //!
-//! The probabilities are not formed from log-factorials: `ln C(800, 400)` alone is about 550, so
-//! `ln Γ`'s half-ulp (1e-13 there) would become a 1e-12 relative error of the pmf. Instead the
+//! The probabilities are not formed from log-factorials: `ln 800! ≈ 4551` is held to an absolute
+//! 4.5e-13 at best (half an ulp), and the pmf of a 400-vs-400 table adds and subtracts nine such
+//! terms before `exp`, so its relative error would approach the 1e-12 the tests ask. Instead the
 //! weights `w(x) = P(X = x) / P(X = mode)` are built outward from the mode with the exact ratio
 //! `w(x + 1) / w(x) = (r₁ − x)(k − x) / ((x + 1)(r₂ − k + x + 1))`, every factor an integer, so
 //! each step costs a few ulps, nothing overflows (all weights are ≤ 1) and the tails are summed
