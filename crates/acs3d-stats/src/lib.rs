@@ -1,5 +1,6 @@
 //! Small, self-contained statistics for comparing colonies: Mann-Whitney U, Vargha-Delaney A12,
-//! a seeded bootstrap of the median difference, Holm's correction, descriptive statistics, and the
+//! Fisher's exact test of a 2×2 table, a seeded bootstrap of the median (or mean) difference,
+//! Holm's correction, descriptive statistics, and the
 //! racing tests (Friedman with Conover's post-hoc, Wilcoxon signed-rank, paired t) with the
 //! chi-squared and t distributions they need; and the anytime statistics of runs against targets
 //! (ERT with its bootstrap range by simulated restarts, runtime ECDFs).
@@ -14,8 +15,8 @@
 //!    distributions)
 //! 2. `descriptive`, `normal`, `holm`: sample summaries and ranks' building blocks, the normal
 //!    distribution, Holm's correction
-//! 3. `mannwhitney`, `effect`, `bootstrap`, `friedman`: the two-sample and block tests, A12, the
-//!    seeded bootstrap
+//! 3. `mannwhitney`, `effect`, `bootstrap`, `friedman`, `fisher`: the two-sample and block tests,
+//!    A12, the seeded bootstrap, Fisher's exact test (its `Alternative` is Mann-Whitney's)
 //! 4. `ert`: expected running time, its simulated-restart range and the runtime ECDF
 //! 5. `paired`: the paired tests (signed-rank, paired t)
 //! 6. `race`: a race's elimination step (F-race, t-race), built on the tests below it
@@ -25,6 +26,7 @@ pub mod descriptive;
 pub mod effect;
 pub mod error;
 pub mod ert;
+pub mod fisher;
 pub mod friedman;
 pub mod holm;
 pub mod mannwhitney;
@@ -33,11 +35,14 @@ pub mod paired;
 pub mod race;
 pub mod special;
 
-pub use bootstrap::{BootstrapConfig, Interval, bootstrap_median_difference};
+pub use bootstrap::{
+    BootstrapConfig, Interval, bootstrap_mean_difference, bootstrap_median_difference,
+};
 pub use descriptive::{Quartiles, iqr, mean, median, quantile, quartiles, sd};
 pub use effect::{a12, a12_smaller};
 pub use error::{Result, StatsError};
 pub use ert::{Outcome, ecdf_share, ert, ert_range, log_precision_share, simulated_restarts};
+pub use fisher::{FisherExact, fisher_exact};
 pub use friedman::{Friedman, friedman};
 pub use holm::holm;
 pub use mannwhitney::{
