@@ -9,11 +9,11 @@
 #   make bench      criterion benchmarks (engine and runner)
 #   make lint       the layer check, rustfmt check + clippy -D warnings
 #   make layers     the modules of each crate in one direction (scripts/check-layers.py)
-#   make paper      the paper's experiment, comparison and figures -> results/paper/
-#   make ablation   the ablation of the paper's four changes -> results/ablation/
+#   make paper      the paper's experiment, comparison, figures and anytime view -> results/paper/
+#   make ablation   the ablation of the paper's four changes (comparison, anytime) -> results/ablation/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
 #   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
-#   make anytime    ERT and runtime ECDFs of results/paper (needs its convergence.csv: make paper first)
+#   make anytime    ERT and runtime ECDFs of results/paper again (needs its convergence.csv: make paper)
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
 
 CARGO ?= cargo
@@ -59,10 +59,12 @@ paper: build
 	$(ACS3D) sweep experiments/paper.toml --out results/paper --force
 	$(ACS3D) compare results/paper
 	$(ACS3D) plot results/paper
+	$(ACS3D) anytime results/paper
 
 ablation: build
 	$(ACS3D) sweep experiments/ablation.toml --out results/ablation --force
 	$(ACS3D) compare results/ablation
+	$(ACS3D) anytime results/ablation
 
 real: build
 	$(ACS3D) sweep experiments/real.toml --out results/real --force
@@ -75,9 +77,8 @@ real: build
 tuned: build
 	$(ACS3D) tune experiments/tune.toml --out results/tune --test
 
-# docs/anytime.md. Writes results/paper/anytime*.csv and figures/anytime_* beside the committed
-# files (not committed: .gitignore lists them). convergence.csv is not committed either, so
-# `make paper` must have run in this clone.
+# docs/anytime.md. Rewrites results/paper/anytime*.csv and figures/anytime_* (committed, and
+# written by make paper too). convergence.csv is not committed, so `make paper` must have run here.
 anytime: build
 	@test -f results/paper/convergence.csv || { echo "make: results/paper/convergence.csv is missing (it is not committed): run make paper first" >&2; exit 2; }
 	$(ACS3D) anytime results/paper
