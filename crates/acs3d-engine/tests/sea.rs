@@ -3,41 +3,17 @@
 //! input, and colonies on the real example.
 
 use acs3d_engine::terrain::GeoGrid;
-use acs3d_engine::{Scenario, ScenarioSpec, SeaSpec, VehicleLimits};
+use acs3d_engine::{ScenarioSpec, SeaSpec, VehicleLimits};
 
 mod common;
 
-use common::{ridge_geo, ridge_spec};
+use common::{brute_force, ridge_geo, ridge_spec};
 
 fn limits(heading: Option<f64>, pitch: Option<f64>) -> VehicleLimits {
     VehicleLimits {
         max_heading_deg: heading,
         max_pitch_deg: pitch,
     }
-}
-
-/// The best cost over every path, by enumeration over whole next planes with the direct test.
-fn brute_force(sc: &Scenario, plane: usize, slot: usize) -> Option<f64> {
-    let env = sc.environment();
-    if plane == sc.segments() {
-        return (slot == sc.goal_slot()).then_some(0.0);
-    }
-    let from = sc.grid_index(slot);
-    (0..sc.slots())
-        .filter(|&to| {
-            let active = if plane + 1 == sc.segments() {
-                to == sc.goal_slot()
-            } else {
-                let (i, k) = sc.grid_index(to);
-                env.node_free(plane + 1, i, k)
-            };
-            active && env.segment_allowed(plane, from, sc.grid_index(to))
-        })
-        .filter_map(|to| {
-            brute_force(sc, plane + 1, to)
-                .map(|rest| rest + sc.distance(plane, slot, plane + 1, to))
-        })
-        .min_by(f64::total_cmp)
 }
 
 #[test]

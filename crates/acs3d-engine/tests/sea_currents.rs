@@ -9,7 +9,7 @@ use acs3d_engine::currents::{CurrentField, TimeCost, TimeObjective};
 use acs3d_engine::sea::CellUnits;
 use acs3d_engine::{Algorithm, ColonyParams, ScenarioError, run};
 use acs3d_engine::{ScenarioSpec, SeaSpec};
-use common::ridge_spec;
+use common::{brute_force, ridge_spec};
 
 /// One current everywhere over the ridge grid (8 × 5 cells of 1 km, 0 … 200 m deep).
 fn uniform(u: f64, v: f64, speed: f64) -> TimeObjective {
@@ -36,30 +36,6 @@ fn ridge(currents: Option<TimeObjective>) -> SeaSpec {
 
 fn build(spec: SeaSpec) -> Result<acs3d_engine::Scenario, ScenarioError> {
     ScenarioSpec::Sea(spec).build()
-}
-
-/// The best cost over every path by enumeration, paying each segment's start → goal cost.
-fn brute_force(sc: &acs3d_engine::Scenario, plane: usize, slot: usize) -> Option<f64> {
-    let env = sc.environment();
-    if plane == sc.segments() {
-        return (slot == sc.goal_slot()).then_some(0.0);
-    }
-    let from = sc.grid_index(slot);
-    (0..sc.slots())
-        .filter(|&to| {
-            let (i, k) = sc.grid_index(to);
-            let active = if plane + 1 == sc.segments() {
-                to == sc.goal_slot()
-            } else {
-                env.node_free(plane + 1, i, k)
-            };
-            active && env.segment_allowed(plane, from, (i, k))
-        })
-        .filter_map(|to| {
-            let cost = env.edge_cost(plane, from, sc.grid_index(to));
-            brute_force(sc, plane + 1, to).map(|rest| rest + cost)
-        })
-        .min_by(f64::total_cmp)
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use acs3d_engine::sea::{CellUnits, FrameSpec, SeaPoint};
 use acs3d_engine::terrain::{GeoGrid, GridPlacement};
-use acs3d_engine::{SeaSpec, VehicleLimits};
+use acs3d_engine::{Scenario, SeaSpec, VehicleLimits};
 
 /// An 8 × 5-cell metre grid, cells `dx` × `dy`, with a ridge 30 m below the surface at column 4
 /// and a land cell (+5 m) and a NODATA cell off the line.
@@ -54,4 +54,29 @@ pub fn ridge_spec(dx: f64, dy: f64, limits: VehicleLimits) -> SeaSpec {
         limits,
         currents: None,
     }
+}
+
+/// The best cost over every path by enumeration over whole next planes with the direct segment
+/// test, paying each segment's start → goal cost.
+pub fn brute_force(sc: &Scenario, plane: usize, slot: usize) -> Option<f64> {
+    let env = sc.environment();
+    if plane == sc.segments() {
+        return (slot == sc.goal_slot()).then_some(0.0);
+    }
+    let from = sc.grid_index(slot);
+    (0..sc.slots())
+        .filter(|&to| {
+            let (i, k) = sc.grid_index(to);
+            let active = if plane + 1 == sc.segments() {
+                to == sc.goal_slot()
+            } else {
+                env.node_free(plane + 1, i, k)
+            };
+            active && env.segment_allowed(plane, from, (i, k))
+        })
+        .filter_map(|to| {
+            let cost = env.edge_cost(plane, from, sc.grid_index(to));
+            brute_force(sc, plane + 1, to).map(|rest| rest + cost)
+        })
+        .min_by(f64::total_cmp)
 }
