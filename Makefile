@@ -11,6 +11,7 @@
 #   make layers     the modules of each crate in one direction (scripts/check-layers.py)
 #   make paper      the paper's experiment, comparison, figures and anytime view -> results/paper/
 #   make ablation   the ablation of the paper's four changes (comparison, anytime) -> results/ablation/
+#   make suite      the benchmark suite, comparison and anytime view -> results/suite/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
 #   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
 #   make anytime    ERT and runtime ECDFs of results/paper again (needs its convergence.csv: make paper)
@@ -19,7 +20,7 @@
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: build sweep sweep-full run test layers bench lint paper ablation real tuned anytime
+.PHONY: build sweep sweep-full run test layers bench lint paper ablation suite real tuned anytime
 
 # Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
 build:
@@ -65,6 +66,13 @@ ablation: build
 	$(ACS3D) sweep experiments/ablation.toml --out results/ablation --force
 	$(ACS3D) compare results/ablation
 	$(ACS3D) anytime results/ablation
+
+# The benchmark suite (docs/suite.md): basic vs improved on eight scenarios, comparison and the
+# anytime view -> results/suite/ (about 1.5 minutes on 2 cores).
+suite: build
+	$(ACS3D) sweep experiments/suite.toml --out results/suite --force
+	$(ACS3D) compare results/suite
+	$(ACS3D) anytime results/suite
 
 real: build
 	$(ACS3D) sweep experiments/real.toml --out results/real --force
