@@ -20,7 +20,7 @@ use crate::export::{OptimumReport, RunReport, exporter};
 use crate::fsutil::write_atomic;
 use crate::lock::FolderLock;
 use crate::merge::merge;
-use crate::progress::plural;
+use crate::progress::{note, plural};
 use crate::scenario_file::{self, LoadedScenario};
 use crate::signals::interrupt_flag;
 use crate::sweep::{SweepOptions, sweep};
@@ -47,12 +47,10 @@ pub fn main() -> ExitCode {
                     },
                 );
             }
-            let text = e.to_string();
-            let first = text
-                .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("invalid arguments");
-            eprintln!("acs3d: {}", first.trim_start_matches("error: "));
+            // clap's whole message: the error, its hints ("a similar argument exists", the
+            // possible values, the missing arguments) and the usage; its first line alone once
+            // said "the following required arguments were not provided:" and nothing else.
+            let _ = e.print();
             return ExitCode::from(status::BAD_INPUT);
         }
     };
@@ -61,7 +59,7 @@ pub fn main() -> ExitCode {
         // The reader of stdout has all it wanted (`acs3d optimum … | head -3`).
         Err(err) if is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("acs3d: error: {}", report(&err));
+            note(format_args!("acs3d: error: {}", report(&err)));
             ExitCode::from(exit_status(&err))
         }
     }
@@ -79,6 +77,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
         Command::Optimum(args) => optimum(&args)?,
         Command::Run(args) => run(&args)?,
         Command::Sweep(a) => {
+            crate::signals::check_grace()?;
             let opts = SweepOptions {
                 experiment: a.experiment,
                 out: a.out,
@@ -99,12 +98,12 @@ fn dispatch(command: Command) -> Result<ExitCode> {
         }
         Command::Merge(a) => {
             let n = merge(&a.out, &a.shards, a.force)?;
-            eprintln!(
+            note(format_args!(
                 "merged {}: {} -> {}",
                 plural(a.shards.len(), "shard folder"),
                 plural(n, "run"),
                 a.out.display()
-            );
+            ));
         }
         Command::Compare(a) => return compare(&a),
         Command::Tune(a) => {
@@ -113,6 +112,7 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 stdout.lock().write_all(text.as_bytes())?;
                 return Ok(ExitCode::SUCCESS);
             }
+            crate::signals::check_grace()?;
             let opts = crate::tune::TuneOptions {
                 file: a.file,
                 out: a.out,
@@ -126,7 +126,10 @@ fn dispatch(command: Command) -> Result<ExitCode> {
             };
             let report = crate::tune::tune(&opts, &interrupt_flag())?;
             if !opts.quiet {
-                eprintln!("acs3d: tuning written to {}", report.dir.display());
+                note(format_args!(
+                    "acs3d: tuning written to {}",
+                    report.dir.display()
+                ));
             }
             if let Some(rows) = &report.test {
                 let required = |scenario: &str| {
@@ -190,8 +193,27 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
         require_improvement: a.require_improvement,
         ..CompareOptions::default()
     };
+    if let Some(file) = &a.out {
+        crate::fsutil::check_file_target("--out", file)?;
+    }
+    if !a.dir.join("runs.csv").is_file() {
+        return Err(input(format!(
+            "{}: holds no runs.csv, so it is not a sweep folder (acs3d sweep or merge writes one)",
+            a.dir.display()
+        )));
+    }
+    // The lock guards the folder written: with --out elsewhere, the sweep folder is only read
+    // (its tables are replaced atomically), so a read-only sweep folder can be compared.
+    let written = match &a.out {
+        Some(file) => file
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .to_path_buf(),
+        None => a.dir.clone(),
+    };
     let report = {
-        let _lock = FolderLock::acquire(&a.dir)?;
+        let _lock = FolderLock::acquire(&written)?;
         crate::compare::compare(&a.dir, &options)?
     };
     write!(std::io::stdout().lock(), "{}", report.markdown)?;
@@ -330,9 +352,7 @@ const NOT_RUN_OUTPUT: [&str; 6] = [
 ];
 
 fn check_run_out(dir: &Path, force: bool) -> Result<()> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(input(format!("--out {}: not a folder", dir.display())));
-    }
+    crate::fsutil::check_folder_target("--out", dir)?;
     if force {
         return Ok(());
     }
@@ -347,6 +367,10 @@ fn check_run_out(dir: &Path, force: bool) -> Result<()> {
 
 fn run(args: &RunArgs) -> Result<()> {
     check_geojson_target(args.geojson.as_deref())?;
+    // Before the colony runs: a folder that cannot be written once cost the whole run.
+    if let Some(dir) = &args.out {
+        check_run_out(dir, args.force)?;
+    }
     let algorithm = Algorithm::preset(&args.variant).map_err(bad_input)?;
     let params = args
         .params
@@ -355,21 +379,18 @@ fn run(args: &RunArgs) -> Result<()> {
     let loaded = load_scenario(&args.scenario)?;
     let scenario = build(&loaded, &args.scenario)?;
     acs3d_engine::colony::check_supported(&scenario, &algorithm).map_err(bad_input)?;
-    if let Some(dir) = &args.out {
-        check_run_out(dir, args.force)?;
-    }
     let cell = Cell {
         key: crate::rows::CellKey::default_cell(),
         params,
     };
-    eprintln!(
+    note(format_args!(
         "acs3d: {} on {} ({} ants × {} iterations, seed {})",
         args.variant,
         scenario.name(),
         cell.params.ants,
         cell.params.iterations,
         args.seed
-    );
+    ));
     let t = Instant::now();
     let record = execute(&scenario, &algorithm, &cell, args.seed).map_err(bad_input)?;
     let wall = t.elapsed().as_secs_f64();
@@ -385,6 +406,10 @@ fn run(args: &RunArgs) -> Result<()> {
         };
         let rows = run_rows(&label, &scenario, record.as_ref(), wall);
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        // As sweep, merge and compare do: a second acs3d writing the folder is refused, and the
+        // check of its contents is made again under the lock.
+        let _lock = FolderLock::acquire(dir)?;
+        check_run_out(dir, args.force)?;
         write_atomic(
             &dir.join(RUN_CONVERGENCE),
             crate::rows::table(CONVERGENCE_HEADER, &rows.convergence).as_bytes(),
@@ -430,10 +455,10 @@ fn run(args: &RunArgs) -> Result<()> {
                 };
                 write_geojson(file, &report.path, &properties)?;
             }
-            None => eprintln!(
+            None => note(format_args!(
                 "acs3d: no ant finished, so --geojson {} is not written",
                 file.display()
-            ),
+            )),
         }
     }
     exporter(args.json).run(&report, &mut std::io::stdout().lock())?;

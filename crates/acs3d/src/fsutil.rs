@@ -107,3 +107,64 @@ pub fn sync_dir(dir: &Path) {
         let _ = d.sync_all();
     }
 }
+
+/// The first existing place on the way to `dir` that stops it from being a folder (a file, a
+/// symbolic link to nothing), with what it is; `None` when `dir` is or can be made a folder.
+fn blocker(dir: &Path) -> Option<(&Path, &'static str)> {
+    for place in dir.ancestors().filter(|p| !p.as_os_str().is_empty()) {
+        let Ok(meta) = fs::symlink_metadata(place) else {
+            continue; // does not exist yet: created with its parents
+        };
+        return if meta.file_type().is_symlink() && !place.exists() {
+            Some((place, "a symbolic link to nothing"))
+        } else if !place.is_dir() {
+            Some((place, "not a folder"))
+        } else {
+            None
+        };
+    }
+    None
+}
+
+/// `flag target: place is what` (or `flag target: what` when the target itself is in the way).
+fn blocked(flag: &str, target: &Path, place: &Path, what: &str) -> anyhow::Error {
+    if place == target {
+        crate::error::input(format!("{flag} {}: {what}", target.display()))
+    } else {
+        crate::error::input(format!(
+            "{flag} {}: {} is {what}",
+            target.display(),
+            place.display()
+        ))
+    }
+}
+
+/// Refuses an output folder that cannot be created because of the path the user gave: a path
+/// through a file (`--out afile/sub`) or a symbolic link to nothing. Called before any work, so
+/// that the mistake is reported as bad input (exit 2) and not found by a failed `mkdir` (exit 1)
+/// after the work is done.
+pub fn check_folder_target(flag: &str, dir: &Path) -> Result<()> {
+    match blocker(dir) {
+        Some((place, what)) => Err(blocked(flag, dir, place, what)),
+        None => Ok(()),
+    }
+}
+
+/// Refuses an output file whose folder does not exist or is not a folder (`--out nodir/x`).
+pub fn check_file_target(flag: &str, file: &Path) -> Result<()> {
+    let parent = file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if parent.is_dir() {
+        return Ok(());
+    }
+    if let Some((place, what)) = blocker(parent) {
+        return Err(blocked(flag, file, place, what));
+    }
+    Err(crate::error::input(format!(
+        "{flag} {}: the folder {} does not exist",
+        file.display(),
+        parent.display()
+    )))
+}

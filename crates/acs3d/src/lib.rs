@@ -6,8 +6,9 @@
 //!
 //! Layers, lowest first (a module names only modules of its own layer or below;
 //! `scripts/check-layers.py`, run by `make lint`, checks it):
-//! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`: exit
-//!    statuses, atomic writes, sizes, progress on stderr, GeoJSON, the parameter registry's view
+//! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`, `shell`:
+//!    exit statuses, atomic writes, sizes, progress on stderr, GeoJSON, the parameter registry's
+//!    view, commands quoted for the shell
 //! 2. `lock`, `signals`, `scenario_file`, `rows`: folder locks, Ctrl-C, scenario files, the rows of
 //!    the pinned tables with their headers
 //! 3. `experiment`, `compare`, `plot`: experiment files; the comparison and figures of a folder
@@ -37,6 +38,7 @@ pub mod progress;
 mod registry;
 mod rows;
 mod scenario_file;
+mod shell;
 mod signals;
 pub mod sweep;
 pub mod tables;

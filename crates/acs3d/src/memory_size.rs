@@ -41,14 +41,25 @@ impl FromStr for MemorySize {
                     format!("{text:?}: unknown unit {unit:?} (use B, KiB, MiB, GiB or TiB)")
                 })?
         };
+        // Whole numbers are counted exactly (an f64 holds integers exactly only up to 2^53).
+        if let Ok(whole) = number.parse::<u64>() {
+            return match whole.checked_mul(scale) {
+                Some(0) => Err(format!("{text:?}: must be at least 1 byte")),
+                Some(bytes) => Ok(MemorySize(bytes)),
+                None => Err(format!("{text:?}: too large: at most {} bytes", u64::MAX)),
+            };
+        }
         let value: f64 = number
             .parse()
             .map_err(|_| format!("{text:?}: expected a size such as 4GiB, 512MiB or 1048576"))?;
-        let bytes = value * scale as f64;
-        if !(bytes >= 1.0 && bytes < u64::MAX as f64) {
+        let bytes = (value * scale as f64).round();
+        if bytes.is_nan() || bytes < 1.0 {
             return Err(format!("{text:?}: must be at least 1 byte"));
         }
-        Ok(MemorySize(bytes.round() as u64))
+        if bytes >= u64::MAX as f64 {
+            return Err(format!("{text:?}: too large: at most {} bytes", u64::MAX));
+        }
+        Ok(MemorySize(bytes as u64))
     }
 }
 
@@ -86,6 +97,20 @@ mod tests {
         assert_eq!("1048576".parse(), Ok(MemorySize(1 << 20)));
         assert_eq!("64KiB".parse(), Ok(MemorySize(64 << 10)));
         assert_eq!("100B".parse(), Ok(MemorySize(100)));
+        assert_eq!("18446744073709551615".parse(), Ok(MemorySize(u64::MAX)));
+    }
+
+    #[test]
+    fn a_size_too_large_is_called_too_large() {
+        for big in [
+            "18446744073709551616",
+            "16777216TiB",
+            "99999999999999999999.5",
+            "20000000000000000000",
+        ] {
+            let err = big.parse::<MemorySize>().expect_err(big);
+            assert!(err.contains("too large"), "{big}: {err}");
+        }
     }
 
     #[test]

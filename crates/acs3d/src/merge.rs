@@ -156,6 +156,7 @@ pub fn merge(out: &Path, shard_dirs: &[PathBuf], force: bool) -> Result<usize> {
     let Some(first_dir) = shard_dirs.first() else {
         return Err(input("merge: give the shard folders"));
     };
+    crate::fsutil::check_folder_target("--out", out)?;
     let mut shards: Vec<(Meta, &PathBuf)> = Vec::new();
     let (first_meta, spec) = read_shard(first_dir)?;
     shards.push((first_meta.clone(), first_dir));
@@ -212,9 +213,16 @@ pub fn merge(out: &Path, shard_dirs: &[PathBuf], force: bool) -> Result<usize> {
         } else {
             String::new()
         };
+        let given: Vec<String> = shards
+            .iter()
+            .map(|(m, d)| format!("{} ({}/{n})", d.display(), m.shard))
+            .collect();
+        let first_missing = missing.first().cloned().unwrap_or_default();
         return Err(input(format!(
-            "missing shards of {n}: {}{tail}",
-            missing.join(", ")
+            "experiment {}: missing shards of {n}: {}{tail} (given: {}); run each with acs3d sweep EXPERIMENT --shard K/{n} (here --shard {first_missing}/{n}), then merge all {n}",
+            spec.name,
+            missing.join(", "),
+            given.join(", ")
         )));
     }
     let dirs: Vec<&PathBuf> = by_shard.into_values().collect();

@@ -1,6 +1,6 @@
 //! Progress on stderr: an indicatif bar on a terminal, plain lines otherwise, nothing when quiet.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write as _};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
@@ -9,6 +9,12 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Seconds between two plain progress lines.
 const PLAIN_EVERY: Duration = Duration::from_secs(5);
+
+/// Writes one line to stderr and ignores a failed write: progress, warnings and summaries must
+/// never take a run down (`eprintln!` panics when stderr is `/dev/full` or a closed pipe).
+pub fn note(line: std::fmt::Arguments<'_>) {
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
+}
 
 /// `count` and the noun, plural unless the count is 1: "1 cell", "3 cells".
 pub fn plural(count: usize, noun: &str) -> String {
@@ -81,11 +87,11 @@ impl Progress {
                 let secs = self.start.elapsed().as_secs_f64();
                 let rate = done as f64 / secs.max(1e-9);
                 let eta = (self.total - done) as f64 / rate.max(1e-9);
-                eprintln!(
+                note(format_args!(
                     "{done}/{} runs, {}, ETA {eta:.0} s",
                     self.total,
                     rate_text(rate)
-                );
+                ));
             }
         }
     }

@@ -7,7 +7,10 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
-use crate::error::status;
+use anyhow::Result;
+
+use crate::error::{input, status};
+use crate::progress::note;
 
 /// How long the runs in flight may take to finish after the first signal. Slurm's default
 /// KillWait (SIGTERM to SIGKILL) is 30 s; 20 s leaves time to print and exit.
@@ -28,13 +31,36 @@ pub fn set_resume_command(command: String) {
     }
 }
 
-/// The grace period: [`GRACE_VARIABLE`] if it holds a number of seconds, else the default.
+/// The grace period read by [`check_grace`]; the default until then.
+static GRACE: OnceLock<Duration> = OnceLock::new();
+
+/// Reads [`GRACE_VARIABLE`] once, at the start of a command that handles signals: a value that
+/// is not a number of seconds (negative, not finite, too large for a duration, not UTF-8) is
+/// bad input, refused before any work, rather than silently replaced by the default (or, once,
+/// a panic of the signal thread when the grace began).
+pub fn check_grace() -> Result<Duration> {
+    let grace = match std::env::var_os(GRACE_VARIABLE) {
+        None => DEFAULT_GRACE,
+        Some(raw) => {
+            let text = raw.to_string_lossy();
+            raw.to_str()
+                .and_then(|v| v.trim().parse::<f64>().ok())
+                .and_then(|s| Duration::try_from_secs_f64(s).ok())
+                .ok_or_else(|| {
+                    input(format!(
+                        "{GRACE_VARIABLE}={}: expected a number of seconds, e.g. 30 (unset it for the default {} s)",
+                        text.escape_debug(),
+                        DEFAULT_GRACE.as_secs()
+                    ))
+                })?
+        }
+    };
+    Ok(*GRACE.get_or_init(|| grace))
+}
+
+/// The grace period: as [`check_grace`] found it, else the default.
 pub fn grace() -> Duration {
-    std::env::var(GRACE_VARIABLE)
-        .ok()
-        .and_then(|v| v.trim().parse::<f64>().ok())
-        .filter(|s| s.is_finite() && *s >= 0.0)
-        .map_or(DEFAULT_GRACE, Duration::from_secs_f64)
+    GRACE.get().copied().unwrap_or(DEFAULT_GRACE)
 }
 
 /// Runs started and not yet saved in the journal. Only they justify the forced exit at the end of
@@ -67,7 +93,9 @@ fn exit_now(why: &str) -> ! {
         .and_then(|c| c.clone())
         .map(|c| format!("; resume with: {c}"))
         .unwrap_or_default();
-    eprintln!("acs3d: {why}, exiting now (finished runs are saved){resume}");
+    note(format_args!(
+        "acs3d: {why}, exiting now (finished runs are saved){resume}"
+    ));
     std::process::exit(i32::from(status::INTERRUPTED));
 }
 
@@ -82,10 +110,10 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
                 exit_now("second interrupt");
             }
             let grace = grace();
-            eprintln!(
+            note(format_args!(
                 "acs3d: interrupted: no new runs; letting the runs in flight finish (at most {} s; Ctrl-C again to quit now)",
                 grace.as_secs_f64()
-            );
+            ));
             std::thread::spawn(move || {
                 std::thread::sleep(grace);
                 if RUNS_IN_FLIGHT.load(Ordering::SeqCst) == 0 {

@@ -2,6 +2,7 @@
 //! final tables assembled in run-id order (see [`crate::journal`]), the folder locked throughout
 //! (see [`crate::lock`]). `acs3d merge` is in [`crate::merge`].
 
+use std::ffi::OsStr;
 use std::fmt;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -19,7 +20,8 @@ use crate::experiment::{Experiment, RunSpec};
 use crate::fsutil::{sync_dir, write_atomic};
 use crate::journal::{self, Meta};
 use crate::lock::{FolderLock, is_lock_file};
-use crate::progress::{Progress, plural};
+use crate::memory_size::MemorySize;
+use crate::progress::{Progress, note, plural};
 use crate::signals::InFlight;
 use crate::tables::{RunLabel, execute, run_rows};
 
@@ -173,6 +175,7 @@ enum FolderPlan {
 /// Checks whether `dir` may be written by this sweep (nothing is changed: `--dry-run` makes
 /// the same check).
 fn check_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<FolderPlan> {
+    crate::fsutil::check_folder_target("--out", dir)?;
     if !dir.exists() {
         return Ok(FolderPlan::Use);
     }
@@ -237,17 +240,28 @@ fn check_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<FolderPl
     }
 }
 
-/// The command that continues this sweep.
+/// The command that continues this sweep, quoted for the shell, with every flag that decides
+/// whether it can run (`--max-memory`, `--shard`); `--threads` and `--quiet` change nothing in
+/// the tables and are left to the user.
 fn resume_command(opts: &SweepOptions, out: &Path) -> String {
-    let mut again = format!(
-        "acs3d sweep {} --out {} --resume",
-        opts.experiment.display(),
-        out.display()
-    );
-    if let Some(s) = opts.shard {
-        again.push_str(&format!(" --shard {s}"));
+    let shard = opts.shard.map(|s| s.to_string());
+    let memory = (opts.max_memory_bytes != MemorySize::DEFAULT.0)
+        .then(|| MemorySize(opts.max_memory_bytes).to_string());
+    let mut words: Vec<&OsStr> = vec![
+        OsStr::new("acs3d"),
+        OsStr::new("sweep"),
+        opts.experiment.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--resume"),
+    ];
+    if let Some(s) = &shard {
+        words.extend([OsStr::new("--shard"), OsStr::new(s)]);
     }
-    again
+    if let Some(m) = &memory {
+        words.extend([OsStr::new("--max-memory"), OsStr::new(m)]);
+    }
+    crate::shell::command(words)
 }
 
 /// Prints what `--dry-run` found (every check of a real run has passed by then).
@@ -351,25 +365,27 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         Ok(None) => true,
         Err(e) => {
             redone += 1;
-            if !opts.quiet && redone <= WARN_ENTRIES {
-                eprintln!("acs3d: warning: {e}: running it again");
+            // Even with --quiet, which hides progress and the summary only: a damaged journal
+            // is news the user must see.
+            if redone <= WARN_ENTRIES {
+                note(format_args!("acs3d: warning: {e}: running it again"));
             }
             true
         }
     });
-    if !opts.quiet && redone > WARN_ENTRIES {
-        eprintln!(
+    if redone > WARN_ENTRIES {
+        note(format_args!(
             "acs3d: warning: {} journal entries in all are damaged or not of this experiment: running them again",
             redone
-        );
+        ));
     }
     let skipped = total - specs.len();
     if !opts.quiet && skipped > 0 {
-        eprintln!(
+        note(format_args!(
             "resuming: {skipped} of {} already done in {}",
             plural(total, "run"),
             out.display()
-        );
+        ));
     }
     let progress = Progress::new(specs.len(), opts.quiet);
     let start = Instant::now();
@@ -430,12 +446,12 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         } else {
             String::new()
         };
-        eprintln!(
+        note(format_args!(
             "{}: {} ({ran} run now, {skipped} resumed) in {seconds:.1} s{rate} -> {}",
             exp.name,
             plural(assembled, "run"),
             out.display()
-        );
+        ));
     }
     Ok(SweepOutcome {
         out,

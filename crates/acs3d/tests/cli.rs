@@ -220,7 +220,12 @@ fn refused(dir: &std::path::Path, args: &[&str], needle: &str) {
     all.extend_from_slice(&["--out", "out"]);
     let o = acs3d(dir, &all);
     eprintln!("{args:?}: {}", stderr(&o).trim());
-    assert_bad_input(&o, needle);
+    if stderr(&o).starts_with("error: ") {
+        // clap's own errors keep their hints and the usage (issue 21), so span several lines.
+        assert_usage_error(&o, &[needle]);
+    } else {
+        assert_bad_input(&o, needle);
+    }
     assert!(
         !dir.join("out").exists(),
         "{args:?}: nothing may be written"

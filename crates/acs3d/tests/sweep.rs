@@ -368,7 +368,7 @@ fn bad_experiment_files_are_refused_on_one_line_and_write_nothing() {
             t.path(),
             &["sweep", "tiny.toml", "--shard", shard, "--out", "out"],
         );
-        assert_bad_input(&o, shard);
+        assert_usage_error(&o, &[shard]);
         assert!(!t.path().join("out").exists());
     }
     assert!(!t.path().join("results").exists());

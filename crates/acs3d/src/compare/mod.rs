@@ -50,6 +50,7 @@ use std::str::FromStr;
 use anyhow::{Result, anyhow, bail};
 
 use crate::fsutil::write_atomic;
+use crate::progress::note;
 
 mod load;
 mod matching;
@@ -375,16 +376,25 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
             options.alpha
         );
     }
+    // Checked first: without runs.csv nothing below applies, not even the note about
+    // convergence.csv (which once was the first line of this failure).
+    let runs_csv = dir.join("runs.csv");
+    if !runs_csv.is_file() {
+        return Err(crate::error::input(format!(
+            "{}: holds no runs.csv, so it is not a sweep folder (acs3d sweep or merge writes one)",
+            dir.display()
+        )));
+    }
     let mut options = options.clone();
     let convergence = dir.join("convergence.csv");
     if options.metrics.is_empty() {
         options.metrics = if convergence.is_file() {
             Metric::ALL.to_vec()
         } else {
-            eprintln!(
+            note(format_args!(
                 "acs3d: {} is absent (it is not committed): comparing `final` only, from runs.csv",
                 convergence.display()
-            );
+            ));
             vec![Metric::Final]
         };
     }
@@ -396,7 +406,7 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     }
     options.metrics = metrics;
 
-    let mut runs = load::read_runs(&dir.join("runs.csv"))?;
+    let mut runs = load::read_runs(&runs_csv)?;
     if options
         .metrics
         .iter()

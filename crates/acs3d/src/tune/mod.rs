@@ -25,6 +25,7 @@ use sha2::{Digest, Sha256};
 use crate::error::{Interrupted, input};
 use crate::experiment::{Cell, run_seed};
 use crate::journal::{self, Meta};
+use crate::progress::note;
 use crate::scenario_file::{self, hex};
 use crate::tables::{RunLabel, execute, run_rows};
 use race::{Configuration, Job, Outcome, Settings};
@@ -60,6 +61,12 @@ pub struct TuneReport {
 
 /// Runs the tuning and writes its outputs; returns the output folder.
 pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
+    // As in `sweep`: zero threads is a mistake to report, not a request to quietly round up.
+    let threads = match opts.threads {
+        Some(0) => return Err(input("--threads 0: need at least one thread")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
     let spec = spec::load(&opts.file)?;
     let text = std::fs::read(&opts.file).context("cannot read tuning file")?;
     let spec_hash = hex(&Sha256::digest(&text));
@@ -102,10 +109,8 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     prepare_folder(&dir, &spec, &spec_hash, opts)?;
     // Held until the outputs are written: a second tune (or sweep) of the folder is refused.
     let _lock = crate::lock::FolderLock::acquire(&dir)?;
-    let threads = opts
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let again = resume_command(opts, &dir);
+    crate::signals::set_resume_command(again.clone());
     let mut outcomes = Vec::new();
     for (v, (name, algorithm)) in spec.variants.iter().enumerate() {
         let space = spec.space_for(algorithm);
@@ -126,18 +131,19 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
             id_offset: v * spec.budget,
             threads,
             interrupt,
+            resume: &again,
         };
         let outcome = race::tune_variant(&space, &settings, seed, &mut |jobs, configurations| {
             context.evaluate(jobs, configurations)
         })?;
         if !opts.quiet {
-            eprintln!(
+            note(format_args!(
                 "acs3d: tuned {name}: {} runs, {} configurations, {} races, {} soft restarts",
                 outcome.jobs.len(),
                 outcome.configurations.len(),
                 outcome.traces.len(),
                 outcome.soft_restarts.len()
-            );
+            ));
         }
         outcomes.push((name.clone(), *algorithm, space, outcome));
     }
@@ -192,6 +198,32 @@ pub fn parallel_map<T: Sync, R: Send>(
         .collect()
 }
 
+/// The command that continues this tuning, quoted for the shell, with the flags that decide
+/// what it does (`--test`, `--max-memory`).
+fn resume_command(opts: &TuneOptions, dir: &Path) -> String {
+    use std::ffi::OsStr;
+    let memory = (opts.max_memory_bytes != crate::memory_size::MemorySize::DEFAULT.0)
+        .then(|| crate::memory_size::MemorySize(opts.max_memory_bytes).to_string());
+    let mut words: Vec<&OsStr> = vec![
+        OsStr::new("acs3d"),
+        OsStr::new("tune"),
+        opts.file.as_os_str(),
+        OsStr::new("--out"),
+        dir.as_os_str(),
+        OsStr::new("--resume"),
+    ];
+    if opts.test {
+        words.push(OsStr::new("--test"));
+    }
+    for scenario in &opts.required_scenarios {
+        words.extend([OsStr::new("--require-improvement-on"), OsStr::new(scenario)]);
+    }
+    if let Some(m) = &memory {
+        words.extend([OsStr::new("--max-memory"), OsStr::new(m)]);
+    }
+    crate::shell::command(words)
+}
+
 /// Checks the output folder against `--resume` / `--force` and writes the journal's meta.
 fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptions) -> Result<()> {
     let meta = Meta {
@@ -201,6 +233,7 @@ fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptio
         shards: 1,
         total_runs: spec.budget * spec.variants.len(),
     };
+    crate::fsutil::check_folder_target("--out", dir)?;
     match journal::read_meta(dir)? {
         Some(existing) if existing == meta && (opts.resume || opts.test) && !opts.force => {
             return Ok(());
@@ -247,6 +280,8 @@ struct EvalContext<'a> {
     id_offset: usize,
     threads: usize,
     interrupt: &'a AtomicBool,
+    /// The command that continues the tuning, printed when it is interrupted.
+    resume: &'a str,
 }
 
 /// Scenario index and seed index of training instance `t`: the stream is made of blocks of one
@@ -276,9 +311,10 @@ impl EvalContext<'_> {
     /// costs depend only on the jobs, never on the thread count.
     fn evaluate(&self, jobs: &[Job], configurations: &[Configuration]) -> Result<Vec<f64>> {
         if self.interrupt.load(Ordering::SeqCst) {
-            return Err(Interrupted(
-                "tune interrupted: finished runs are in the journal, continue with --resume".into(),
-            )
+            return Err(Interrupted(format!(
+                "tune interrupted: finished runs are in the journal; resume with: {}",
+                self.resume
+            ))
             .into());
         }
         parallel_map(jobs, self.threads, |job| {
@@ -310,14 +346,19 @@ impl EvalContext<'_> {
             seed_index,
             seed,
         };
-        if let Ok(Some(rows)) = journal::read_entry(self.dir, id, self.spec_hash) {
-            let expected = run_rows(&label, scenario, None, 0.0);
-            if rows.runs.cell == expected.runs.cell
-                && rows.runs.seed == seed
-                && rows.runs.params == expected.runs.params
-            {
-                return Ok(cost_of(&rows.runs));
+        match journal::read_entry(self.dir, id, self.spec_hash) {
+            Ok(Some(rows)) => {
+                let expected = run_rows(&label, scenario, None, 0.0);
+                if rows.runs.cell == expected.runs.cell
+                    && rows.runs.seed == seed
+                    && rows.runs.params == expected.runs.params
+                {
+                    return Ok(cost_of(&rows.runs));
+                }
             }
+            Ok(None) => {}
+            // As in `sweep`, even with --quiet: a damaged entry is news, not progress.
+            Err(e) => note(format_args!("acs3d: warning: {e}: running it again")),
         }
         let record = execute(scenario, self.algorithm, &cell, seed)
             .map_err(|e| input(format!("variant {}: {e}", self.variant)))?;

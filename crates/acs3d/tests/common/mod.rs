@@ -47,6 +47,21 @@ pub fn assert_bad_input(out: &Output, needle: &str) {
     );
 }
 
+/// Asserts a command-line error as clap words it: exit status 2, no panic, every needle in
+/// stderr, which may span several lines (the error, its hints, the usage).
+pub fn assert_usage_error(out: &Output, needles: &[&str]) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "exit status, stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert!(err.starts_with("error: "), "clap's error: {err}");
+    for needle in needles {
+        assert!(
+            err.contains(needle),
+            "stderr should mention {needle:?}: {err}"
+        );
+    }
+}
+
 /// A tiny experiment file (two scenarios, two variants, a q0 and a t axis, 3 seeds).
 pub const TINY: &str = r#"
 name = "tiny"

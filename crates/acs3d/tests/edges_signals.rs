@@ -1,0 +1,223 @@
+//! Issue 21, signals and streams: a failed write to stderr never takes a run down, warnings
+//! about the journal survive `--quiet`, and the printed resume command works when pasted.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Child, Stdio};
+use std::time::{Duration, Instant};
+
+use common::*;
+
+const TINY_TUNE: &str = r#"name = "tiny-tune"
+variants = ["basic", "improved"]
+scenarios = ["paper-spheres"]
+budget = 90
+master_seed = 3
+training_seed = 1000
+test_seeds = [5000, 5001, 5002]
+
+[fixed]
+ants = 3
+iterations = 10
+
+[parameters]
+q0 = { min = 0.0, max = 1.0 }
+"#;
+
+fn full() -> std::fs::File {
+    std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .expect("/dev/full")
+}
+
+#[test]
+fn a_failed_write_to_stderr_does_not_take_sweep_or_tune_down() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    write(t.path(), "t.toml", TINY_TUNE);
+    let sweeps: [&[&str]; 2] = [
+        &["sweep", "tiny.toml", "--out", "o"],
+        &["tune", "t.toml", "--out", "tuned"],
+    ];
+    for args in sweeps {
+        let o = bin()
+            .current_dir(t.path())
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(full())
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{args:?}");
+    }
+    assert!(t.path().join("o/runs.csv").is_file());
+    assert!(t.path().join("tuned/.journal").is_dir());
+}
+
+fn entries(journal: &Path) -> usize {
+    std::fs::read_dir(journal)
+        .map(|d| {
+            d.flatten()
+                .filter(|e| e.file_name().to_string_lossy().starts_with("run-"))
+                .count()
+        })
+        .unwrap_or(0)
+}
+
+/// Damages the text of journal entry `id` in `dir` (its checksum no longer matches).
+fn damage(dir: &Path, id: usize) {
+    let path = dir.join(format!(".journal/run-{id}.csv"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, text.replacen(',', ";", 1)).unwrap();
+}
+
+#[test]
+fn quiet_keeps_the_warnings_about_damaged_journal_entries_of_sweep_and_tune() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "tiny.toml", TINY);
+    let o = acs3d(t.path(), &["sweep", "tiny.toml", "--out", "o", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    damage(&t.path().join("o"), 2);
+    let o = acs3d(
+        t.path(),
+        &["sweep", "tiny.toml", "--out", "o", "--quiet", "--resume"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning") && stderr(&o).contains("run-2.csv"),
+        "{}",
+        stderr(&o)
+    );
+
+    write(t.path(), "t.toml", TINY_TUNE);
+    let o = acs3d(t.path(), &["tune", "t.toml", "--out", "tu", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    damage(&t.path().join("tu"), 1);
+    let o = acs3d(
+        t.path(),
+        &["tune", "t.toml", "--out", "tu", "--quiet", "--resume"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning") && stderr(&o).contains("run-1.csv"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// Starts `args` in `cwd` and waits until `journal` holds a few entries.
+fn start_and_wait(cwd: &Path, args: &[&str], journal: &str) -> Child {
+    let child = bin()
+        .current_dir(cwd)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let journal = cwd.join(journal).join(".journal");
+    let start = Instant::now();
+    while entries(&journal) < 3 {
+        assert!(start.elapsed() < Duration::from_secs(60), "no progress");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child
+}
+
+fn terminate(child: Child) -> (Option<i32>, String) {
+    let status = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The command after "resume with: " in `err`, run by a shell whose PATH finds this acs3d.
+fn paste(cwd: &Path, err: &str) -> std::process::Output {
+    let command = err
+        .lines()
+        .find_map(|l| l.split_once("resume with: ").map(|(_, c)| c.to_string()))
+        .unwrap_or_else(|| panic!("no resume command in: {err}"));
+    let exe = std::path::PathBuf::from(env!("CARGO_BIN_EXE_acs3d"));
+    let path = format!(
+        "{}:{}",
+        exe.parent().unwrap().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    std::process::Command::new("sh")
+        .current_dir(cwd)
+        .args(["-c", &format!("{command} --quiet")])
+        .env("PATH", path)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_resume_command_of_an_interrupted_sweep_works_when_pasted() {
+    let t = tempfile::tempdir().unwrap();
+    let exp = "name = \"mid\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 40\n[params]\nants = 4\niterations = 40\n";
+    write(t.path(), "my exp.toml", exp);
+    let child = start_and_wait(
+        t.path(),
+        &[
+            "sweep",
+            "my exp.toml",
+            "--out",
+            "my out",
+            "--threads",
+            "1",
+            "--quiet",
+            "--max-memory",
+            "1GiB",
+        ],
+        "my out",
+    );
+    let (status, err) = terminate(child);
+    assert_eq!(status, Some(130), "{err}");
+    assert!(
+        err.contains(
+            "resume with: acs3d sweep 'my exp.toml' --out 'my out' --resume --max-memory 1GiB"
+        ),
+        "{err}"
+    );
+    let o = paste(t.path(), &err);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("my out/runs.csv").is_file());
+}
+
+#[test]
+fn an_interrupted_tune_prints_a_resume_command_that_works() {
+    let t = tempfile::tempdir().unwrap();
+    write(
+        t.path(),
+        "t.toml",
+        &TINY_TUNE.replace("budget = 90", "budget = 400"),
+    );
+    let child = start_and_wait(
+        t.path(),
+        &[
+            "tune",
+            "t.toml",
+            "--out",
+            "tu ne",
+            "--threads",
+            "1",
+            "--quiet",
+        ],
+        "tu ne",
+    );
+    let (status, err) = terminate(child);
+    assert_eq!(status, Some(130), "{err}");
+    assert!(
+        err.contains("resume with: acs3d tune t.toml --out 'tu ne' --resume"),
+        "{err}"
+    );
+    let o = paste(t.path(), &err);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.path().join("tu ne/elite-basic.toml").is_file());
+}
