@@ -46,9 +46,10 @@ pub enum TerrainError {
 /// Everything the engine can refuse. Each message names the field and the value.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum EngineError {
-    #[error("{0}")]
+    // Transparent: with `{0}` and a source, a report of the chain said the text twice.
+    #[error(transparent)]
     Terrain(#[from] TerrainError),
-    #[error("{0}")]
+    #[error(transparent)]
     Sea(#[from] crate::sea::SeaError),
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {

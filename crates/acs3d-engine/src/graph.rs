@@ -249,6 +249,36 @@ pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u
     )
 }
 
+/// Bytes per node of the tables allocated before the full estimate can be made (activity,
+/// positions, labels): the first check of a build, made from the grid's sizes alone.
+pub(crate) const BYTES_PER_NODE_FIRST: u64 = 49;
+
+/// The node count of `planes` planes of `ni` × `nk` nodes, refused before anything is allocated
+/// for them: each axis below 65535 (windows hold 16-bit indices), no overflow, and the per-node
+/// tables within `limit` bytes.
+pub(crate) fn check_nodes(
+    name: &str,
+    planes: usize,
+    (ni, nk): (usize, usize),
+    limit: u64,
+) -> Result<usize, EngineError> {
+    let grid = |message: String| EngineError::InvalidScenario {
+        field: "grid".into(),
+        message,
+    };
+    if ni >= u16::MAX as usize || nk >= u16::MAX as usize {
+        return Err(grid(format!(
+            "{ni} × {nk} nodes per plane: each axis must stay below 65535"
+        )));
+    }
+    let nodes = planes
+        .checked_mul(ni * nk)
+        .filter(|&n| (n as u64).checked_mul(BYTES_PER_NODE_FIRST).is_some())
+        .ok_or_else(|| grid(format!("{planes} planes of {ni} × {nk} nodes overflow")))?;
+    check_memory(name, nodes as u64 * BYTES_PER_NODE_FIRST, limit)?;
+    Ok(nodes)
+}
+
 /// Refuses a scenario estimated to need more than `limit` bytes.
 pub(crate) fn check_memory(name: &str, estimate: u64, limit: u64) -> Result<(), EngineError> {
     if estimate > limit {

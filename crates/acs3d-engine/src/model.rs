@@ -133,25 +133,12 @@ impl Scenario {
                 ),
             });
         }
-        // Windows hold 16-bit grid indices.
-        if ni >= u16::MAX as usize || nk >= u16::MAX as usize {
-            return Err(EngineError::InvalidScenario {
-                field: "grid".into(),
-                message: format!("{ni} × {nk} nodes per plane: each axis must stay below 65535"),
-            });
-        }
         let slots = ni * nk;
         let start = meta.start.0 * nk + meta.start.1;
         let goal = meta.goal.0 * nk + meta.goal.1;
         let segments = planes - 1;
-        let nodes = planes
-            .checked_mul(slots)
-            .ok_or_else(|| EngineError::InvalidScenario {
-                field: "grid".into(),
-                message: format!("{planes} planes of {ni} × {nk} nodes overflow"),
-            })?;
         // Per-node tables first: they are linear in the nodes, and the estimate needs activity.
-        graph::check_memory(&meta.name, nodes as u64 * 49, options.max_memory_bytes)?;
+        let nodes = graph::check_nodes(&meta.name, planes, (ni, nk), options.max_memory_bytes)?;
         let mut active = vec![false; nodes];
         active[start] = true;
         active[segments * slots + goal] = true;

@@ -261,6 +261,7 @@ fn read_asc(text: &str, refuse_nodata: bool) -> Result<AscFile, TerrainError> {
     let mut nodata = None;
     let mut lines = text.lines().enumerate().peekable();
     let mut data_start_line = 0;
+    let mut seen: Vec<(String, usize)> = Vec::new();
     while let Some(&(index, raw)) = lines.peek() {
         let line = index + 1;
         let trimmed = raw.trim();
@@ -270,10 +271,13 @@ fn read_asc(text: &str, refuse_nodata: bool) -> Result<AscFile, TerrainError> {
         }
         let mut parts = trimmed.split_whitespace();
         let key = parts.next().unwrap_or_default();
+        // A row of data may begin with a letter (`nan`, `inf`): a number ends the header, and
+        // is then refused as a value, with its row and column, not as an unknown key.
         if !key
             .chars()
             .next()
             .is_some_and(|ch| ch.is_ascii_alphabetic())
+            || key.parse::<f64>().is_ok()
         {
             data_start_line = line;
             break;
@@ -319,6 +323,20 @@ fn read_asc(text: &str, refuse_nodata: bool) -> Result<AscFile, TerrainError> {
             Ok(value)
         };
         let lower = key.to_ascii_lowercase();
+        // One value per key: a repeated key (or a corner and a centre) is refused rather than
+        // silently won by its last line.
+        let slot = match lower.as_str() {
+            "xllcenter" => "xllcorner",
+            "yllcenter" => "yllcorner",
+            other => other,
+        };
+        if let Some(&(_, first)) = seen.iter().find(|(k, _)| *k == slot) {
+            return Err(TerrainError::AscHeader {
+                line,
+                message: format!("key '{key}' is given again (first on line {first})"),
+            });
+        }
+        seen.push((slot.to_string(), line));
         match lower.as_str() {
             "ncols" => ncols = Some(count("ncols")?),
             "nrows" => nrows = Some(count("nrows")?),
@@ -359,11 +377,17 @@ fn read_asc(text: &str, refuse_nodata: bool) -> Result<AscFile, TerrainError> {
             });
         }
     };
-    let mut values = Vec::with_capacity(nrows * ncols);
+    let expected = nrows.checked_mul(ncols).ok_or(TerrainError::AscHeader {
+        line: header_line,
+        message: format!("nrows × ncols = {nrows} × {ncols} is too large"),
+    })?;
+    // The header's count is only a claim: the text holds at most one value per two bytes, so
+    // no header (`ncols 1000000000000`) makes this allocate more than the file already takes.
+    let mut values = Vec::with_capacity(expected.min(text.len() / 2 + 1));
     for (index, raw) in lines {
         for (c, field) in raw.split_whitespace().enumerate() {
             let value = parse_value(field, index + 1, c + 1)?;
-            let is_nodata = values.len() < nrows * ncols && nodata == Some(value);
+            let is_nodata = values.len() < expected && nodata == Some(value);
             if is_nodata && refuse_nodata {
                 let cell = values.len();
                 return Err(TerrainError::NoData {
@@ -375,9 +399,9 @@ fn read_asc(text: &str, refuse_nodata: bool) -> Result<AscFile, TerrainError> {
             values.push((!is_nodata).then_some(value));
         }
     }
-    if values.len() != nrows * ncols {
+    if values.len() != expected {
         return Err(TerrainError::AscCount {
-            expected: nrows * ncols,
+            expected,
             found: values.len(),
         });
     }

@@ -263,7 +263,7 @@ fn resolve_for_plot(dir: &Path, name: &str) -> Result<Scenario> {
 }
 
 fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
-    let mut loaded = scenario_file::load(&args.scenario, Path::new(""))?;
+    let mut loaded = scenario_file::load_within(&args.scenario, Path::new(""), args.max_memory.0)?;
     if let Some(t) = &args.terrain {
         scenario_file::replace_terrain(&mut loaded, t)?;
     }

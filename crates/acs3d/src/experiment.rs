@@ -178,8 +178,15 @@ pub struct Experiment {
 }
 
 impl Experiment {
-    /// Reads, checks and resolves an experiment file. Nothing is written.
+    /// Reads, checks and resolves an experiment file under the default memory limit. Nothing is
+    /// written.
     pub fn load(path: &Path) -> Result<Experiment> {
+        Experiment::load_within(path, acs3d_engine::DEFAULT_MAX_MEMORY_BYTES)
+    }
+
+    /// As [`Experiment::load`]; scenario files are read under `max_memory_bytes`
+    /// ([`scenario_file::load_within`]).
+    pub fn load_within(path: &Path, max_memory_bytes: u64) -> Result<Experiment> {
         let text = std::fs::read_to_string(path).map_err(|e| {
             input(format!(
                 "cannot read experiment file {}: {e}",
@@ -189,7 +196,7 @@ impl Experiment {
         let file: ExperimentFile =
             toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Experiment::resolve(file, &base).map_err(|e| {
+        Experiment::resolve(file, &base, max_memory_bytes).map_err(|e| {
             if e.is::<crate::error::InputError>() {
                 input(format!("{}: {e}", path.display()))
             } else {
@@ -198,7 +205,7 @@ impl Experiment {
         })
     }
 
-    fn resolve(file: ExperimentFile, base: &Path) -> Result<Experiment> {
+    fn resolve(file: ExperimentFile, base: &Path, max_memory_bytes: u64) -> Result<Experiment> {
         check_name("experiment name", &file.name)?;
         if file.scenarios.is_empty() {
             return Err(input("scenarios is empty: give at least one"));
@@ -206,7 +213,7 @@ impl Experiment {
         let mut scenarios = Vec::new();
         let mut names = BTreeSet::new();
         for source in &file.scenarios {
-            let loaded = scenario_file::load(source, base)?;
+            let loaded = scenario_file::load_within(source, base, max_memory_bytes)?;
             if !names.insert(loaded.spec.name().to_string()) {
                 return Err(input(format!(
                     "scenario {} is listed twice",

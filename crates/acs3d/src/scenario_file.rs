@@ -37,17 +37,30 @@ pub fn check_name(what: &str, name: &str) -> Result<()> {
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | '+'));
-    if ok {
-        Ok(())
-    } else {
-        Err(input(format!(
-            "{what} '{name}' must be non-empty and use only letters, digits, '-', '_', '.', '+'"
-        )))
+    if !ok {
+        return Err(input(format!(
+            "{what} '{}' must be non-empty and use only letters, digits, '-', '_', '.', '+'",
+            name.escape_debug()
+        )));
     }
+    let length = name.chars().count();
+    if length > MAX_NAME_LEN {
+        let head: String = name.chars().take(24).collect();
+        return Err(input(format!(
+            "{what} '{head}…' is {length} characters long: at most {MAX_NAME_LEN}"
+        )));
+    }
+    Ok(())
 }
 
-/// A built-in name, or else a scenario file (relative paths from `base`).
-pub fn load(arg: &str, base: &Path) -> Result<LoadedScenario> {
+/// Longest name of a scenario, variant, experiment or tuning: names become folder and file
+/// names (`figures/sweep_<scenario>_a12_<variant>.png`, at most 255 bytes on common file
+/// systems; a 300-character name once failed in `plot` with "File name too long").
+pub const MAX_NAME_LEN: usize = 100;
+
+/// A built-in name, or else a scenario file (relative paths from `base`); what the file makes
+/// the loader allocate (a synthetic terrain) is checked against `max_memory_bytes` first.
+pub fn load_within(arg: &str, base: &Path, max_memory_bytes: u64) -> Result<LoadedScenario> {
     if let Ok(spec) = builtin(arg) {
         return Ok(LoadedScenario { spec, digest: None });
     }
@@ -57,11 +70,16 @@ pub fn load(arg: &str, base: &Path) -> Result<LoadedScenario> {
             "unknown scenario '{arg}': not a built-in (try `acs3d scenarios`) and no such file"
         )));
     }
-    load_file(&path)
+    load_file_within(&path, max_memory_bytes)
 }
 
-/// Reads a scenario file.
+/// Reads a scenario file under the default memory limit.
 pub fn load_file(path: &Path) -> Result<LoadedScenario> {
+    load_file_within(path, acs3d_engine::DEFAULT_MAX_MEMORY_BYTES)
+}
+
+/// Reads a scenario file; see [`load_within`].
+pub fn load_file_within(path: &Path, max_memory_bytes: u64) -> Result<LoadedScenario> {
     let text = std::fs::read_to_string(path).map_err(bad_input_in(format!(
         "cannot read scenario file {}",
         path.display()
@@ -121,6 +139,9 @@ pub fn load_file(path: &Path) -> Result<LoadedScenario> {
                 }
                 None => None,
             };
+            if let Some(Exact([planes, lateral, levels])) = file.synthetic {
+                check_synthetic(path, &text, [planes, lateral, levels], max_memory_bytes)?;
+            }
             ScenarioSpec::Seabed(file.into_spec(stem, terrain))
         }
         other => {
@@ -259,10 +280,70 @@ fn fields_off_the_terrain(spec: &SeabedSpec) -> Vec<String> {
     misfits
 }
 
+/// Refuses a `synthetic = [planes, lateral, levels]` seabed before its terrain is made: its
+/// planes × lateral heights (8 bytes each) and the build's first per-node tables
+/// (planes × lateral × levels nodes) must fit within `limit` bytes; a size such as
+/// `[1000000, 1000000, 1000]` once aborted the process in that allocation, whatever the limit.
+fn check_synthetic(
+    path: &Path,
+    text: &str,
+    [planes, lateral, levels]: [usize; 3],
+    limit: u64,
+) -> Result<()> {
+    let where_ = match text.find("synthetic") {
+        Some(offset) => {
+            let (line, column) = crate::error::line_column(text, offset);
+            format!("{}:{line}:{column}", path.display())
+        }
+        None => path.display().to_string(),
+    };
+    let nodes = (planes as u128) * (lateral as u128) * (levels as u128);
+    let bytes = (planes as u128 * lateral as u128 * 8).max(nodes * 49);
+    if planes < 2 || lateral == 0 || levels == 0 {
+        return Err(input(format!(
+            "{where_}: synthetic = [{planes}, {lateral}, {levels}]: needs at least 2 planes, 1 lateral cell and 1 level"
+        )));
+    }
+    if bytes > u128::from(limit) {
+        return Err(input(format!(
+            "{where_}: synthetic = [{planes}, {lateral}, {levels}]: {nodes} nodes need at least {bytes} bytes, above the limit of {limit} bytes (--max-memory)"
+        )));
+    }
+    Ok(())
+}
+
+/// A TOML array of exactly `N` values. serde reads a tuple or a fixed array from a longer array
+/// and ignores the rest, so `start = [1, 5, 3, 9]` was once taken as `(1, 5, 3)`.
+#[derive(Debug, Clone, Copy)]
+struct Exact<T, const N: usize>([T; N]);
+
+impl<'de, T: Deserialize<'de> + Copy, const N: usize> Deserialize<'de> for Exact<T, N> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let values = Vec::<T>::deserialize(d)?;
+        let array: [T; N] = values.as_slice().try_into().map_err(|_| {
+            let expected = format!("exactly {N} numbers");
+            serde::de::Error::invalid_length(values.len(), &expected.as_str())
+        })?;
+        Ok(Exact(array))
+    }
+}
+
+impl<T: Copy> From<Exact<T, 2>> for (T, T) {
+    fn from(Exact([a, b]): Exact<T, 2>) -> Self {
+        (a, b)
+    }
+}
+
+impl<T: Copy> From<Exact<T, 3>> for (T, T, T) {
+    fn from(Exact([a, b, c]): Exact<T, 3>) -> Self {
+        (a, b, c)
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphereEntry {
-    centre: [f64; 3],
+    centre: Exact<f64, 3>,
     radius: f64,
 }
 
@@ -278,8 +359,8 @@ struct SpheresFile {
     segments: Option<usize>,
     spheres: Option<Vec<SphereEntry>>,
     margin: Option<f64>,
-    start: Option<(usize, usize)>,
-    goal: Option<(usize, usize)>,
+    start: Option<Exact<usize, 2>>,
+    goal: Option<Exact<usize, 2>>,
     step_limit: Option<usize>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
@@ -298,15 +379,15 @@ impl SpheresFile {
                 Some(list) => list
                     .into_iter()
                     .map(|s| Sphere {
-                        centre: nalgebra::Vector3::new(s.centre[0], s.centre[1], s.centre[2]),
+                        centre: nalgebra::Vector3::new(s.centre.0[0], s.centre.0[1], s.centre.0[2]),
                         radius: s.radius,
                     })
                     .collect(),
                 None => paper.spheres,
             },
             margin: self.margin.unwrap_or(paper.margin),
-            start: self.start.unwrap_or(paper.start),
-            goal: self.goal.unwrap_or(paper.goal),
+            start: self.start.map_or(paper.start, Into::into),
+            goal: self.goal.map_or(paper.goal, Into::into),
             step_limit: self.step_limit.or(paper.step_limit),
             limits: VehicleLimits {
                 max_heading_deg: self.max_heading_deg,
@@ -326,10 +407,10 @@ struct SeabedFile {
     orientation: Option<TableOrientation>,
     cell_km: Option<f64>,
     level_m: Option<f64>,
-    lateral_range: Option<(usize, usize)>,
-    level_range: Option<(usize, usize)>,
-    start: Option<(usize, usize, usize)>,
-    goal: Option<(usize, usize, usize)>,
+    lateral_range: Option<Exact<usize, 2>>,
+    level_range: Option<Exact<usize, 2>>,
+    start: Option<Exact<usize, 3>>,
+    goal: Option<Exact<usize, 3>>,
     clearance_m: Option<f64>,
     step_limit: Option<usize>,
     objective: Option<Objective>,
@@ -339,13 +420,13 @@ struct SeabedFile {
     max_pitch_deg: Option<f64>,
     /// `[planes, lateral, levels]`: the smooth synthetic seabed of the size benchmarks
     /// ([`SeabedSpec::synthetic`]) replaces the book terrain and its defaults.
-    synthetic: Option<(usize, usize, usize)>,
+    synthetic: Option<Exact<usize, 3>>,
 }
 
 impl SeabedFile {
     fn into_spec(self, stem: String, terrain: Option<Terrain>) -> SeabedSpec {
         let orientation = self.orientation.unwrap_or(TableOrientation::RowIsTravel);
-        let paper = match self.synthetic {
+        let paper = match self.synthetic.map(<(usize, usize, usize)>::from) {
             Some((planes, lateral, levels)) => SeabedSpec {
                 orientation,
                 ..SeabedSpec::synthetic(planes, lateral, levels, VehicleLimits::NONE)
@@ -358,10 +439,10 @@ impl SeabedFile {
             orientation,
             cell_km: self.cell_km.unwrap_or(paper.cell_km),
             level_m: self.level_m.unwrap_or(paper.level_m),
-            lateral_range: self.lateral_range.unwrap_or(paper.lateral_range),
-            level_range: self.level_range.unwrap_or(paper.level_range),
-            start: self.start.unwrap_or(paper.start),
-            goal: self.goal.unwrap_or(paper.goal),
+            lateral_range: self.lateral_range.map_or(paper.lateral_range, Into::into),
+            level_range: self.level_range.map_or(paper.level_range, Into::into),
+            start: self.start.map_or(paper.start, Into::into),
+            goal: self.goal.map_or(paper.goal, Into::into),
             clearance_m: self.clearance_m.unwrap_or(paper.clearance_m),
             step_limit: self.step_limit.or(paper.step_limit),
             objective: self.objective.unwrap_or(paper.objective),
@@ -416,7 +497,7 @@ struct SeaFile {
     cell_units: Option<CellUnitsKey>,
     start: Option<MapPoint>,
     goal: Option<MapPoint>,
-    depth_m: Option<[f64; 2]>,
+    depth_m: Option<Exact<f64, 2>>,
     level_m: Option<f64>,
     plane_spacing_m: Option<f64>,
     lateral_spacing_m: Option<f64>,
@@ -442,7 +523,8 @@ impl SeaFile {
             .ok_or_else(|| missing("goal", "{ east = E, north = N, depth_m = D }"))?;
         let depth_m = self
             .depth_m
-            .ok_or_else(|| missing("depth_m", "[min, max]"))?;
+            .ok_or_else(|| missing("depth_m", "[min, max]"))?
+            .0;
         let level_m = self.level_m.ok_or_else(|| missing("level_m", "metres"))?;
         let corridor_m = self
             .corridor_m

@@ -112,9 +112,8 @@ fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Scenario
     Ok(scenarios)
 }
 
-/// Longest experiment name: it becomes a folder name (at most 255 bytes on common file systems),
-/// and a short one keeps the paths of the tables readable.
-pub const MAX_NAME_LEN: usize = 100;
+/// Longest experiment name: it becomes a folder name (see [`crate::scenario_file::MAX_NAME_LEN`]).
+pub use crate::scenario_file::MAX_NAME_LEN;
 
 /// Checks that an experiment name can be the folder `results/<name>/`.
 pub fn check_folder_name(name: &str) -> Result<()> {
@@ -304,7 +303,7 @@ const WARN_ENTRIES: usize = 10;
 
 /// Runs a sweep. `interrupt` stops the scheduling of new runs (Ctrl-C, SIGTERM).
 pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome> {
-    let exp = Experiment::load(&opts.experiment)?;
+    let exp = Experiment::load_within(&opts.experiment, opts.max_memory_bytes)?;
     check_folder_name(&exp.name)?;
     let shard = opts.shard.unwrap_or(Shard::WHOLE);
     let meta = Meta {

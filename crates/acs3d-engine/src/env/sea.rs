@@ -276,7 +276,7 @@ fn check_reachable(spec: &SeaSpec, frame: &SeaFrame) -> Result<(), EngineError> 
 pub(crate) fn build(spec: &SeaSpec, options: &BuildOptions<'_>) -> Result<Scenario, EngineError> {
     spec.limits.validate()?;
     let grid = SeaGrid::new(&spec.grid, spec.cell_units)?;
-    let frame = SeaFrame::new(&grid, &spec.frame)?;
+    let frame = SeaFrame::new_within(&grid, &spec.frame, &spec.name, options.max_memory_bytes)?;
     if frame.planes() < 3 {
         return Err(SeaError::InvalidField {
             field: "plane_spacing_m",

@@ -108,6 +108,44 @@ fn endpoint(
 
 impl SeaFrame {
     pub fn new(grid: &SeaGrid, spec: &FrameSpec) -> Result<Self, SeaError> {
+        let frame = Self::sized(grid, spec)?;
+        frame.check_band_reaches_water(grid, spec.depth_m[1])?;
+        Ok(frame)
+    }
+
+    /// As [`SeaFrame::new`] for the build of scenario `name`: the node counts are checked against
+    /// the grid's limits and `max_memory_bytes` before the band check, which visits every node
+    /// column (`plane_spacing_m = 0.001` once spun there for minutes, `level_m = 1e-9` aborted
+    /// the process in the allocation that followed).
+    pub(crate) fn new_within(
+        grid: &SeaGrid,
+        spec: &FrameSpec,
+        name: &str,
+        max_memory_bytes: u64,
+    ) -> Result<Self, crate::error::EngineError> {
+        let frame = Self::sized(grid, spec)?;
+        // The field that makes an axis too long, named before the grid's own check.
+        let axis_limit = u16::MAX as usize;
+        if frame.laterals() >= axis_limit {
+            let reason = "gives 65535 or more lateral nodes at lateral_spacing_m";
+            return Err(field("corridor_m", spec.corridor_m, reason).into());
+        }
+        if frame.levels() >= axis_limit {
+            let reason = "gives 65535 or more levels between depth_m[0] and depth_m[1]";
+            return Err(field("level_m", spec.level_m, reason).into());
+        }
+        crate::graph::check_nodes(
+            name,
+            frame.planes(),
+            (frame.laterals(), frame.levels()),
+            max_memory_bytes,
+        )?;
+        frame.check_band_reaches_water(grid, spec.depth_m[1])?;
+        Ok(frame)
+    }
+
+    /// The frame's sizes from the spec, each field checked, before the band check.
+    fn sized(grid: &SeaGrid, spec: &FrameSpec) -> Result<Self, SeaError> {
         let [min, max] = spec.depth_m;
         if !(min.is_finite() && min >= 0.5) {
             return Err(field(
@@ -167,13 +205,15 @@ impl SeaFrame {
         if length < 1e-6 * (dx + dy) {
             return Err(field("goal", length, "lies at the start's east and north"));
         }
-        let intervals = ((length / requested) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+        // Counts are capped far above anything buildable (check_nodes refuses them) so that the
+        // sizes derived from them (2 · half_width + 1, intervals + 1) cannot overflow.
+        let count = |x: f64| x.min(f64::from(u32::MAX)) as usize;
+        let intervals = count(((length / requested) * (1.0 - 1e-12)).ceil().max(1.0));
         let along = [ex / length, ey / length];
         // The small allowance keeps a corridor that is a whole number of spacings whole.
-        let half_width =
-            (spec.corridor_m / spec.lateral_spacing_m * (1.0 + 1e-12)).floor() as usize;
-        let levels = ((max - min) / spec.level_m * (1.0 + 1e-12)).floor() as usize + 1;
-        let frame = Self {
+        let half_width = count((spec.corridor_m / spec.lateral_spacing_m * (1.0 + 1e-12)).floor());
+        let levels = count(((max - min) / spec.level_m * (1.0 + 1e-12)).floor()) + 1;
+        Ok(Self {
             start,
             goal,
             along,
@@ -187,9 +227,7 @@ impl SeaFrame {
             level_m: spec.level_m,
             corridor_m: spec.corridor_m,
             clearance_m: spec.clearance_m,
-        };
-        frame.check_band_reaches_water(grid, max)?;
-        Ok(frame)
+        })
     }
 
     /// Refuses a band whose shallowest level is too deep for every node column of the corridor.

@@ -78,7 +78,7 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     // Every scenario is built once per tune.
     let mut scenarios: Vec<Scenario> = Vec::new();
     for source in &spec.scenarios {
-        let loaded = scenario_file::load(source, &base)?;
+        let loaded = scenario_file::load_within(source, &base, opts.max_memory_bytes)?;
         let scenario = loaded
             .spec
             .build_with(&acs3d_engine::BuildOptions {

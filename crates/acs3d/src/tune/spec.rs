@@ -303,6 +303,15 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
     if file.test_seeds.get_ref().is_empty() {
         return Err(at(file.test_seeds.span(), "test_seeds", "is empty".into()));
     }
+    // A seed listed twice would be run and counted twice in the test comparison.
+    let mut seen = std::collections::BTreeSet::new();
+    if let Some(s) = file.test_seeds.get_ref().iter().find(|s| !seen.insert(**s)) {
+        return Err(at(
+            file.test_seeds.span(),
+            "test_seeds",
+            format!("seed index {s} is listed twice"),
+        ));
+    }
     if let Some(s) = file
         .test_seeds
         .get_ref()
