@@ -79,6 +79,9 @@ pub enum EngineError {
     },
     #[error("scenario {scenario} has no feasible path from start to goal")]
     NoFeasiblePath { scenario: String },
+    /// The build's observer asked it to stop ([`crate::BuildProgress::cancelled`]).
+    #[error("the build of scenario {scenario} was cancelled")]
+    Cancelled { scenario: String },
 }
 
 /// A byte count for messages: GiB or MiB with one decimal, or bytes below 1 MiB.

@@ -9,6 +9,12 @@ use crate::model::Window;
 pub trait BuildProgress {
     /// `done` of `total` plane pairs have their allowed sets.
     fn advance(&self, done: usize, total: usize);
+
+    /// Whether the build should stop (the user interrupted it), asked after each plane pair: the
+    /// build then returns [`EngineError::Cancelled`] instead of running to its end.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Options of a scenario build.
@@ -298,7 +304,7 @@ pub(crate) fn build(
     env: &dyn Environment,
     active: &[bool],
     progress: Option<&dyn BuildProgress>,
-) -> AllowedSets {
+) -> Result<AllowedSets, Cancelled> {
     let (ni, nk) = env.grid();
     let slots = ni * nk;
     let segments = env.planes() - 1;
@@ -366,6 +372,9 @@ pub(crate) fn build(
         }
         if let Some(p) = progress {
             p.advance(a + 1, segments);
+            if p.cancelled() {
+                return Err(Cancelled);
+            }
         }
     }
     forward.start.push(forward.mask.len());
@@ -373,8 +382,12 @@ pub(crate) fn build(
     let mut sets = AllowedSets { forward, backward };
     sets.forward.index_exceptions(active, slots, nk, 1);
     sets.backward.index_exceptions(active, slots, nk, 0);
-    sets
+    Ok(sets)
 }
+
+/// The observer of [`build`] asked it to stop.
+#[derive(Debug)]
+pub(crate) struct Cancelled;
 
 /// The backward sets: `to` on plane a + 1 may move to `from` on plane a iff the forward move
 /// `from` → `to` is allowed.

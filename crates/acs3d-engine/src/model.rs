@@ -161,7 +161,11 @@ impl Scenario {
                 }
             }
         }
-        let sets = graph::build(env.as_ref(), &active, options.progress);
+        let sets = graph::build(env.as_ref(), &active, options.progress).map_err(|_| {
+            EngineError::Cancelled {
+                scenario: meta.name.clone(),
+            }
+        })?;
         let offset_cost = env.offset_costs();
         let mut scenario = Scenario {
             meta: Arc::new(meta),

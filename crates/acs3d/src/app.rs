@@ -271,7 +271,7 @@ fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
 }
 
 fn build(loaded: &LoadedScenario, args: &ScenarioArgs) -> Result<Scenario> {
-    crate::build_progress::build(&loaded.spec, false, args.max_memory.0)
+    crate::build_progress::build(&loaded.spec, false, args.max_memory.0, None)
         .map_err(bad_input_in(format!("scenario {}", loaded.spec.name())))
 }
 

@@ -1,7 +1,9 @@
-//! A bar on stderr for scenario builds that take longer than about a second; silent when quiet.
+//! A bar on stderr for scenario builds that take longer than about a second (silent when quiet),
+//! and the interrupt flag that stops a build after its current plane pair.
 
 use std::io::IsTerminal;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use acs3d_engine::{BuildOptions, BuildProgress, EngineError, Scenario, ScenarioSpec};
@@ -11,14 +13,24 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 const SHOW_AFTER: Duration = Duration::from_secs(1);
 
 /// Watches one build: the bar appears once the build has run for [`SHOW_AFTER`].
-struct BuildBar {
+struct BuildBar<'a> {
     name: String,
     start: Instant,
     bar: Mutex<Option<ProgressBar>>,
+    /// Whether to draw the bar (not quiet, stderr a terminal).
+    show: bool,
+    interrupt: Option<&'a AtomicBool>,
 }
 
-impl BuildProgress for BuildBar {
+impl BuildProgress for BuildBar<'_> {
+    fn cancelled(&self) -> bool {
+        self.interrupt.is_some_and(|f| f.load(Ordering::SeqCst))
+    }
+
     fn advance(&self, done: usize, total: usize) {
+        if !self.show {
+            return;
+        }
         let Ok(mut bar) = self.bar.lock() else {
             return;
         };
@@ -45,22 +57,21 @@ impl BuildProgress for BuildBar {
     }
 }
 
-/// Builds a scenario under a memory limit, with a progress bar on a terminal unless `quiet`.
+/// Builds a scenario under a memory limit, with a progress bar on a terminal unless `quiet`; a
+/// set `interrupt` (Ctrl-C, SIGTERM) stops the build with [`EngineError::Cancelled`] within one
+/// plane pair, instead of after the whole build (minutes for a large scenario).
 pub fn build(
     spec: &ScenarioSpec,
     quiet: bool,
     max_memory_bytes: u64,
+    interrupt: Option<&AtomicBool>,
 ) -> Result<Scenario, EngineError> {
-    if quiet || !std::io::stderr().is_terminal() {
-        return spec.build_with(&BuildOptions {
-            max_memory_bytes,
-            ..BuildOptions::default()
-        });
-    }
     let bar = BuildBar {
         name: spec.name().to_string(),
         start: Instant::now(),
         bar: Mutex::new(None),
+        show: !quiet && std::io::stderr().is_terminal(),
+        interrupt,
     };
     spec.build_with(&BuildOptions {
         max_memory_bytes,

@@ -110,10 +110,20 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
                 exit_now("second interrupt");
             }
             let grace = grace();
-            note(format_args!(
-                "acs3d: interrupted: no new runs; letting the runs in flight finish (at most {} s; Ctrl-C again to quit now)",
-                grace.as_secs_f64()
-            ));
+            // Said as it is: a scenario build stops within a plane pair, runs in flight may take
+            // the grace, and with no run in flight there is nothing to wait for.
+            let in_flight = RUNS_IN_FLIGHT.load(Ordering::SeqCst);
+            if in_flight == 0 {
+                note(format_args!(
+                    "acs3d: interrupted: stopping (Ctrl-C again to quit now)"
+                ));
+            } else {
+                note(format_args!(
+                    "acs3d: interrupted: no new runs; letting the {} in flight finish (at most {} s; Ctrl-C again to quit now)",
+                    crate::progress::plural(in_flight, "run"),
+                    grace.as_secs_f64()
+                ));
+            }
             std::thread::spawn(move || {
                 std::thread::sleep(grace);
                 if RUNS_IN_FLIGHT.load(Ordering::SeqCst) == 0 {

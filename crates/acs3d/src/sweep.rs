@@ -90,14 +90,32 @@ pub fn default_out(name: &str, shard: Option<Shard>) -> PathBuf {
     }
 }
 
-/// Builds each scenario once (in parallel) and checks every variant can run on it.
-fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Scenario>> {
+/// Builds each scenario once (in parallel) and checks every variant can run on it; a signal
+/// stops the builds (exit 130, with the command that starts the sweep again).
+fn build_scenarios(
+    exp: &Experiment,
+    opts: &SweepOptions,
+    interrupt: &AtomicBool,
+    again: &str,
+) -> Result<Vec<Scenario>> {
     let built: Vec<Result<Scenario>> = exp
         .scenarios
         .par_iter()
         .map(|s| {
-            crate::build_progress::build(&s.spec, opts.quiet, opts.max_memory_bytes)
-                .map_err(bad_input_in(format!("scenario {}", s.source)))
+            crate::build_progress::build(
+                &s.spec,
+                opts.quiet,
+                opts.max_memory_bytes,
+                Some(interrupt),
+            )
+            .map_err(|e| match e {
+                acs3d_engine::EngineError::Cancelled { .. } => Interrupted(format!(
+                    "interrupted while building scenario {}: no run had started; start again with: {again}",
+                    s.source
+                ))
+                .into(),
+                e => bad_input_in(format!("scenario {}", s.source))(e),
+            })
         })
         .collect();
     let scenarios = built.into_iter().collect::<Result<Vec<_>>>()?;
@@ -327,7 +345,8 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         .num_threads(threads)
         .build()
         .context("cannot start the thread pool")?;
-    let scenarios = pool.install(|| build_scenarios(&exp, opts))?;
+    let again = resume_command(opts, &out);
+    let scenarios = pool.install(|| build_scenarios(&exp, opts, interrupt, &again))?;
     check_folder(&out, &meta, opts)?;
     if opts.dry_run {
         print_plan(&exp, &meta, opts.shard, &out)?;
@@ -349,7 +368,6 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     std::fs::create_dir_all(journal::journal_dir(&out))
         .with_context(|| format!("cannot create {}", out.display()))?;
     // Known before the folder shows any sign of the sweep: a signal may arrive from then on.
-    let again = resume_command(opts, &out);
     crate::signals::set_resume_command(again.clone());
     journal::remove_temp_files(&out);
     journal::write_meta(&out, &meta)?;

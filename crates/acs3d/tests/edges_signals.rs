@@ -221,3 +221,42 @@ fn an_interrupted_tune_prints_a_resume_command_that_works() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(t.path().join("tu ne/elite-basic.toml").is_file());
 }
+
+#[test]
+fn sigterm_during_a_scenario_build_stops_it_at_once_with_a_command_to_start_again() {
+    let t = tempfile::tempdir().unwrap();
+    // Dense (no vehicle limits): several seconds of building in a debug binary.
+    write(
+        t.path(),
+        "big.toml",
+        "kind = \"seabed\"\nsynthetic = [60, 60, 30]\n",
+    );
+    write(
+        t.path(),
+        "b.toml",
+        "name = \"b\"\nscenarios = [\"big.toml\"]\nvariants = [\"basic\"]\nseeds = 1\n",
+    );
+    let child = bin()
+        .current_dir(t.path())
+        .args(["sweep", "b.toml", "--out", "bo", "--quiet"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    let start = Instant::now();
+    let (status, err) = terminate(child);
+    assert!(
+        start.elapsed() < Duration::from_secs(3),
+        "took {:?}: {err}",
+        start.elapsed()
+    );
+    assert_eq!(status, Some(130), "{err}");
+    assert!(err.contains("while building scenario big.toml"), "{err}");
+    assert!(
+        err.contains("start again with: acs3d sweep b.toml --out bo --resume"),
+        "{err}"
+    );
+    assert!(!err.contains("runs in flight"), "{err}");
+    assert!(!t.path().join("bo").exists());
+}

@@ -79,13 +79,19 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     let mut scenarios: Vec<Scenario> = Vec::new();
     for source in &spec.scenarios {
         let loaded = scenario_file::load_within(source, &base, opts.max_memory_bytes)?;
-        let scenario = loaded
-            .spec
-            .build_with(&acs3d_engine::BuildOptions {
-                max_memory_bytes: opts.max_memory_bytes,
-                ..acs3d_engine::BuildOptions::default()
-            })
-            .map_err(|e| input(format!("scenario {source}: {e}")))?;
+        let scenario = crate::build_progress::build(
+            &loaded.spec,
+            opts.quiet,
+            opts.max_memory_bytes,
+            Some(interrupt),
+        )
+        .map_err(|e| match e {
+            acs3d_engine::EngineError::Cancelled { .. } => Interrupted(format!(
+                "tune interrupted while building scenario {source}: no run had started; run the same command again"
+            ))
+            .into(),
+            e => input(format!("scenario {source}: {e}")),
+        })?;
         for (name, algorithm) in &spec.variants {
             acs3d_engine::colony::check_supported(&scenario, algorithm)
                 .map_err(|e| input(format!("{}: variant {name}: {e}", opts.file.display())))?;
