@@ -214,6 +214,8 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
     };
     let report = {
         let _lock = FolderLock::acquire(&written)?;
+        // Under the lock no live acs3d writes there: what a killed compare left goes.
+        crate::journal::remove_temp_files(&written);
         crate::compare::compare(&a.dir, &options)?
     };
     write!(std::io::stdout().lock(), "{}", report.markdown)?;

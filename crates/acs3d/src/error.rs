@@ -112,9 +112,19 @@ pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
     })
 }
 
-/// The error with its causes, on one line.
+/// The error with its causes, on one line; control characters (a NUL or an ESC from a name in
+/// a file) are shown escaped, never sent raw to the terminal.
 pub fn report(err: &anyhow::Error) -> String {
     one_line(&format!("{err:#}"))
+        .chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -126,7 +126,7 @@ fn check_out(out: &Path, spec: &Spec, force: bool) -> Result<bool> {
     if !out.is_dir() {
         return Err(input(format!("--out {show}: not a folder")));
     }
-    if is_empty_folder(out) {
+    if is_empty_folder(out) || holds_only_shards(out) {
         return Ok(false);
     }
     if force {
@@ -146,6 +146,22 @@ fn check_out(out: &Path, spec: &Spec, force: bool) -> Result<bool> {
             "{show} exists and is not an acs3d folder: choose another --out or add --force"
         ))),
     }
+}
+
+/// Whether `out` holds only the `shards/` folder of the documented layout
+/// (`results/<name>/shards/K-of-N/`, merged into `results/<name>/`), besides a lock and
+/// temporary files.
+fn holds_only_shards(out: &Path) -> bool {
+    std::fs::read_dir(out).is_ok_and(|mut d| {
+        d.all(|e| {
+            e.is_ok_and(|e| {
+                let name = e.file_name();
+                (name == "shards" && e.path().is_dir())
+                    || crate::lock::is_lock_file(&name)
+                    || journal::is_temp_name(&name.to_string_lossy())
+            })
+        })
+    })
 }
 
 /// Names at most this many missing shards.

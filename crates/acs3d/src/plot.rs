@@ -118,20 +118,32 @@ pub(crate) fn write_figure(
             .with_context(|| format!("drawing {}", svg_path.display()))?;
         root.present().map_err(draw_err)?;
     }
-    std::fs::write(&svg_path, svg).with_context(|| format!("writing {}", svg_path.display()))?;
+    crate::fsutil::write_atomic_unsynced(&svg_path, svg.as_bytes())?;
     written.push(svg_path);
 
+    // Drawn under a temporary name and renamed: a plot killed while drawing once left a
+    // zero-byte PNG under the figure's own name.
     let png_path = out.join(format!("{stem}.png"));
-    {
-        let root = BitMapBackend::new(&png_path, size).into_drawing_area();
+    // The backend picks the format from the extension, so the temporary name keeps `.png`.
+    let temp = out.join(format!(".{stem}.tmp-{}.png", std::process::id()));
+    let drawn = (|| -> Result<()> {
+        let root = BitMapBackend::new(&temp, size).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
         figure
             .draw(&root)
             .with_context(|| format!("drawing {}", png_path.display()))?;
         root.present()
             .map_err(draw_err)
-            .with_context(|| format!("writing {}", png_path.display()))?;
+            .with_context(|| format!("writing {}", png_path.display()))
+    })()
+    .and_then(|()| {
+        std::fs::rename(&temp, &png_path)
+            .with_context(|| format!("cannot rename to {}", png_path.display()))
+    });
+    if drawn.is_err() {
+        let _ = std::fs::remove_file(&temp);
     }
+    drawn?;
     written.push(png_path);
     Ok(())
 }
@@ -430,7 +442,7 @@ pub fn plot(
     let figures = written.len() / 2;
     let index = out.join("index.md");
     let page = index::render(dir, &sections, figures, per_cell_skipped.as_deref());
-    std::fs::write(&index, page).with_context(|| format!("writing {}", index.display()))?;
+    crate::fsutil::write_atomic_unsynced(&index, page.as_bytes())?;
     written.push(index.clone());
     Ok(PlotReport {
         files: written,

@@ -149,11 +149,29 @@ pub fn check_folder_name(name: &str) -> Result<()> {
     Ok(())
 }
 
-/// Whether `dir` holds nothing but a lock file.
+/// Whether `dir` holds nothing but a lock file and the temporary files of a killed acs3d
+/// (`.NAME.tmp-PID`: a merge killed before its first file was in place once left a folder that
+/// only `--force` recovered).
 pub fn is_empty_folder(dir: &Path) -> bool {
-    std::fs::read_dir(dir)
-        .is_ok_and(|mut d| d.all(|e| e.is_ok_and(|e| is_lock_file(&e.file_name()))))
+    std::fs::read_dir(dir).is_ok_and(|mut d| {
+        d.all(|e| {
+            e.is_ok_and(|e| {
+                let name = e.file_name();
+                is_lock_file(&name) || journal::is_temp_name(&name.to_string_lossy())
+            })
+        })
+    })
 }
+
+/// Whether `name` is a file that `compare` or `plot` derives from a sweep's tables: a forced
+/// sweep removes them with the tables, so that no report or figure of the old experiment is
+/// left beside the new tables.
+fn is_derived(name: &str) -> bool {
+    name.starts_with("comparison") && (name.ends_with(".csv") || name.ends_with(".md"))
+}
+
+/// The folder of `plot`'s figures inside a sweep folder.
+const FIGURES_DIR: &str = "figures";
 
 /// Removes what a sweep wrote into `dir` (journal, tables, temporary files), for `--force`.
 pub fn clear(dir: &Path) -> Result<()> {
@@ -167,6 +185,27 @@ pub fn clear(dir: &Path) -> Result<()> {
         if p.exists() {
             std::fs::remove_file(&p).with_context(|| format!("cannot remove {}", p.display()))?;
         }
+    }
+    let derived = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read {}", dir.display()))?
+        .flatten()
+        .filter(|e| is_derived(&e.file_name().to_string_lossy()) && e.path().is_file());
+    for e in derived {
+        std::fs::remove_file(e.path())
+            .with_context(|| format!("cannot remove {}", e.path().display()))?;
+    }
+    // Only what plot writes there (figures and their index): a file of the user's stays.
+    let figures = dir.join(FIGURES_DIR);
+    if let Ok(entries) = std::fs::read_dir(&figures) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let drawn = name.ends_with(".svg") || name.ends_with(".png") || name == "index.md";
+            if drawn && e.path().is_file() {
+                std::fs::remove_file(e.path())
+                    .with_context(|| format!("cannot remove {}", e.path().display()))?;
+            }
+        }
+        let _ = std::fs::remove_dir(&figures); // only if now empty
     }
     Ok(())
 }
@@ -227,8 +266,14 @@ fn check_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<FolderPl
                     old.experiment,
                     &old.spec_hash[..12.min(old.spec_hash.len())]
                 )
-            } else {
+            } else if (old.shard, old.shards) != (meta.shard, meta.shards) {
                 format!("shard {}/{} of this experiment", old.shard, old.shards)
+            } else {
+                // Same experiment and shard: the journal's meta.toml was edited or damaged.
+                format!(
+                    "a journal that does not match this experiment: .journal/meta.toml says experiment {:?} with total_runs = {}, this experiment is {:?} with {} runs",
+                    old.experiment, old.total_runs, meta.experiment, meta.total_runs
+                )
             };
             Err(input(format!(
                 "{show} holds {what}: choose another --out or add --force to replace it"
