@@ -102,6 +102,15 @@ impl fmt::Display for Value {
 }
 
 impl Value {
+    /// The value as an error message shows it: as in the tables, except that a real of 16
+    /// digits or more is written with an exponent (`1e308`, not its 309 digits).
+    pub fn message_text(self) -> String {
+        match self {
+            Value::Real(v) if v.is_finite() && v.abs() >= 1e16 => format!("{v:e}"),
+            other => other.to_string(),
+        }
+    }
+
     /// The value as a number, for range checks (`None` for names and `auto`).
     pub fn number(self) -> Option<f64> {
         match self {
@@ -382,7 +391,7 @@ impl Param {
     pub fn check(&self, value: Value) -> Result<(), ParamError> {
         let bad = |reason: String| ParamError {
             name: self.name,
-            value: value.to_string(),
+            value: value.message_text(),
             reason,
         };
         match (self.kind, value) {

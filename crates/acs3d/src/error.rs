@@ -77,6 +77,35 @@ pub fn toml_error(path: &Path, text: &str, err: &toml::de::Error) -> anyhow::Err
     }
 }
 
+/// The byte offset of `key = …` in the `[section]` of a TOML text (the top level when `section`
+/// is `None`): the first line of that section that starts with the key and an `=`. Lets a check
+/// made after parsing (a range, a name) report the line and column of what it refuses.
+pub fn toml_key_offset(text: &str, section: Option<&str>, key: &str) -> Option<usize> {
+    let mut current: Option<&str> = None;
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        let indent = line.len() - trimmed.len();
+        if let Some(header) = trimmed.strip_prefix('[') {
+            current = header.split(']').next().map(str::trim);
+        } else if current == section
+            && trimmed
+                .strip_prefix(key)
+                .is_some_and(|rest| rest.trim_start().starts_with('='))
+        {
+            return Some(offset + indent);
+        }
+        offset += line.len();
+    }
+    None
+}
+
+/// The byte offset of the first `"value"` (a quoted string) in a TOML text.
+pub fn toml_string_offset(text: &str, value: &str) -> Option<usize> {
+    text.find(&format!("\"{value}\""))
+        .or_else(|| text.find(&format!("'{value}'")))
+}
+
 /// Joins the lines of a message into one.
 pub fn one_line(message: &str) -> String {
     message
@@ -137,6 +166,24 @@ mod tests {
         assert_eq!(line_column(text, 0), (1, 1));
         assert_eq!(line_column(text, 6), (2, 1));
         assert_eq!(line_column(text, 8), (2, 3));
+    }
+
+    #[test]
+    fn keys_and_strings_are_found_in_their_section() {
+        let text =
+            "name = \"x\"\nvariants = [\"basic\"]\n[params]\nants = 0\n[grid]\n  ants = [1]\n";
+        let at = |o: Option<usize>| o.map(|o| line_column(text, o));
+        assert_eq!(
+            at(toml_key_offset(text, Some("params"), "ants")),
+            Some((4, 1))
+        );
+        assert_eq!(
+            at(toml_key_offset(text, Some("grid"), "ants")),
+            Some((6, 3))
+        );
+        assert_eq!(at(toml_key_offset(text, None, "variants")), Some((2, 1)));
+        assert_eq!(toml_key_offset(text, None, "ants"), None);
+        assert_eq!(at(toml_string_offset(text, "basic")), Some((2, 13)));
     }
 
     #[test]

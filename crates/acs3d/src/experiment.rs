@@ -79,11 +79,75 @@ struct ExperimentFile {
     grid: GridAxes,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug)]
 enum Seeds {
     Count(u64),
     List(Vec<u64>),
+}
+
+/// A count or a list, with an error that says so (serde's untagged enums say only "data did not
+/// match any variant of untagged enum Seeds").
+impl<'de> Deserialize<'de> for Seeds {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct SeedsVisitor;
+        impl<'de> Visitor<'de> for SeedsVisitor {
+            type Value = Seeds;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a number of seeds (seeds = 10) or a list of seed indices (seeds = [0, 3, 7])",
+                )
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Seeds, E> {
+                Ok(Seeds::Count(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Seeds, E> {
+                u64::try_from(v)
+                    .map(Seeds::Count)
+                    .map_err(|_| E::invalid_value(de::Unexpected::Signed(v), &self))
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, seq: A) -> Result<Seeds, A::Error> {
+                Vec::<u64>::deserialize(de::value::SeqAccessDeserializer::new(seq)).map(Seeds::List)
+            }
+        }
+        deserializer.deserialize_any(SeedsVisitor)
+    }
+}
+
+/// Where in the experiment file a refused value is, for its line and column.
+#[derive(Debug)]
+enum Place {
+    /// `key = …` in a section (`None`: the top level).
+    Key(Option<&'static str>, String),
+    /// A quoted string: a scenario source or a variant name.
+    Quoted(String),
+}
+
+/// An error of [`Experiment::resolve`] and where in the file it is; [`Experiment::load`] writes
+/// it as `FILE:LINE:COLUMN: message`.
+#[derive(Debug, thiserror::Error)]
+#[error("{message}")]
+struct Located {
+    place: Place,
+    message: String,
+}
+
+/// `err` (its whole chain, on one line) located at `place`.
+fn at(place: Place) -> impl FnOnce(anyhow::Error) -> anyhow::Error {
+    move |err| {
+        Located {
+            place,
+            message: crate::error::one_line(&format!("{err:#}")),
+        }
+        .into()
+    }
+}
+
+/// The parameter an engine error names, if it is a range error.
+fn parameter_of(err: &acs3d_engine::EngineError) -> Option<&'static str> {
+    match err {
+        acs3d_engine::EngineError::InvalidParameter { name, .. } => Some(name),
+        _ => None,
+    }
 }
 
 /// A variant entry: a preset name, or a table with switches (and an optional preset `base`).
@@ -197,28 +261,59 @@ impl Experiment {
             toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Experiment::resolve(file, &base, max_memory_bytes).map_err(|e| {
-            if e.is::<crate::error::InputError>() {
-                input(format!("{}: {e}", path.display()))
-            } else {
-                e
+            let offset = match e.downcast_ref::<Located>() {
+                Some(Located {
+                    place: Place::Key(section, key),
+                    ..
+                }) => crate::error::toml_key_offset(&text, *section, key),
+                Some(Located {
+                    place: Place::Quoted(value),
+                    ..
+                }) => crate::error::toml_string_offset(&text, value),
+                None => None,
+            };
+            let bad = e.downcast_ref::<Located>().is_some()
+                || e.chain().any(|c| {
+                    c.is::<crate::error::InputError>() || c.is::<crate::error::BadInput>()
+                });
+            if !bad {
+                return e;
+            }
+            let message = crate::error::one_line(&format!("{e:#}"));
+            match offset {
+                Some(offset) => {
+                    let (line, column) = crate::error::line_column(&text, offset);
+                    input(format!("{}:{line}:{column}: {message}", path.display()))
+                }
+                None => input(format!("{}: {message}", path.display())),
             }
         })
     }
 
     fn resolve(file: ExperimentFile, base: &Path, max_memory_bytes: u64) -> Result<Experiment> {
-        check_name("experiment name", &file.name)?;
+        check_name("experiment name", &file.name).map_err(at(Place::Key(None, "name".into())))?;
         if file.scenarios.is_empty() {
-            return Err(input("scenarios is empty: give at least one"));
+            return Err(at(Place::Key(None, "scenarios".into()))(input(
+                "scenarios is empty: give at least one",
+            )));
         }
         let mut scenarios = Vec::new();
         let mut names = BTreeSet::new();
         for source in &file.scenarios {
-            let loaded = scenario_file::load_within(source, base, max_memory_bytes)?;
+            let loaded =
+                scenario_file::load_within(source, base, max_memory_bytes).map_err(|e| {
+                    // An error inside the scenario file names its own file and line.
+                    if e.to_string().starts_with("unknown scenario") {
+                        at(Place::Quoted(source.clone()))(e)
+                    } else {
+                        e
+                    }
+                })?;
             if !names.insert(loaded.spec.name().to_string()) {
-                return Err(input(format!(
+                return Err(at(Place::Quoted(source.clone()))(input(format!(
                     "scenario {} is listed twice",
                     loaded.spec.name()
-                )));
+                ))));
             }
             scenarios.push(ScenarioEntry {
                 source: source.clone(),
@@ -227,37 +322,51 @@ impl Experiment {
             });
         }
         if file.variants.is_empty() {
-            return Err(input("variants is empty: give at least one"));
+            return Err(at(Place::Key(None, "variants".into()))(input(
+                "variants is empty: give at least one",
+            )));
         }
         let mut variants = Vec::new();
         let mut vnames = BTreeSet::new();
         for entry in file.variants {
-            let variant = resolve_variant(entry, &scenarios)?;
+            let name = match &entry {
+                VariantEntry::Preset(name) => name.clone(),
+                VariantEntry::Custom(c) => c.name.clone(),
+            };
+            let variant = resolve_variant(entry, &scenarios).map_err(at(Place::Quoted(name)))?;
             if !vnames.insert(variant.name.clone()) {
-                return Err(input(format!("variant {} is listed twice", variant.name)));
+                return Err(at(Place::Quoted(variant.name.clone()))(input(format!(
+                    "variant {} is listed twice",
+                    variant.name
+                ))));
             }
             variants.push(variant);
         }
+        let seeds_at = || at(Place::Key(None, "seeds".into()));
         let seed_count = match &file.seeds {
             Seeds::Count(n) => *n,
             Seeds::List(list) => list.len() as u64,
         };
         if seed_count > MAX_SEEDS {
-            return Err(input(format!(
+            return Err(seeds_at()(input(format!(
                 "seeds: {seed_count} seeds, at most {MAX_SEEDS}"
-            )));
+            ))));
         }
         let seed_indices = match file.seeds {
-            Seeds::Count(0) => return Err(input("seeds = 0: need at least one seed")),
+            Seeds::Count(0) => return Err(seeds_at()(input("seeds = 0: need at least one seed"))),
             Seeds::Count(n) => (0..n).collect(),
             Seeds::List(list) => {
                 if list.is_empty() {
-                    return Err(input("seeds = []: need at least one seed index"));
+                    return Err(seeds_at()(input(
+                        "seeds = []: need at least one seed index",
+                    )));
                 }
                 let mut seen = BTreeSet::new();
                 for &s in &list {
                     if !seen.insert(s) {
-                        return Err(input(format!("seeds: index {s} is listed twice")));
+                        return Err(seeds_at()(input(format!(
+                            "seeds: index {s} is listed twice"
+                        ))));
                     }
                 }
                 list
@@ -270,16 +379,21 @@ impl Experiment {
         let g = &file.grid;
         for axis in &g.0 {
             if file.params.contains(axis.param.name) {
-                return Err(input(format!(
-                    "{} is both in [params] and in [grid]: give it in one of them",
-                    axis.param.name
+                return Err(at(Place::Key(Some("grid"), axis.param.name.into()))(input(
+                    format!(
+                        "{} is both in [params] and in [grid]: give it in one of them",
+                        axis.param.name
+                    ),
                 )));
             }
         }
         check_axes(g)?;
-        fixed
-            .validate()
-            .map_err(bad_input_in("[params]".to_string()))?;
+        if let Err(e) = fixed.validate() {
+            let key = parameter_of(&e).unwrap_or_default().to_string();
+            return Err(at(Place::Key(Some("params"), key))(bad_input_in(
+                "[params]".to_string(),
+            )(e)));
+        }
         check_size(&variants, &scenarios, g, seed_count)?;
         let cells: Vec<Vec<Cell>> = variants
             .iter()
@@ -287,10 +401,15 @@ impl Experiment {
             .collect();
         for (v, list) in variants.iter().zip(&cells) {
             for cell in list {
-                cell.params.validate().map_err(bad_input_in(format!(
-                    "[grid] cell {} of {}",
-                    cell.key, v.name
-                )))?;
+                if let Err(e) = cell.params.validate() {
+                    // The value names the cell; the cell key would spell it out in full.
+                    let key = parameter_of(&e).unwrap_or_default();
+                    return Err(at(Place::Key(Some("grid"), key.to_string()))(bad_input_in(
+                        format!("[grid] {key} of variant {}", v.name),
+                    )(
+                        e
+                    )));
+                }
             }
         }
         Ok(Experiment {

@@ -100,3 +100,71 @@ fn merge_names_the_missing_shard_and_the_flag_that_runs_it() {
     assert!(stderr(&o).contains("experiment tiny"), "{}", stderr(&o));
     assert!(!t.path().join("m").exists());
 }
+
+fn experiment(body: &str) -> String {
+    format!(
+        "name = \"x\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 1\n{body}"
+    )
+}
+
+#[test]
+fn experiment_errors_found_after_parsing_name_file_line_and_column() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let cases = [
+        (
+            experiment("[params]\nants = 0\n"),
+            "x.toml:6:1: [params]: invalid parameter ants = 0",
+        ),
+        (
+            experiment("[params]\nrho = 1e308\n"),
+            "x.toml:6:1: [params]: invalid parameter rho = 1e308: must lie in (0, 1]",
+        ),
+        (
+            experiment("[grid]\nrho = [0.1, 1e308]\n"),
+            "x.toml:6:1: [grid] rho of variant basic: invalid parameter rho = 1e308",
+        ),
+        (
+            experiment("").replace("seeds = 1", "seeds = \"ten\""),
+            "x.toml:4:9: invalid type: string \"ten\", expected a number of seeds",
+        ),
+        (
+            experiment("").replace("[\"paper-spheres\"]", "[\"paper-spheres\", \"nowhere\"]"),
+            "x.toml:2:31: unknown scenario 'nowhere'",
+        ),
+        (
+            experiment("").replace("[\"basic\"]", "[\"basic\", \"fancy\"]"),
+            "x.toml:3:22: invalid parameter variant = fancy",
+        ),
+    ];
+    for (text, needle) in cases {
+        write(d, "x.toml", &text);
+        let o = acs3d(d, &["sweep", "x.toml", "--dry-run"]);
+        assert_bad_input(&o, needle);
+        assert!(!stderr(&o).contains("0000000000"), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn tune_errors_found_after_parsing_name_file_line_and_column() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let tune = "name = \"t\"\nvariants = [\"basic\"]\nscenarios = [\"paper-spheres\"]\nbudget = 90\ntest_seeds = [5000]\n[fixed]\nants = 3\niterations = 0\n[parameters]\nq0 = { min = 0.0, max = 1.0 }\n";
+    write(d, "t.toml", tune);
+    assert_bad_input(
+        &acs3d(d, &["tune", "t.toml", "--out", "o"]),
+        "t.toml:8:1: [fixed]: invalid parameter iterations = 0",
+    );
+    write(
+        d,
+        "t.toml",
+        &tune
+            .replace("iterations = 0", "iterations = 5")
+            .replace("[\"paper-spheres\"]", "[\"nowhere\"]"),
+    );
+    assert_bad_input(
+        &acs3d(d, &["tune", "t.toml", "--out", "o"]),
+        "t.toml:3:14: unknown scenario 'nowhere'",
+    );
+    assert!(!d.join("o").exists());
+}

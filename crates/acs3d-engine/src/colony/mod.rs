@@ -253,7 +253,7 @@ impl ColonyParams {
             if param.check(value).is_err() {
                 return Err(EngineError::InvalidParameter {
                     name: param.name,
-                    value: value.to_string(),
+                    value: value.message_text(),
                     reason: param.reason,
                 });
             }

@@ -78,7 +78,23 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     // Every scenario is built once per tune.
     let mut scenarios: Vec<Scenario> = Vec::new();
     for source in &spec.scenarios {
-        let loaded = scenario_file::load_within(source, &base, opts.max_memory_bytes)?;
+        let loaded =
+            scenario_file::load_within(source, &base, opts.max_memory_bytes).map_err(|e| {
+                // As in experiment files: an unknown scenario is shown where it is listed.
+                let place = std::str::from_utf8(&text)
+                    .ok()
+                    .filter(|_| e.to_string().starts_with("unknown scenario"))
+                    .and_then(|t| {
+                        let offset = crate::error::toml_string_offset(t, source)?;
+                        Some(crate::error::line_column(t, offset))
+                    });
+                match place {
+                    Some((line, column)) => {
+                        input(format!("{}:{line}:{column}: {e}", opts.file.display()))
+                    }
+                    None => e,
+                }
+            })?;
         let scenario = crate::build_progress::build(
             &loaded.spec,
             opts.quiet,

@@ -334,9 +334,20 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
         iterations: file.fixed.iterations.unwrap_or(d.iterations),
         ..d
     };
-    fixed
-        .validate()
-        .map_err(|e| input(format!("{}: fixed: {e}", path.display())))?;
+    if let Err(e) = fixed.validate() {
+        let key = match &e {
+            acs3d_engine::EngineError::InvalidParameter { name, .. } => *name,
+            _ => "",
+        };
+        let place = match crate::error::toml_key_offset(&text, Some("fixed"), key) {
+            Some(offset) => {
+                let (line, column) = line_column(&text, offset);
+                format!("{}:{line}:{column}", path.display())
+            }
+            None => path.display().to_string(),
+        };
+        return Err(input(format!("{place}: [fixed]: {e}")));
+    }
     Ok(TuneSpec {
         name: file.name,
         variants,
