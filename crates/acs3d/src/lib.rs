@@ -6,9 +6,9 @@
 //!
 //! Layers, lowest first (a module names only modules of its own layer or below;
 //! `scripts/check-layers.py`, run by `make lint`, checks it):
-//! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`, `shell`:
+//! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`, `shell`, `file_values`:
 //!    exit statuses, atomic writes, sizes, progress on stderr, GeoJSON, the parameter registry's
-//!    view, commands quoted for the shell
+//!    view, commands quoted for the shell, scenario-file values checked before use
 //! 2. `lock`, `signals`, `scenario_file`, `rows`: folder locks, Ctrl-C, scenario files, the rows of
 //!    the pinned tables with their headers
 //! 3. `experiment`, `compare`, `plot`: experiment files; the comparison and figures of a folder
@@ -27,6 +27,7 @@ pub mod compare;
 mod error;
 pub mod experiment;
 mod export;
+mod file_values;
 mod fsutil;
 pub mod geojson;
 mod journal;
