@@ -51,11 +51,21 @@ impl AtomicFile {
     }
 
     fn finish(mut self, sync: bool) -> Result<()> {
+        let temp = self.temp.clone();
+        let done = self.finish_inner(sync);
+        if done.is_err() {
+            // A failed write (a full disk) leaves no temporary file behind.
+            let _ = fs::remove_file(&temp);
+        }
+        done
+    }
+
+    fn finish_inner(&mut self, sync: bool) -> Result<()> {
         if let Some(writer) = self.writer.take() {
             let file = writer
                 .into_inner()
                 .map_err(|e| e.into_error())
-                .with_context(|| format!("cannot write {}", self.temp.display()))?;
+                .map_err(|e| naming(&self.target, e))?;
             if sync {
                 file.sync_all()
                     .with_context(|| format!("cannot sync {}", self.temp.display()))?;
@@ -67,12 +77,23 @@ impl AtomicFile {
     }
 }
 
+/// `err` with the file it concerns: "No space left on device" alone once left the user to
+/// guess which of five tables (and on which disk) failed.
+fn naming(target: &Path, err: io::Error) -> io::Error {
+    io::Error::new(
+        err.kind(),
+        format!("cannot write {}: {err}", target.display()),
+    )
+}
+
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.writer().write(buf)
+        let written = self.writer().write(buf);
+        written.map_err(|e| naming(&self.target, e))
     }
     fn flush(&mut self) -> io::Result<()> {
-        self.writer().flush()
+        let flushed = self.writer().flush();
+        flushed.map_err(|e| naming(&self.target, e))
     }
 }
 
@@ -88,16 +109,14 @@ impl Drop for AtomicFile {
 /// Writes `bytes` to `target` atomically.
 pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<()> {
     let mut file = AtomicFile::create(target)?;
-    file.write_all(bytes)
-        .with_context(|| format!("cannot write {}", target.display()))?;
+    file.write_all(bytes)?; // the error names the file
     file.commit()
 }
 
 /// Writes `bytes` to `target` atomically without fsync (see [`AtomicFile::commit_unsynced`]).
 pub fn write_atomic_unsynced(target: &Path, bytes: &[u8]) -> Result<()> {
     let mut file = AtomicFile::create(target)?;
-    file.write_all(bytes)
-        .with_context(|| format!("cannot write {}", target.display()))?;
+    file.write_all(bytes)?; // the error names the file
     file.commit_unsynced()
 }
 

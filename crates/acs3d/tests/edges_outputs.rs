@@ -180,3 +180,34 @@ fn control_characters_of_a_name_are_shown_escaped() {
     assert_bad_input(&o, "no\\u{1b}where");
     assert!(!stderr(&o).contains('\u{1b}'));
 }
+
+#[test]
+fn a_failed_write_of_a_table_names_the_table_and_leaves_no_temporary_file() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    // 200 runs: convergence.csv outgrows the file size limit below, the journal entries do not.
+    write(
+        d,
+        "big.toml",
+        "name = \"big\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 200\n[params]\nants = 4\niterations = 12\n",
+    );
+    // A file size limit stands in for a full disk (the write fails with EFBIG, not ENOSPC).
+    let script = format!(
+        "ulimit -f 64; trap '' XFSZ; exec {} sweep big.toml --out o --quiet",
+        env!("CARGO_BIN_EXE_acs3d")
+    );
+    let o = std::process::Command::new("sh")
+        .current_dir(d)
+        .args(["-c", &script])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("o/convergence.csv: "), "{}", stderr(&o));
+    let leftovers: Vec<String> = std::fs::read_dir(d.join("o"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
