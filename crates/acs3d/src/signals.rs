@@ -3,7 +3,7 @@
 //! or the end of that time, exits at once. Either way the finished runs are in the journal and the
 //! resume command is printed; the exit status is 130 ([`crate::error::status::INTERRUPTED`]).
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
@@ -99,6 +99,25 @@ fn exit_now(why: &str) -> ! {
     std::process::exit(i32::from(status::INTERRUPTED));
 }
 
+/// What a first signal does, decided once between the handler and the command: stop
+/// ([`INTERRUPTED`]), or, once the command has begun writing its final outputs ([`FINISHING`]),
+/// let it finish them. One atomic state, so that the message printed and what the command does
+/// always agree (a signal while the tables were written once printed "interrupted" and then
+/// exited 0).
+static PHASE: AtomicU8 = AtomicU8::new(WORKING);
+const WORKING: u8 = 0;
+const FINISHING: u8 = 1;
+const INTERRUPTED: u8 = 2;
+
+/// Called before the final outputs are written: `true` if they may be (a later signal finishes
+/// them), `false` if a signal came first (the command must stop as interrupted).
+pub fn enter_finishing() -> bool {
+    match PHASE.compare_exchange(WORKING, FINISHING, Ordering::SeqCst, Ordering::SeqCst) {
+        Ok(_) => true,
+        Err(phase) => phase == FINISHING,
+    }
+}
+
 /// The flag set by the first signal; installs the handler on first use.
 pub fn interrupt_flag() -> Arc<AtomicBool> {
     static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
@@ -108,6 +127,15 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
         let _ = ctrlc::set_handler(move || {
             if f.swap(true, Ordering::SeqCst) {
                 exit_now("second interrupt");
+            }
+            if PHASE
+                .compare_exchange(WORKING, INTERRUPTED, Ordering::SeqCst, Ordering::SeqCst)
+                .is_err()
+            {
+                note(format_args!(
+                    "acs3d: interrupted after the last run: finishing the tables, then exiting (Ctrl-C again to quit now)"
+                ));
+                return;
             }
             let grace = grace();
             // Said as it is: a scenario build stops within a plane pair, runs in flight may take

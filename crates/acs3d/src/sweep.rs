@@ -484,7 +484,9 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     sync_dir(&journal::journal_dir(&out));
     result?;
     let ran = progress.done();
-    if interrupt.load(Ordering::SeqCst) && ran < specs.len() {
+    // Stopped as the signal said (even if its run was the last), or the tables are finished
+    // whatever comes now (a signal from here on says so).
+    if interrupt.load(Ordering::SeqCst) || !crate::signals::enter_finishing() {
         return Err(Interrupted(format!(
             "interrupted: {} of {total} runs done and saved in {}; resume with: {again}",
             skipped + ran,

@@ -260,3 +260,57 @@ fn sigterm_during_a_scenario_build_stops_it_at_once_with_a_command_to_start_agai
     assert!(!err.contains("runs in flight"), "{err}");
     assert!(!t.path().join("bo").exists());
 }
+
+/// Whatever moment a signal lands, what acs3d says is what it does: it stops (exit 130, with the
+/// command that resumes) or, once the tables are being written, it says it finishes them and
+/// exits 0 with the tables written.
+#[test]
+fn a_signal_at_any_moment_is_reported_as_what_is_done() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    write(
+        d,
+        "r.toml",
+        "name = \"r\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 150\n[params]\nants = 2\niterations = 20\n",
+    );
+    let args = ["sweep", "r.toml", "--out", "o", "--quiet", "--resume"];
+    assert!(acs3d(d, &args).status.success());
+    // A resumed finished sweep checks its journal, then writes the tables: signals spread over
+    // its whole time land in both phases.
+    let start = Instant::now();
+    assert!(acs3d(d, &args).status.success());
+    let whole = start.elapsed();
+    for k in 1..=8 {
+        let child = bin()
+            .current_dir(d)
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(whole * k / 9);
+        let _ = std::process::Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status();
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        match out.status.code() {
+            Some(130) => {
+                assert!(!err.contains("finishing"), "{err}");
+                assert!(err.contains("with: acs3d sweep r.toml"), "{err}");
+            }
+            Some(0) => {
+                assert!(
+                    err.is_empty() || err.contains("finishing the tables"),
+                    "exit 0 after: {err}"
+                );
+                assert!(
+                    !err.contains("stopping") && !err.contains("no new runs"),
+                    "{err}"
+                );
+            }
+            None => {} // the signal came before the handler was installed
+            other => panic!("exit {other:?}: {err}"),
+        }
+    }
+}

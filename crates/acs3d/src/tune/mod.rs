@@ -169,6 +169,14 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         }
         outcomes.push((name.clone(), *algorithm, space, outcome));
     }
+    // As in `sweep`: a signal before this point stops the tuning, one after it lets the
+    // outputs be finished, and the message printed says which.
+    if interrupt.load(Ordering::SeqCst) || !crate::signals::enter_finishing() {
+        return Err(Interrupted(format!(
+            "tune interrupted: finished runs are in the journal; resume with: {again}"
+        ))
+        .into());
+    }
     output::write_all(&dir, &spec, &scenarios, &outcomes)?;
     figures::write(&dir, &outcomes)?;
     crate::fsutil::sync_dir(&journal::journal_dir(&dir));
