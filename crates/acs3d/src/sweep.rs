@@ -328,6 +328,9 @@ fn resume_command(opts: &SweepOptions, out: &Path) -> String {
 
 /// Prints what `--dry-run` found (every check of a real run has passed by then).
 fn print_plan(exp: &Experiment, meta: &Meta, shard: Option<Shard>, out: &Path) -> Result<()> {
+    // Absolute: relative to this shell's folder, the path misled a dry run made from elsewhere.
+    let out = std::path::absolute(out).unwrap_or_else(|_| out.to_path_buf());
+    let out = out.as_path();
     let mut w = std::io::stdout().lock();
     writeln!(
         w,

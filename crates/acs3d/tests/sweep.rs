@@ -229,7 +229,8 @@ fn dry_run_counts_and_writes_nothing() {
         &["sweep", "tiny.toml", "--dry-run", "--shard", "2/4"],
     );
     assert!(
-        stdout(&o).contains("shard 2/4: 15 runs -> results/tiny/shards/2-of-4"),
+        stdout(&o).contains("shard 2/4: 15 runs -> /")
+            && stdout(&o).contains("/results/tiny/shards/2-of-4\n"),
         "{}",
         stdout(&o)
     );
