@@ -211,3 +211,28 @@ fn a_failed_write_of_a_table_names_the_table_and_leaves_no_temporary_file() {
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+#[test]
+fn compare_of_a_committed_folder_writes_nothing_unasked_and_names_both_holm_families() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    write(d, "tiny.toml", TINY);
+    ok(&acs3d(d, &["sweep", "tiny.toml", "--out", "o", "--quiet"]));
+    ok(&acs3d(d, &["compare", "o"]));
+    let committed = std::fs::read_to_string(d.join("o/comparison.csv")).unwrap();
+    let family = committed.lines().count() - 1;
+    std::fs::remove_file(d.join("o/convergence.csv")).unwrap();
+    let before = file_count(&d.join("o"));
+    let o = acs3d(d, &["compare", "o"]);
+    ok(&o);
+    assert!(
+        stderr(&o).contains(&format!(
+            "over these {} tests where o/comparison.csv ran over {family}",
+            family / 3
+        )),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stdout(&o).contains("final"), "the report is printed");
+    assert_eq!(file_count(&d.join("o")), before, "nothing written");
+}

@@ -597,6 +597,10 @@ fn compare_works_from_committed_tables_and_keeps_a_report_of_another_selection_a
     let o = acs3d(t.path(), &["compare", "o"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("`final` only"), "{}", stderr(&o));
+    // Not asked for, so printed only (issue 21); asked for, it is written apart.
+    assert!(!t.path().join("o/comparison-final.csv").exists());
+    let o = acs3d(t.path(), &["compare", "o", "--metric", "final"]);
+    assert!(o.status.success(), "{}", stderr(&o));
     assert!(t.path().join("o/comparison-final.csv").exists());
     assert!(t.path().join("o/comparison-final.md").exists());
     assert_eq!(

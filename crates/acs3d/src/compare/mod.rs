@@ -387,15 +387,15 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     }
     let mut options = options.clone();
     let convergence = dir.join("convergence.csv");
+    // The default selection narrowed to `final` in a committed folder: a report the user did not
+    // ask for, over a smaller Holm family than the committed one, so it is printed, not written
+    // (it once left an untracked comparison-final.* beside the committed report).
+    let narrowed = options.metrics.is_empty() && !convergence.is_file();
     if options.metrics.is_empty() {
-        options.metrics = if convergence.is_file() {
-            Metric::ALL.to_vec()
-        } else {
-            note(format_args!(
-                "acs3d: {} is absent (it is not committed): comparing `final` only, from runs.csv",
-                convergence.display()
-            ));
+        options.metrics = if narrowed {
             vec![Metric::Final]
+        } else {
+            Metric::ALL.to_vec()
         };
     }
     let mut metrics = Vec::new();
@@ -473,12 +473,36 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     stats::apply_holm(&mut rows, options.alpha)?;
 
     let markdown = render::markdown(&rows, &unmatched, &options);
-    let stem = options
-        .report
-        .clone()
-        .unwrap_or_else(|| dir.join(report_stem(&options.metrics)));
-    write_atomic(&with_suffix(&stem, "csv"), &render::csv(&rows)?)?;
-    write_atomic(&with_suffix(&stem, "md"), markdown.as_bytes())?;
+    if narrowed {
+        let committed = with_suffix(&dir.join(report_stem(&Metric::ALL)), "csv");
+        let family = match std::fs::read_to_string(&committed) {
+            Ok(text) => format!(
+                " where {} ran over {}, so p_holm and verdicts can differ from it",
+                committed.display(),
+                text.lines().skip(1).filter(|l| !l.is_empty()).count()
+            ),
+            Err(_) => String::new(),
+        };
+        let written = if options.report.is_some() {
+            "written to --out"
+        } else {
+            "printed, not written (--out FILE or --metric final writes it)"
+        };
+        note(format_args!(
+            "acs3d: {} is absent (it is not committed): comparing `final` only, from runs.csv; Holm's correction runs over these {} tests{family}; this report is {written}",
+            convergence.display(),
+            rows.len()
+        ));
+    }
+    let stem = match &options.report {
+        Some(stem) => Some(stem.clone()),
+        None if narrowed => None,
+        None => Some(dir.join(report_stem(&options.metrics))),
+    };
+    if let Some(stem) = stem {
+        write_atomic(&with_suffix(&stem, "csv"), &render::csv(&rows)?)?;
+        write_atomic(&with_suffix(&stem, "md"), markdown.as_bytes())?;
+    }
     Ok(CompareReport {
         rows,
         unmatched,
