@@ -231,12 +231,22 @@ pub(crate) const RECENT_ETA_ROWS: usize = 64;
 
 /// An upper bound on the memory a build plus one run needs, from the candidate windows alone
 /// (before anything large is allocated), and the total candidate-window area.
-pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u64) {
+///
+/// The count stops once the estimate passes `limit` (the build is refused then, and counting
+/// every window of 200 million nodes once took 150 s before the refusal); the estimate returned
+/// is then a lower bound, above the limit.
+pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool], limit: u64) -> (u64, u64) {
     let (ni, nk) = env.grid();
     let slots = ni * nk;
     let segments = env.planes() - 1;
+    let nodes = (env.planes() * slots) as u64;
+    let recent_rows = (RECENT_ETA_ROWS * slots * 4) as u64;
+    let fixed = nodes * BYTES_PER_NODE + recent_rows;
     let mut entries = 0u64;
     for a in 0..segments {
+        if fixed.saturating_add(entries.saturating_mul(BYTES_PER_ENTRY)) > limit {
+            break;
+        }
         for from in 0..slots {
             if !active[a * slots + from] {
                 continue;
@@ -247,21 +257,19 @@ pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u
             }
         }
     }
-    let nodes = (env.planes() * slots) as u64;
-    let recent_rows = (RECENT_ETA_ROWS * slots * 4) as u64;
     (
-        entries * BYTES_PER_ENTRY + nodes * BYTES_PER_NODE + recent_rows,
+        entries
+            .saturating_mul(BYTES_PER_ENTRY)
+            .saturating_add(fixed),
         entries,
     )
 }
 
-/// Bytes per node of the tables allocated before the full estimate can be made (activity,
-/// positions, labels): the first check of a build, made from the grid's sizes alone.
-pub(crate) const BYTES_PER_NODE_FIRST: u64 = 49;
-
 /// The node count of `planes` planes of `ni` × `nk` nodes, refused before anything is allocated
-/// for them: each axis below 65535 (windows hold 16-bit indices), no overflow, and the per-node
-/// tables within `limit` bytes.
+/// for them: each axis below 65535 (windows hold 16-bit indices), no overflow, and every
+/// per-node table of the build and a run ([`BYTES_PER_NODE`], the part of the full estimate known
+/// from the sizes alone) within `limit` bytes. It once counted only the 49 bytes allocated
+/// first, so a scenario refused at 238 GiB was first let through at 9 GiB.
 pub(crate) fn check_nodes(
     name: &str,
     planes: usize,
@@ -279,9 +287,10 @@ pub(crate) fn check_nodes(
     }
     let nodes = planes
         .checked_mul(ni * nk)
-        .filter(|&n| (n as u64).checked_mul(BYTES_PER_NODE_FIRST).is_some())
+        .filter(|&n| (n as u64).checked_mul(BYTES_PER_NODE).is_some())
         .ok_or_else(|| grid(format!("{planes} planes of {ni} × {nk} nodes overflow")))?;
-    check_memory(name, nodes as u64 * BYTES_PER_NODE_FIRST, limit)?;
+    let recent_rows = (RECENT_ETA_ROWS * ni * nk * 4) as u64;
+    check_memory(name, nodes as u64 * BYTES_PER_NODE + recent_rows, limit)?;
     Ok(nodes)
 }
 

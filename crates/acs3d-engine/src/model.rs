@@ -149,7 +149,8 @@ impl Scenario {
                 }
             }
         }
-        let (memory_estimate, _) = graph::estimate_memory(env.as_ref(), &active);
+        let (memory_estimate, _) =
+            graph::estimate_memory(env.as_ref(), &active, options.max_memory_bytes);
         graph::check_memory(&meta.name, memory_estimate, options.max_memory_bytes)?;
         let mut positions = Vec::with_capacity(nodes);
         let mut node_labels = Vec::with_capacity(nodes);

@@ -190,3 +190,34 @@ fn sea_and_terrain_errors_say_their_text_once() {
     assert_bad_input(&o, "values");
     assert_eq!(stderr(&o).matches("expected").count(), 1, "{}", stderr(&o));
 }
+
+#[test]
+fn the_first_memory_check_counts_every_per_node_table() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    // 200 million nodes: 9.1 GiB of first tables passed a 16 GiB limit, and the full estimate
+    // (238 GiB) came only after minutes of counting.
+    write(
+        d,
+        "y.toml",
+        "kind = \"seabed\"\nsynthetic = [1000, 1000, 200]\n",
+    );
+    let mut child = bin()
+        .current_dir(d)
+        .args(["optimum", "--scenario", "y.toml", "--max-memory", "16GiB"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(2) {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            panic!("not refused within 2 s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let o = child.wait_with_output().unwrap();
+    assert_bad_input(&o, "above the limit of 16.0 GiB");
+}
