@@ -218,7 +218,15 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
         crate::journal::remove_temp_files(&written);
         crate::compare::compare(&a.dir, &options)?
     };
-    write!(std::io::stdout().lock(), "{}", report.markdown)?;
+    {
+        let mut out = std::io::stdout().lock();
+        write!(out, "{}", report.markdown)?;
+        // Printed only: comparison.md stays the table alone (results/ are compared byte for byte).
+        writeln!(out)?;
+        for line in report.headline() {
+            writeln!(out, "{line}")?;
+        }
+    }
     if let Err(e) = report.enforce() {
         // One line per failing cell, then the summary (the error itself) as the last line.
         let mut err = std::io::stderr().lock();

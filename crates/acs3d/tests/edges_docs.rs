@@ -94,3 +94,28 @@ fn a_dry_run_names_its_output_folder_absolutely() {
         stdout(&o)
     );
 }
+
+#[test]
+fn compare_ends_with_a_headline_that_the_report_file_does_not_hold() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    write(d, "tiny.toml", TINY);
+    let o = acs3d(d, &["sweep", "tiny.toml", "--out", "o", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = acs3d(d, &["compare", "o"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let last = text.lines().last().unwrap_or_default();
+    assert!(
+        last.starts_with("headline: auc, improved-edge vs basic over ")
+            && last.contains(" better, ")
+            && last.contains("; best cell: "),
+        "{text}"
+    );
+    assert!(
+        text.contains("headline: final, improved vs basic over 8 cells: "),
+        "{text}"
+    );
+    let md = std::fs::read_to_string(d.join("o/comparison.md")).unwrap();
+    assert!(!md.contains("headline"));
+}

@@ -52,6 +52,7 @@ use anyhow::{Result, anyhow, bail};
 use crate::fsutil::write_atomic;
 use crate::progress::note;
 
+mod headline;
 mod load;
 mod matching;
 mod metrics;
