@@ -131,6 +131,14 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                     report.dir.display()
                 ));
             }
+            if report.test.is_some() {
+                // The tuned-against-tuned table, as compare prints its report.
+                let table =
+                    std::fs::read_to_string(report.dir.join("test.md")).with_context(|| {
+                        format!("cannot read {}", report.dir.join("test.md").display())
+                    })?;
+                stdout.lock().write_all(table.as_bytes())?;
+            }
             if let Some(rows) = &report.test {
                 let required = |scenario: &str| {
                     a.require_improvement || a.require_improvement_on.iter().any(|s| s == scenario)

@@ -119,3 +119,15 @@ fn compare_ends_with_a_headline_that_the_report_file_does_not_hold() {
     let md = std::fs::read_to_string(d.join("o/comparison.md")).unwrap();
     assert!(!md.contains("headline"));
 }
+
+#[test]
+fn tune_with_test_prints_the_tuned_against_tuned_table() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let tune = "name = \"t\"\nvariants = [\"basic\", \"improved\"]\nscenarios = [\"paper-spheres\"]\nbudget = 90\nmaster_seed = 3\ntraining_seed = 1000\ntest_seeds = [5000, 5001, 5002]\n[fixed]\nants = 3\niterations = 10\n[parameters]\nq0 = { min = 0.0, max = 1.0 }\n";
+    write(d, "t.toml", tune);
+    let o = acs3d(d, &["tune", "t.toml", "--out", "o", "--test", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = std::fs::read_to_string(d.join("o/test.md")).unwrap();
+    assert_eq!(stdout(&o), table);
+}

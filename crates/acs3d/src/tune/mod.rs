@@ -133,6 +133,8 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     let _lock = crate::lock::FolderLock::acquire(&dir)?;
     let again = resume_command(opts, &dir);
     crate::signals::set_resume_command(again.clone());
+    // Every evaluation of every variant, journalled or run: a tuning was once silent for 45 s.
+    let progress = crate::progress::Progress::new(spec.budget * spec.variants.len(), opts.quiet);
     let mut outcomes = Vec::new();
     for (v, (name, algorithm)) in spec.variants.iter().enumerate() {
         let space = spec.space_for(algorithm);
@@ -154,6 +156,7 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
             threads,
             interrupt,
             resume: &again,
+            progress: &progress,
         };
         let outcome = race::tune_variant(&space, &settings, seed, &mut |jobs, configurations| {
             context.evaluate(jobs, configurations)
@@ -169,6 +172,7 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         }
         outcomes.push((name.clone(), *algorithm, space, outcome));
     }
+    progress.finish();
     // As in `sweep`: a signal before this point stops the tuning, one after it lets the
     // outputs be finished, and the message printed says which.
     if interrupt.load(Ordering::SeqCst) || !crate::signals::enter_finishing() {
@@ -312,6 +316,7 @@ struct EvalContext<'a> {
     interrupt: &'a AtomicBool,
     /// The command that continues the tuning, printed when it is interrupted.
     resume: &'a str,
+    progress: &'a crate::progress::Progress,
 }
 
 /// Scenario index and seed index of training instance `t`: the stream is made of blocks of one
@@ -348,7 +353,9 @@ impl EvalContext<'_> {
             .into());
         }
         parallel_map(jobs, self.threads, |job| {
-            self.one(job, &configurations[job.configuration])
+            let cost = self.one(job, &configurations[job.configuration]);
+            self.progress.inc();
+            cost
         })
     }
 
