@@ -340,6 +340,7 @@ pub fn plot(
         (Vec::new(), Paths::new())
     };
     let out = dir.join("figures");
+    let created = !out.exists();
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
 
     // Variant order (and colour) of the whole sweep: first appearance in runs.csv, then summary.
@@ -440,6 +441,19 @@ pub fn plot(
         sections.push(section);
     }
     let figures = written.len() / 2;
+    if figures == 0 {
+        // An index of no figures is no output: it was once left, untracked, in committed folders.
+        if created {
+            let _ = std::fs::remove_dir(&out);
+        }
+        let why = per_cell_skipped
+            .as_deref()
+            .unwrap_or("no figure applies to its tables");
+        return Err(crate::error::input(format!(
+            "{}: nothing to draw ({why}); no figures written",
+            dir.display()
+        )));
+    }
     let index = out.join("index.md");
     let page = index::render(dir, &sections, figures, per_cell_skipped.as_deref());
     crate::fsutil::write_atomic_unsynced(&index, page.as_bytes())?;

@@ -236,3 +236,25 @@ fn compare_of_a_committed_folder_writes_nothing_unasked_and_names_both_holm_fami
     assert!(stdout(&o).contains("final"), "the report is printed");
     assert_eq!(file_count(&d.join("o")), before, "nothing written");
 }
+
+#[test]
+fn plot_of_a_committed_folder_with_nothing_to_draw_writes_nothing() {
+    let t = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let copy = t.path().join("ablation");
+    std::fs::create_dir(&copy).unwrap();
+    for name in [
+        "runs.csv",
+        "experiment.toml",
+        "comparison.csv",
+        "comparison.md",
+    ] {
+        std::fs::copy(root.join("results/ablation").join(name), copy.join(name)).unwrap();
+    }
+    let o = acs3d(&root, &["plot", copy.to_str().unwrap()]);
+    assert_bad_input(
+        &o,
+        "nothing to draw (per-cell figures not drawn: no convergence_summary.csv)",
+    );
+    assert!(!copy.join("figures").exists());
+}

@@ -462,19 +462,17 @@ fn missing_runs_table_is_an_error_naming_the_file() -> Result<()> {
 }
 
 #[test]
-fn few_cells_without_convergence_tables_get_an_index_and_a_note() -> Result<()> {
+fn few_cells_without_convergence_tables_are_refused_and_write_nothing() -> Result<()> {
     let tmp = tempfile::tempdir()?;
     write_sweep(tmp.path())?;
     std::fs::remove_file(tmp.path().join("convergence_summary.csv"))?;
-    let report = plot(tmp.path(), &build, &PlotOptions::default())?;
-    assert_eq!(
-        (report.figures, report.files.len()),
-        (0, 1),
-        "the index only"
-    );
-    let why = report.per_cell_skipped.as_deref().unwrap_or_default();
+    // Nothing to draw is bad input, not an index of no figures (issue 21).
+    let Err(err) = plot(tmp.path(), &build, &PlotOptions::default()) else {
+        panic!("plot of nothing succeeded");
+    };
+    let why = format!("{err:#}");
+    assert!(why.contains("nothing to draw"), "{why}");
     assert!(why.contains("no convergence_summary.csv"), "{why}");
-    let page = std::fs::read_to_string(&report.index)?;
-    assert!(page.contains("no convergence_summary.csv"), "{page}");
+    assert!(!tmp.path().join("figures").exists());
     Ok(())
 }
