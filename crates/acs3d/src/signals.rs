@@ -109,6 +109,12 @@ const WORKING: u8 = 0;
 const FINISHING: u8 = 1;
 const INTERRUPTED: u8 = 2;
 
+/// Called when a command starts its work: a process that runs several (the library's users)
+/// starts each one in the working phase.
+pub fn start_working() {
+    PHASE.store(WORKING, Ordering::SeqCst);
+}
+
 /// Called before the final outputs are written: `true` if they may be (a later signal finishes
 /// them), `false` if a signal came first (the command must stop as interrupted).
 pub fn enter_finishing() -> bool {

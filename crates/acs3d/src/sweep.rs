@@ -369,6 +369,7 @@ const WARN_ENTRIES: usize = 10;
 
 /// Runs a sweep. `interrupt` stops the scheduling of new runs (Ctrl-C, SIGTERM).
 pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome> {
+    crate::signals::start_working();
     let exp = Experiment::load_within(&opts.experiment, opts.max_memory_bytes)?;
     check_folder_name(&exp.name)?;
     let shard = opts.shard.unwrap_or(Shard::WHOLE);

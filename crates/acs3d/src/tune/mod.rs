@@ -67,6 +67,7 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
+    crate::signals::start_working();
     let spec = spec::load(&opts.file)?;
     let text = std::fs::read(&opts.file).context("cannot read tuning file")?;
     let spec_hash = hex(&Sha256::digest(&text));
