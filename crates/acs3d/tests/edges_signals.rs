@@ -314,3 +314,43 @@ fn a_signal_at_any_moment_is_reported_as_what_is_done() {
         }
     }
 }
+
+#[test]
+fn sigterm_during_a_tune_build_stops_it_with_a_command_to_start_again() {
+    let t = tempfile::tempdir().unwrap();
+    write(
+        t.path(),
+        "big.toml",
+        "kind = \"seabed\"\nsynthetic = [60, 60, 30]\n",
+    );
+    write(
+        t.path(),
+        "t.toml",
+        &TINY_TUNE.replace("[\"paper-spheres\"]", "[\"big.toml\"]"),
+    );
+    let child = bin()
+        .current_dir(t.path())
+        .args([
+            "tune",
+            "t.toml",
+            "--out",
+            "tu",
+            "--quiet",
+            "--max-memory",
+            "3GiB",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    let start = Instant::now();
+    let (status, err) = terminate(child);
+    assert!(start.elapsed() < Duration::from_secs(3), "{err}");
+    assert_eq!(status, Some(130), "{err}");
+    assert!(
+        err.contains("start again with: acs3d tune t.toml --out tu --max-memory 3GiB"),
+        "{err}"
+    );
+    assert!(!t.path().join("tu").exists());
+}

@@ -103,10 +103,19 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
             Some(interrupt),
         )
         .map_err(|e| match e {
-            acs3d_engine::EngineError::Cancelled { .. } => Interrupted(format!(
-                "tune interrupted while building scenario {source}: no run had started; run the same command again"
-            ))
-            .into(),
+            acs3d_engine::EngineError::Cancelled { .. } => {
+                let dir = opts
+                    .out
+                    .clone()
+                    .unwrap_or_else(|| PathBuf::from("results").join(&spec.name));
+                let journalled = journal::read_meta(&dir)
+                    .is_ok_and(|m| m.is_some_and(|m| m.spec_hash == spec_hash));
+                let again = continue_command(opts, &dir, journalled && !opts.force);
+                Interrupted(format!(
+                    "tune interrupted while building scenario {source}: no run had started; start again with: {again}"
+                ))
+                .into()
+            }
             e => input(format!("scenario {source}: {e}")),
         })?;
         for (name, algorithm) in &spec.variants {
@@ -236,6 +245,12 @@ pub fn parallel_map<T: Sync, R: Send>(
 /// The command that continues this tuning, quoted for the shell, with the flags that decide
 /// what it does (`--test`, `--max-memory`).
 fn resume_command(opts: &TuneOptions, dir: &Path) -> String {
+    continue_command(opts, dir, true)
+}
+
+/// The command that continues this tuning: with `--resume` when the folder holds its journal,
+/// else the command as given (`--force` kept), which starts it.
+fn continue_command(opts: &TuneOptions, dir: &Path, resume: bool) -> String {
     use std::ffi::OsStr;
     let memory = (opts.max_memory_bytes != crate::memory_size::MemorySize::DEFAULT.0)
         .then(|| crate::memory_size::MemorySize(opts.max_memory_bytes).to_string());
@@ -245,8 +260,12 @@ fn resume_command(opts: &TuneOptions, dir: &Path) -> String {
         opts.file.as_os_str(),
         OsStr::new("--out"),
         dir.as_os_str(),
-        OsStr::new("--resume"),
     ];
+    if resume {
+        words.push(OsStr::new("--resume"));
+    } else if opts.force {
+        words.push(OsStr::new("--force"));
+    }
     if opts.test {
         words.push(OsStr::new("--test"));
     }
