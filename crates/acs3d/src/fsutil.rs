@@ -120,6 +120,25 @@ pub fn write_atomic_unsynced(target: &Path, bytes: &[u8]) -> Result<()> {
     file.commit_unsynced()
 }
 
+/// Has `write` make the file at a temporary path beside `target` that keeps its extension (a
+/// writer may pick the format from it), then renames it into place; on failure the temporary
+/// file is removed, so `target` is never left half written.
+pub fn write_through_temp(target: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let stem = target.file_stem().unwrap_or_default().to_string_lossy();
+    let extension = target
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let temp = target.with_file_name(format!(".{stem}.tmp-{}{extension}", std::process::id()));
+    let done = write(&temp).and_then(|()| {
+        fs::rename(&temp, target).with_context(|| format!("cannot rename to {}", target.display()))
+    });
+    if done.is_err() {
+        let _ = fs::remove_file(&temp);
+    }
+    done
+}
+
 /// Fsyncs a folder so that renames inside it are durable (best effort).
 pub fn sync_dir(dir: &Path) {
     if let Ok(d) = File::open(dir) {

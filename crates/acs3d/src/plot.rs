@@ -124,10 +124,8 @@ pub(crate) fn write_figure(
     // Drawn under a temporary name and renamed: a plot killed while drawing once left a
     // zero-byte PNG under the figure's own name.
     let png_path = out.join(format!("{stem}.png"));
-    // The backend picks the format from the extension, so the temporary name keeps `.png`.
-    let temp = out.join(format!(".{stem}.tmp-{}.png", std::process::id()));
-    let drawn = (|| -> Result<()> {
-        let root = BitMapBackend::new(&temp, size).into_drawing_area();
+    crate::fsutil::write_through_temp(&png_path, |temp| {
+        let root = BitMapBackend::new(temp, size).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
         figure
             .draw(&root)
@@ -135,15 +133,7 @@ pub(crate) fn write_figure(
         root.present()
             .map_err(draw_err)
             .with_context(|| format!("writing {}", png_path.display()))
-    })()
-    .and_then(|()| {
-        std::fs::rename(&temp, &png_path)
-            .with_context(|| format!("cannot rename to {}", png_path.display()))
-    });
-    if drawn.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    drawn?;
+    })?;
     written.push(png_path);
     Ok(())
 }
@@ -340,7 +330,6 @@ pub fn plot(
         (Vec::new(), Paths::new())
     };
     let out = dir.join("figures");
-    let created = !out.exists();
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
 
     // Variant order (and colour) of the whole sweep: first appearance in runs.csv, then summary.
@@ -442,10 +431,9 @@ pub fn plot(
     }
     let figures = written.len() / 2;
     if figures == 0 {
-        // An index of no figures is no output: it was once left, untracked, in committed folders.
-        if created {
-            let _ = std::fs::remove_dir(&out);
-        }
+        // An index of no figures is no output: it was once left, untracked, in committed folders
+        // (the folder goes too if this left it empty).
+        let _ = std::fs::remove_dir(&out);
         let why = per_cell_skipped
             .as_deref()
             .unwrap_or("no figure applies to its tables");

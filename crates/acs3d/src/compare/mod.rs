@@ -50,7 +50,6 @@ use std::str::FromStr;
 use anyhow::{Result, anyhow, bail};
 
 use crate::fsutil::write_atomic;
-use crate::progress::note;
 
 mod headline;
 mod load;
@@ -475,25 +474,7 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
 
     let markdown = render::markdown(&rows, &unmatched, &options);
     if narrowed {
-        let committed = with_suffix(&dir.join(report_stem(&Metric::ALL)), "csv");
-        let family = match std::fs::read_to_string(&committed) {
-            Ok(text) => format!(
-                " where {} ran over {}, so p_holm and verdicts can differ from it",
-                committed.display(),
-                text.lines().skip(1).filter(|l| !l.is_empty()).count()
-            ),
-            Err(_) => String::new(),
-        };
-        let written = if options.report.is_some() {
-            "written to --out"
-        } else {
-            "printed, not written (--out FILE or --metric final writes it)"
-        };
-        note(format_args!(
-            "acs3d: {} is absent (it is not committed): comparing `final` only, from runs.csv; Holm's correction runs over these {} tests{family}; this report is {written}",
-            convergence.display(),
-            rows.len()
-        ));
+        render::note_narrowed(dir, &convergence, rows.len(), options.report.is_some());
     }
     let stem = match &options.report {
         Some(stem) => Some(stem.clone()),

@@ -1,10 +1,11 @@
 //! `comparison.csv` and `comparison.md` from one column table.
 
 use std::fmt::Write as _;
+use std::path::Path;
 
 use anyhow::{Result, anyhow};
 
-use super::{CompareOptions, ComparisonRow, UnmatchedCell};
+use super::{CompareOptions, ComparisonRow, Metric, UnmatchedCell};
 
 /// The text of one cell of a row.
 type Text = fn(&ComparisonRow) -> String;
@@ -254,4 +255,28 @@ pub(super) fn markdown(
         }
     }
     out
+}
+
+/// The note of a default selection narrowed to `final` (no convergence.csv): what is compared,
+/// how its Holm family of `tests` differs from the committed report's, and whether the report is
+/// written (only when asked, with `--out`).
+pub(super) fn note_narrowed(dir: &Path, convergence: &Path, tests: usize, asked: bool) {
+    let committed = super::with_suffix(&dir.join(super::report_stem(&Metric::ALL)), "csv");
+    let family = match std::fs::read_to_string(&committed) {
+        Ok(text) => format!(
+            " where {} ran over {}, so p_holm and verdicts can differ from it",
+            committed.display(),
+            text.lines().skip(1).filter(|l| !l.is_empty()).count()
+        ),
+        Err(_) => String::new(),
+    };
+    let written = if asked {
+        "written to --out"
+    } else {
+        "printed, not written (--out FILE or --metric final writes it)"
+    };
+    crate::progress::note(format_args!(
+        "acs3d: {} is absent (it is not committed): comparing `final` only, from runs.csv; Holm's correction runs over these {tests} tests{family}; this report is {written}",
+        convergence.display()
+    ));
 }
