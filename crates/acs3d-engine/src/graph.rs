@@ -3,41 +3,30 @@
 
 use thiserror::Error;
 
+use crate::budget::{BYTES_PER_ENTRY, BYTES_PER_NODE, BudgetError, RECENT_ETA_ROWS};
 use crate::env::{Environment, Window};
 
-/// What the layered graph refuses: a grid it cannot index, or a scenario above the memory limit.
+/// What the layered graph refuses: a grid it cannot index or a scenario above the memory limit
+/// (the budget's refusals), or a build its observer cancelled.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum GraphError {
-    #[error("invalid scenario field grid: {message}")]
-    InvalidGrid { message: String },
-    #[error(
-        "scenario {scenario} needs an estimated {} to build and run, above the limit of {} (max_memory)",
-        size(*estimate_bytes),
-        size(*limit_bytes)
-    )]
-    TooLarge {
-        scenario: String,
-        estimate_bytes: u64,
-        limit_bytes: u64,
-    },
-}
-
-/// A byte count for messages: GiB or MiB with one decimal, or bytes below 1 MiB.
-fn size(bytes: u64) -> String {
-    const MIB: u64 = 1 << 20;
-    if bytes >= 1 << 30 {
-        format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64)
-    } else if bytes >= MIB {
-        format!("{:.1} MiB", bytes as f64 / MIB as f64)
-    } else {
-        format!("{bytes} bytes")
-    }
+    #[error(transparent)]
+    Budget(#[from] BudgetError),
+    /// The build's observer asked it to stop ([`BuildProgress::cancelled`]).
+    #[error("the build of scenario {scenario} was cancelled")]
+    Cancelled { scenario: String },
 }
 
 /// Watches a long scenario build; the engine calls it and does no I/O itself.
 pub trait BuildProgress {
     /// `done` of `total` plane pairs have their allowed sets.
     fn advance(&self, done: usize, total: usize);
+
+    /// Whether the build should stop (the user interrupted it), asked after each plane pair: the
+    /// build then returns [`GraphError::Cancelled`] instead of running to its end.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Options of a scenario build.
@@ -233,33 +222,24 @@ pub(crate) struct AllowedSets {
     pub backward: DirectionIndex,
 }
 
-/// The bytes one allowed-set entry (a source's candidate) costs across a build and one run:
-/// forward and backward masks, edge pheromone, two cached η^β rows and the scenario's shared
-/// goal-heuristic exponents of two directions (f32 each).
-const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8 + 8;
-/// Per node: activity, windows, offsets and exception starts of two directions, cached
-/// positions and labels, the optimum's parents and two costs, node pheromone, meeting records,
-/// the goal heuristic's distances to the goal and to the start (f64 each) and the cells of the
-/// scenario's shared rows of exponents in two directions ([`SHARED_EXPONENT_CELL`] each).
-const BYTES_PER_NODE: u64 =
-    1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8 + 2 * SHARED_EXPONENT_CELL;
-
-/// One source's cell of the shared goal-heuristic exponents (colony/eta.rs): the reference, the
-/// row's pointer and length, and the once-state.
-pub(crate) const SHARED_EXPONENT_CELL: u64 = 32;
-
-/// Rows of η^β the goal heuristic keeps for the β in force while β follows the schedule
-/// (colony/eta.rs), each at most one plane of slots (f32).
-pub(crate) const RECENT_ETA_ROWS: usize = 64;
-
 /// An upper bound on the memory a build plus one run needs, from the candidate windows alone
 /// (before anything large is allocated), and the total candidate-window area.
-pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u64) {
+///
+/// The count stops once the estimate passes `limit` (the build is refused then, and counting
+/// every window of 200 million nodes once took 150 s before the refusal); the estimate returned
+/// is then a lower bound, above the limit.
+pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool], limit: u64) -> (u64, u64) {
     let (ni, nk) = env.grid();
     let slots = ni * nk;
     let segments = env.planes() - 1;
+    let nodes = (env.planes() * slots) as u64;
+    let recent_rows = (RECENT_ETA_ROWS * slots * 4) as u64;
+    let fixed = nodes * BYTES_PER_NODE + recent_rows;
     let mut entries = 0u64;
     for a in 0..segments {
+        if fixed.saturating_add(entries.saturating_mul(BYTES_PER_ENTRY)) > limit {
+            break;
+        }
         for from in 0..slots {
             if !active[a * slots + from] {
                 continue;
@@ -270,24 +250,12 @@ pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u
             }
         }
     }
-    let nodes = (env.planes() * slots) as u64;
-    let recent_rows = (RECENT_ETA_ROWS * slots * 4) as u64;
     (
-        entries * BYTES_PER_ENTRY + nodes * BYTES_PER_NODE + recent_rows,
+        entries
+            .saturating_mul(BYTES_PER_ENTRY)
+            .saturating_add(fixed),
         entries,
     )
-}
-
-/// Refuses a scenario estimated to need more than `limit` bytes.
-pub(crate) fn check_memory(name: &str, estimate: u64, limit: u64) -> Result<(), GraphError> {
-    if estimate > limit {
-        return Err(GraphError::TooLarge {
-            scenario: name.to_string(),
-            estimate_bytes: estimate,
-            limit_bytes: limit,
-        });
-    }
-    Ok(())
 }
 
 /// Builds the allowed sets: per active source, the environment's verdict on every target of its
@@ -297,7 +265,7 @@ pub(crate) fn build(
     env: &dyn Environment,
     active: &[bool],
     progress: Option<&dyn BuildProgress>,
-) -> AllowedSets {
+) -> Result<AllowedSets, Cancelled> {
     let (ni, nk) = env.grid();
     let slots = ni * nk;
     let segments = env.planes() - 1;
@@ -365,6 +333,9 @@ pub(crate) fn build(
         }
         if let Some(p) = progress {
             p.advance(a + 1, segments);
+            if p.cancelled() {
+                return Err(Cancelled);
+            }
         }
     }
     forward.start.push(forward.mask.len());
@@ -372,8 +343,12 @@ pub(crate) fn build(
     let mut sets = AllowedSets { forward, backward };
     sets.forward.index_exceptions(active, slots, nk, 1);
     sets.backward.index_exceptions(active, slots, nk, 0);
-    sets
+    Ok(sets)
 }
+
+/// The observer of [`build`] asked it to stop.
+#[derive(Debug)]
+pub(crate) struct Cancelled;
 
 /// The backward sets: `to` on plane a + 1 may move to `from` on plane a iff the forward move
 /// `from` → `to` is allowed.
@@ -466,13 +441,6 @@ pub fn position_in(window: Window, nk: usize, to: usize) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn memory_sizes_in_messages_use_the_largest_fitting_unit() {
-        assert_eq!(size(512), "512 bytes");
-        assert_eq!(size(3 << 19), "1.5 MiB");
-        assert_eq!(size(4 << 30), "4.0 GiB");
-    }
 
     #[test]
     fn window_rows_and_candidates_are_visited_in_row_major_order() {

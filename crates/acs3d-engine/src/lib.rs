@@ -4,7 +4,8 @@
 //!
 //! Layers, lowest first (a module names only modules of its own layer or below;
 //! `scripts/check-layers.py`, run by `make lint` and `make test`, checks it):
-//! 1. `terrain`: height grids, their parsers and their errors
+//! 1. `terrain`, `budget`: height grids, their parsers and their errors; the memory budget of a
+//!    build (bytes per node and entry, the refusals above the limit)
 //! 2. `geometry`, `profile`, `sea`, `currents`: segment tests against spheres and terrain;
 //!    sea-level grids and the frame along a start→goal line; current fields and the time cost
 //! 3. `env`: the environment seam (geometry, segment test, edge cost, layers, the objective, the
@@ -30,6 +31,7 @@
 //! # Ok::<(), acs3d_engine::EngineError>(())
 //! ```
 
+pub mod budget;
 pub mod colony;
 pub mod currents;
 pub mod env;
@@ -45,6 +47,7 @@ pub mod scenario;
 pub mod sea;
 pub mod terrain;
 
+pub use budget::BudgetError;
 pub use colony::{Algorithm, ColonyError, ColonyParams, Heuristic, IterationRecord, RunRecord};
 pub use env::sea::SeaSpec;
 pub use env::seabed::SeabedSpec;

@@ -6,6 +6,7 @@
 
 use std::sync::Arc;
 
+use crate::budget::{self, BudgetError};
 use crate::env::{AxisMap, Environment, Layer, Objective, Obstacles, ScenarioMeta, Window, euclid};
 use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
 
@@ -47,29 +48,18 @@ impl Scenario {
         let (ni, nk) = env.grid();
         let planes = env.planes();
         if planes < 2 || ni == 0 || nk == 0 {
-            return Err(GraphError::InvalidGrid {
+            return Err(GraphError::from(BudgetError::InvalidGrid {
                 message: format!(
                     "needs at least 2 planes and a non-empty grid, got {planes} planes of {ni} × {nk}"
                 ),
-            });
-        }
-        // Windows hold 16-bit grid indices.
-        if ni >= u16::MAX as usize || nk >= u16::MAX as usize {
-            return Err(GraphError::InvalidGrid {
-                message: format!("{ni} × {nk} nodes per plane: each axis must stay below 65535"),
-            });
+            }));
         }
         let slots = ni * nk;
         let start = meta.start.0 * nk + meta.start.1;
         let goal = meta.goal.0 * nk + meta.goal.1;
         let segments = planes - 1;
-        let nodes = planes
-            .checked_mul(slots)
-            .ok_or_else(|| GraphError::InvalidGrid {
-                message: format!("{planes} planes of {ni} × {nk} nodes overflow"),
-            })?;
         // Per-node tables first: they are linear in the nodes, and the estimate needs activity.
-        graph::check_memory(&meta.name, nodes as u64 * 49, options.max_memory_bytes)?;
+        let nodes = budget::check_nodes(&meta.name, planes, (ni, nk), options.max_memory_bytes)?;
         let mut active = vec![false; nodes];
         active[start] = true;
         active[segments * slots + goal] = true;
@@ -80,8 +70,9 @@ impl Scenario {
                 }
             }
         }
-        let (memory_estimate, _) = graph::estimate_memory(env.as_ref(), &active);
-        graph::check_memory(&meta.name, memory_estimate, options.max_memory_bytes)?;
+        let (memory_estimate, _) =
+            graph::estimate_memory(env.as_ref(), &active, options.max_memory_bytes);
+        budget::check_memory(&meta.name, memory_estimate, options.max_memory_bytes)?;
         let mut positions = Vec::with_capacity(nodes);
         let mut node_labels = Vec::with_capacity(nodes);
         for plane in 0..planes {
@@ -92,7 +83,11 @@ impl Scenario {
                 }
             }
         }
-        let sets = graph::build(env.as_ref(), &active, options.progress);
+        let sets = graph::build(env.as_ref(), &active, options.progress).map_err(|_| {
+            GraphError::Cancelled {
+                scenario: meta.name.clone(),
+            }
+        })?;
         let offset_cost = env.offset_costs();
         let cost_per_distance = env.cost_per_distance();
         let scenario = Scenario {

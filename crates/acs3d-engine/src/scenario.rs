@@ -99,7 +99,7 @@ impl ScenarioSpec {
         let (env, meta) = match self {
             ScenarioSpec::Spheres(spec) => crate::env::spheres::build(spec)?,
             ScenarioSpec::Seabed(spec) => crate::env::seabed::build(spec)?,
-            ScenarioSpec::Sea(spec) => crate::env::sea::build(spec)?,
+            ScenarioSpec::Sea(spec) => crate::env::sea::build(spec, options.max_memory_bytes)?,
         };
         let scenario = Scenario::assemble(env, meta, options)?;
         let optimum = crate::optimum::solve(&scenario);

@@ -51,11 +51,21 @@ impl AtomicFile {
     }
 
     fn finish(mut self, sync: bool) -> Result<()> {
+        let temp = self.temp.clone();
+        let done = self.finish_inner(sync);
+        if done.is_err() {
+            // A failed write (a full disk) leaves no temporary file behind.
+            let _ = fs::remove_file(&temp);
+        }
+        done
+    }
+
+    fn finish_inner(&mut self, sync: bool) -> Result<()> {
         if let Some(writer) = self.writer.take() {
             let file = writer
                 .into_inner()
                 .map_err(|e| e.into_error())
-                .with_context(|| format!("cannot write {}", self.temp.display()))?;
+                .map_err(|e| naming(&self.target, e))?;
             if sync {
                 file.sync_all()
                     .with_context(|| format!("cannot sync {}", self.temp.display()))?;
@@ -67,12 +77,23 @@ impl AtomicFile {
     }
 }
 
+/// `err` with the file it concerns: "No space left on device" alone once left the user to
+/// guess which of five tables (and on which disk) failed.
+fn naming(target: &Path, err: io::Error) -> io::Error {
+    io::Error::new(
+        err.kind(),
+        format!("cannot write {}: {err}", target.display()),
+    )
+}
+
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.writer().write(buf)
+        let written = self.writer().write(buf);
+        written.map_err(|e| naming(&self.target, e))
     }
     fn flush(&mut self) -> io::Result<()> {
-        self.writer().flush()
+        let flushed = self.writer().flush();
+        flushed.map_err(|e| naming(&self.target, e))
     }
 }
 
@@ -88,17 +109,34 @@ impl Drop for AtomicFile {
 /// Writes `bytes` to `target` atomically.
 pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<()> {
     let mut file = AtomicFile::create(target)?;
-    file.write_all(bytes)
-        .with_context(|| format!("cannot write {}", target.display()))?;
+    file.write_all(bytes)?; // the error names the file
     file.commit()
 }
 
 /// Writes `bytes` to `target` atomically without fsync (see [`AtomicFile::commit_unsynced`]).
 pub fn write_atomic_unsynced(target: &Path, bytes: &[u8]) -> Result<()> {
     let mut file = AtomicFile::create(target)?;
-    file.write_all(bytes)
-        .with_context(|| format!("cannot write {}", target.display()))?;
+    file.write_all(bytes)?; // the error names the file
     file.commit_unsynced()
+}
+
+/// Has `write` make the file at a temporary path beside `target` that keeps its extension (a
+/// writer may pick the format from it), then renames it into place; on failure the temporary
+/// file is removed, so `target` is never left half written.
+pub fn write_through_temp(target: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let stem = target.file_stem().unwrap_or_default().to_string_lossy();
+    let extension = target
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let temp = target.with_file_name(format!(".{stem}.tmp-{}{extension}", std::process::id()));
+    let done = write(&temp).and_then(|()| {
+        fs::rename(&temp, target).with_context(|| format!("cannot rename to {}", target.display()))
+    });
+    if done.is_err() {
+        let _ = fs::remove_file(&temp);
+    }
+    done
 }
 
 /// Fsyncs a folder so that renames inside it are durable (best effort).
@@ -106,4 +144,65 @@ pub fn sync_dir(dir: &Path) {
     if let Ok(d) = File::open(dir) {
         let _ = d.sync_all();
     }
+}
+
+/// The first existing place on the way to `dir` that stops it from being a folder (a file, a
+/// symbolic link to nothing), with what it is; `None` when `dir` is or can be made a folder.
+fn blocker(dir: &Path) -> Option<(&Path, &'static str)> {
+    for place in dir.ancestors().filter(|p| !p.as_os_str().is_empty()) {
+        let Ok(meta) = fs::symlink_metadata(place) else {
+            continue; // does not exist yet: created with its parents
+        };
+        return if meta.file_type().is_symlink() && !place.exists() {
+            Some((place, "a symbolic link to nothing"))
+        } else if !place.is_dir() {
+            Some((place, "not a folder"))
+        } else {
+            None
+        };
+    }
+    None
+}
+
+/// `flag target: place is what` (or `flag target: what` when the target itself is in the way).
+fn blocked(flag: &str, target: &Path, place: &Path, what: &str) -> anyhow::Error {
+    if place == target {
+        crate::error::input(format!("{flag} {}: {what}", target.display()))
+    } else {
+        crate::error::input(format!(
+            "{flag} {}: {} is {what}",
+            target.display(),
+            place.display()
+        ))
+    }
+}
+
+/// Refuses an output folder that cannot be created because of the path the user gave: a path
+/// through a file (`--out afile/sub`) or a symbolic link to nothing. Called before any work, so
+/// that the mistake is reported as bad input (exit 2) and not found by a failed `mkdir` (exit 1)
+/// after the work is done.
+pub fn check_folder_target(flag: &str, dir: &Path) -> Result<()> {
+    match blocker(dir) {
+        Some((place, what)) => Err(blocked(flag, dir, place, what)),
+        None => Ok(()),
+    }
+}
+
+/// Refuses an output file whose folder does not exist or is not a folder (`--out nodir/x`).
+pub fn check_file_target(flag: &str, file: &Path) -> Result<()> {
+    let parent = file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if parent.is_dir() {
+        return Ok(());
+    }
+    if let Some((place, what)) = blocker(parent) {
+        return Err(blocked(flag, file, place, what));
+    }
+    Err(crate::error::input(format!(
+        "{flag} {}: the folder {} does not exist",
+        file.display(),
+        parent.display()
+    )))
 }

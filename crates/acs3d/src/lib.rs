@@ -8,8 +8,9 @@
 //! Layers, lowest first (a module names only modules of its own layer or below;
 //! `scripts/check-layers.py`, run by `make lint`, checks it):
 //! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`,
-//!    `currents_file`: exit statuses, atomic writes, sizes, progress on stderr, GeoJSON, the
-//!    parameter registry's view, CF-NetCDF currents and sea floors
+//!    `currents_file`, `shell`, `file_values`: exit statuses, atomic writes, sizes, progress on
+//!    stderr, GeoJSON, the parameter registry's view, CF-NetCDF currents and sea floors, commands
+//!    quoted for the shell, scenario-file values checked before use
 //! 2. `lock`, `signals`, `rows`, `scenario_currents`: folder locks, Ctrl-C, the rows of the pinned
 //!    tables with their headers, the sea-level inputs of a scenario file (grids, currents)
 //! 3. `scenario_file`, `experiment`, `compare`, `plot`, `traces`: scenario and experiment files;
@@ -32,6 +33,7 @@ pub mod currents_file;
 mod error;
 pub mod experiment;
 mod export;
+mod file_values;
 mod fsutil;
 pub mod geojson;
 pub mod ioh;
@@ -45,6 +47,7 @@ mod registry;
 mod rows;
 mod scenario_currents;
 mod scenario_file;
+mod shell;
 mod signals;
 pub mod sweep;
 pub mod tables;

@@ -126,7 +126,7 @@ fn check_out(out: &Path, spec: &Spec, force: bool) -> Result<bool> {
     if !out.is_dir() {
         return Err(input(format!("--out {show}: not a folder")));
     }
-    if is_empty_folder(out) {
+    if is_empty_folder(out) || holds_only_shards(out) {
         return Ok(false);
     }
     if force {
@@ -148,6 +148,22 @@ fn check_out(out: &Path, spec: &Spec, force: bool) -> Result<bool> {
     }
 }
 
+/// Whether `out` holds only the `shards/` folder of the documented layout
+/// (`results/<name>/shards/K-of-N/`, merged into `results/<name>/`), besides a lock and
+/// temporary files.
+fn holds_only_shards(out: &Path) -> bool {
+    std::fs::read_dir(out).is_ok_and(|mut d| {
+        d.all(|e| {
+            e.is_ok_and(|e| {
+                let name = e.file_name();
+                (name == "shards" && e.path().is_dir())
+                    || crate::lock::is_lock_file(&name)
+                    || journal::is_temp_name(&name.to_string_lossy())
+            })
+        })
+    })
+}
+
 /// Names at most this many missing shards.
 const LIST_MISSING: usize = 10;
 
@@ -156,6 +172,7 @@ pub fn merge(out: &Path, shard_dirs: &[PathBuf], force: bool) -> Result<usize> {
     let Some(first_dir) = shard_dirs.first() else {
         return Err(input("merge: give the shard folders"));
     };
+    crate::fsutil::check_folder_target("--out", out)?;
     let mut shards: Vec<(Meta, &PathBuf)> = Vec::new();
     let (first_meta, spec) = read_shard(first_dir)?;
     shards.push((first_meta.clone(), first_dir));
@@ -212,9 +229,16 @@ pub fn merge(out: &Path, shard_dirs: &[PathBuf], force: bool) -> Result<usize> {
         } else {
             String::new()
         };
+        let given: Vec<String> = shards
+            .iter()
+            .map(|(m, d)| format!("{} ({}/{n})", d.display(), m.shard))
+            .collect();
+        let first_missing = missing.first().cloned().unwrap_or_default();
         return Err(input(format!(
-            "missing shards of {n}: {}{tail}",
-            missing.join(", ")
+            "experiment {}: missing shards of {n}: {}{tail} (given: {}); run each with acs3d sweep EXPERIMENT --shard K/{n} (here --shard {first_missing}/{n}), then merge all {n}",
+            spec.name,
+            missing.join(", "),
+            given.join(", ")
         )));
     }
     let dirs: Vec<&PathBuf> = by_shard.into_values().collect();

@@ -118,20 +118,22 @@ pub(crate) fn write_figure(
             .with_context(|| format!("drawing {}", svg_path.display()))?;
         root.present().map_err(draw_err)?;
     }
-    std::fs::write(&svg_path, svg).with_context(|| format!("writing {}", svg_path.display()))?;
+    crate::fsutil::write_atomic_unsynced(&svg_path, svg.as_bytes())?;
     written.push(svg_path);
 
+    // Drawn under a temporary name and renamed: a plot killed while drawing once left a
+    // zero-byte PNG under the figure's own name.
     let png_path = out.join(format!("{stem}.png"));
-    {
-        let root = BitMapBackend::new(&png_path, size).into_drawing_area();
+    crate::fsutil::write_through_temp(&png_path, |temp| {
+        let root = BitMapBackend::new(temp, size).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
         figure
             .draw(&root)
             .with_context(|| format!("drawing {}", png_path.display()))?;
         root.present()
             .map_err(draw_err)
-            .with_context(|| format!("writing {}", png_path.display()))?;
-    }
+            .with_context(|| format!("writing {}", png_path.display()))
+    })?;
     written.push(png_path);
     Ok(())
 }
@@ -428,9 +430,21 @@ pub fn plot(
         sections.push(section);
     }
     let figures = written.len() / 2;
+    if figures == 0 {
+        // An index of no figures is no output: it was once left, untracked, in committed folders
+        // (the folder goes too if this left it empty).
+        let _ = std::fs::remove_dir(&out);
+        let why = per_cell_skipped
+            .as_deref()
+            .unwrap_or("no figure applies to its tables");
+        return Err(crate::error::input(format!(
+            "{}: nothing to draw ({why}); no figures written",
+            dir.display()
+        )));
+    }
     let index = out.join("index.md");
     let page = index::render(dir, &sections, figures, per_cell_skipped.as_deref());
-    std::fs::write(&index, page).with_context(|| format!("writing {}", index.display()))?;
+    crate::fsutil::write_atomic_unsynced(&index, page.as_bytes())?;
     written.push(index.clone());
     Ok(PlotReport {
         files: written,

@@ -2,6 +2,7 @@
 //! final tables assembled in run-id order (see [`crate::journal`]), the folder locked throughout
 //! (see [`crate::lock`]). `acs3d merge` is in [`crate::merge`].
 
+use std::ffi::OsStr;
 use std::fmt;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -9,19 +10,25 @@ use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use acs3d_engine::{Planner, Scenario};
+use acs3d_engine::{GraphError, Planner, Scenario, ScenarioError};
 use anyhow::{Context, Result, anyhow};
 use rayon::prelude::*;
 
-use crate::assemble::{TABLES, assemble};
+use crate::assemble::assemble;
 use crate::error::{Interrupted, bad_input, bad_input_in, input};
 use crate::experiment::{Experiment, RunSpec};
 use crate::fsutil::{sync_dir, write_atomic};
 use crate::journal::{self, Meta};
-use crate::lock::{FolderLock, is_lock_file};
-use crate::progress::{Progress, plural};
+use crate::lock::FolderLock;
+use crate::memory_size::MemorySize;
+use crate::progress::{Progress, note, plural};
 use crate::signals::InFlight;
 use crate::tables::{RunLabel, execute, run_rows};
+
+mod folder;
+
+use folder::published_tables_of;
+pub use folder::{clear, is_empty_folder};
 
 /// Shard K of N, 1-based: run r belongs to shard (r mod N) + 1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,14 +96,31 @@ pub fn default_out(name: &str, shard: Option<Shard>) -> PathBuf {
 }
 
 /// Builds each scenario once (in parallel), checks every variant can run on it, and keeps it with
-/// the caches its runs share.
-fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Planner>> {
+/// the caches its runs share; a signal stops the builds (exit 130, with the command that starts the sweep again).
+fn build_scenarios(
+    exp: &Experiment,
+    opts: &SweepOptions,
+    interrupt: &AtomicBool,
+    again: &str,
+) -> Result<Vec<Planner>> {
     let built: Vec<Result<Scenario>> = exp
         .scenarios
         .par_iter()
         .map(|s| {
-            crate::build_progress::build(&s.spec, opts.quiet, opts.max_memory_bytes)
-                .map_err(bad_input_in(format!("scenario {}", s.source)))
+            crate::build_progress::build(
+                &s.spec,
+                opts.quiet,
+                opts.max_memory_bytes,
+                Some(interrupt),
+            )
+            .map_err(|e| match e {
+                ScenarioError::Graph(GraphError::Cancelled { .. }) => Interrupted(format!(
+                    "interrupted while building scenario {}: no run had started; start again with: {again}",
+                    s.source
+                ))
+                .into(),
+                e => bad_input_in(format!("scenario {}", s.source))(e),
+            })
         })
         .collect();
     let scenarios = built.into_iter().collect::<Result<Vec<_>>>()?;
@@ -111,9 +135,8 @@ fn build_scenarios(exp: &Experiment, opts: &SweepOptions) -> Result<Vec<Planner>
     Ok(scenarios.into_iter().map(Planner::new).collect())
 }
 
-/// Longest experiment name: it becomes a folder name (at most 255 bytes on common file systems),
-/// and a short one keeps the paths of the tables readable.
-pub const MAX_NAME_LEN: usize = 100;
+/// Longest experiment name: it becomes a folder name (see [`crate::scenario_file::MAX_NAME_LEN`]).
+pub use crate::scenario_file::MAX_NAME_LEN;
 
 /// Checks that an experiment name can be the folder `results/<name>/`.
 pub fn check_folder_name(name: &str) -> Result<()> {
@@ -131,37 +154,6 @@ pub fn check_folder_name(name: &str) -> Result<()> {
     Ok(())
 }
 
-/// Whether `dir` holds nothing but a lock file.
-pub fn is_empty_folder(dir: &Path) -> bool {
-    std::fs::read_dir(dir)
-        .is_ok_and(|mut d| d.all(|e| e.is_ok_and(|e| is_lock_file(&e.file_name()))))
-}
-
-/// Removes what a sweep wrote into `dir` (journal, tables, temporary files), for `--force`.
-pub fn clear(dir: &Path) -> Result<()> {
-    journal::remove_temp_files(dir);
-    let j = journal::journal_dir(dir);
-    if j.exists() {
-        std::fs::remove_dir_all(&j).with_context(|| format!("cannot remove {}", j.display()))?;
-    }
-    for name in TABLES.iter().chain(["experiment.toml"].iter()) {
-        let p = dir.join(name);
-        if p.exists() {
-            std::fs::remove_file(&p).with_context(|| format!("cannot remove {}", p.display()))?;
-        }
-    }
-    Ok(())
-}
-
-/// Whether `dir` holds the `experiment.toml` of the experiment with this spec hash (tables kept
-/// without their journal, e.g. committed results).
-fn published_tables_of(dir: &Path, spec_hash: &str) -> bool {
-    std::fs::read_to_string(dir.join("experiment.toml")).is_ok_and(|text| {
-        text.lines()
-            .any(|line| line.trim() == format!("spec_hash = \"{spec_hash}\""))
-    })
-}
-
 /// What to do with the output folder before running.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum FolderPlan {
@@ -174,6 +166,7 @@ enum FolderPlan {
 /// Checks whether `dir` may be written by this sweep (nothing is changed: `--dry-run` makes
 /// the same check).
 fn check_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<FolderPlan> {
+    crate::fsutil::check_folder_target("--out", dir)?;
     if !dir.exists() {
         return Ok(FolderPlan::Use);
     }
@@ -208,8 +201,14 @@ fn check_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<FolderPl
                     old.experiment,
                     &old.spec_hash[..12.min(old.spec_hash.len())]
                 )
-            } else {
+            } else if (old.shard, old.shards) != (meta.shard, meta.shards) {
                 format!("shard {}/{} of this experiment", old.shard, old.shards)
+            } else {
+                // Same experiment and shard: the journal's meta.toml was edited or damaged.
+                format!(
+                    "a journal that does not match this experiment: .journal/meta.toml says experiment {:?} with total_runs = {}, this experiment is {:?} with {} runs",
+                    old.experiment, old.total_runs, meta.experiment, meta.total_runs
+                )
             };
             Err(input(format!(
                 "{show} holds {what}: choose another --out or add --force to replace it"
@@ -238,21 +237,35 @@ fn check_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<FolderPl
     }
 }
 
-/// The command that continues this sweep.
+/// The command that continues this sweep, quoted for the shell, with every flag that decides
+/// whether it can run (`--max-memory`, `--shard`); `--threads` and `--quiet` change nothing in
+/// the tables and are left to the user.
 fn resume_command(opts: &SweepOptions, out: &Path) -> String {
-    let mut again = format!(
-        "acs3d sweep {} --out {} --resume",
-        opts.experiment.display(),
-        out.display()
-    );
-    if let Some(s) = opts.shard {
-        again.push_str(&format!(" --shard {s}"));
+    let shard = opts.shard.map(|s| s.to_string());
+    let memory = (opts.max_memory_bytes != MemorySize::DEFAULT.0)
+        .then(|| MemorySize(opts.max_memory_bytes).to_string());
+    let mut words: Vec<&OsStr> = vec![
+        OsStr::new("acs3d"),
+        OsStr::new("sweep"),
+        opts.experiment.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--resume"),
+    ];
+    if let Some(s) = &shard {
+        words.extend([OsStr::new("--shard"), OsStr::new(s)]);
     }
-    again
+    if let Some(m) = &memory {
+        words.extend([OsStr::new("--max-memory"), OsStr::new(m)]);
+    }
+    crate::shell::command(words)
 }
 
 /// Prints what `--dry-run` found (every check of a real run has passed by then).
 fn print_plan(exp: &Experiment, meta: &Meta, shard: Option<Shard>, out: &Path) -> Result<()> {
+    // Absolute: relative to this shell's folder, the path misled a dry run made from elsewhere.
+    let out = std::path::absolute(out).unwrap_or_else(|_| out.to_path_buf());
+    let out = out.as_path();
     let mut w = std::io::stdout().lock();
     writeln!(
         w,
@@ -291,7 +304,8 @@ const WARN_ENTRIES: usize = 10;
 
 /// Runs a sweep. `interrupt` stops the scheduling of new runs (Ctrl-C, SIGTERM).
 pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome> {
-    let exp = Experiment::load(&opts.experiment)?;
+    crate::signals::start_working();
+    let exp = Experiment::load_within(&opts.experiment, opts.max_memory_bytes)?;
     check_folder_name(&exp.name)?;
     let shard = opts.shard.unwrap_or(Shard::WHOLE);
     let meta = Meta {
@@ -315,7 +329,8 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         .num_threads(threads)
         .build()
         .context("cannot start the thread pool")?;
-    let scenarios = pool.install(|| build_scenarios(&exp, opts))?;
+    let again = resume_command(opts, &out);
+    let scenarios = pool.install(|| build_scenarios(&exp, opts, interrupt, &again))?;
     check_folder(&out, &meta, opts)?;
     if opts.dry_run {
         print_plan(&exp, &meta, opts.shard, &out)?;
@@ -337,7 +352,6 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     std::fs::create_dir_all(journal::journal_dir(&out))
         .with_context(|| format!("cannot create {}", out.display()))?;
     // Known before the folder shows any sign of the sweep: a signal may arrive from then on.
-    let again = resume_command(opts, &out);
     crate::signals::set_resume_command(again.clone());
     journal::remove_temp_files(&out);
     journal::write_meta(&out, &meta)?;
@@ -352,25 +366,27 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         Ok(None) => true,
         Err(e) => {
             redone += 1;
-            if !opts.quiet && redone <= WARN_ENTRIES {
-                eprintln!("acs3d: warning: {e}: running it again");
+            // Even with --quiet, which hides progress and the summary only: a damaged journal
+            // is news the user must see.
+            if redone <= WARN_ENTRIES {
+                note(format_args!("acs3d: warning: {e}: running it again"));
             }
             true
         }
     });
-    if !opts.quiet && redone > WARN_ENTRIES {
-        eprintln!(
+    if redone > WARN_ENTRIES {
+        note(format_args!(
             "acs3d: warning: {} journal entries in all are damaged or not of this experiment: running them again",
             redone
-        );
+        ));
     }
     let skipped = total - specs.len();
     if !opts.quiet && skipped > 0 {
-        eprintln!(
+        note(format_args!(
             "resuming: {skipped} of {} already done in {}",
             plural(total, "run"),
             out.display()
-        );
+        ));
     }
     let progress = Progress::new(specs.len(), opts.quiet);
     let start = Instant::now();
@@ -407,7 +423,9 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     sync_dir(&journal::journal_dir(&out));
     result?;
     let ran = progress.done();
-    if interrupt.load(Ordering::SeqCst) && ran < specs.len() {
+    // Stopped as the signal said (even if its run was the last), or the tables are finished
+    // whatever comes now (a signal from here on says so).
+    if interrupt.load(Ordering::SeqCst) || !crate::signals::enter_finishing() {
         return Err(Interrupted(format!(
             "interrupted: {} of {total} runs done and saved in {}; resume with: {again}",
             skipped + ran,
@@ -431,12 +449,12 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         } else {
             String::new()
         };
-        eprintln!(
+        note(format_args!(
             "{}: {} ({ran} run now, {skipped} resumed) in {seconds:.1} s{rate} -> {}",
             exp.name,
             plural(assembled, "run"),
             out.display()
-        );
+        ));
     }
     Ok(SweepOutcome {
         out,

@@ -229,7 +229,8 @@ fn dry_run_counts_and_writes_nothing() {
         &["sweep", "tiny.toml", "--dry-run", "--shard", "2/4"],
     );
     assert!(
-        stdout(&o).contains("shard 2/4: 15 runs -> results/tiny/shards/2-of-4"),
+        stdout(&o).contains("shard 2/4: 15 runs -> /")
+            && stdout(&o).contains("/results/tiny/shards/2-of-4\n"),
         "{}",
         stdout(&o)
     );
@@ -368,7 +369,7 @@ fn bad_experiment_files_are_refused_on_one_line_and_write_nothing() {
             t.path(),
             &["sweep", "tiny.toml", "--shard", shard, "--out", "out"],
         );
-        assert_bad_input(&o, shard);
+        assert_usage_error(&o, &[shard]);
         assert!(!t.path().join("out").exists());
     }
     assert!(!t.path().join("results").exists());

@@ -11,7 +11,8 @@ use super::Heuristic;
 use super::exponents::{ExponentRow, SharedExponents};
 use super::kernels::{Move, Weight, pow};
 use super::powers::{exp2, exponents_of_costs, powers_of_exponents, powers_of_inverse};
-use crate::graph::{RECENT_ETA_ROWS, for_each_in_window, for_each_window_row};
+use crate::budget::RECENT_ETA_ROWS;
+use crate::graph::{for_each_in_window, for_each_window_row};
 use crate::model::Scenario;
 
 /// The cost behind η for a move (eq. (3.3), or the goal-aware option); `from` and `to` in the

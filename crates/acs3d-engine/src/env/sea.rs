@@ -345,11 +345,15 @@ fn check_reachable(spec: &SeaSpec, frame: &SeaFrame) -> Result<(), EnvError> {
     Ok(())
 }
 
-/// Validates a sea spec and builds its environment, for the layered graph (`scenario.rs`).
-pub(crate) fn build(spec: &SeaSpec) -> Result<(Arc<dyn Environment>, ScenarioMeta), EnvError> {
+/// Validates a sea spec and builds its environment, for the layered graph (`scenario.rs`); the
+/// frame's node counts are held to `max_memory_bytes` before its band check visits every column.
+pub(crate) fn build(
+    spec: &SeaSpec,
+    max_memory_bytes: u64,
+) -> Result<(Arc<dyn Environment>, ScenarioMeta), EnvError> {
     spec.limits.validate()?;
     let grid = SeaGrid::new(&spec.grid, spec.cell_units)?;
-    let frame = SeaFrame::new(&grid, &spec.frame)?;
+    let frame = SeaFrame::new_within(&grid, &spec.frame, &spec.name, max_memory_bytes)?;
     if frame.planes() < 3 {
         return Err(SeaError::InvalidField {
             field: "plane_spacing_m",

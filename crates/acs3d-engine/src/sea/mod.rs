@@ -20,6 +20,9 @@ pub const EARTH_RADIUS_M: f64 = 6_371_008.8;
 /// What a sea-level seabed or its frame refuses. Each message names the field and the value.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SeaError {
+    /// The frame's node counts are refused before its band check visits every node column.
+    #[error(transparent)]
+    Budget(#[from] crate::budget::BudgetError),
     #[error("invalid sea field {field} = {value}: {reason}")]
     InvalidField {
         field: &'static str,

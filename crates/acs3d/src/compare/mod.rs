@@ -56,6 +56,7 @@ use anyhow::{Result, bail};
 
 use crate::fsutil::write_atomic;
 
+mod headline;
 mod load;
 mod matching;
 mod metrics;
@@ -345,17 +346,26 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
             options.alpha
         );
     }
+    // Checked first: without runs.csv nothing below applies, not even the note about
+    // convergence.csv (which once was the first line of this failure).
+    let runs_csv = dir.join("runs.csv");
+    if !runs_csv.is_file() {
+        return Err(crate::error::input(format!(
+            "{}: holds no runs.csv, so it is not a sweep folder (acs3d sweep or merge writes one)",
+            dir.display()
+        )));
+    }
     let mut options = options.clone();
     let convergence = dir.join("convergence.csv");
+    // The default selection narrowed to `final` in a committed folder: a report the user did not
+    // ask for, over a smaller Holm family than the committed one, so it is printed, not written
+    // (it once left an untracked comparison-final.* beside the committed report).
+    let narrowed = options.metrics.is_empty() && !convergence.is_file();
     if options.metrics.is_empty() {
-        options.metrics = if convergence.is_file() {
-            Metric::ALL.to_vec()
-        } else {
-            eprintln!(
-                "acs3d: {} is absent (it is not committed): comparing `final` only, from runs.csv",
-                convergence.display()
-            );
+        options.metrics = if narrowed {
             vec![Metric::Final]
+        } else {
+            Metric::ALL.to_vec()
         };
     }
     let mut metrics = Vec::new();
@@ -367,7 +377,7 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     options.metrics = metrics;
 
     let need_status = options.metrics.contains(&Metric::Success);
-    let mut runs = load::read_runs(&dir.join("runs.csv"), need_status)?;
+    let mut runs = load::read_runs(&runs_csv, need_status)?;
     if options
         .metrics
         .iter()
@@ -434,12 +444,18 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     stats::apply_holm(&mut rows, options.alpha)?;
 
     let markdown = render::markdown(&rows, &unmatched, &options);
-    let stem = options
-        .report
-        .clone()
-        .unwrap_or_else(|| dir.join(report_stem(&options.metrics)));
-    write_atomic(&with_suffix(&stem, "csv"), &render::csv(&rows)?)?;
-    write_atomic(&with_suffix(&stem, "md"), markdown.as_bytes())?;
+    if narrowed {
+        render::note_narrowed(dir, &convergence, rows.len(), options.report.is_some());
+    }
+    let stem = match &options.report {
+        Some(stem) => Some(stem.clone()),
+        None if narrowed => None,
+        None => Some(dir.join(report_stem(&options.metrics))),
+    };
+    if let Some(stem) = stem {
+        write_atomic(&with_suffix(&stem, "csv"), &render::csv(&rows)?)?;
+        write_atomic(&with_suffix(&stem, "md"), markdown.as_bytes())?;
+    }
     Ok(CompareReport {
         rows,
         unmatched,

@@ -25,6 +25,7 @@ use sha2::{Digest, Sha256};
 use crate::error::{Interrupted, input};
 use crate::experiment::{Cell, run_seed};
 use crate::journal::{self, Meta};
+use crate::progress::note;
 use crate::scenario_file::{self, hex};
 use crate::tables::{RunLabel, execute, run_rows};
 use race::{Configuration, Job, Outcome, Settings};
@@ -60,6 +61,13 @@ pub struct TuneReport {
 
 /// Runs the tuning and writes its outputs; returns the output folder.
 pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
+    // As in `sweep`: zero threads is a mistake to report, not a request to quietly round up.
+    let threads = match opts.threads {
+        Some(0) => return Err(input("--threads 0: need at least one thread")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    crate::signals::start_working();
     let spec = spec::load(&opts.file)?;
     let text = std::fs::read(&opts.file).context("cannot read tuning file")?;
     let spec_hash = hex(&Sha256::digest(&text));
@@ -71,14 +79,45 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     // Every scenario is built once per tune.
     let mut scenarios: Vec<Planner> = Vec::new();
     for source in &spec.scenarios {
-        let loaded = scenario_file::load(source, &base)?;
-        let scenario = loaded
-            .spec
-            .build_with(&acs3d_engine::BuildOptions {
-                max_memory_bytes: opts.max_memory_bytes,
-                ..acs3d_engine::BuildOptions::default()
-            })
-            .map_err(|e| input(format!("scenario {source}: {e}")))?;
+        let loaded =
+            scenario_file::load_within(source, &base, opts.max_memory_bytes).map_err(|e| {
+                // As in experiment files: an unknown scenario is shown where it is listed.
+                let place = std::str::from_utf8(&text)
+                    .ok()
+                    .filter(|_| e.to_string().starts_with("unknown scenario"))
+                    .and_then(|t| {
+                        let offset = crate::error::toml_string_offset(t, source)?;
+                        Some(crate::error::line_column(t, offset))
+                    });
+                match place {
+                    Some((line, column)) => {
+                        input(format!("{}:{line}:{column}: {e}", opts.file.display()))
+                    }
+                    None => e,
+                }
+            })?;
+        let scenario = crate::build_progress::build(
+            &loaded.spec,
+            opts.quiet,
+            opts.max_memory_bytes,
+            Some(interrupt),
+        )
+        .map_err(|e| match e {
+            acs3d_engine::ScenarioError::Graph(acs3d_engine::GraphError::Cancelled { .. }) => {
+                let dir = opts
+                    .out
+                    .clone()
+                    .unwrap_or_else(|| PathBuf::from("results").join(&spec.name));
+                let journalled = journal::read_meta(&dir)
+                    .is_ok_and(|m| m.is_some_and(|m| m.spec_hash == spec_hash));
+                let again = continue_command(opts, &dir, journalled && !opts.force);
+                Interrupted(format!(
+                    "tune interrupted while building scenario {source}: no run had started; start again with: {again}"
+                ))
+                .into()
+            }
+            e => input(format!("scenario {source}: {e}")),
+        })?;
         for (name, algorithm) in &spec.variants {
             acs3d_engine::colony::check_supported(&scenario, algorithm)
                 .map_err(|e| input(format!("{}: variant {name}: {e}", opts.file.display())))?;
@@ -102,10 +141,10 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     prepare_folder(&dir, &spec, &spec_hash, opts)?;
     // Held until the outputs are written: a second tune (or sweep) of the folder is refused.
     let _lock = crate::lock::FolderLock::acquire(&dir)?;
-    let threads = opts
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let again = resume_command(opts, &dir);
+    crate::signals::set_resume_command(again.clone());
+    // Every evaluation of every variant, journalled or run: a tuning was once silent for 45 s.
+    let progress = crate::progress::Progress::new(spec.budget * spec.variants.len(), opts.quiet);
     let mut outcomes = Vec::new();
     for (v, (name, algorithm)) in spec.variants.iter().enumerate() {
         let space = spec.space_for(algorithm);
@@ -126,20 +165,31 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
             id_offset: v * spec.budget,
             threads,
             interrupt,
+            resume: &again,
+            progress: &progress,
         };
         let outcome = race::tune_variant(&space, &settings, seed, &mut |jobs, configurations| {
             context.evaluate(jobs, configurations)
         })?;
         if !opts.quiet {
-            eprintln!(
+            note(format_args!(
                 "acs3d: tuned {name}: {} runs, {} configurations, {} races, {} soft restarts",
                 outcome.jobs.len(),
                 outcome.configurations.len(),
                 outcome.traces.len(),
                 outcome.soft_restarts.len()
-            );
+            ));
         }
         outcomes.push((name.clone(), *algorithm, space, outcome));
+    }
+    progress.finish();
+    // As in `sweep`: a signal before this point stops the tuning, one after it lets the
+    // outputs be finished, and the message printed says which.
+    if interrupt.load(Ordering::SeqCst) || !crate::signals::enter_finishing() {
+        return Err(Interrupted(format!(
+            "tune interrupted: finished runs are in the journal; resume with: {again}"
+        ))
+        .into());
     }
     output::write_all(&dir, &spec, &scenarios, &outcomes)?;
     figures::write(&dir, &outcomes)?;
@@ -192,6 +242,42 @@ pub fn parallel_map<T: Sync, R: Send>(
         .collect()
 }
 
+/// The command that continues this tuning, quoted for the shell, with the flags that decide
+/// what it does (`--test`, `--max-memory`).
+fn resume_command(opts: &TuneOptions, dir: &Path) -> String {
+    continue_command(opts, dir, true)
+}
+
+/// The command that continues this tuning: with `--resume` when the folder holds its journal,
+/// else the command as given (`--force` kept), which starts it.
+fn continue_command(opts: &TuneOptions, dir: &Path, resume: bool) -> String {
+    use std::ffi::OsStr;
+    let memory = (opts.max_memory_bytes != crate::memory_size::MemorySize::DEFAULT.0)
+        .then(|| crate::memory_size::MemorySize(opts.max_memory_bytes).to_string());
+    let mut words: Vec<&OsStr> = vec![
+        OsStr::new("acs3d"),
+        OsStr::new("tune"),
+        opts.file.as_os_str(),
+        OsStr::new("--out"),
+        dir.as_os_str(),
+    ];
+    if resume {
+        words.push(OsStr::new("--resume"));
+    } else if opts.force {
+        words.push(OsStr::new("--force"));
+    }
+    if opts.test {
+        words.push(OsStr::new("--test"));
+    }
+    for scenario in &opts.required_scenarios {
+        words.extend([OsStr::new("--require-improvement-on"), OsStr::new(scenario)]);
+    }
+    if let Some(m) = &memory {
+        words.extend([OsStr::new("--max-memory"), OsStr::new(m)]);
+    }
+    crate::shell::command(words)
+}
+
 /// Checks the output folder against `--resume` / `--force` and writes the journal's meta.
 fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptions) -> Result<()> {
     let meta = Meta {
@@ -201,6 +287,7 @@ fn prepare_folder(dir: &Path, spec: &TuneSpec, spec_hash: &str, opts: &TuneOptio
         shards: 1,
         total_runs: spec.budget * spec.variants.len(),
     };
+    crate::fsutil::check_folder_target("--out", dir)?;
     match journal::read_meta(dir)? {
         Some(existing) if existing == meta && (opts.resume || opts.test) && !opts.force => {
             return Ok(());
@@ -247,6 +334,9 @@ struct EvalContext<'a> {
     id_offset: usize,
     threads: usize,
     interrupt: &'a AtomicBool,
+    /// The command that continues the tuning, printed when it is interrupted.
+    resume: &'a str,
+    progress: &'a crate::progress::Progress,
 }
 
 /// Scenario index and seed index of training instance `t`: the stream is made of blocks of one
@@ -276,13 +366,16 @@ impl EvalContext<'_> {
     /// costs depend only on the jobs, never on the thread count.
     fn evaluate(&self, jobs: &[Job], configurations: &[Configuration]) -> Result<Vec<f64>> {
         if self.interrupt.load(Ordering::SeqCst) {
-            return Err(Interrupted(
-                "tune interrupted: finished runs are in the journal, continue with --resume".into(),
-            )
+            return Err(Interrupted(format!(
+                "tune interrupted: finished runs are in the journal; resume with: {}",
+                self.resume
+            ))
             .into());
         }
         parallel_map(jobs, self.threads, |job| {
-            self.one(job, &configurations[job.configuration])
+            let cost = self.one(job, &configurations[job.configuration]);
+            self.progress.inc();
+            cost
         })
     }
 
@@ -311,14 +404,19 @@ impl EvalContext<'_> {
             seed_index,
             seed,
         };
-        if let Ok(Some(rows)) = journal::read_entry(self.dir, id, self.spec_hash) {
-            let expected = run_rows(&label, scenario, None, 0.0);
-            if rows.runs.cell == expected.runs.cell
-                && rows.runs.seed == seed
-                && rows.runs.params == expected.runs.params
-            {
-                return Ok(cost_of(&rows.runs));
+        match journal::read_entry(self.dir, id, self.spec_hash) {
+            Ok(Some(rows)) => {
+                let expected = run_rows(&label, scenario, None, 0.0);
+                if rows.runs.cell == expected.runs.cell
+                    && rows.runs.seed == seed
+                    && rows.runs.params == expected.runs.params
+                {
+                    return Ok(cost_of(&rows.runs));
+                }
             }
+            Ok(None) => {}
+            // As in `sweep`, even with --quiet: a damaged entry is news, not progress.
+            Err(e) => note(format_args!("acs3d: warning: {e}: running it again")),
         }
         let record = execute(planner, self.algorithm, &cell, seed)
             .map_err(|e| input(format!("variant {}: {e}", self.variant)))?;

@@ -303,6 +303,15 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
     if file.test_seeds.get_ref().is_empty() {
         return Err(at(file.test_seeds.span(), "test_seeds", "is empty".into()));
     }
+    // A seed listed twice would be run and counted twice in the test comparison.
+    let mut seen = std::collections::BTreeSet::new();
+    if let Some(s) = file.test_seeds.get_ref().iter().find(|s| !seen.insert(**s)) {
+        return Err(at(
+            file.test_seeds.span(),
+            "test_seeds",
+            format!("seed index {s} is listed twice"),
+        ));
+    }
     if let Some(s) = file
         .test_seeds
         .get_ref()
@@ -325,9 +334,20 @@ pub fn load(path: &Path) -> Result<TuneSpec> {
         iterations: file.fixed.iterations.unwrap_or(d.iterations),
         ..d
     };
-    fixed
-        .validate()
-        .map_err(|e| input(format!("{}: fixed: {e}", path.display())))?;
+    if let Err(e) = fixed.validate() {
+        let key = match &e {
+            acs3d_engine::ColonyError::InvalidParameter { name, .. } => *name,
+            _ => "",
+        };
+        let place = match crate::error::toml_key_offset(&text, Some("fixed"), key) {
+            Some(offset) => {
+                let (line, column) = line_column(&text, offset);
+                format!("{}:{line}:{column}", path.display())
+            }
+            None => path.display().to_string(),
+        };
+        return Err(input(format!("{place}: [fixed]: {e}")));
+    }
     Ok(TuneSpec {
         name: file.name,
         variants,
