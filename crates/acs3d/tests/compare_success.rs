@@ -237,7 +237,10 @@ fn cli_writes_comparison_success_with_empty_u_and_shares() {
     assert_eq!(&rows[2][col("verdict")], "better");
     assert!(fragile[col("ci_low")].parse::<f64>().unwrap() < 0.0);
     let md = std::fs::read_to_string(dir.path().join("comparison-success.md")).unwrap();
-    assert_eq!(stdout(&out), md);
+    // The report as written, then compare's headline lines (not in the file).
+    let printed = stdout(&out);
+    assert!(printed.starts_with(&md), "{printed}");
+    assert!(printed[md.len()..].trim_start().starts_with("headline: success"), "{printed}");
     assert!(
         md.contains("0.5 (15/30)") && md.contains("0.9333 (28/30)"),
         "{md}"
