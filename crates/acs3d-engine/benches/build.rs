@@ -34,6 +34,7 @@ fn builds(c: &mut Criterion) {
     let limits = VehicleLimits {
         max_heading_deg: Some(45.0),
         max_pitch_deg: Some(30.0),
+        max_turn_deg: None,
     };
     let large = synthetic(201, 201, 51, limits);
     group.bench_function("build-201x201x51-limited", |b| {

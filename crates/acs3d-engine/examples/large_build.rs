@@ -28,6 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let limits = VehicleLimits {
         max_heading_deg: limit(get(3, 45.0)),
         max_pitch_deg: limit(get(4, 30.0)),
+        max_turn_deg: None,
     };
     let spec = ScenarioSpec::Seabed(SeabedSpec::synthetic(
         get(0, 201.0) as usize,

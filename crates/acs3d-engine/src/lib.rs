@@ -9,7 +9,8 @@
 //!    sea-level grids and the frame along a start→goal line; current fields and the time cost
 //! 3. `env`: the environment seam (geometry, segment test, edge cost, layers, the objective, the
 //!    window type), each kind with its own spec and vehicle limits
-//! 4. `graph`: windowed allowed sets, the memory estimate and the build options
+//! 4. `graph`, `reach`: windowed allowed sets, the memory estimate and the build options; the
+//!    reachability marks over the allowed sets (which moves lie on a start → goal path)
 //! 5. `model`: the built layered graph over an environment ([`Scenario`]), paths
 //! 6. `optimum`: the exact optimum over a built graph
 //! 7. `scenario`: scenarios by kind and name, and their build (environment, graph, optimum)
@@ -40,12 +41,15 @@ pub mod model;
 pub mod optimum;
 pub mod params;
 pub mod profile;
+pub mod reach;
 pub mod run;
 pub mod scenario;
 pub mod sea;
 pub mod terrain;
 
-pub use colony::{Algorithm, ColonyError, ColonyParams, Heuristic, IterationRecord, RunRecord};
+pub use colony::{
+    Algorithm, ColonyError, ColonyParams, DeadEnds, Heuristic, IterationRecord, RunRecord,
+};
 pub use env::sea::SeaSpec;
 pub use env::seabed::SeabedSpec;
 pub use env::spheres::SphereSpec;

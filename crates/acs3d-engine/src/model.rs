@@ -4,10 +4,13 @@
 //! masks, costs) is here; geometry stays in the environment. The exact optimum is solved over it
 //! by `optimum.rs` and stored with it by `scenario.rs`, the layer that builds scenarios.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
-use crate::env::{AxisMap, Environment, Layer, Objective, Obstacles, ScenarioMeta, Window, euclid};
+use crate::env::{
+    AxisMap, Environment, Layer, Objective, Obstacles, ScenarioMeta, TurnLimit, Window, euclid,
+};
 use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
+use crate::reach::{self, Marks};
 
 /// A path: one grid slot per plane, start to goal, with its cost under the scenario's objective.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +39,10 @@ pub struct Scenario {
     memory_estimate: u64,
     /// [`Environment::cost_per_distance`], read once.
     cost_per_distance: f64,
+    /// Which allowed moves lie on a start → goal path, built when a run first asks for them
+    /// (`dead_ends = "prune"`); a function of the graph alone, so which run builds them changes
+    /// no result.
+    marks: OnceLock<Marks>,
 }
 
 impl Scenario {
@@ -111,6 +118,7 @@ impl Scenario {
             optimum: None,
             memory_estimate,
             cost_per_distance,
+            marks: OnceLock::new(),
         };
         Ok(scenario)
     }
@@ -357,7 +365,7 @@ impl Scenario {
     }
 
     /// Cost of a whole path given as one slot per plane, or `None` if it is not feasible
-    /// (wrong length, wrong ends, or a move outside an allowed set).
+    /// (wrong length, wrong ends, a move outside an allowed set, or a turn over the turn limit).
     pub fn path_cost(&self, slots: &[u32]) -> Option<f64> {
         if slots.len() != self.planes()
             || slots[0] as usize != self.start
@@ -373,7 +381,60 @@ impl Scenario {
             }
             cost += self.edge_cost(a, from, to);
         }
+        if self.meta.turn.is_some()
+            && !(1..self.segments()).all(|plane| {
+                let [prev, mid, next] = [plane - 1, plane, plane + 1].map(|p| slots[p] as usize);
+                self.turn_allowed(plane, prev, mid, next)
+            })
+        {
+            return None;
+        }
         Some(cost)
+    }
+
+    /// The reachability marks of the allowed sets ([`Marks`]), built on the first call: two
+    /// passes over the allowed sets, shared read-only by every run afterwards.
+    pub fn marks(&self) -> &Marks {
+        self.marks.get_or_init(|| {
+            let layout = reach::Layout {
+                sets: &self.sets,
+                segments: self.segments(),
+                slots: self.slots(),
+                nk: self.nk,
+                start: self.start,
+                goal: self.goal,
+            };
+            match self.meta.turn {
+                None => reach::mark(&layout, None),
+                Some(_) => reach::mark(&layout, Some(&|plane, prev, mid, next| {
+                    self.turn_allowed(plane, prev, mid, next)
+                })),
+            }
+        })
+    }
+
+    /// `max_turn_deg`, if the scenario has one.
+    pub fn turn_limit(&self) -> Option<TurnLimit> {
+        self.meta.turn
+    }
+
+    /// Whether the turn at node `mid` of plane `plane` between the segment from `prev` (plane
+    /// `plane − 1`) and the segment to `next` (plane `plane + 1`) is within the turn limit
+    /// ([`TurnLimit::allows`]); always true without one.
+    #[inline]
+    pub fn turn_allowed(&self, plane: usize, prev: usize, mid: usize, next: usize) -> bool {
+        let Some(limit) = self.meta.turn else {
+            return true;
+        };
+        let (p, m, n) = (
+            self.model_position(plane - 1, prev),
+            self.model_position(plane, mid),
+            self.model_position(plane + 1, next),
+        );
+        limit.allows(
+            [m[0] - p[0], m[1] - p[1], m[2] - p[2]],
+            [n[0] - m[0], n[1] - m[1], n[2] - m[2]],
+        )
     }
 
     /// The exact optimum (dynamic programme over the planes), if any path is feasible.

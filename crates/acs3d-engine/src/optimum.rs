@@ -1,12 +1,28 @@
-//! The exact optimum: a dynamic programme over the planes on the scenario's own allowed sets.
+//! The exact optimum: a dynamic programme over the planes on the scenario's own allowed sets; over
+//! moves (pairs of nodes) instead of nodes when the scenario has a turn limit.
 
-use crate::graph::for_each_in_window;
+use crate::graph::{for_each_in_window, position_in};
 use crate::model::{Path, Scenario};
 
-/// Shortest path from the start to the goal under the scenario's additive objective, by a
-/// forward dynamic programme plane by plane (the layered graph is a DAG). `None` when no path
-/// is feasible. Ties keep the lowest slot, so the result is deterministic.
+/// Shortest path from the start to the goal under the scenario's additive objective (and its
+/// turn limit, if any). `None` when no path is feasible. Ties keep the lowest slot, so the
+/// result is deterministic.
 pub fn solve(scenario: &Scenario) -> Option<Path> {
+    match scenario.turn_limit() {
+        None => solve_nodes(scenario),
+        Some(_) => solve_pairs(scenario),
+    }
+}
+
+/// Bytes the pair programme allocates ([`solve`] under a turn limit): a cost (f64) and a parent
+/// slot (u32) per entry of the forward windows; known before anything is allocated.
+pub fn pair_memory_bytes(scenario: &Scenario) -> u64 {
+    scenario.forward_area() as u64 * (8 + 4)
+}
+
+/// The forward dynamic programme plane by plane over nodes (the layered graph is a DAG),
+/// ignoring any turn limit.
+pub fn solve_nodes(scenario: &Scenario) -> Option<Path> {
     let slots = scenario.slots();
     let segments = scenario.segments();
     let nk = scenario.grid().1;
@@ -44,6 +60,83 @@ pub fn solve(scenario: &Scenario) -> Option<Path> {
     path[segments] = goal as u32;
     for a in (0..segments).rev() {
         path[a] = parent[a * slots + path[a + 1] as usize];
+    }
+    Some(Path { slots: path, cost })
+}
+
+/// Index of the forward entry `from → to` of segment `a` (forward offset plus window position).
+fn entry(scenario: &Scenario, a: usize, from: usize, to: usize) -> Option<usize> {
+    let nk = scenario.grid().1;
+    position_in(scenario.forward_window(a, from), nk, to)
+        .map(|position| scenario.forward_offset(a, from) + position)
+}
+
+/// The dynamic programme over moves: the state of segment a is an allowed move `from → to`,
+/// its value the cheapest turn-feasible path from the start ending with that move; a move of
+/// segment a + 1 out of `to` extends it when the turn at `to` is allowed. Only allowed entries
+/// are touched, plane by plane.
+fn solve_pairs(scenario: &Scenario) -> Option<Path> {
+    let slots = scenario.slots();
+    let segments = scenario.segments();
+    let nk = scenario.grid().1;
+    let area = scenario.forward_area();
+    let mut best = vec![f64::INFINITY; area];
+    // The slot before `from` on the cheapest path ending with the move (u32::MAX on segment 0).
+    let mut parent = vec![u32::MAX; area];
+    let start = scenario.start_slot();
+    let offset = scenario.forward_offset(0, start);
+    let mask = scenario.forward_mask(0, start);
+    for_each_in_window(scenario.forward_window(0, start), nk, |position, to| {
+        if mask[position] == 1 {
+            best[offset + position] = scenario.edge_cost(0, start, to);
+        }
+    });
+    for a in 0..segments.saturating_sub(1) {
+        for from in 0..slots {
+            let offset = scenario.forward_offset(a, from);
+            let mask = scenario.forward_mask(a, from);
+            for_each_in_window(scenario.forward_window(a, from), nk, |position, to| {
+                let cost = best[offset + position];
+                if mask[position] == 0 || !cost.is_finite() {
+                    return;
+                }
+                let next_offset = scenario.forward_offset(a + 1, to);
+                let next_mask = scenario.forward_mask(a + 1, to);
+                let next_window = scenario.forward_window(a + 1, to);
+                for_each_in_window(next_window, nk, |next_position, next| {
+                    if next_mask[next_position] == 0 || !scenario.turn_allowed(a + 1, from, to, next)
+                    {
+                        return;
+                    }
+                    let total = cost + scenario.edge_cost(a + 1, to, next);
+                    let e = next_offset + next_position;
+                    if total < best[e] {
+                        best[e] = total;
+                        parent[e] = from as u32;
+                    }
+                });
+            });
+        }
+    }
+    let last = segments - 1;
+    let goal = scenario.goal_slot();
+    let mut end: Option<(f64, usize)> = None;
+    for from in 0..slots {
+        if let Some(e) = entry(scenario, last, from, goal)
+            && scenario.allowed(last, from, goal)
+            && best[e].is_finite()
+            && end.is_none_or(|(c, _)| best[e] < c)
+        {
+            end = Some((best[e], from));
+        }
+    }
+    let (cost, from) = end?;
+    let mut path = vec![0u32; segments + 1];
+    path[segments] = goal as u32;
+    path[last] = from as u32;
+    for a in (0..last).rev() {
+        let e = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize)?;
+        path[a] = parent[e];
     }
     Some(Path { slots: path, cost })
 }

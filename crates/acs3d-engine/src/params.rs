@@ -13,7 +13,7 @@ use std::fmt;
 
 use thiserror::Error;
 
-use crate::colony::{Algorithm, ColonyError, ColonyParams, Heuristic, Uses};
+use crate::colony::{Algorithm, ColonyError, ColonyParams, DeadEnds, Heuristic, Uses};
 
 /// A value a parameter does not take: the parameter, the value as given and what it must be.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -142,6 +142,11 @@ pub struct Param {
     /// Whether `auto` (no value) is allowed, and what it means.
     pub auto: Option<&'static str>,
     pub applies: Applies,
+    /// Whether the parameter is a `runs.csv` column and is written to `experiment.toml` at its
+    /// default. False for a parameter added after results were committed (`dead_ends`), so that
+    /// every committed table and spec hash stays byte-identical: a run off its default is still
+    /// recorded, by its cell key (a grid axis) or by `experiment.toml` (a fixed value).
+    pub column: bool,
     pub get: fn(&ColonyParams) -> Value,
     pub set: fn(&mut ColonyParams, Value),
 }
@@ -163,6 +168,7 @@ fn real(v: Value) -> f64 {
 }
 
 const HEURISTICS: &[&str] = &["segment", "goal"];
+const DEAD_ENDS: &[&str] = &["die", "prune"];
 
 /// Every colony parameter, in the order of the cell keys, the `run` flags and `runs.csv`.
 pub const PARAMS: &[Param] = &[
@@ -178,6 +184,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::All,
+        column: true,
         get: |p| Value::Int(p.ants as u64),
         set: |p, v| p.ants = int(v),
     },
@@ -193,6 +200,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::All,
+        column: true,
         get: |p| Value::Int(p.iterations as u64),
         set: |p, v| p.iterations = int(v),
     },
@@ -208,6 +216,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Real(p.q0),
         set: |p, v| p.q0 = real(v),
     },
@@ -223,6 +232,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Real(p.rho),
         set: |p, v| p.rho = real(v),
     },
@@ -238,6 +248,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Real(p.mu),
         set: |p, v| p.mu = real(v),
     },
@@ -253,6 +264,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Real(p.beta),
         set: |p, v| p.beta = real(v),
     },
@@ -268,6 +280,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::BetaSchedule,
+        column: true,
         get: |p| Value::Int(p.critical_t as u64),
         set: |p, v| p.critical_t = int(v),
     },
@@ -283,6 +296,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Choice(p.heuristic.name()),
         set: |p, v| {
             p.heuristic = match v {
@@ -303,6 +317,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: Some("1 / (N · L_greedy)"),
         applies: Applies::Acs,
+        column: true,
         get: |p| p.tau0.map_or(Value::Auto, Value::Real),
         set: |p, v| {
             p.tau0 = match v {
@@ -323,8 +338,30 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::TwoEnded,
+        column: true,
         get: |p| Value::Real(p.backward_share),
         set: |p, v| p.backward_share = real(v),
+    },
+    Param {
+        name: "dead_ends",
+        reason: "must be die or prune",
+        symbol: "dead ends",
+        help: "What an ant does in a dead end: die (the paper) or prune (choose only moves on a start-goal path)",
+        kind: Kind::Categorical(DEAD_ENDS),
+        low: Bound::Open,
+        high: Bound::Open,
+        unit: "",
+        log_scale: false,
+        auto: None,
+        applies: Applies::Acs,
+        column: false,
+        get: |p| Value::Choice(p.dead_ends.name()),
+        set: |p, v| {
+            p.dead_ends = match v {
+                Value::Choice("prune") => DeadEnds::Prune,
+                _ => DeadEnds::Die,
+            }
+        },
     },
 ];
 

@@ -116,6 +116,7 @@ fn set_then_get_returns_the_value() {
         ("heuristic", Value::Choice("goal")),
         ("tau0", Value::Real(0.125)),
         ("backward_share", Value::Real(0.25)),
+        ("dead_ends", Value::Choice("prune")),
     ];
     assert_eq!(samples.len(), PARAMS.len(), "a sample for every parameter");
     for (name, value) in samples {

@@ -102,7 +102,32 @@ impl ScenarioSpec {
             ScenarioSpec::Sea(spec) => crate::env::sea::build(spec)?,
         };
         let scenario = Scenario::assemble(env, meta, options)?;
+        let Some(turn) = scenario.turn_limit() else {
+            let optimum = crate::optimum::solve(&scenario);
+            return Ok(scenario.with_optimum(optimum));
+        };
+        // The pair programme's tables come on top of the build and one run.
+        let pairs = crate::optimum::pair_memory_bytes(&scenario);
+        crate::graph::check_memory(
+            scenario.name(),
+            scenario.memory_estimate_bytes() + pairs,
+            options.max_memory_bytes,
+        )?;
         let optimum = crate::optimum::solve(&scenario);
+        if optimum.is_none()
+            && let Some(free) = crate::optimum::solve_nodes(&scenario)
+        {
+            return Err(EnvError::InvalidScenario {
+                field: "max_turn_deg".into(),
+                message: format!(
+                    "no path from start to goal keeps every turn within {}°, although the heading and pitch limits alone allow one ({:.6} {})",
+                    turn.max_turn_deg,
+                    free.cost,
+                    scenario.unit()
+                ),
+            }
+            .into());
+        }
         Ok(scenario.with_optimum(optimum))
     }
 }

@@ -70,6 +70,7 @@ fn limits_strategy() -> impl Strategy<Value = VehicleLimits> {
         .prop_map(|(h, p)| VehicleLimits {
             max_heading_deg: h,
             max_pitch_deg: p,
+            max_turn_deg: None,
         })
 }
 
@@ -188,6 +189,7 @@ fn limits_of_89_999_degrees_give_the_dense_optimum_on_the_paper_scenarios() {
     let near = VehicleLimits {
         max_heading_deg: Some(89.999),
         max_pitch_deg: Some(89.999),
+        max_turn_deg: None,
     };
     for name in ["paper-seabed", "paper-spheres", "book-case"] {
         let spec = builtin(name).unwrap();
@@ -218,6 +220,7 @@ fn an_unreachable_goal_names_the_limit_and_by_how_much() {
         limits: VehicleLimits {
             max_heading_deg: Some(10.0),
             max_pitch_deg: None,
+            max_turn_deg: None,
         },
         ..SeabedSpec::paper(TableOrientation::RowIsTravel)
     };
@@ -236,6 +239,7 @@ fn limits_shrink_the_windows_and_keep_a_feasible_optimum() {
         limits: VehicleLimits {
             max_heading_deg: Some(45.0),
             max_pitch_deg: Some(30.0),
+            max_turn_deg: None,
         },
         ..SeabedSpec::paper(TableOrientation::RowIsTravel)
     };

@@ -13,6 +13,7 @@ fn limits(heading: Option<f64>, pitch: Option<f64>) -> VehicleLimits {
     VehicleLimits {
         max_heading_deg: heading,
         max_pitch_deg: pitch,
+        max_turn_deg: None,
     }
 }
 

@@ -394,7 +394,10 @@ impl Experiment {
         let _ = writeln!(s, "\n[params]");
         for param in acs3d_engine::params::PARAMS {
             let value = (param.get)(&self.fixed);
-            if value != acs3d_engine::params::Value::Auto {
+            // A parameter without a column is written only off its default, so that the spec
+            // hashes of experiments from before it existed stay the same.
+            let hidden = !param.column && value.same(param.default_value());
+            if value != acs3d_engine::params::Value::Auto && !hidden {
                 let _ = writeln!(s, "{} = {}", param.name, toml_text(value));
             }
         }

@@ -12,9 +12,15 @@ pub fn axes() -> impl Iterator<Item = &'static Param> {
     PARAMS.iter()
 }
 
-/// Names of [`axes`]: the parameter columns of `runs.csv` and compare's matching columns.
+/// The parameters that are `runs.csv` columns (every axis whose registry entry has `column`),
+/// in registry order.
+pub fn columns() -> impl Iterator<Item = &'static Param> {
+    axes().filter(|p| p.column)
+}
+
+/// Names of [`columns`]: the parameter columns of `runs.csv` and compare's matching columns.
 pub fn axis_names() -> Vec<&'static str> {
-    axes().map(|p| p.name).collect()
+    columns().map(|p| p.name).collect()
 }
 
 /// Whether `name` is one of [`axes`].
@@ -23,7 +29,7 @@ fn axis(name: &str) -> Option<&'static Param> {
 }
 
 fn names_text() -> String {
-    axis_names().join(", ")
+    axes().map(|p| p.name).collect::<Vec<_>>().join(", ")
 }
 
 /// A parameter value written in TOML, as its registry kind reads it (the range is checked later,

@@ -273,6 +273,7 @@ struct SpheresFile {
     step_limit: Option<usize>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    max_turn_deg: Option<f64>,
 }
 
 impl SpheresFile {
@@ -301,6 +302,7 @@ impl SpheresFile {
             limits: VehicleLimits {
                 max_heading_deg: self.max_heading_deg,
                 max_pitch_deg: self.max_pitch_deg,
+                max_turn_deg: self.max_turn_deg,
             },
         }
     }
@@ -327,6 +329,7 @@ struct SeabedFile {
     final_jump_unchecked: Option<bool>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    max_turn_deg: Option<f64>,
     /// `[planes, lateral, levels]`: the smooth synthetic seabed of the size benchmarks
     /// ([`SeabedSpec::synthetic`]) replaces the book terrain and its defaults.
     synthetic: Option<(usize, usize, usize)>,
@@ -362,6 +365,7 @@ impl SeabedFile {
             limits: VehicleLimits {
                 max_heading_deg: self.max_heading_deg,
                 max_pitch_deg: self.max_pitch_deg,
+                max_turn_deg: self.max_turn_deg,
             },
         }
     }
@@ -414,6 +418,7 @@ struct SeaFile {
     clearance_m: Option<f64>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    max_turn_deg: Option<f64>,
     currents: Option<scenario_currents::CurrentsKey>,
     objective: Option<scenario_currents::ObjectiveKey>,
     speed_mps: Option<f64>,
@@ -491,6 +496,7 @@ impl SeaFile {
             limits: VehicleLimits {
                 max_heading_deg: self.max_heading_deg,
                 max_pitch_deg: self.max_pitch_deg,
+                max_turn_deg: self.max_turn_deg,
             },
             currents,
         })

@@ -67,7 +67,7 @@ pub fn run_rows(
         .map(|r| r.optimum)
         .or_else(|| scenario.optimum().map(|o| o.cost));
     // A parameter that does not apply to the variant is an empty field.
-    let params = crate::registry::axes()
+    let params = crate::registry::columns()
         .map(|param| {
             if param.applies.to(label.algorithm) {
                 (param.get)(p).to_string()

@@ -229,6 +229,7 @@ fn the_benchmark_suite_parses_and_its_scenarios_build() {
             let limits = VehicleLimits {
                 max_heading_deg: Some(45.0),
                 max_pitch_deg: Some(30.0),
+                max_turn_deg: None,
             };
             assert_eq!(spec.limits, limits);
             continue;

@@ -5,6 +5,7 @@
 //! `transition.rs`, pheromone in `pheromone.rs`, η^β in `eta.rs`, meetings of two-ended ants in
 //! `meetings.rs`, the shared kernels in `kernels.rs`.
 
+use super::candidates::{Filter, previous_slot};
 use super::eta::{EtaCache, eta};
 use super::kernels::{Weight, path_cost_unchecked};
 use super::meetings::{Meetings, splice};
@@ -70,6 +71,8 @@ pub(super) struct Acs<'a> {
     /// Prefixes and suffixes through each node, when the ants are two-ended.
     pub meetings: Option<Meetings>,
     candidates: u64,
+    /// Dead-end pruning and the turn limit (`candidates.rs`); inactive by default.
+    filter: Filter<'a>,
 }
 
 impl<'a> Acs<'a> {
@@ -109,6 +112,7 @@ impl<'a> Acs<'a> {
             ants,
             meetings: (sw.ends == Ends::TwoEnded).then(|| Meetings::new(sc.planes(), sc.slots())),
             candidates: 0,
+            filter: Filter::new(sc, p.dead_ends),
         }
     }
 
@@ -257,7 +261,12 @@ impl<'a> Acs<'a> {
                 // Forward ants cross from plane `step` to `step + 1`; backward ants the other way.
                 let a = if forward { step } else { segments - 1 - step };
                 let target_plane = if forward { a + 1 } else { a };
-                let Some(to) = self.choose(rng, forward, a, from, beta) else {
+                let previous = if self.filter.is_active() {
+                    previous_slot(&self.ants[k].trail, forward, a)
+                } else {
+                    None
+                };
+                let Some(to) = self.choose(rng, forward, a, from, previous, beta) else {
                     self.ants[k].alive = false;
                     dead += 1;
                     continue;
@@ -291,7 +300,8 @@ impl<'a> Acs<'a> {
         dead
     }
 
-    /// The best join of this iteration, written into `out` with its cost summed start to goal.
+    /// The best join of this iteration, written into `out` with its cost summed start to goal;
+    /// false when there is none (or it breaks the turn limit).
     pub(super) fn best_join(&self, out: &mut Path) -> bool {
         let Some(join) = self.meetings.as_ref().and_then(Meetings::best) else {
             return false;
@@ -299,7 +309,11 @@ impl<'a> Acs<'a> {
         let forward = &self.ants[join.forward_ant as usize].trail;
         let backward = &self.ants[join.backward_ant as usize].trail;
         splice(self.sc, join.plane, forward, backward, out);
-        true
+        // Under a turn limit the join must turn within it at the meeting node; the meeting rule
+        // keeps one best pair per node, so a pair that turns too sharply there is dropped.
+        let (sc, p) = (self.sc, join.plane);
+        let s = |plane: usize| out.slots[plane] as usize;
+        sc.turn_limit().is_none() || sc.turn_allowed(p, s(p - 1), s(p), s(p + 1))
     }
 
     /// Eq. (3.11)–(3.12): the nodes (or edges) of a join that beat the best get

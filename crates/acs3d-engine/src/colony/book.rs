@@ -13,9 +13,16 @@ pub(super) struct Book;
 
 impl Colony for Book {
     fn unsupported(&self, scenario: &Scenario) -> Option<&'static str> {
-        (scenario.objective() != Objective::BookFitness).then_some(
-            "the book program needs a scenario with the book's fitness and grid (use book-case)",
-        )
+        if scenario.objective() != Objective::BookFitness {
+            return Some(
+                "the book program needs a scenario with the book's fitness and grid (use book-case)",
+            );
+        }
+        // The teaching program has its own move rules and knows nothing of turns.
+        scenario
+            .turn_limit()
+            .is_some()
+            .then_some("the book program does not keep a turn limit (max_turn_deg)")
     }
 
     fn uses(&self, _what: Uses) -> bool {

@@ -6,6 +6,7 @@
 
 mod acs;
 mod book;
+pub mod candidates;
 mod eta;
 mod exponents;
 mod kernels;
@@ -111,6 +112,27 @@ impl Heuristic {
         match self {
             Heuristic::Segment => "segment",
             Heuristic::Goal => "goal",
+        }
+    }
+}
+
+/// What an ant does when its allowed set holds no target: the paper's ants die there (silently:
+/// it never says), a planner's ants are kept out of such dead ends (docs/algorithm.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DeadEnds {
+    /// The ant stops and its path is lost (the paper, and every committed result).
+    Die,
+    /// Ants choose only among moves that lie on some start → goal path
+    /// ([`crate::reach::Marks`]), so an ant never dies.
+    Prune,
+}
+
+impl DeadEnds {
+    pub fn name(self) -> &'static str {
+        match self {
+            DeadEnds::Die => "die",
+            DeadEnds::Prune => "prune",
         }
     }
 }
@@ -263,6 +285,8 @@ pub struct ColonyParams {
     pub heuristic: Heuristic,
     /// Share of the colony that starts at the goal when the ants are two-ended.
     pub backward_share: f64,
+    /// Whether ants die in dead ends or are kept out of them.
+    pub dead_ends: DeadEnds,
 }
 
 impl Default for ColonyParams {
@@ -278,6 +302,7 @@ impl Default for ColonyParams {
             tau0: None,
             heuristic: Heuristic::Segment,
             backward_share: 0.5,
+            dead_ends: DeadEnds::Die,
         }
     }
 }

@@ -30,6 +30,10 @@ impl Acs<'_> {
 
     /// Transition rule (3.1)–(3.2): with probability q0 the allowed candidate with the largest
     /// τ·η^β, otherwise one drawn with probability ∝ τ·η^β. `None` when the allowed set is empty.
+    /// With dead-end pruning or a turn limit the candidates first pass the run's [`Filter`]
+    /// (`previous` is the ant's slot before `from`, for the turn); nothing else changes.
+    ///
+    /// [`Filter`]: super::super::candidates::Filter
     #[inline(always)]
     pub(super) fn choose(
         &mut self,
@@ -37,6 +41,7 @@ impl Acs<'_> {
         forward: bool,
         a: usize,
         from: usize,
+        previous: Option<usize>,
         beta: f64,
     ) -> Option<usize> {
         let sc = self.sc;
@@ -57,8 +62,18 @@ impl Acs<'_> {
             window,
             mask,
         };
-        let (area, best) = self.weigh(&mv, beta, exploit);
+        let filtered = self.filter.is_active();
+        // Filtered weights need their maximum after the filter: the weighing does not track it.
+        let (area, mut best) = self.weigh(&mv, beta, exploit && !filtered);
         self.candidates += area as u64;
+        if filtered {
+            let weights = &mut self.weights[..area];
+            self.filter
+                .apply(forward, a, from, previous, window, weights);
+            if exploit {
+                track_block_max(weights, 0, &mut best);
+            }
+        }
         let position = if exploit {
             let (max, block_start, block_end) = best;
             if max <= 0.0 {

@@ -1,4 +1,5 @@
-//! Vehicle limits: the largest heading off the travel axis and the largest pitch of a segment.
+//! Vehicle limits: the largest heading off the travel axis and the largest pitch of a segment,
+//! and the largest turn between consecutive segments.
 
 use super::EnvError;
 
@@ -9,17 +10,21 @@ pub const LIMIT_TOLERANCE: f64 = 1e-9;
 ///
 /// A segment with forward step dx, lateral step dy and vertical step dz is allowed iff
 /// |dy| ≤ dx·tan(max_heading) and |dz| ≤ √(dx² + dy²)·tan(max_pitch), each with relative
-/// tolerance [`LIMIT_TOLERANCE`].
+/// tolerance [`LIMIT_TOLERANCE`]. `max_turn_deg` bounds the angle between consecutive segments
+/// ([`TurnLimit`]); it is a property of pairs of segments, so the allowed sets ignore it and the
+/// colonies and the optimum apply it along a path.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct VehicleLimits {
     pub max_heading_deg: Option<f64>,
     pub max_pitch_deg: Option<f64>,
+    pub max_turn_deg: Option<f64>,
 }
 
 impl VehicleLimits {
     pub const NONE: VehicleLimits = VehicleLimits {
         max_heading_deg: None,
         max_pitch_deg: None,
+        max_turn_deg: None,
     };
 
     /// Refuses a limit outside 0 < v ≤ 90 degrees, naming the key.
@@ -37,7 +42,20 @@ impl VehicleLimits {
                 });
             }
         }
+        if let Some(v) = self.max_turn_deg
+            && !(v > 0.0 && v <= 180.0)
+        {
+            return Err(EnvError::InvalidScenario {
+                field: "max_turn_deg".into(),
+                message: format!("{v} must lie in (0, 180] degrees"),
+            });
+        }
         Ok(())
+    }
+
+    /// The turn limit, if one is set.
+    pub fn turn(&self) -> Option<TurnLimit> {
+        self.max_turn_deg.map(TurnLimit::new)
     }
 
     /// tan of a limit, `None` when the limit is absent or 90° (no bound).
@@ -74,6 +92,7 @@ impl VehicleLimits {
         }
     }
 
+    /// Whether heading and pitch are unlimited (the segment test; a turn limit is not one).
     pub fn is_unlimited(&self) -> bool {
         self.max_heading_deg.is_none() && self.max_pitch_deg.is_none()
     }
@@ -170,6 +189,49 @@ impl PreparedLimits {
     }
 }
 
+/// Absolute tolerance on the cosine of a turn, so that a turn exactly at the limit is allowed.
+pub const TURN_TOLERANCE: f64 = 1e-9;
+
+/// `max_turn_deg`: at every interior node the angle between the incoming segment u and the
+/// outgoing segment v (3-D vectors in the scenario's length unit) must not exceed the limit:
+/// u·v ≥ |u|·|v|·(cos(max_turn) − [`TURN_TOLERANCE`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnLimit {
+    pub max_turn_deg: f64,
+    /// cos(max_turn) − tolerance, computed once.
+    cos_min: f64,
+}
+
+impl TurnLimit {
+    pub fn new(max_turn_deg: f64) -> TurnLimit {
+        TurnLimit {
+            max_turn_deg,
+            cos_min: max_turn_deg.to_radians().cos() - TURN_TOLERANCE,
+        }
+    }
+
+    /// The turn test of the node between segments `u` and `v`.
+    #[inline]
+    pub fn allows(&self, u: [f64; 3], v: [f64; 3]) -> bool {
+        let dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        dot >= norm(u) * norm(v) * self.cos_min
+    }
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// The angle between segments `u` and `v` in degrees (0 for a zero-length segment).
+pub fn turn_angle_deg(u: [f64; 3], v: [f64; 3]) -> f64 {
+    let lengths = norm(u) * norm(v);
+    if lengths == 0.0 {
+        return 0.0;
+    }
+    let dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    (dot / lengths).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -179,6 +241,7 @@ mod tests {
         let limits = VehicleLimits {
             max_heading_deg: Some(45.0),
             max_pitch_deg: Some(30.0),
+            max_turn_deg: None,
         };
         // |dy| ≤ dx·tan 45° = dx, at the limit allowed.
         assert!(limits.allows(1.0, 1.0, 0.0));
@@ -203,6 +266,7 @@ mod tests {
             let err = VehicleLimits {
                 max_heading_deg: h,
                 max_pitch_deg: p,
+                max_turn_deg: None,
             }
             .validate()
             .unwrap_err();
@@ -214,7 +278,8 @@ mod tests {
         assert!(
             VehicleLimits {
                 max_heading_deg: Some(90.0),
-                max_pitch_deg: Some(0.1)
+                max_pitch_deg: Some(0.1),
+                max_turn_deg: None,
             }
             .validate()
             .is_ok()
@@ -222,10 +287,31 @@ mod tests {
     }
 
     #[test]
+    fn turn_rule_angle_between_segments_at_most_the_limit() {
+        let limit = TurnLimit::new(45.0);
+        // A 45° turn in the horizontal plane is allowed, a little more is not.
+        assert!(limit.allows([1.0, 0.0, 0.0], [1.0, 1.0, 0.0]));
+        assert!(!limit.allows([1.0, 0.0, 0.0], [1.0, 1.0 + 1e-6, 0.0]));
+        // The angle is between 3-D vectors: a 45° climb after a level segment is a 45° turn.
+        assert!(limit.allows([2.0, 0.0, 0.0], [3.0, 0.0, 3.0]));
+        assert!((turn_angle_deg([1.0, 0.0, 0.0], [1.0, 1.0, 0.0]) - 45.0).abs() < 1e-12);
+        assert!((turn_angle_deg([1.0, 1.0, 0.0], [1.0, -1.0, 0.0]) - 90.0).abs() < 1e-12);
+        assert!(TurnLimit::new(180.0).allows([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]));
+        for bad in [0.0, -1.0, 180.5, f64::NAN] {
+            let limits = VehicleLimits {
+                max_turn_deg: Some(bad),
+                ..VehicleLimits::NONE
+            };
+            assert!(limits.validate().unwrap_err().to_string().contains("max_turn_deg"));
+        }
+    }
+
+    #[test]
     fn unreachable_goal_names_the_limit_and_the_shortfall() {
         let limits = VehicleLimits {
             max_heading_deg: Some(10.0),
             max_pitch_deg: None,
+            max_turn_deg: None,
         };
         let err = limits
             .check_reachable(20.0, 6.0, 0.0, 20, "km")

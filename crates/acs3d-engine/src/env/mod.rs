@@ -19,7 +19,7 @@ use crate::geometry::Sphere;
 use crate::sea::SeaError;
 use crate::terrain::{Terrain, TerrainError};
 
-pub use limits::VehicleLimits;
+pub use limits::{TurnLimit, VehicleLimits};
 
 /// What a scenario kind refuses in its spec: a bad terrain, a bad sea-level grid or frame, or a
 /// field out of range. Each message names the field and the value.
@@ -112,6 +112,8 @@ pub(crate) struct ScenarioMeta {
     pub final_jump_unchecked: bool,
     pub objective: Objective,
     pub obstacles: Obstacles,
+    /// `max_turn_deg`, applied along paths (not by the allowed sets).
+    pub turn: Option<TurnLimit>,
 }
 
 impl std::fmt::Debug for ScenarioMeta {

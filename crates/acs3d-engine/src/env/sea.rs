@@ -311,6 +311,7 @@ impl SeaSpec {
             limits: VehicleLimits {
                 max_heading_deg: Some(45.0),
                 max_pitch_deg: Some(30.0),
+                max_turn_deg: None,
             },
             currents: None,
         }
@@ -413,6 +414,7 @@ pub(crate) fn build(spec: &SeaSpec) -> Result<(Arc<dyn Environment>, ScenarioMet
             Objective::Length
         },
         obstacles: Obstacles::Sea,
+        turn: spec.limits.turn(),
     };
     Ok((Arc::new(env), meta))
 }

@@ -460,6 +460,7 @@ pub(crate) fn build(spec: &SeabedSpec) -> Result<(Arc<dyn Environment>, Scenario
             cell_km: spec.cell_km,
             clearance_m: spec.clearance_m,
         },
+        turn: spec.limits.turn(),
     };
     Ok((Arc::new(env), meta))
 }

@@ -272,6 +272,7 @@ pub(crate) fn build(spec: &SphereSpec) -> Result<(Arc<dyn Environment>, Scenario
             spheres: spec.spheres.clone(),
             margin: spec.margin,
         },
+        turn: spec.limits.turn(),
     };
     Ok((Arc::new(env), meta))
 }
