@@ -1,0 +1,107 @@
+//! `dead_ends = "prune"` on the benchmark suite: no ant dies and every run finds a path on every
+//! scenario with a feasible optimum (short runs); `max_turn_deg` and `dead_ends` bad input.
+
+use acs3d_engine::{Algorithm, ColonyParams, DeadEnds, run};
+
+/// Every suite scenario but the 2.06-million-node synthetic seabed (too large for a test of
+/// seconds; its optimum is the straight line at the top level, which no ant can miss).
+#[test]
+fn pruned_ants_never_die_on_the_suite_and_every_run_finds_a_path() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/suite.toml");
+    let suite = acs3d::experiment::Experiment::load(std::path::Path::new(file)).unwrap();
+    let mut checked = 0;
+    for entry in &suite.scenarios {
+        if entry.spec.name() == "synthetic-201x201x51" {
+            continue;
+        }
+        let sc = entry.spec.build().unwrap();
+        assert!(sc.optimum().is_some(), "{}", sc.name());
+        for variant in ["basic", "improved"] {
+            for seed in 0..3 {
+                let params = ColonyParams {
+                    ants: 6,
+                    iterations: 3,
+                    critical_t: 2,
+                    dead_ends: DeadEnds::Prune,
+                    ..ColonyParams::default()
+                };
+                let algorithm = Algorithm::preset(variant).unwrap();
+                let record = run(&sc, &algorithm, &params, seed).unwrap();
+                assert_eq!(record.dead_ants, 0, "{} {variant} seed {seed}", sc.name());
+                let best = record.best.as_ref().expect("a path");
+                assert_eq!(sc.path_cost(&best.slots), Some(best.cost));
+                assert!(record.iterations.iter().all(|it| it.ants_finished == 6));
+            }
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 7);
+}
+
+/// Under `die` ants do die on the tight suite scenarios: the property above is not vacuous.
+#[test]
+fn without_pruning_ants_die_on_paper_seabed_45_10() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/suite.toml");
+    let suite = acs3d::experiment::Experiment::load(std::path::Path::new(file)).unwrap();
+    let entry = suite
+        .scenarios
+        .iter()
+        .find(|e| e.spec.name() == "paper-seabed-45-10")
+        .expect("in the suite");
+    let sc = entry.spec.build().unwrap();
+    let params = ColonyParams {
+        ants: 6,
+        iterations: 3,
+        ..ColonyParams::default()
+    };
+    let record = run(&sc, &Algorithm::preset("basic").unwrap(), &params, 0).unwrap();
+    assert!(record.dead_ants > 0);
+}
+
+/// Runs the CLI on a copy of paper-seabed-45-10 with `extra` appended to its file.
+fn run_cli(extra: &str, args: &[&str]) -> std::process::Output {
+    let dir = std::env::temp_dir().join(format!("acs3d-constraints-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../experiments/scenarios/suite/paper-seabed-45-10.toml"
+    );
+    let text = std::fs::read_to_string(base).unwrap() + extra;
+    let file = dir.join(format!("s{}.toml", text.len()));
+    std::fs::write(&file, text).unwrap();
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_acs3d"));
+    cmd.args(["run", "--scenario"]).arg(&file).args(args);
+    cmd.output().unwrap()
+}
+
+fn one_line_exit_2(out: &std::process::Output, needle: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains(needle), "{err}");
+}
+
+#[test]
+fn bad_turn_limits_and_dead_end_rules_are_one_line_exit_2() {
+    let short = ["--ants", "2", "--iterations", "1"];
+    one_line_exit_2(
+        &run_cli("max_turn_deg = 200\n", &short),
+        "max_turn_deg: 200 must lie in (0, 180] degrees",
+    );
+    one_line_exit_2(
+        &run_cli("max_turn_deg = 0\n", &short),
+        "max_turn_deg: 0 must lie in (0, 180] degrees",
+    );
+    one_line_exit_2(
+        &run_cli("max_turn_deg = 10\n", &short),
+        "no path from start to goal keeps every turn within 10°, although the heading and pitch limits alone allow one",
+    );
+    let mut args = short.to_vec();
+    args.extend(["--dead-ends", "nope"]);
+    one_line_exit_2(&run_cli("", &args), "dead_ends = nope: must be die or prune");
+    let mut args = short.to_vec();
+    args.extend(["--dead-ends", "prune"]);
+    let out = run_cli("max_turn_deg = 45\n", &args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("dead ants   0"));
+}
