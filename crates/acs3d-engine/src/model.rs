@@ -19,6 +19,15 @@ pub struct Path {
     pub cost: f64,
 }
 
+/// How much a path turns (docs/algorithm.md, turn limits): the sum and the largest of the angles
+/// between consecutive segments at its interior nodes, in degrees, and how many exceed 1°.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Turning {
+    pub total_deg: f64,
+    pub max_deg: f64,
+    pub turns_over_1deg: usize,
+}
+
 /// A built scenario: the layered graph with its allowed sets, shared read-only by every run.
 #[derive(Debug, Clone)]
 pub struct Scenario {
@@ -411,6 +420,23 @@ impl Scenario {
                 })),
             }
         })
+    }
+
+    /// The turning of a path given as one slot per plane ([`Turning`]), from its node positions.
+    pub fn turning(&self, slots: &[u32]) -> Turning {
+        let mut t = Turning::default();
+        for plane in 1..slots.len().saturating_sub(1) {
+            let [p, m, n] =
+                [plane - 1, plane, plane + 1].map(|q| self.model_position(q, slots[q] as usize));
+            let angle = crate::env::limits::turn_angle_deg(
+                [m[0] - p[0], m[1] - p[1], m[2] - p[2]],
+                [n[0] - m[0], n[1] - m[1], n[2] - m[2]],
+            );
+            t.total_deg += angle;
+            t.max_deg = t.max_deg.max(angle);
+            t.turns_over_1deg += usize::from(angle > 1.0);
+        }
+        t
     }
 
     /// `max_turn_deg`, if the scenario has one.

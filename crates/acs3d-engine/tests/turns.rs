@@ -293,3 +293,19 @@ fn a_turn_limit_no_path_keeps_is_refused_naming_what_heading_and_pitch_allow() {
     );
     assert!(!err.contains('\n'));
 }
+
+#[test]
+fn turning_sums_the_angles_at_interior_nodes_and_counts_those_over_1_degree() {
+    let sc = builtin("paper-seabed").unwrap().build().unwrap();
+    let path = &sc.optimum().unwrap().slots;
+    let angles = turns(&sc, path);
+    let t = sc.turning(path);
+    assert!((t.total_deg - angles.iter().sum::<f64>()).abs() < 1e-9);
+    assert_eq!(t.max_deg, angles.iter().cloned().fold(0.0, f64::max));
+    assert_eq!(t.turns_over_1deg, angles.iter().filter(|&&a| a > 1.0).count());
+    assert!(t.turns_over_1deg > 0);
+    // A path straight along the planes at one level does not turn.
+    let (ni, nk) = sc.grid();
+    let straight = vec![(ni / 2 * nk + nk - 1) as u32; sc.planes()];
+    assert_eq!(sc.turning(&straight), acs3d_engine::Turning::default());
+}

@@ -446,6 +446,7 @@ fn run(args: &RunArgs) -> Result<()> {
         dead_ants: record.as_ref().map_or(0, |r| r.dead_ants),
         wall_seconds: wall,
         path: best.map(|b| nodes(scenario, &b.slots)).unwrap_or_default(),
+        turning: best.map(|b| scenario.turning(&b.slots).into()),
     };
     if let Some(file) = &args.geojson {
         match report.best {

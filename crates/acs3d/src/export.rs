@@ -32,6 +32,27 @@ pub struct RunReport {
     pub dead_ants: u64,
     pub wall_seconds: f64,
     pub path: Vec<Node>,
+    /// The best path's turning (JSON only), absent without a path.
+    pub turning: Option<TurningReport>,
+}
+
+/// A path's turning ([`acs3d_engine::Turning`]): total and largest angle at its interior nodes
+/// (degrees) and the number of turns over 1°.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct TurningReport {
+    pub total_deg: f64,
+    pub max_deg: f64,
+    pub turns_over_1deg: usize,
+}
+
+impl From<acs3d_engine::Turning> for TurningReport {
+    fn from(t: acs3d_engine::Turning) -> Self {
+        TurningReport {
+            total_deg: t.total_deg,
+            max_deg: t.max_deg,
+            turns_over_1deg: t.turns_over_1deg,
+        }
+    }
 }
 
 /// Writes a report in one format.
