@@ -28,7 +28,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("paper-seabed", builtin("paper-seabed")?),
         ("paper-spheres", builtin("paper-spheres")?),
         ("paper-seabed-45-10", seabed(Some(45.0), Some(10.0), None)),
-        ("paper-seabed-45-10-turn-45", seabed(Some(45.0), Some(10.0), Some(45.0))),
+        (
+            "paper-seabed-45-10-turn-45",
+            seabed(Some(45.0), Some(10.0), Some(45.0)),
+        ),
         ("paper-seabed-turn-45", seabed(None, None, Some(45.0))),
     ];
     println!("scenario | build (s) | marks (s) | marks / build | marks (bytes)");
@@ -44,7 +47,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             marks.push(t.elapsed().as_secs_f64());
         }
         let (b, m) = (median(builds), median(marks));
-        println!("{name} | {b:.4} | {m:.4} | {:.1} % | {bytes}", 100.0 * m / b);
+        println!(
+            "{name} | {b:.4} | {m:.4} | {:.1} % | {bytes}",
+            100.0 * m / b
+        );
     }
     Ok(())
 }

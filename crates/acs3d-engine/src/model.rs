@@ -415,9 +415,10 @@ impl Scenario {
             };
             match self.meta.turn {
                 None => reach::mark(&layout, None),
-                Some(_) => reach::mark(&layout, Some(&|plane, prev, mid, next| {
-                    self.turn_allowed(plane, prev, mid, next)
-                })),
+                Some(_) => reach::mark(
+                    &layout,
+                    Some(&|plane, prev, mid, next| self.turn_allowed(plane, prev, mid, next)),
+                ),
             }
         })
     }

@@ -104,7 +104,8 @@ fn solve_pairs(scenario: &Scenario) -> Option<Path> {
                 let next_mask = scenario.forward_mask(a + 1, to);
                 let next_window = scenario.forward_window(a + 1, to);
                 for_each_in_window(next_window, nk, |next_position, next| {
-                    if next_mask[next_position] == 0 || !scenario.turn_allowed(a + 1, from, to, next)
+                    if next_mask[next_position] == 0
+                        || !scenario.turn_allowed(a + 1, from, to, next)
                     {
                         return;
                     }

@@ -77,17 +77,45 @@ pub(crate) type TurnTest<'a> = &'a dyn Fn(usize, usize, usize, usize) -> bool;
 
 /// The marks of a built graph; `turn` is the turn test when the scenario has a turn limit.
 pub(crate) fn mark(g: &Layout<'_>, turn: Option<TurnTest<'_>>) -> Marks {
-    let forward = match turn {
+    match turn {
         None => node_marks(g),
-        Some(turn) => pair_marks(g, turn),
-    };
-    let backward = transpose(g, &forward);
-    Marks { forward, backward }
+        Some(turn) => {
+            let forward = pair_marks(g, turn);
+            let backward = transpose(g, &forward);
+            Marks { forward, backward }
+        }
+    }
+}
+
+/// Sets bit `offset(source) + position` of every allowed entry of `index` whose source and
+/// target pass `keep` (source node and target node, by plane · slots + slot).
+fn entry_bits(
+    index: &DirectionIndex,
+    g: &Layout<'_>,
+    target_shift: isize,
+    keep: impl Fn(usize, usize) -> bool,
+) -> Bits {
+    let (slots, nk) = (g.slots, g.nk);
+    let mut bits = Bits::new(index.total_area());
+    for source in 0..g.segments * slots {
+        let window = index.window(source);
+        if window.is_empty() {
+            continue;
+        }
+        let target_base = ((source / slots) as isize + target_shift) as usize * slots;
+        let (mask, offset) = (index.mask(source), index.offset(source));
+        for_each_in_window(window, nk, |position, to| {
+            if mask[position] == 1 && keep(source, target_base + to) {
+                bits.set(offset + position);
+            }
+        });
+    }
+    bits
 }
 
 /// Without a turn limit: nodes reachable from the start and nodes that reach the goal, then one
-/// bit per forward entry, both ends marked.
-fn node_marks(g: &Layout<'_>) -> Bits {
+/// bit per entry of each direction.
+fn node_marks(g: &Layout<'_>) -> Marks {
     let Layout {
         sets,
         segments,
@@ -126,22 +154,13 @@ fn node_marks(g: &Layout<'_>) -> Bits {
             reaches[source] = any;
         }
     }
-    let mut bits = Bits::new(f.total_area());
-    for a in 0..segments {
-        for from in 0..slots {
-            let source = a * slots + from;
-            if !reached[source] {
-                continue;
-            }
-            let (mask, offset) = (f.mask(source), f.offset(source));
-            for_each_in_window(f.window(source), nk, |position, to| {
-                if mask[position] == 1 && reaches[(a + 1) * slots + to] {
-                    bits.set(offset + position);
-                }
-            });
-        }
-    }
-    bits
+    // A move lies on a start → goal path iff its tail is reached and its head reaches the goal;
+    // the backward sets' source is the head (plane a + 1), their target the tail (plane a).
+    let forward = entry_bits(f, g, 1, |tail, head| reached[tail] && reaches[head]);
+    let backward = entry_bits(&sets.backward, g, 0, |head, tail| {
+        reached[tail] && reaches[head + slots]
+    });
+    Marks { forward, backward }
 }
 
 /// Under a turn limit: per forward entry, whether some turn-allowed continuation reaches the goal

@@ -20,7 +20,10 @@ fn turns(sc: &Scenario, path: &[u32]) -> Vec<f64> {
                 [plane - 1, plane, plane + 1].map(|q| sc.model_position(q, path[q] as usize));
             let u = Vector3::new(m[0] - p[0], m[1] - p[1], m[2] - p[2]);
             let v = Vector3::new(n[0] - m[0], n[1] - m[1], n[2] - m[2]);
-            (u.dot(&v) / (u.norm() * v.norm())).clamp(-1.0, 1.0).acos().to_degrees()
+            (u.dot(&v) / (u.norm() * v.norm()))
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees()
         })
         .collect()
 }
@@ -39,9 +42,11 @@ fn keeps_limits(sc: &Scenario, limits: &VehicleLimits, path: &[u32]) -> bool {
             && limits
                 .max_pitch_deg
                 .is_none_or(|v| dz.abs() <= (dx * dx + dy * dy).sqrt() * v.to_radians().tan() * tol)
-            && sc
-                .environment()
-                .segment_allowed(a, sc.grid_index(path[a] as usize), sc.grid_index(path[a + 1] as usize))
+            && sc.environment().segment_allowed(
+                a,
+                sc.grid_index(path[a] as usize),
+                sc.grid_index(path[a + 1] as usize),
+            )
     });
     let nodes_ok = (1..sc.segments()).all(|plane| sc.is_active(plane, path[plane] as usize));
     let turns_ok = limits
@@ -150,7 +155,10 @@ fn check_exact(
         {
             let free = without_turn().expect("builds without the turn limit");
             prop_assert!(free.optimum().is_some());
-            prop_assert!(brute_force(&free, limits).is_none(), "a path keeps the turn limit");
+            prop_assert!(
+                brute_force(&free, limits).is_none(),
+                "a path keeps the turn limit"
+            );
             return Ok(());
         }
         Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => return Ok(()),
@@ -160,7 +168,12 @@ fn check_exact(
     match (brute, sc.optimum()) {
         (None, None) => {}
         (Some(b), Some(d)) => {
-            prop_assert!((b - d.cost).abs() <= 1e-12 * b.max(1.0), "brute {} vs dp {}", b, d.cost);
+            prop_assert!(
+                (b - d.cost).abs() <= 1e-12 * b.max(1.0),
+                "brute {} vs dp {}",
+                b,
+                d.cost
+            );
             prop_assert!(keeps_limits(&sc, limits, &d.slots));
             prop_assert_eq!(sc.path_cost(&d.slots), Some(d.cost));
         }
@@ -271,7 +284,11 @@ fn a_binding_turn_limit_lengthens_the_optimum_and_keeps_every_turn() {
     assert!(turns(&free, &f.slots).iter().any(|&t| t > 45.0));
     assert!(turns(&sc, &o.slots).iter().all(|&t| t <= 45.0 + 1e-6));
     assert_eq!(sc.path_cost(&o.slots), Some(o.cost));
-    assert_eq!(sc.path_cost(&f.slots), None, "the free optimum breaks the turn limit");
+    assert_eq!(
+        sc.path_cost(&f.slots),
+        None,
+        "the free optimum breaks the turn limit"
+    );
 }
 
 #[test]
@@ -302,7 +319,10 @@ fn turning_sums_the_angles_at_interior_nodes_and_counts_those_over_1_degree() {
     let t = sc.turning(path);
     assert!((t.total_deg - angles.iter().sum::<f64>()).abs() < 1e-9);
     assert_eq!(t.max_deg, angles.iter().cloned().fold(0.0, f64::max));
-    assert_eq!(t.turns_over_1deg, angles.iter().filter(|&&a| a > 1.0).count());
+    assert_eq!(
+        t.turns_over_1deg,
+        angles.iter().filter(|&&a| a > 1.0).count()
+    );
     assert!(t.turns_over_1deg > 0);
     // A path straight along the planes at one level does not turn.
     let (ni, nk) = sc.grid();

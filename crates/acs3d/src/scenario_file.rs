@@ -225,30 +225,6 @@ pub fn replace_terrain(loaded: &mut LoadedScenario, path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The fields of a seabed scenario that do not fit its terrain's size (a built-in's fields with a
-/// `--terrain` of another size), each with the range it must lie in.
-fn fields_off_the_terrain(spec: &SeabedSpec) -> Vec<String> {
-    let (travel, lateral) = match spec.orientation {
-        TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
-        TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
-    };
-    let mut misfits = Vec::new();
-    let (lo, hi) = spec.lateral_range;
-    if hi > lateral {
-        misfits.push(format!(
-            "lateral_range = [{lo}, {hi}] (the terrain has {lateral} lateral cells)"
-        ));
-    }
-    for (field, (x, y, h), plane) in [("start", spec.start, 1), ("goal", spec.goal, travel)] {
-        if x != plane || y > lateral {
-            misfits.push(format!(
-                "{field} = [{x}, {y}, {h}] (x must be travel plane {plane} of {travel}, y at most {lateral})"
-            ));
-        }
-    }
-    misfits
-}
-
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphereEntry {
@@ -502,3 +478,7 @@ impl SeaFile {
         })
     }
 }
+
+#[path = "scenario_file_fit.rs"]
+mod fit;
+use fit::fields_off_the_terrain;

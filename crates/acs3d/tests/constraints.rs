@@ -98,10 +98,48 @@ fn bad_turn_limits_and_dead_end_rules_are_one_line_exit_2() {
     );
     let mut args = short.to_vec();
     args.extend(["--dead-ends", "nope"]);
-    one_line_exit_2(&run_cli("", &args), "dead_ends = nope: must be die or prune");
+    one_line_exit_2(
+        &run_cli("", &args),
+        "dead_ends = nope: must be die or prune",
+    );
     let mut args = short.to_vec();
     args.extend(["--dead-ends", "prune"]);
     let out = run_cli("max_turn_deg = 45\n", &args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stdout).contains("dead ants   0"));
+}
+
+/// `dead_ends` is tunable: a tuning file may list it, and irace's parameters.txt carries it.
+#[test]
+fn dead_ends_is_a_categorical_of_the_tuner_and_of_irace() {
+    let base = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/tune.toml");
+    let text = std::fs::read_to_string(base).unwrap() + "dead_ends = [\"die\", \"prune\"]\n";
+    let dir = std::env::temp_dir().join(format!("acs3d-tune-dead-ends-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("tune.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_acs3d"))
+        .arg("tune")
+        .arg(&file)
+        .args(["--irace-parameters", "basic"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let params = String::from_utf8_lossy(&out.stdout);
+    let line = params
+        .lines()
+        .find(|l| l.starts_with("dead_ends"))
+        .expect("a dead_ends line");
+    assert!(
+        line.contains("\"--dead-ends \" c") && line.contains("(die, prune)"),
+        "{line}"
+    );
 }

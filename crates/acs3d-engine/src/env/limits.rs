@@ -302,7 +302,13 @@ mod tests {
                 max_turn_deg: Some(bad),
                 ..VehicleLimits::NONE
             };
-            assert!(limits.validate().unwrap_err().to_string().contains("max_turn_deg"));
+            assert!(
+                limits
+                    .validate()
+                    .unwrap_err()
+                    .to_string()
+                    .contains("max_turn_deg")
+            );
         }
     }
 
