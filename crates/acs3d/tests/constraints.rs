@@ -143,3 +143,32 @@ fn dead_ends_is_a_categorical_of_the_tuner_and_of_irace() {
         "{line}"
     );
 }
+
+/// `run --json` carries the best path's turning; under a turn limit its largest turn keeps it.
+#[test]
+fn run_json_reports_the_turning_of_the_best_path() {
+    let args = [
+        "--ants",
+        "4",
+        "--iterations",
+        "2",
+        "--dead-ends",
+        "prune",
+        "--json",
+    ];
+    let out = run_cli("max_turn_deg = 45\n", &args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let turning = &json["turning"];
+    let (total, max) = (
+        turning["total_deg"].as_f64().unwrap(),
+        turning["max_deg"].as_f64().unwrap(),
+    );
+    let over = turning["turns_over_1deg"].as_u64().unwrap();
+    assert!(max <= 45.0 + 1e-6 && max <= total, "{turning}");
+    assert!(over >= 1, "{turning}");
+}
