@@ -13,7 +13,7 @@ use std::fmt;
 
 use thiserror::Error;
 
-use crate::colony::{Algorithm, ColonyError, ColonyParams, Heuristic, Uses};
+use crate::colony::{Algorithm, ColonyError, ColonyParams, DeadEnds, Heuristic, Uses};
 
 /// A value a parameter does not take: the parameter, the value as given and what it must be.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -151,6 +151,11 @@ pub struct Param {
     /// Whether `auto` (no value) is allowed, and what it means.
     pub auto: Option<&'static str>,
     pub applies: Applies,
+    /// Whether the parameter is a `runs.csv` column and is written to `experiment.toml` at its
+    /// default. False for a parameter added after results were committed (`dead_ends`), so that
+    /// every committed table and spec hash stays byte-identical: a run off its default is still
+    /// recorded, by its cell key (a grid axis) or by `experiment.toml` (a fixed value).
+    pub column: bool,
     pub get: fn(&ColonyParams) -> Value,
     pub set: fn(&mut ColonyParams, Value),
 }
@@ -172,6 +177,7 @@ fn real(v: Value) -> f64 {
 }
 
 const HEURISTICS: &[&str] = &["segment", "goal"];
+const DEAD_ENDS: &[&str] = &["die", "prune"];
 
 /// Every colony parameter, in the order of the cell keys, the `run` flags and `runs.csv`.
 pub const PARAMS: &[Param] = &[
@@ -187,6 +193,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::All,
+        column: true,
         get: |p| Value::Int(p.ants as u64),
         set: |p, v| p.ants = int(v),
     },
@@ -202,6 +209,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::All,
+        column: true,
         get: |p| Value::Int(p.iterations as u64),
         set: |p, v| p.iterations = int(v),
     },
@@ -217,6 +225,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Real(p.q0),
         set: |p, v| p.q0 = real(v),
     },
@@ -232,6 +241,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Real(p.rho),
         set: |p, v| p.rho = real(v),
     },
@@ -247,6 +257,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Real(p.mu),
         set: |p, v| p.mu = real(v),
     },
@@ -262,6 +273,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Real(p.beta),
         set: |p, v| p.beta = real(v),
     },
@@ -277,6 +289,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: None,
         applies: Applies::BetaSchedule,
+        column: true,
         get: |p| Value::Int(p.critical_t as u64),
         set: |p, v| p.critical_t = int(v),
     },
@@ -292,6 +305,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::Acs,
+        column: true,
         get: |p| Value::Choice(p.heuristic.name()),
         set: |p, v| {
             p.heuristic = match v {
@@ -312,6 +326,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: true,
         auto: Some("1 / (N · L_greedy)"),
         applies: Applies::Acs,
+        column: true,
         get: |p| p.tau0.map_or(Value::Auto, Value::Real),
         set: |p, v| {
             p.tau0 = match v {
@@ -332,8 +347,30 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::TwoEnded,
+        column: true,
         get: |p| Value::Real(p.backward_share),
         set: |p, v| p.backward_share = real(v),
+    },
+    Param {
+        name: "dead_ends",
+        reason: "must be die or prune",
+        symbol: "dead ends",
+        help: "What an ant does in a dead end: die (the paper) or prune (choose only moves on a start-goal path)",
+        kind: Kind::Categorical(DEAD_ENDS),
+        low: Bound::Open,
+        high: Bound::Open,
+        unit: "",
+        log_scale: false,
+        auto: None,
+        applies: Applies::Acs,
+        column: false,
+        get: |p| Value::Choice(p.dead_ends.name()),
+        set: |p, v| {
+            p.dead_ends = match v {
+                Value::Choice("prune") => DeadEnds::Prune,
+                _ => DeadEnds::Die,
+            }
+        },
     },
 ];
 
@@ -349,128 +386,8 @@ pub fn param(name: &str) -> Option<&'static Param> {
     PARAMS.iter().find(|p| p.name == name)
 }
 
-fn bound_text(b: Bound, low: bool) -> String {
-    match (b, low) {
-        (Bound::Inclusive(x), true) => format!("[{x}"),
-        (Bound::Exclusive(x), true) => format!("({x}"),
-        (Bound::Inclusive(x), false) => format!("{x}]"),
-        (Bound::Exclusive(x), false) => format!("{x})"),
-        (Bound::Open, true) => "(-∞".into(),
-        (Bound::Open, false) => "∞)".into(),
-    }
-}
-
-impl Param {
-    /// The range in words: `[0, 1]`, `(0, ∞)`, or the names.
-    pub fn range_text(&self) -> String {
-        match self.kind {
-            Kind::Categorical(names) => names.join(" or "),
-            Kind::Integer | Kind::Real => format!(
-                "{}, {}",
-                bound_text(self.low, true),
-                bound_text(self.high, false)
-            ),
-        }
-    }
-
-    /// Why a value outside the range is refused, from `kind`, `low`, `high` and `auto`.
-    pub fn derived_reason(&self) -> String {
-        let auto = if self.auto.is_some() {
-            " or be auto"
-        } else {
-            ""
-        };
-        match self.kind {
-            Kind::Categorical(names) => format!("must be {}{auto}", names.join(" or ")),
-            Kind::Integer => format!("must be an integer in {}{auto}", self.range_text()),
-            Kind::Real => format!("must lie in {}{auto}", self.range_text()),
-        }
-    }
-
-    /// Checks a value against the kind and range; the error names the parameter and the value.
-    pub fn check(&self, value: Value) -> Result<(), ParamError> {
-        let bad = |reason: String| ParamError {
-            name: self.name,
-            value: value.message_text(),
-            reason,
-        };
-        match (self.kind, value) {
-            (_, Value::Auto) if self.auto.is_some() => Ok(()),
-            (Kind::Categorical(names), Value::Choice(c)) if names.contains(&c) => Ok(()),
-            (Kind::Integer, Value::Int(_)) | (Kind::Real, Value::Real(_) | Value::Int(_)) => {
-                let x = value.number().unwrap_or(f64::NAN);
-                let above_low = match self.low {
-                    Bound::Inclusive(l) => x >= l,
-                    Bound::Exclusive(l) => x > l,
-                    Bound::Open => true,
-                };
-                let below_high = match self.high {
-                    Bound::Inclusive(h) => x <= h,
-                    Bound::Exclusive(h) => x < h,
-                    Bound::Open => true,
-                };
-                if x.is_finite() && above_low && below_high {
-                    Ok(())
-                } else {
-                    Err(bad(self.derived_reason()))
-                }
-            }
-            _ => Err(bad(format!("must be {}", self.expected()))),
-        }
-    }
-
-    /// What a value must look like, in words.
-    pub fn expected(&self) -> String {
-        let base = match self.kind {
-            Kind::Categorical(names) => names.join(" or "),
-            Kind::Integer => "an integer".into(),
-            Kind::Real => "a number".into(),
-        };
-        if self.auto.is_some() {
-            format!("{base} or auto")
-        } else {
-            base
-        }
-    }
-
-    /// Parses the text of a flag, a cell key or a table field (kind only; [`Param::check`] does
-    /// the range).
-    pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
-        let text = text.trim();
-        let bad = || ParamError {
-            name: self.name,
-            value: text.to_string(),
-            reason: format!("must be {}", self.expected()),
-        };
-        if text == "auto" && self.auto.is_some() {
-            return Ok(Value::Auto);
-        }
-        match self.kind {
-            Kind::Integer => text.parse::<u64>().map(Value::Int).map_err(|_| bad()),
-            Kind::Real => text
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .map(Value::Real)
-                .ok_or_else(bad),
-            Kind::Categorical(names) => names
-                .iter()
-                .find(|n| **n == text)
-                .map(|n| Value::Choice(n))
-                .ok_or_else(bad),
-        }
-    }
-
-    /// The default value, from [`ColonyParams::default`].
-    pub fn default_value(&self) -> Value {
-        (self.get)(&ColonyParams::default())
-    }
-
-    /// The CLI flag without dashes: `critical-t`.
-    pub fn flag(&self) -> String {
-        self.name.replace('_', "-")
-    }
-}
+#[path = "params_range.rs"]
+mod range;
 
 /// The registry validates colony parameters: it is where their ranges are written.
 impl ColonyParams {

@@ -221,30 +221,6 @@ pub fn replace_terrain(loaded: &mut LoadedScenario, path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The fields of a seabed scenario that do not fit its terrain's size (a built-in's fields with a
-/// `--terrain` of another size), each with the range it must lie in.
-fn fields_off_the_terrain(spec: &SeabedSpec) -> Vec<String> {
-    let (travel, lateral) = match spec.orientation {
-        TableOrientation::RowIsTravel => (spec.terrain.rows(), spec.terrain.cols()),
-        TableOrientation::RowIsLateral => (spec.terrain.cols(), spec.terrain.rows()),
-    };
-    let mut misfits = Vec::new();
-    let (lo, hi) = spec.lateral_range;
-    if hi > lateral {
-        misfits.push(format!(
-            "lateral_range = [{lo}, {hi}] (the terrain has {lateral} lateral cells)"
-        ));
-    }
-    for (field, (x, y, h), plane) in [("start", spec.start, 1), ("goal", spec.goal, travel)] {
-        if x != plane || y > lateral {
-            misfits.push(format!(
-                "{field} = [{x}, {y}, {h}] (x must be travel plane {plane} of {travel}, y at most {lateral})"
-            ));
-        }
-    }
-    misfits
-}
-
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphereEntry {
@@ -269,6 +245,7 @@ struct SpheresFile {
     step_limit: Option<usize>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    max_turn_deg: Option<f64>,
 }
 
 impl SpheresFile {
@@ -297,6 +274,7 @@ impl SpheresFile {
             limits: VehicleLimits {
                 max_heading_deg: self.max_heading_deg,
                 max_pitch_deg: self.max_pitch_deg,
+                max_turn_deg: self.max_turn_deg,
             },
         }
     }
@@ -323,6 +301,7 @@ struct SeabedFile {
     final_jump_unchecked: Option<bool>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    max_turn_deg: Option<f64>,
     /// `[planes, lateral, levels]`: the smooth synthetic seabed of the size benchmarks
     /// ([`SeabedSpec::synthetic`]) replaces the book terrain and its defaults.
     synthetic: Option<Exact<usize, 3>>,
@@ -358,6 +337,7 @@ impl SeabedFile {
             limits: VehicleLimits {
                 max_heading_deg: self.max_heading_deg,
                 max_pitch_deg: self.max_pitch_deg,
+                max_turn_deg: self.max_turn_deg,
             },
         }
     }
@@ -410,6 +390,7 @@ struct SeaFile {
     clearance_m: Option<f64>,
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
+    max_turn_deg: Option<f64>,
     currents: Option<scenario_currents::CurrentsKey>,
     objective: Option<scenario_currents::ObjectiveKey>,
     speed_mps: Option<f64>,
@@ -488,8 +469,13 @@ impl SeaFile {
             limits: VehicleLimits {
                 max_heading_deg: self.max_heading_deg,
                 max_pitch_deg: self.max_pitch_deg,
+                max_turn_deg: self.max_turn_deg,
             },
             currents,
         })
     }
 }
+
+#[path = "scenario_file_fit.rs"]
+mod fit;
+use fit::fields_off_the_terrain;

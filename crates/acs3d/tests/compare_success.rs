@@ -240,7 +240,12 @@ fn cli_writes_comparison_success_with_empty_u_and_shares() {
     // The report as written, then compare's headline lines (not in the file).
     let printed = stdout(&out);
     assert!(printed.starts_with(&md), "{printed}");
-    assert!(printed[md.len()..].trim_start().starts_with("headline: success"), "{printed}");
+    assert!(
+        printed[md.len()..]
+            .trim_start()
+            .starts_with("headline: success"),
+        "{printed}"
+    );
     assert!(
         md.contains("0.5 (15/30)") && md.contains("0.9333 (28/30)"),
         "{md}"
