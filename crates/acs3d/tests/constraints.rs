@@ -96,11 +96,18 @@ fn bad_turn_limits_and_dead_end_rules_are_one_line_exit_2() {
         &run_cli("max_turn_deg = 10\n", &short),
         "no path from start to goal keeps every turn within 10°, although the heading and pitch limits alone allow one",
     );
+    // A flag's value is refused by clap, whose whole message (the error line, then its hint) is
+    // kept: the reason is on its first line.
     let mut args = short.to_vec();
     args.extend(["--dead-ends", "nope"]);
-    one_line_exit_2(
-        &run_cli("", &args),
-        "dead_ends = nope: must be die or prune",
+    let out = run_cli("", &args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.lines()
+            .next()
+            .is_some_and(|l| l.contains("dead_ends = nope: must be die or prune")),
+        "{err}"
     );
     let mut args = short.to_vec();
     args.extend(["--dead-ends", "prune"]);
