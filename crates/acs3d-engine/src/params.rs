@@ -50,8 +50,14 @@ pub enum Bound {
 pub enum Applies {
     /// Every colony, the book program included.
     All,
-    /// Every ACS (not the book program).
+    /// Every ACS (not the book program, AS or MMAS): q0, μ, τ0.
     Acs,
+    /// Every colony that weighs pheromone against a heuristic (not the book program): ρ, β, η.
+    Pheromone,
+    /// The random-proportional colonies (AS, MMAS): α.
+    Alpha,
+    /// MAX–MIN Ant System: p_best and the stagnation rule.
+    TrailLimits,
     /// An ACS with the β schedule (eq. (3.4)).
     BetaSchedule,
     /// An ACS whose ants start at both ends (eq. (3.10)–(3.12)).
@@ -64,6 +70,9 @@ impl Applies {
         match self {
             Applies::All => true,
             Applies::Acs => colony.uses(Uses::AcsParameters),
+            Applies::Pheromone => colony.uses(Uses::Pheromone),
+            Applies::Alpha => colony.uses(Uses::Alpha),
+            Applies::TrailLimits => colony.uses(Uses::TrailLimits),
             Applies::BetaSchedule => colony.uses(Uses::BetaSchedule),
             Applies::TwoEnded => colony.uses(Uses::TwoEnded),
         }
@@ -73,11 +82,24 @@ impl Applies {
     pub fn describe(self) -> &'static str {
         match self {
             Applies::All => "every variant",
-            Applies::Acs => "the ACS variants (not the book program)",
+            Applies::Acs => "the ACS variants (not the book program, as or mmas)",
+            Applies::Pheromone => "the pheromone colonies (not the book program)",
+            Applies::Alpha => "as and mmas",
+            Applies::TrailLimits => "mmas",
             Applies::BetaSchedule => "the variants with a β schedule",
             Applies::TwoEnded => "the two-ended variants",
         }
     }
+}
+
+/// Whether a parameter's `runs.csv` column (and its line in a resolved `experiment.toml`) is
+/// always there, or only when a variant of the experiment reads it: the parameters added with
+/// AS and MMAS are `WhenUsed`, so that a table of colonies that ignore them stays byte for byte
+/// what it was before they existed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Column {
+    Always,
+    WhenUsed,
 }
 
 /// A parameter value. `Auto` is the absent optional value (τ0 from the ACS convention).
@@ -141,6 +163,8 @@ pub struct Param {
     pub log_scale: bool,
     /// Whether `auto` (no value) is allowed, and what it means.
     pub auto: Option<&'static str>,
+    /// When its `runs.csv` column is written.
+    pub column: Column,
     pub applies: Applies,
     pub get: fn(&ColonyParams) -> Value,
     pub set: fn(&mut ColonyParams, Value),
@@ -177,6 +201,7 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: None,
+        column: Column::Always,
         applies: Applies::All,
         get: |p| Value::Int(p.ants as u64),
         set: |p, v| p.ants = int(v),
@@ -192,6 +217,7 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: None,
+        column: Column::Always,
         applies: Applies::All,
         get: |p| Value::Int(p.iterations as u64),
         set: |p, v| p.iterations = int(v),
@@ -207,6 +233,7 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
+        column: Column::Always,
         applies: Applies::Acs,
         get: |p| Value::Real(p.q0),
         set: |p, v| p.q0 = real(v),
@@ -222,7 +249,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: None,
-        applies: Applies::Acs,
+        column: Column::Always,
+        applies: Applies::Pheromone,
         get: |p| Value::Real(p.rho),
         set: |p, v| p.rho = real(v),
     },
@@ -237,6 +265,7 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: None,
+        column: Column::Always,
         applies: Applies::Acs,
         get: |p| Value::Real(p.mu),
         set: |p, v| p.mu = real(v),
@@ -252,7 +281,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
-        applies: Applies::Acs,
+        column: Column::Always,
+        applies: Applies::Pheromone,
         get: |p| Value::Real(p.beta),
         set: |p, v| p.beta = real(v),
     },
@@ -267,6 +297,7 @@ pub const PARAMS: &[Param] = &[
         unit: "iterations",
         log_scale: true,
         auto: None,
+        column: Column::Always,
         applies: Applies::BetaSchedule,
         get: |p| Value::Int(p.critical_t as u64),
         set: |p, v| p.critical_t = int(v),
@@ -282,7 +313,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
-        applies: Applies::Acs,
+        column: Column::Always,
+        applies: Applies::Pheromone,
         get: |p| Value::Choice(p.heuristic.name()),
         set: |p, v| {
             p.heuristic = match v {
@@ -302,6 +334,7 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: Some("1 / (N · L_greedy)"),
+        column: Column::Always,
         applies: Applies::Acs,
         get: |p| p.tau0.map_or(Value::Auto, Value::Real),
         set: |p, v| {
@@ -322,9 +355,90 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
+        column: Column::Always,
         applies: Applies::TwoEnded,
         get: |p| Value::Real(p.backward_share),
         set: |p, v| p.backward_share = real(v),
+    },
+    Param {
+        name: "alpha",
+        reason: "must lie in [0, 100]",
+        symbol: "α",
+        help: "Weight of the pheromone in the random-proportional rule (τ^α·η^β)",
+        kind: Kind::Real,
+        low: Bound::Inclusive(0.0),
+        high: Bound::Inclusive(100.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::Alpha,
+        get: |p| Value::Real(p.alpha),
+        set: |p, v| p.alpha = real(v),
+    },
+    Param {
+        name: "p_best",
+        reason: "must lie in (0, 1)",
+        symbol: "p_best",
+        help: "MMAS: probability that a converged colony builds the best path (sets τmin)",
+        kind: Kind::Real,
+        low: Bound::Exclusive(0.0),
+        high: Bound::Exclusive(1.0),
+        unit: "",
+        log_scale: true,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::TrailLimits,
+        get: |p| Value::Real(p.p_best),
+        set: |p, v| p.p_best = real(v),
+    },
+    Param {
+        name: "branching_lambda",
+        reason: "must lie in (0, 1)",
+        symbol: "λ",
+        help: "MMAS: λ of the λ-branching factor of the stagnation test",
+        kind: Kind::Real,
+        low: Bound::Exclusive(0.0),
+        high: Bound::Exclusive(1.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::TrailLimits,
+        get: |p| Value::Real(p.branching_lambda),
+        set: |p, v| p.branching_lambda = real(v),
+    },
+    Param {
+        name: "branching_limit",
+        reason: "must lie in [1, 1000]",
+        symbol: "branching limit",
+        help: "MMAS: trails are re-initialised when the λ-branching factor is below this",
+        kind: Kind::Real,
+        low: Bound::Inclusive(1.0),
+        high: Bound::Inclusive(1_000.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::TrailLimits,
+        get: |p| Value::Real(p.branching_limit),
+        set: |p, v| p.branching_limit = real(v),
+    },
+    Param {
+        name: "restart_wait",
+        reason: "must be an integer in [0, 10000000]",
+        symbol: "restart wait",
+        help: "MMAS: …and the restart-best has not improved for more than this many iterations",
+        kind: Kind::Integer,
+        low: Bound::Inclusive(0.0),
+        high: Bound::Inclusive(10_000_000.0),
+        unit: "iterations",
+        log_scale: false,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::TrailLimits,
+        get: |p| Value::Int(p.restart_wait as u64),
+        set: |p, v| p.restart_wait = int(v),
     },
 ];
 
@@ -338,129 +452,6 @@ impl PartialEq for Param {
 /// The registry entry called `name`.
 pub fn param(name: &str) -> Option<&'static Param> {
     PARAMS.iter().find(|p| p.name == name)
-}
-
-fn bound_text(b: Bound, low: bool) -> String {
-    match (b, low) {
-        (Bound::Inclusive(x), true) => format!("[{x}"),
-        (Bound::Exclusive(x), true) => format!("({x}"),
-        (Bound::Inclusive(x), false) => format!("{x}]"),
-        (Bound::Exclusive(x), false) => format!("{x})"),
-        (Bound::Open, true) => "(-∞".into(),
-        (Bound::Open, false) => "∞)".into(),
-    }
-}
-
-impl Param {
-    /// The range in words: `[0, 1]`, `(0, ∞)`, or the names.
-    pub fn range_text(&self) -> String {
-        match self.kind {
-            Kind::Categorical(names) => names.join(" or "),
-            Kind::Integer | Kind::Real => format!(
-                "{}, {}",
-                bound_text(self.low, true),
-                bound_text(self.high, false)
-            ),
-        }
-    }
-
-    /// Why a value outside the range is refused, from `kind`, `low`, `high` and `auto`.
-    pub fn derived_reason(&self) -> String {
-        let auto = if self.auto.is_some() {
-            " or be auto"
-        } else {
-            ""
-        };
-        match self.kind {
-            Kind::Categorical(names) => format!("must be {}{auto}", names.join(" or ")),
-            Kind::Integer => format!("must be an integer in {}{auto}", self.range_text()),
-            Kind::Real => format!("must lie in {}{auto}", self.range_text()),
-        }
-    }
-
-    /// Checks a value against the kind and range; the error names the parameter and the value.
-    pub fn check(&self, value: Value) -> Result<(), ParamError> {
-        let bad = |reason: String| ParamError {
-            name: self.name,
-            value: value.to_string(),
-            reason,
-        };
-        match (self.kind, value) {
-            (_, Value::Auto) if self.auto.is_some() => Ok(()),
-            (Kind::Categorical(names), Value::Choice(c)) if names.contains(&c) => Ok(()),
-            (Kind::Integer, Value::Int(_)) | (Kind::Real, Value::Real(_) | Value::Int(_)) => {
-                let x = value.number().unwrap_or(f64::NAN);
-                let above_low = match self.low {
-                    Bound::Inclusive(l) => x >= l,
-                    Bound::Exclusive(l) => x > l,
-                    Bound::Open => true,
-                };
-                let below_high = match self.high {
-                    Bound::Inclusive(h) => x <= h,
-                    Bound::Exclusive(h) => x < h,
-                    Bound::Open => true,
-                };
-                if x.is_finite() && above_low && below_high {
-                    Ok(())
-                } else {
-                    Err(bad(self.derived_reason()))
-                }
-            }
-            _ => Err(bad(format!("must be {}", self.expected()))),
-        }
-    }
-
-    /// What a value must look like, in words.
-    pub fn expected(&self) -> String {
-        let base = match self.kind {
-            Kind::Categorical(names) => names.join(" or "),
-            Kind::Integer => "an integer".into(),
-            Kind::Real => "a number".into(),
-        };
-        if self.auto.is_some() {
-            format!("{base} or auto")
-        } else {
-            base
-        }
-    }
-
-    /// Parses the text of a flag, a cell key or a table field (kind only; [`Param::check`] does
-    /// the range).
-    pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
-        let text = text.trim();
-        let bad = || ParamError {
-            name: self.name,
-            value: text.to_string(),
-            reason: format!("must be {}", self.expected()),
-        };
-        if text == "auto" && self.auto.is_some() {
-            return Ok(Value::Auto);
-        }
-        match self.kind {
-            Kind::Integer => text.parse::<u64>().map(Value::Int).map_err(|_| bad()),
-            Kind::Real => text
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .map(Value::Real)
-                .ok_or_else(bad),
-            Kind::Categorical(names) => names
-                .iter()
-                .find(|n| **n == text)
-                .map(|n| Value::Choice(n))
-                .ok_or_else(bad),
-        }
-    }
-
-    /// The default value, from [`ColonyParams::default`].
-    pub fn default_value(&self) -> Value {
-        (self.get)(&ColonyParams::default())
-    }
-
-    /// The CLI flag without dashes: `critical-t`.
-    pub fn flag(&self) -> String {
-        self.name.replace('_', "-")
-    }
 }
 
 /// The registry validates colony parameters: it is where their ranges are written.
@@ -481,6 +472,9 @@ impl ColonyParams {
         Ok(())
     }
 }
+
+#[path = "params_text.rs"]
+mod text;
 
 #[cfg(test)]
 #[path = "params_tests.rs"]

@@ -8,9 +8,9 @@ use acs3d_engine::colony::relative_gap;
 use anyhow::{Context, Result};
 
 use crate::fsutil::{AtomicFile, sync_dir};
-use crate::rows::{self, CellKey, Num, Stats, SummaryRow, num};
+use crate::rows::{self, CellKey, Num, Stats, SummaryRow, num, table_columns};
 use crate::tables::{
-    CONVERGENCE_HEADER, PATHS_HEADER, RunRows, SUMMARY_HEADER, TIMINGS_HEADER, runs_header,
+    CONVERGENCE_HEADER, PATHS_HEADER, RunRows, SUMMARY_HEADER, TIMINGS_HEADER,
 };
 
 /// The final table files of a sweep folder.
@@ -99,16 +99,17 @@ pub fn assemble(
     let [runs, convergence, summary, paths, timings] = &mut files[..] else {
         unreachable!("five tables");
     };
-    writeln!(runs, "{}", runs_header())?;
     writeln!(convergence, "{CONVERGENCE_HEADER}")?;
     writeln!(summary, "{SUMMARY_HEADER}")?;
     writeln!(paths, "{PATHS_HEADER}")?;
     writeln!(timings, "{TIMINGS_HEADER}")?;
     let mut group = Group::default();
     let mut count = 0;
+    // runs.csv is written after every row is known: its optional columns depend on them.
+    let mut run_rows = Vec::new();
     for id in ids {
         let rows = entry(id)?;
-        writeln!(runs, "{}", rows.runs.line())?;
+        run_rows.push(rows.runs.clone());
         for row in &rows.convergence {
             writeln!(convergence, "{}", rows::line(row))?;
         }
@@ -120,6 +121,11 @@ pub fn assemble(
         count += 1;
     }
     group.flush(summary)?;
+    let columns = table_columns(&run_rows);
+    writeln!(runs, "{}", columns.join(","))?;
+    for row in &run_rows {
+        writeln!(runs, "{}", row.line_in(&columns))?;
+    }
     // runs.csv last: its presence marks a complete folder (docs/cluster.md).
     for file in files.into_iter().rev() {
         file.commit().context("cannot write the final tables")?;

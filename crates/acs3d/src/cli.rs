@@ -155,7 +155,7 @@ pub struct OptimumArgs {
 pub struct RunArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// basic, improved, improved-literal or book.
+    /// basic, improved, improved-literal, book, as or mmas.
     #[arg(long, default_value = "improved")]
     pub variant: String,
     /// Seed of the run (a run is a function of scenario, parameters and seed).

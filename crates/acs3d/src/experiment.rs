@@ -378,8 +378,10 @@ impl Experiment {
                 let _ = writeln!(s, "scenarios = [{names}]");
             }
             match v.algorithm {
-                Algorithm::Book => {
-                    let _ = writeln!(s, "program = \"book\"");
+                // A colony without switches is named by its preset.
+                Algorithm::Book | Algorithm::AntSystem | Algorithm::MaxMin => {
+                    let program = v.algorithm.preset_name().unwrap_or("book");
+                    let _ = writeln!(s, "program = {}", quote(program));
                 }
                 Algorithm::Acs(sw) => {
                     let _ = writeln!(s, "program = \"acs\"");
@@ -394,7 +396,11 @@ impl Experiment {
         let _ = writeln!(s, "\n[params]");
         for param in acs3d_engine::params::PARAMS {
             let value = (param.get)(&self.fixed);
-            if value != acs3d_engine::params::Value::Auto {
+            // A parameter added with AS and MMAS is written only when a variant reads it, so
+            // the resolved files (and spec hashes) of the other experiments stay as they were.
+            let written = param.column == acs3d_engine::params::Column::Always
+                || self.variants.iter().any(|v| param.applies.to(&v.algorithm));
+            if written && value != acs3d_engine::params::Value::Auto {
                 let _ = writeln!(s, "{} = {}", param.name, toml_text(value));
             }
         }
@@ -483,7 +489,7 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
                     .map_err(bad_input_in(format!("variant {}: base", c.name)))?
                 {
                     Algorithm::Acs(sw) => Some(sw),
-                    Algorithm::Book => {
+                    other @ (Algorithm::Book | Algorithm::AntSystem | Algorithm::MaxMin) => {
                         let switches = [
                             c.store.is_some(),
                             c.beta.is_some(),
@@ -493,13 +499,13 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
                         ];
                         if switches.contains(&true) {
                             return Err(input(format!(
-                                "variant {}: base = \"book\" has no switches to change",
+                                "variant {}: base = \"{b}\" has no switches to change",
                                 c.name
                             )));
                         }
                         return Ok(Variant {
                             name: c.name,
-                            algorithm: Algorithm::Book,
+                            algorithm: other,
                             only,
                         });
                     }

@@ -54,13 +54,7 @@ pub fn run_rows(
     wall_seconds: f64,
 ) -> RunRows {
     let p = &label.cell.params;
-    let global = match label.algorithm {
-        Algorithm::Acs(sw) => match sw.global {
-            acs3d_engine::colony::GlobalRule::BestTour => "best-tour",
-            acs3d_engine::colony::GlobalRule::AllAnts => "all-ants",
-        },
-        Algorithm::Book => "",
-    };
+    let global = label.algorithm.colony().global_rule();
     let best = record.and_then(|r| r.best.as_ref());
     let status = if best.is_some() { "ok" } else { "no_path" };
     let optimum = record

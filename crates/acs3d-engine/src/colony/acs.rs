@@ -26,9 +26,17 @@ impl Colony for Switches {
 
     fn uses(&self, what: Uses) -> bool {
         match what {
-            Uses::AcsParameters => true,
+            Uses::AcsParameters | Uses::Pheromone => true,
             Uses::BetaSchedule => self.beta == super::BetaMode::Schedule,
             Uses::TwoEnded => self.ends == Ends::TwoEnded,
+            Uses::Alpha | Uses::TrailLimits => false,
+        }
+    }
+
+    fn global_rule(&self) -> &'static str {
+        match self.global {
+            GlobalRule::BestTour => "best-tour",
+            GlobalRule::AllAnts => "all-ants",
         }
     }
 
@@ -339,7 +347,7 @@ impl<'a> Acs<'a> {
 
 /// τ0 = 1 / (N · L_greedy) (ACS convention), from one greedy path that always takes the
 /// candidate with the largest η; if the greedy ant gets stuck, from the exact optimum instead.
-fn greedy_tau0(sc: &Scenario, p: &ColonyParams, optimum: f64) -> f64 {
+pub(super) fn greedy_tau0(sc: &Scenario, p: &ColonyParams, optimum: f64) -> f64 {
     let segments = sc.segments();
     let mut slot = sc.start_slot();
     let mut length = 0.0;

@@ -22,6 +22,10 @@ impl Colony for Book {
         false
     }
 
+    fn global_rule(&self) -> &'static str {
+        ""
+    }
+
     fn run(
         &self,
         sc: &Scenario,

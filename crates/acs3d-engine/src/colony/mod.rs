@@ -5,13 +5,16 @@
 //! About 500 lines only because its unit tests (from `#[cfg(test)]` on) live here; the code is ~350.
 
 mod acs;
+mod ant_system;
 mod book;
 mod eta;
 mod exponents;
 mod kernels;
 mod meetings;
+mod mmas;
 mod pheromone;
 mod powers;
+mod proportional;
 mod random;
 
 use serde::{Deserialize, Serialize};
@@ -21,6 +24,8 @@ use thiserror::Error;
 use crate::model::{Path, Scenario};
 
 use exponents::SharedExponents;
+pub use ant_system::AntSystem;
+pub use mmas::{BRANCHING_EVERY, MaxMin};
 pub use random::UnitRng;
 
 /// Why a colony cannot run: a parameter out of range, a variant the scenario does not support,
@@ -155,20 +160,28 @@ impl Switches {
     };
 }
 
-/// A colony: an ACS with switches (basic, improved and every ablation), or the book's program.
-/// A small `Copy`/`Hash` value (the runner hashes and prints it); what it does is its
-/// [`Colony`], found by [`Algorithm::colony`].
+/// A colony: an ACS with switches (basic, improved and every ablation), the book's program,
+/// Ant System or MAX–MIN Ant System. A small `Copy`/`Hash` value (the runner hashes and prints
+/// it); what it does is its [`Colony`], found by [`Algorithm::colony`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Algorithm {
     Acs(Switches),
     Book,
+    AntSystem,
+    MaxMin,
 }
 
 /// What a colony may read beyond the parameters every colony takes (ants, iterations).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Uses {
-    /// q0, ρ, μ, β, τ0 and the heuristic.
+    /// The ACS's own: q0 (pseudo-random proportional rule), μ (local update) and τ0.
     AcsParameters,
+    /// Pheromone weighed against a heuristic: ρ, β and the heuristic (every colony but the book's).
+    Pheromone,
+    /// The exponent α of τ in the random-proportional rule (AS, MMAS).
+    Alpha,
+    /// MMAS's trail limits and re-initialisation: p_best and the stagnation rule's numbers.
+    TrailLimits,
     /// The β schedule of eq. (3.4), hence the critical moment t.
     BetaSchedule,
     /// Ants at both ends (eq. (3.10)–(3.12)), hence the backward share.
@@ -183,6 +196,8 @@ pub trait Colony {
     fn unsupported(&self, scenario: &Scenario) -> Option<&'static str>;
     /// Whether the colony reads this group of parameters.
     fn uses(&self, what: Uses) -> bool;
+    /// The `global_rule` field of its `runs.csv` rows (empty when it has none to name).
+    fn global_rule(&self) -> &'static str;
     /// One run with validated parameters on a supported scenario whose optimum is `optimum`,
     /// with the caches that every run on this scenario shares.
     fn run(
@@ -204,6 +219,8 @@ pub const PRESETS: &[(&str, Algorithm)] = &[
         Algorithm::Acs(Switches::IMPROVED_LITERAL),
     ),
     ("book", Algorithm::Book),
+    ("as", Algorithm::AntSystem),
+    ("mmas", Algorithm::MaxMin),
 ];
 
 impl Algorithm {
@@ -212,6 +229,8 @@ impl Algorithm {
         match self {
             Algorithm::Acs(switches) => switches,
             Algorithm::Book => &book::Book,
+            Algorithm::AntSystem => &AntSystem,
+            Algorithm::MaxMin => &MaxMin,
         }
     }
 
@@ -223,7 +242,7 @@ impl Algorithm {
             .ok_or_else(|| ColonyError::InvalidParameter {
                 name: "variant",
                 value: name.to_string(),
-                reason: "must be basic, improved, improved-literal or book",
+                reason: "must be basic, improved, improved-literal, book, as or mmas",
             })
     }
 
@@ -240,7 +259,7 @@ impl Algorithm {
         self.colony().uses(Uses::BetaSchedule)
     }
 
-    /// Whether q0, ρ, μ, β and the heuristic matter (every ACS; not the book program).
+    /// Whether q0, μ and τ0 matter (every ACS; not the book program, AS or MMAS).
     pub fn uses_acs_parameters(&self) -> bool {
         self.colony().uses(Uses::AcsParameters)
     }
@@ -263,6 +282,16 @@ pub struct ColonyParams {
     pub heuristic: Heuristic,
     /// Share of the colony that starts at the goal when the ants are two-ended.
     pub backward_share: f64,
+    /// α, the exponent of τ in the random-proportional rule (AS, MMAS).
+    pub alpha: f64,
+    /// MMAS: probability that a converged colony builds the best path, which sets τmin.
+    pub p_best: f64,
+    /// MMAS: λ of the λ-branching factor (an edge counts above τ_lo + λ·(τ_hi − τ_lo)).
+    pub branching_lambda: f64,
+    /// MMAS: the colony stagnates when the λ-branching factor is below this.
+    pub branching_limit: f64,
+    /// MMAS: …and the restart-best has not improved for more than this many iterations.
+    pub restart_wait: usize,
 }
 
 impl Default for ColonyParams {
@@ -278,6 +307,11 @@ impl Default for ColonyParams {
             tau0: None,
             heuristic: Heuristic::Segment,
             backward_share: 0.5,
+            alpha: 1.0,
+            p_best: 0.05,
+            branching_lambda: 0.05,
+            branching_limit: 1.00001,
+            restart_wait: 250,
         }
     }
 }

@@ -42,6 +42,24 @@ pub fn runs_columns() -> Vec<&'static str> {
     columns
 }
 
+/// The columns of a `runs.csv` holding `rows`: every parameter column that is always written,
+/// and one added with AS and MMAS ([`Column::WhenUsed`]) only when some row has a value for it
+/// (a variant that reads it), so that tables without those variants keep their old columns.
+///
+/// [`Column::WhenUsed`]: acs3d_engine::params::Column::WhenUsed
+pub fn table_columns(rows: &[RunRow]) -> Vec<&'static str> {
+    let names = crate::registry::axis_names();
+    let mut columns = RUNS_LEAD.to_vec();
+    for (i, param) in crate::registry::axes().enumerate() {
+        let always = param.column == acs3d_engine::params::Column::Always;
+        if always || rows.iter().any(|r| r.params.get(i).is_some_and(|v| !v.is_empty())) {
+            columns.push(names[i]);
+        }
+    }
+    columns.extend(RUNS_TAIL);
+    columns
+}
+
 /// The header line of `runs.csv`.
 pub fn runs_header() -> String {
     runs_columns().join(",")
@@ -279,6 +297,19 @@ impl RunRow {
             self.status.clone(),
         ]);
         fields.join(",")
+    }
+
+    /// The row restricted to `columns` (a subset of [`runs_columns`], in its order), as a
+    /// `runs.csv` of those columns writes it.
+    pub fn line_in(&self, columns: &[&str]) -> String {
+        let all = runs_columns();
+        let line = self.line();
+        let fields: Vec<&str> = line.split(',').collect();
+        columns
+            .iter()
+            .filter_map(|c| all.iter().position(|a| a == c).map(|i| fields[i]))
+            .collect::<Vec<_>>()
+            .join(",")
     }
 
     /// Parses a record of a table whose header is `header`; columns are found by name, a missing

@@ -1,0 +1,212 @@
+//! The random-proportional construction that Ant System and MAX–MIN Ant System share: ants one
+//! after another from the start, each move drawn with probability ∝ τ^α·η^β over the allowed
+//! set (no q0, no local update), on edge pheromone. The colonies (`ant_system.rs`, `mmas.rs`)
+//! add their pheromone updates on top.
+
+use super::eta::EtaCache;
+use super::kernels::{Move, Weight, roulette_weights, sum};
+use super::pheromone::Pheromone;
+use super::random::UnitRng;
+use super::{ColonyCaches, ColonyParams, IterationRecord, PheromoneStore};
+use crate::graph::for_each_window_row;
+use crate::model::{Path, Scenario};
+
+/// One ant's path of the iteration, start to goal, and whether it reached the goal.
+pub(super) struct Trail {
+    pub slots: Vec<u32>,
+    pub cost: f64,
+    pub alive: bool,
+}
+
+/// The colony's shared state: edge pheromone, the η^β cache, the ants and their scratch.
+pub(super) struct Proportional<'a> {
+    sc: &'a Scenario,
+    p: &'a ColonyParams,
+    pub tau: Pheromone,
+    eta: EtaCache<'a>,
+    weights: Vec<Weight>,
+    pub ants: Vec<Trail>,
+    pub candidates: u64,
+    pub dead_ants: u64,
+    pub evaluations: u64,
+}
+
+/// What one iteration's ants did: how many finished, their cost sum and the cheapest one.
+pub(super) struct Summary {
+    pub finished: u32,
+    pub sum: f64,
+    pub best: Option<usize>,
+}
+
+impl<'a> Proportional<'a> {
+    /// Every allowed edge starts at `tau_init`; η^β is brought to the run's constant β.
+    pub(super) fn new(
+        sc: &'a Scenario,
+        caches: &'a ColonyCaches,
+        p: &'a ColonyParams,
+        tau_init: f64,
+    ) -> Self {
+        let mut eta = EtaCache::new(sc, &caches.goal_exponents, p.heuristic);
+        eta.refresh(sc, p.beta, true);
+        Proportional {
+            sc,
+            p,
+            tau: Pheromone::new(sc, PheromoneStore::Edge, tau_init),
+            eta,
+            weights: vec![0.0; sc.slots()],
+            ants: (0..p.ants)
+                .map(|_| Trail {
+                    slots: vec![0; sc.planes()],
+                    cost: 0.0,
+                    alive: false,
+                })
+                .collect(),
+            candidates: 0,
+            dead_ants: 0,
+            evaluations: 0,
+        }
+    }
+
+    /// Builds every ant's path, one ant after another (without a local update the order of the
+    /// moves changes nothing but the order of the random draws, fixed here by the ant index).
+    pub(super) fn construct(&mut self, rng: &mut UnitRng) -> Summary {
+        let sc = self.sc;
+        let mut summary = Summary {
+            finished: 0,
+            sum: 0.0,
+            best: None,
+        };
+        for k in 0..self.ants.len() {
+            let mut slot = sc.start_slot();
+            let mut cost = 0.0;
+            let mut alive = true;
+            self.ants[k].slots[0] = slot as u32;
+            for a in 0..sc.segments() {
+                let Some(to) = self.choose(rng, a, slot) else {
+                    alive = false;
+                    break;
+                };
+                cost += sc.edge_cost(a, slot, to);
+                slot = to;
+                self.ants[k].slots[a + 1] = to as u32;
+            }
+            let ant = &mut self.ants[k];
+            ant.alive = alive;
+            ant.cost = cost;
+            if !alive {
+                self.dead_ants += 1;
+                continue;
+            }
+            summary.finished += 1;
+            summary.sum += cost;
+            if summary.best.is_none_or(|b| cost < self.ants[b].cost) {
+                summary.best = Some(k);
+            }
+        }
+        self.evaluations += self.ants.len() as u64;
+        summary
+    }
+
+    /// The random-proportional rule: a target drawn with probability ∝ τ^α·η^β over the
+    /// allowed set of `from` across segment `a`; `None` when nothing has positive weight.
+    fn choose(&mut self, rng: &mut UnitRng, a: usize, from: usize) -> Option<usize> {
+        let sc = self.sc;
+        let (window, mask) = (sc.forward_window(a, from), sc.forward_mask(a, from));
+        if window.is_empty() {
+            return None;
+        }
+        let mv = Move {
+            forward: true,
+            a,
+            from,
+            window,
+            mask,
+        };
+        let (area, width, nk) = (window.area(), (window.k1 - window.k0) as usize, sc.grid().1);
+        let source = sc.grid_index(from);
+        let beta = self.p.beta;
+        let cached = (!self.eta.by_offset()).then(|| self.eta.source_row(sc, &mv, beta));
+        let alpha = self.p.alpha as Weight;
+        let taus = &self.tau.values()[sc.forward_offset(a, from)..][..area];
+        let (eta, weights) = (&self.eta, &mut self.weights);
+        for_each_window_row(window, nk, |position, i, _| {
+            let eta_row = match cached {
+                None => eta.offset_row(sc, source, i, window.k0 as usize, width),
+                Some(row) => eta.row_entries(row, position, width),
+            };
+            let tau_row = &taus[position..position + width];
+            let mask_row = &mask[position..position + width];
+            let out = &mut weights[position..position + width];
+            // α = 1 (the default) keeps the loop a plain product that vectorises.
+            if alpha == 1.0 {
+                for c in 0..width {
+                    let w = tau_row[c] * eta_row[c];
+                    out[c] = if mask_row[c] != 0 { w } else { 0.0 };
+                }
+            } else {
+                for c in 0..width {
+                    let w = tau_row[c].powf(alpha) * eta_row[c];
+                    out[c] = if mask_row[c] != 0 { w } else { 0.0 };
+                }
+            }
+        });
+        self.candidates += area as u64;
+        let weights = &self.weights[..area];
+        let total = f64::from(sum(weights));
+        if total <= 0.0 || !total.is_finite() {
+            return None;
+        }
+        let position = roulette_weights(weights, rng.unit() * total, total);
+        let i = window.i0 as usize + position / width;
+        let k = window.k0 as usize + position % width;
+        Some(i * nk + k)
+    }
+
+    /// The iteration's best ant as a path, when it beats `best` (or there is none yet).
+    pub(super) fn improves(&self, summary: &Summary, best: Option<&Path>) -> Option<Path> {
+        let ant = &self.ants[summary.best?];
+        best.is_none_or(|b| ant.cost < b.cost).then(|| Path {
+            slots: ant.slots.clone(),
+            cost: ant.cost,
+        })
+    }
+
+    /// The record of an iteration.
+    pub(super) fn record(&self, summary: &Summary, best: Option<&Path>) -> IterationRecord {
+        IterationRecord {
+            best_so_far: best.map(|b| b.cost),
+            iteration_best: summary.best.map(|k| self.ants[k].cost),
+            iteration_mean: (summary.finished > 0).then(|| summary.sum / summary.finished as f64),
+            ants_finished: summary.finished,
+            beta: self.p.beta,
+            join_best: false,
+            evaluations: self.evaluations,
+        }
+    }
+}
+
+/// Evaporation τ ← (1 − ρ)·τ on every edge (AS and MMAS; forbidden edges stay masked).
+pub(super) fn evaporate(taus: &mut [Weight], rho: f64) {
+    for tau in taus {
+        *tau = evaporation_rule(f64::from(*tau), rho) as Weight;
+    }
+}
+
+/// The evaporation of AS and MMAS: τ ← (1 − ρ)·τ.
+#[inline]
+pub(crate) fn evaporation_rule(tau: f64, rho: f64) -> f64 {
+    (1.0 - rho) * tau
+}
+
+/// The deposit of AS and MMAS: τ ← τ + 1/L on every edge of a path of length L.
+#[inline]
+pub(crate) fn deposit_rule(tau: f64, length: f64) -> f64 {
+    tau + 1.0 / length
+}
+
+/// Adds 1/L on every edge of `path` (start-to-goal slots, cost L).
+pub(super) fn deposit(sc: &Scenario, tau: &mut Pheromone, slots: &[u32], cost: f64) {
+    tau.for_each_on_trail(sc, slots, |t| {
+        *t = deposit_rule(f64::from(*t), cost) as Weight
+    });
+}
