@@ -46,7 +46,16 @@ fn sphere_strategy(segments: usize) -> impl Strategy<Value = (f64, f64, f64, f64
     )
 }
 
+/// Every ACS combination of switches, Ant System and MAX–MIN Ant System.
 fn any_switches() -> impl Strategy<Value = Algorithm> {
+    prop_oneof![
+        6 => any_acs(),
+        1 => Just(Algorithm::AntSystem),
+        1 => Just(Algorithm::MaxMin),
+    ]
+}
+
+fn any_acs() -> impl Strategy<Value = Algorithm> {
     (
         any::<bool>(),
         any::<bool>(),
@@ -194,7 +203,7 @@ fn another_seed_gives_another_run() {
         iterations: 30,
         ..ColonyParams::default()
     };
-    for variant in ["basic", "improved"] {
+    for variant in ["basic", "improved", "as", "mmas"] {
         let algorithm = Algorithm::preset(variant).unwrap();
         let a = run(&sc, &algorithm, &params, 1).unwrap();
         let b = run(&sc, &algorithm, &params, 1).unwrap();

@@ -78,7 +78,6 @@ pub(super) fn greedy_length(sc: &Scenario, p: &ColonyParams, optimum: f64) -> f6
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::colony::proportional::{deposit_rule, evaporation_rule};
 
     #[test]

@@ -102,11 +102,13 @@ pub(crate) fn stagnates(branching: f64, limit: f64, since_improvement: usize, wa
     branching < limit && since_improvement > wait
 }
 
-/// Half the mean number of allowed candidates per decision (over every source with one), at
-/// least 1: the `a` of [`tau_min_rule`].
+/// Half the mean number of allowed candidates per decision, at least 1: the `a` of
+/// [`tau_min_rule`]. Per decision (segment) the mean over the sources of its plane that have a
+/// candidate, then the mean over the decisions of a path, so that every decision weighs the same.
 pub(crate) fn half_mean_candidates(sc: &Scenario) -> f64 {
-    let (mut sources, mut candidates) = (0usize, 0usize);
+    let mut per_decision = 0.0;
     for a in 0..sc.segments() {
+        let (mut sources, mut candidates) = (0usize, 0usize);
         for from in 0..sc.slots() {
             let allowed = sc.forward_mask(a, from).iter().filter(|&&m| m == 1).count();
             if allowed > 0 {
@@ -114,8 +116,9 @@ pub(crate) fn half_mean_candidates(sc: &Scenario) -> f64 {
                 candidates += allowed;
             }
         }
+        per_decision += candidates as f64 / sources.max(1) as f64;
     }
-    (candidates as f64 / (2.0 * sources.max(1) as f64)).max(1.0)
+    (per_decision / (2.0 * sc.segments() as f64)).max(1.0)
 }
 
 /// The λ-branching factor on the decisions of `path`: per source of the path, the allowed
