@@ -13,13 +13,14 @@
 #   make ablation   the ablation of the paper's four changes -> results/ablation/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
 #   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
+#   make tuned-all  the same for basic, improved, as and mmas (experiments/tune-mmas.toml) -> results/tune-all/
 #   make anytime    ERT and runtime ECDFs of results/paper (needs its convergence.csv: make paper first)
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
 
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: build sweep sweep-full run test layers bench lint paper ablation real tuned anytime
+.PHONY: build sweep sweep-full run test layers bench lint paper ablation real tuned tuned-all anytime
 
 # Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
 build:
@@ -74,6 +75,11 @@ real: build
 # tuning in results/tune/ is continued from its journal, so this only re-runs the test.
 tuned: build
 	$(ACS3D) tune experiments/tune.toml --out results/tune --test
+
+# The four colonies (basic, improved, as, mmas) tuned with the same budget and tested on the same
+# test seeds (docs/tuning.md, "Four colonies"); results/tune/ is not touched.
+tuned-all: build
+	$(ACS3D) tune experiments/tune-mmas.toml --out results/tune-all --test
 
 # docs/anytime.md. Writes results/paper/anytime*.csv and figures/anytime_* beside the committed
 # files (not committed: .gitignore lists them). convergence.csv is not committed either, so

@@ -378,11 +378,6 @@ impl Experiment {
                 let _ = writeln!(s, "scenarios = [{names}]");
             }
             match v.algorithm {
-                // A colony without switches is named by its preset.
-                Algorithm::Book | Algorithm::AntSystem | Algorithm::MaxMin => {
-                    let program = v.algorithm.preset_name().unwrap_or("book");
-                    let _ = writeln!(s, "program = {}", quote(program));
-                }
                 Algorithm::Acs(sw) => {
                     let _ = writeln!(s, "program = \"acs\"");
                     let _ = writeln!(s, "store = {}", quote(&kebab(&sw.store)));
@@ -390,6 +385,11 @@ impl Experiment {
                     let _ = writeln!(s, "global = {}", quote(&kebab(&sw.global)));
                     let _ = writeln!(s, "ends = {}", quote(&kebab(&sw.ends)));
                     let _ = writeln!(s, "meet = {}", quote(&kebab(&sw.meet)));
+                }
+                // A colony without switches is named by its preset (book, as, mmas, …).
+                other => {
+                    let program = other.preset_name().unwrap_or("book");
+                    let _ = writeln!(s, "program = {}", quote(program));
                 }
             }
         }
@@ -489,7 +489,8 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
                     .map_err(bad_input_in(format!("variant {}: base", c.name)))?
                 {
                     Algorithm::Acs(sw) => Some(sw),
-                    other @ (Algorithm::Book | Algorithm::AntSystem | Algorithm::MaxMin) => {
+                    // A colony without switches (book, as, mmas, any later one).
+                    other => {
                         let switches = [
                             c.store.is_some(),
                             c.beta.is_some(),

@@ -190,7 +190,8 @@ pub enum Uses {
 
 /// The colony seam (after argmin's `Solver`): what a colony declares and how it runs. A new
 /// colony is one file implementing this, plus one variant of [`Algorithm`] and its arm in
-/// [`Algorithm::colony`] and its presets in [`PRESETS`].
+/// [`Algorithm::colony`] and its presets in [`PRESETS`]; its own parameters are registry entries
+/// (`params.rs`) that apply where it [`Colony::uses`] them. The runner matches no colony.
 pub trait Colony {
     /// Why the colony cannot run on this scenario, or `None` when it can.
     fn unsupported(&self, scenario: &Scenario) -> Option<&'static str>;
