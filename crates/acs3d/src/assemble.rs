@@ -9,9 +9,7 @@ use anyhow::{Context, Result};
 
 use crate::fsutil::{AtomicFile, sync_dir};
 use crate::rows::{self, CellKey, Num, Stats, SummaryRow, num, table_columns};
-use crate::tables::{
-    CONVERGENCE_HEADER, PATHS_HEADER, RunRows, SUMMARY_HEADER, TIMINGS_HEADER,
-};
+use crate::tables::{CONVERGENCE_HEADER, PATHS_HEADER, RunRows, SUMMARY_HEADER, TIMINGS_HEADER};
 
 /// The final table files of a sweep folder.
 pub const TABLES: [&str; 5] = [

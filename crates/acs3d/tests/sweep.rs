@@ -291,7 +291,7 @@ fn bad_experiment_files_are_refused_on_one_line_and_write_nothing() {
         ),
         (
             "unknown grid key",
-            "name = \"x\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 2\n[grid]\nalpha = [1.0]\n",
+            "name = \"x\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 2\n[grid]\ngamma = [1.0]\n",
             "bad.toml:6:1",
         ),
         (

@@ -229,7 +229,8 @@ impl<'a> MmasState<'a> {
         if i % BRANCHING_EVERY == 0
             && let Some(rb) = &self.restart_best
         {
-            let branching = branching_on(sc, colony.tau.values(), &rb.slots, self.p.branching_lambda);
+            let branching =
+                branching_on(sc, colony.tau.values(), &rb.slots, self.p.branching_lambda);
             if stagnates(
                 branching,
                 self.p.branching_limit,

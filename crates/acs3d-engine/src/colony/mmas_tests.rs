@@ -72,13 +72,19 @@ fn mmas_tau_min_is_tau_max_times_1_minus_p_x_over_p_x_a() {
 fn mmas_u_gb_schedule_is_acotsps_25_5_3_2_1() {
     let at = |i| u_gb_schedule(i);
     assert_eq!((at(0), at(24), at(25), at(74), at(75)), (25, 25, 5, 5, 3));
-    assert_eq!((at(124), at(125), at(249), at(250), at(10_000)), (3, 2, 2, 1, 1));
+    assert_eq!(
+        (at(124), at(125), at(249), at(250), at(10_000)),
+        (3, 2, 2, 1, 1)
+    );
 }
 
 #[test]
 fn mmas_restart_needs_low_branching_and_a_long_wait() {
     assert!(stagnates(1.0, 1.00001, 251, 250));
-    assert!(!stagnates(1.0, 1.00001, 250, 250), "the wait is strict (> 250)");
+    assert!(
+        !stagnates(1.0, 1.00001, 250, 250),
+        "the wait is strict (> 250)"
+    );
     assert!(!stagnates(1.5, 1.00001, 1_000, 250), "branching still high");
 }
 
@@ -103,7 +109,10 @@ fn as_update_on_three_planes_is_evaporation_then_1_over_l_of_every_ant() {
         for ant in colony.ants.iter().filter(|ant| on(&ant.slots, edge)) {
             expected = deposit_rule(expected, ant.cost);
         }
-        assert!((tau - expected).abs() < 1e-6 * expected, "{edge:?}: {tau} vs {expected}");
+        assert!(
+            (tau - expected).abs() < 1e-6 * expected,
+            "{edge:?}: {tau} vs {expected}"
+        );
     }
 }
 
@@ -132,7 +141,10 @@ fn mmas_update_on_three_planes_deposits_the_iteration_best_and_clamps() {
     let tau_max = 1.0 / (0.2 * ib.cost);
     let tau_min = tau_min_rule(tau_max, 0.9, 2, 2.5);
     assert_eq!(half_mean_candidates(&sc), 2.5);
-    assert!(tau_min < evaporation_rule(tau_init, 0.2), "no edge is clamped up: a real test");
+    assert!(
+        tau_min < evaporation_rule(tau_init, 0.2),
+        "no edge is clamped up: a real test"
+    );
     assert!((state.tau_max - tau_max).abs() < 1e-12 && (state.tau_min - tau_min).abs() < 1e-12);
     for (edge, tau) in allowed_edges(&sc, colony.tau.values()) {
         let mut expected = evaporation_rule(tau_init, 0.2);
@@ -140,7 +152,10 @@ fn mmas_update_on_three_planes_deposits_the_iteration_best_and_clamps() {
             expected = deposit_rule(expected, ib.cost);
         }
         let expected = expected.clamp(tau_min, tau_max);
-        assert!((tau - expected).abs() < 1e-6 * expected, "{edge:?}: {tau} vs {expected}");
+        assert!(
+            (tau - expected).abs() < 1e-6 * expected,
+            "{edge:?}: {tau} vs {expected}"
+        );
     }
 }
 
@@ -166,7 +181,11 @@ fn drive(improving: bool) -> usize {
     for it in 0..3 * BRANCHING_EVERY {
         // The same path every iteration: the trails converge on it. An improving colony finds
         // it ever shorter (the rule reads only the cost), a stagnating one never again.
-        let cost = if improving { 2.0 - it as f64 * 1e-4 } else { 2.0 };
+        let cost = if improving {
+            2.0 - it as f64 * 1e-4
+        } else {
+            2.0
+        };
         let path = Path {
             slots: slots.clone(),
             cost,

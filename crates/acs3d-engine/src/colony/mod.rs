@@ -23,8 +23,8 @@ use thiserror::Error;
 
 use crate::model::{Path, Scenario};
 
-use exponents::SharedExponents;
 pub use ant_system::AntSystem;
+use exponents::SharedExponents;
 pub use mmas::{BRANCHING_EVERY, MaxMin};
 pub use random::UnitRng;
 

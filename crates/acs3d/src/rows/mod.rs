@@ -52,7 +52,11 @@ pub fn table_columns(rows: &[RunRow]) -> Vec<&'static str> {
     let mut columns = RUNS_LEAD.to_vec();
     for (i, param) in crate::registry::axes().enumerate() {
         let always = param.column == acs3d_engine::params::Column::Always;
-        if always || rows.iter().any(|r| r.params.get(i).is_some_and(|v| !v.is_empty())) {
+        if always
+            || rows
+                .iter()
+                .any(|r| r.params.get(i).is_some_and(|v| !v.is_empty()))
+        {
             columns.push(names[i]);
         }
     }

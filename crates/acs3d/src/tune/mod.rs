@@ -7,6 +7,7 @@ pub mod irace;
 pub mod jobs;
 pub mod model;
 pub mod output;
+pub mod pairs;
 pub mod race;
 #[cfg(test)]
 mod replay;

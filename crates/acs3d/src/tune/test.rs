@@ -101,6 +101,16 @@ pub fn test_elites(
     for (row, p) in rows.iter_mut().zip(holm(&raw_p)?) {
         row.p_adjusted = p;
     }
+    if outcomes.len() >= 3 {
+        let names: Vec<String> = outcomes.iter().map(|o| o.0.clone()).collect();
+        let scenario_names: Vec<String> = scenarios
+            .iter()
+            .map(|p| p.scenario().name().to_string())
+            .collect();
+        let pairs = super::pairs::pair_rows(&names, &scenario_names, &gaps)?;
+        let text = super::pairs::markdown(&spec.name, spec.test_seeds.len(), spec.alpha, &pairs);
+        write_atomic(&dir.join("pairs.md"), text.as_bytes())?;
+    }
     write_atomic(&dir.join("test.csv"), csv.as_bytes())?;
     write_atomic(
         &dir.join("test.md"),
