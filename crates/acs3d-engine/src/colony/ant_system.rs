@@ -3,7 +3,7 @@
 //! iteration evaporation with ρ on every edge, then a deposit of 1/L_k by every ant k that
 //! reached the goal (ACOTSP `as_update`). τ starts at 1/(ρ·L_greedy), ACOTSP's `trail_0` for AS.
 
-use super::proportional::{Proportional, deposit, evaporate};
+use super::proportional::Proportional;
 use super::random::UnitRng;
 use super::{Colony, ColonyCaches, ColonyParams, RunRecord, Uses};
 use crate::model::{Path, Scenario};
@@ -45,7 +45,7 @@ impl Colony for AntSystem {
                 best = Some(path);
                 best_iteration = Some(it);
             }
-            as_update(sc, &mut colony, p.rho);
+            as_update(&mut colony, p.rho);
             records.push(colony.record(&summary, best.as_ref()));
         }
         RunRecord {
@@ -62,11 +62,17 @@ impl Colony for AntSystem {
 
 /// ACOTSP's `as_update`: evaporation τ ← (1 − ρ)·τ everywhere, then τ ← τ + 1/L_k on the edges
 /// of every ant k that finished.
-pub(super) fn as_update(sc: &Scenario, colony: &mut Proportional, rho: f64) {
-    evaporate(colony.tau.values_mut(), rho);
-    let Proportional { tau, ants, .. } = colony;
-    for ant in ants.iter().filter(|ant| ant.alive) {
-        deposit(sc, tau, &ant.slots, ant.cost);
+pub(super) fn as_update(colony: &mut Proportional, rho: f64) {
+    colony.evaporate(rho);
+    for k in 0..colony.ants.len() {
+        if colony.ants[k].alive {
+            let (slots, cost) = (
+                std::mem::take(&mut colony.ants[k].slots),
+                colony.ants[k].cost,
+            );
+            colony.deposit(&slots, cost, f64::INFINITY);
+            colony.ants[k].slots = slots;
+        }
     }
 }
 

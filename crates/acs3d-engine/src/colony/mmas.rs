@@ -7,8 +7,7 @@
 //! τmax when the colony stagnates. docs/algorithm.md ("MAX–MIN Ant System") gives every reading.
 
 use super::ant_system::greedy_length;
-use super::kernels::Weight;
-use super::proportional::{Proportional, deposit, evaporate};
+use super::proportional::Proportional;
 use super::random::UnitRng;
 use super::{Colony, ColonyCaches, ColonyParams, RunRecord, Uses};
 use crate::graph::for_each_in_window;
@@ -48,6 +47,7 @@ impl Colony for MaxMin {
     ) -> RunRecord {
         let mut state = MmasState::new(sc, p, greedy_length(sc, p, optimum));
         let mut colony = Proportional::new(sc, caches, p, state.tau_max);
+        colony.floor = state.tau_min;
         let mut rng = UnitRng::new(seed);
         let mut records = Vec::with_capacity(p.iterations);
         for it in 0..p.iterations {
@@ -124,7 +124,10 @@ pub(crate) fn half_mean_candidates(sc: &Scenario) -> f64 {
 /// The λ-branching factor on the decisions of `path`: per source of the path, the allowed
 /// edges with τ ≥ τ_lo + λ·(τ_hi − τ_lo) (all of them when τ is uniform there), averaged over
 /// the path's sources; 1 when the colony has converged on the path.
-pub(crate) fn branching_on(sc: &Scenario, taus: &[Weight], path: &[u32], lambda: f64) -> f64 {
+pub(super) fn branching_on(sc: &Scenario, colony: &Proportional, path: &[u32], lambda: f64) -> f64 {
+    // Comparisons within a source are scale-free: τ' against floor/scale is τ against floor.
+    let floor = colony.floor / colony.scale;
+    let taus = colony.tau.values();
     let nk = sc.grid().1;
     let mut total = 0usize;
     for a in 0..sc.segments() {
@@ -134,13 +137,14 @@ pub(crate) fn branching_on(sc: &Scenario, taus: &[Weight], path: &[u32], lambda:
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for_each_in_window(window, nk, |position, _| {
             if mask[position] == 1 {
-                lo = lo.min(f64::from(run[position]));
-                hi = hi.max(f64::from(run[position]));
+                let tau = f64::from(run[position]).max(floor);
+                lo = lo.min(tau);
+                hi = hi.max(tau);
             }
         });
         let cutoff = lo + lambda * (hi - lo);
         for_each_in_window(window, nk, |position, _| {
-            if mask[position] == 1 && f64::from(run[position]) >= cutoff {
+            if mask[position] == 1 && f64::from(run[position]).max(floor) >= cutoff {
                 total += 1;
             }
         });
@@ -196,6 +200,7 @@ impl<'a> MmasState<'a> {
         iteration_best: Option<Path>,
     ) {
         let i = it + 1;
+        let previous_max = self.tau_max;
         if let Some(ib) = &iteration_best {
             if self.best.as_ref().is_none_or(|b| ib.cost < b.cost) {
                 self.best = Some(ib.clone());
@@ -213,7 +218,7 @@ impl<'a> MmasState<'a> {
                 self.restart_found = i;
             }
         }
-        evaporate(colony.tau.values_mut(), self.p.rho);
+        colony.evaporate(self.p.rho);
         let depositor = if i % self.u_gb != 0 {
             iteration_best.as_ref()
         } else if self.u_gb == 1 && i - self.restart_found > BEST_SO_FAR_AFTER {
@@ -221,16 +226,25 @@ impl<'a> MmasState<'a> {
         } else {
             self.restart_best.as_ref()
         };
+        // The deposit is capped at τmax; off the deposited edges τmax binds only when it went
+        // down: τ ≤ τmax before and evaporation only lowers it. τmax grows as L_bs falls, and
+        // goes down only when the first best-so-far is longer than the greedy path behind the
+        // initial estimate: then every edge is clamped in one pass, as ACOTSP clamps always.
         if let Some(path) = depositor {
-            deposit(sc, &mut colony.tau, &path.slots, path.cost);
+            colony.deposit(&path.slots, path.cost, self.tau_max);
         }
         self.u_gb = u_gb_schedule(i - self.restart_iteration);
-        clamp(colony.tau.values_mut(), self.tau_min, self.tau_max);
+        if self.tau_max < previous_max {
+            colony.clamp_all(self.tau_min, self.tau_max);
+        } else {
+            // The lower limit: max(τmin, ·) on every edge at once. τmin grows with τmax, so the
+            // clamps of earlier iterations are all below it and max(τmin, scale·τ') is exact.
+            colony.floor = self.tau_min;
+        }
         if i % BRANCHING_EVERY == 0
             && let Some(rb) = &self.restart_best
         {
-            let branching =
-                branching_on(sc, colony.tau.values(), &rb.slots, self.p.branching_lambda);
+            let branching = branching_on(sc, colony, &rb.slots, self.p.branching_lambda);
             if stagnates(
                 branching,
                 self.p.branching_limit,
@@ -244,20 +258,10 @@ impl<'a> MmasState<'a> {
 
     /// Every trail back to τmax, and a new restart-best from the next iteration on.
     fn restart(&mut self, colony: &mut Proportional, i: usize) {
-        for tau in colony.tau.values_mut() {
-            *tau = self.tau_max as Weight;
-        }
+        colony.reset(self.tau_max);
         self.restart_best = None;
         self.restart_iteration = i;
         self.restarts += 1;
-    }
-}
-
-/// τ ← min(max(τ, τmin), τmax) on every edge (forbidden edges are masked when weighing).
-fn clamp(taus: &mut [Weight], tau_min: f64, tau_max: f64) {
-    let (lo, hi) = (tau_min as Weight, tau_max as Weight);
-    for tau in taus {
-        *tau = tau.clamp(lo, hi);
     }
 }
 

@@ -31,14 +31,14 @@ fn caches() -> &'static ColonyCaches {
 }
 
 /// τ of every allowed edge, with the edge's (segment, from, to).
-fn allowed_edges(sc: &Scenario, taus: &[Weight]) -> Vec<((usize, usize, usize), f64)> {
+fn allowed_edges(sc: &Scenario, taus: &[f64]) -> Vec<((usize, usize, usize), f64)> {
     let mut out = Vec::new();
     for a in 0..sc.segments() {
         for from in 0..sc.slots() {
             let mask = sc.forward_mask(a, from);
             for_each_in_window(sc.forward_window(a, from), sc.grid().1, |position, to| {
                 if mask[position] == 1 {
-                    let tau = f64::from(taus[sc.forward_offset(a, from) + position]);
+                    let tau = taus[sc.forward_offset(a, from) + position];
                     out.push(((a, from, to), tau));
                 }
             });
@@ -100,8 +100,8 @@ fn as_update_on_three_planes_is_evaporation_then_1_over_l_of_every_ant() {
     let mut colony = Proportional::new(&sc, caches(), &p, tau0);
     let mut rng = UnitRng::new(3);
     colony.construct(&mut rng);
-    as_update(&sc, &mut colony, p.rho);
-    let edges = allowed_edges(&sc, colony.tau.values());
+    as_update(&mut colony, p.rho);
+    let edges = allowed_edges(&sc, &colony.effective());
     assert_eq!(edges.len(), 9 + 9, "start → 9 nodes → goal");
     for (edge, tau) in edges {
         // τ = (1 − ρ)·τ0 + Σ_k 1/L_k over the ants k through the edge.
@@ -131,6 +131,7 @@ fn mmas_update_on_three_planes_deposits_the_iteration_best_and_clamps() {
     let tau_init = state.tau_max;
     assert!((tau_init - 1.0 / (0.2 * greedy)).abs() < 1e-12);
     let mut colony = Proportional::new(&sc, caches(), &p, tau_init);
+    colony.floor = state.tau_min;
     let mut rng = UnitRng::new(5);
     let summary = colony.construct(&mut rng);
     let ib = colony.improves(&summary, None).expect("an ant finished");
@@ -146,7 +147,7 @@ fn mmas_update_on_three_planes_deposits_the_iteration_best_and_clamps() {
         "no edge is clamped up: a real test"
     );
     assert!((state.tau_max - tau_max).abs() < 1e-12 && (state.tau_min - tau_min).abs() < 1e-12);
-    for (edge, tau) in allowed_edges(&sc, colony.tau.values()) {
+    for (edge, tau) in allowed_edges(&sc, &colony.effective()) {
         let mut expected = evaporation_rule(tau_init, 0.2);
         if on(&ib.slots, edge) {
             expected = deposit_rule(expected, ib.cost);
@@ -224,8 +225,8 @@ fn mmas_restart_sets_every_trail_to_tau_max() {
         state.update(&sc, &mut colony, it, Some(path.clone()));
     }
     assert_eq!(state.restarts, 1);
-    let tau_max = state.tau_max as Weight;
-    assert!(colony.tau.values().iter().all(|&t| t == tau_max));
+    let tau_max = f64::from(state.tau_max as f32);
+    assert!(colony.effective().iter().all(|&t| t == tau_max));
 }
 
 proptest! {
@@ -252,15 +253,17 @@ proptest! {
         let optimum = sc.optimum().unwrap().cost;
         let mut state = MmasState::new(sc, &p, greedy_length(sc, &p, optimum));
         let mut colony = Proportional::new(sc, caches(), &p, state.tau_max);
+        colony.floor = state.tau_min;
         let mut rng = UnitRng::new(seed);
         for it in 0..15 {
             let summary = colony.construct(&mut rng);
             let ib = colony.improves(&summary, None);
             state.update(sc, &mut colony, it, ib);
-            let (lo, hi) = (state.tau_min as Weight, state.tau_max as Weight);
+            let (lo, hi) = (state.tau_min, state.tau_max);
             prop_assert!(lo <= hi);
-            for &tau in colony.tau.values() {
-                prop_assert!(tau >= lo && tau <= hi, "τ = {} outside [{}, {}]", tau, lo, hi);
+            // f32 storage: within one f32 rounding of the limits.
+            for tau in colony.effective() {
+                prop_assert!(tau >= lo && tau <= hi * (1.0 + 1e-6), "τ = {} outside [{}, {}]", tau, lo, hi);
             }
         }
     }

@@ -18,11 +18,26 @@ pub(super) struct Trail {
     pub alive: bool,
 }
 
+/// Below this the scale of the stored trails is folded into them (one pass), so that f32 keeps
+/// their precision and 1/scale stays finite (ρ = 1 folds every iteration).
+const FOLD_BELOW: f64 = 1e-12;
+
 /// The colony's shared state: edge pheromone, the η^β cache, the ants and their scratch.
+///
+/// Evaporating every edge every iteration (ACOTSP's `evaporation`) costs a pass over the whole
+/// edge store, ten times the construction on paper-seabed; so τ is kept lazily as
+/// τ = max(floor, scale·τ'), with τ' the stored values: evaporation multiplies `scale` and
+/// `floor` by (1 − ρ), a deposit adds 1/(L·scale) to τ' on a path's edges, and MMAS's lower
+/// limit raises `floor` (its upper limit binds only on deposited edges, see `mmas.rs`). The
+/// rule weighs τ'^α against the window's η^β: the common factor scale^α cancels in the roulette.
+/// [`Proportional::effective`] gives τ itself.
 pub(super) struct Proportional<'a> {
     sc: &'a Scenario,
     p: &'a ColonyParams,
+    /// The stored τ' (0 on forbidden edges, which the weighing masks anyway).
     pub tau: Pheromone,
+    pub scale: f64,
+    pub floor: f64,
     eta: EtaCache<'a>,
     weights: Vec<Weight>,
     pub ants: Vec<Trail>,
@@ -52,6 +67,8 @@ impl<'a> Proportional<'a> {
             sc,
             p,
             tau: Pheromone::new(sc, PheromoneStore::Edge, tau_init),
+            scale: 1.0,
+            floor: 0.0,
             eta,
             weights: vec![0.0; sc.slots()],
             ants: (0..p.ants)
@@ -127,6 +144,7 @@ impl<'a> Proportional<'a> {
         let beta = self.p.beta;
         let cached = (!self.eta.by_offset()).then(|| self.eta.source_row(sc, &mv, beta));
         let alpha = self.p.alpha as Weight;
+        let floor = (self.floor / self.scale) as Weight;
         let taus = &self.tau.values()[sc.forward_offset(a, from)..][..area];
         let (eta, weights) = (&self.eta, &mut self.weights);
         for_each_window_row(window, nk, |position, i, _| {
@@ -140,12 +158,12 @@ impl<'a> Proportional<'a> {
             // α = 1 (the default) keeps the loop a plain product that vectorises.
             if alpha == 1.0 {
                 for c in 0..width {
-                    let w = tau_row[c] * eta_row[c];
+                    let w = tau_row[c].max(floor) * eta_row[c];
                     out[c] = if mask_row[c] != 0 { w } else { 0.0 };
                 }
             } else {
                 for c in 0..width {
-                    let w = tau_row[c].powf(alpha) * eta_row[c];
+                    let w = tau_row[c].max(floor).powf(alpha) * eta_row[c];
                     out[c] = if mask_row[c] != 0 { w } else { 0.0 };
                 }
             }
@@ -160,6 +178,59 @@ impl<'a> Proportional<'a> {
         let i = window.i0 as usize + position / width;
         let k = window.k0 as usize + position % width;
         Some(i * nk + k)
+    }
+
+    /// Evaporation τ ← (1 − ρ)·τ on every edge, as a factor on `scale` and `floor`; folded
+    /// into the stored values when the scale gets small.
+    pub(super) fn evaporate(&mut self, rho: f64) {
+        self.floor = evaporation_rule(self.floor, rho);
+        let scale = evaporation_rule(self.scale, rho);
+        if scale >= FOLD_BELOW {
+            self.scale = scale;
+            return;
+        }
+        let (old, floor) = (self.scale, self.floor);
+        for tau in self.tau.values_mut() {
+            *tau = (evaporation_rule(f64::from(*tau) * old, rho)).max(floor) as Weight;
+        }
+        self.scale = 1.0;
+    }
+
+    /// τ ← τ + 1/L on every edge of a start-to-goal path of length L, then at most `cap`.
+    pub(super) fn deposit(&mut self, slots: &[u32], cost: f64, cap: f64) {
+        let (scale, floor) = (self.scale, self.floor);
+        self.tau.for_each_on_trail(self.sc, slots, |t| {
+            let tau = deposit_rule(f64::from(*t).max(floor / scale) * scale, cost);
+            *t = (tau.min(cap) / scale) as Weight
+        });
+    }
+
+    /// τ ← min(max(τ, lo), hi) on every edge in one pass, for limits that went down (the
+    /// lazy floor can only rise); the floor becomes `lo`.
+    pub(super) fn clamp_all(&mut self, lo: f64, hi: f64) {
+        let (scale, floor) = (self.scale, self.floor);
+        for tau in self.tau.values_mut() {
+            *tau = (f64::from(*tau) * scale).max(floor).clamp(lo, hi) as Weight;
+        }
+        self.scale = 1.0;
+        self.floor = lo;
+    }
+
+    /// Every trail to `value` (MMAS's re-initialisation), the lower limit kept as `floor`.
+    pub(super) fn reset(&mut self, value: f64) {
+        for tau in self.tau.values_mut() {
+            *tau = value as Weight;
+        }
+        self.scale = 1.0;
+    }
+
+    /// τ of every edge of the store, max(floor, scale·τ') (forbidden edges read `floor`).
+    pub(super) fn effective(&self) -> Vec<f64> {
+        self.tau
+            .values()
+            .iter()
+            .map(|&t| (f64::from(t) * self.scale).max(self.floor))
+            .collect()
     }
 
     /// The iteration's best ant as a path, when it beats `best` (or there is none yet).
@@ -185,13 +256,6 @@ impl<'a> Proportional<'a> {
     }
 }
 
-/// Evaporation τ ← (1 − ρ)·τ on every edge (AS and MMAS; forbidden edges stay masked).
-pub(super) fn evaporate(taus: &mut [Weight], rho: f64) {
-    for tau in taus {
-        *tau = evaporation_rule(f64::from(*tau), rho) as Weight;
-    }
-}
-
 /// The evaporation of AS and MMAS: τ ← (1 − ρ)·τ.
 #[inline]
 pub(crate) fn evaporation_rule(tau: f64, rho: f64) -> f64 {
@@ -202,11 +266,4 @@ pub(crate) fn evaporation_rule(tau: f64, rho: f64) -> f64 {
 #[inline]
 pub(crate) fn deposit_rule(tau: f64, length: f64) -> f64 {
     tau + 1.0 / length
-}
-
-/// Adds 1/L on every edge of `path` (start-to-goal slots, cost L).
-pub(super) fn deposit(sc: &Scenario, tau: &mut Pheromone, slots: &[u32], cost: f64) {
-    tau.for_each_on_trail(sc, slots, |t| {
-        *t = deposit_rule(f64::from(*t), cost) as Weight
-    });
 }
