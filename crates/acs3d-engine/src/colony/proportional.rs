@@ -86,7 +86,27 @@ impl<'a> Proportional<'a> {
 
     /// Builds every ant's path, one ant after another (without a local update the order of the
     /// moves changes nothing but the order of the random draws, fixed here by the ant index).
+    ///
+    /// As for the ACS, on x86-64 CPUs with AVX2 the construction is compiled a second time for
+    /// it: the same IEEE operations in the same order (no fused multiply-add), hence the same bits.
     pub(super) fn construct(&mut self, rng: &mut UnitRng) -> Summary {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the only requirement of a `#[target_feature]` function is that the CPU
+            // has the feature, checked just above.
+            return unsafe { self.construct_avx2(rng) };
+        }
+        self.construct_portable(rng)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn construct_avx2(&mut self, rng: &mut UnitRng) -> Summary {
+        self.construct_portable(rng)
+    }
+
+    #[inline(always)]
+    fn construct_portable(&mut self, rng: &mut UnitRng) -> Summary {
         let sc = self.sc;
         let mut summary = Summary {
             finished: 0,
@@ -126,6 +146,7 @@ impl<'a> Proportional<'a> {
 
     /// The random-proportional rule: a target drawn with probability ∝ τ^α·η^β over the
     /// allowed set of `from` across segment `a`; `None` when nothing has positive weight.
+    #[inline(always)]
     fn choose(&mut self, rng: &mut UnitRng, a: usize, from: usize) -> Option<usize> {
         let sc = self.sc;
         let (window, mask) = (sc.forward_window(a, from), sc.forward_mask(a, from));
@@ -147,27 +168,34 @@ impl<'a> Proportional<'a> {
         let floor = (self.floor / self.scale) as Weight;
         let taus = &self.tau.values()[sc.forward_offset(a, from)..][..area];
         let (eta, weights) = (&self.eta, &mut self.weights);
-        for_each_window_row(window, nk, |position, i, _| {
-            let eta_row = match cached {
-                None => eta.offset_row(sc, source, i, window.k0 as usize, width),
-                Some(row) => eta.row_entries(row, position, width),
-            };
-            let tau_row = &taus[position..position + width];
-            let mask_row = &mask[position..position + width];
-            let out = &mut weights[position..position + width];
-            // α = 1 (the default) keeps the loop a plain product that vectorises.
-            if alpha == 1.0 {
-                for c in 0..width {
-                    let w = tau_row[c].max(floor) * eta_row[c];
-                    out[c] = if mask_row[c] != 0 { w } else { 0.0 };
-                }
-            } else {
-                for c in 0..width {
-                    let w = tau_row[c].max(floor).powf(alpha) * eta_row[c];
-                    out[c] = if mask_row[c] != 0 { w } else { 0.0 };
-                }
-            }
-        });
+        // η^β is one contiguous run for a source's own row, or for whole grid rows of the
+        // offset table: then one flat loop, else one loop per window row.
+        let flat = match cached {
+            Some(row) => Some(eta.row_entries(row, 0, area)),
+            None if width == nk => Some(eta.whole_rows(sc, source, window.i0 as usize, area)),
+            None => None,
+        };
+        if let Some(eta_run) = flat {
+            weigh_run(&mut weights[..area], taus, eta_run, mask, floor, alpha);
+        } else {
+            for_each_window_row(
+                window,
+                nk,
+                #[inline(always)]
+                |position, i, _| {
+                    let eta_row = eta.offset_row(sc, source, i, window.k0 as usize, width);
+                    let range = position..position + width;
+                    weigh_run(
+                        &mut weights[range.clone()],
+                        &taus[range.clone()],
+                        eta_row,
+                        &mask[range],
+                        floor,
+                        alpha,
+                    );
+                },
+            );
+        }
         self.candidates += area as u64;
         let weights = &self.weights[..area];
         let total = f64::from(sum(weights));
@@ -225,6 +253,7 @@ impl<'a> Proportional<'a> {
     }
 
     /// τ of every edge of the store, max(floor, scale·τ') (forbidden edges read `floor`).
+    #[cfg(test)]
     pub(super) fn effective(&self) -> Vec<f64> {
         self.tau
             .values()
@@ -252,6 +281,32 @@ impl<'a> Proportional<'a> {
             beta: self.p.beta,
             join_best: false,
             evaluations: self.evaluations,
+        }
+    }
+}
+
+/// out = max(τ', floor)^α·η^β where the mask allows the move, else 0 (α = 1, the default,
+/// keeps it a plain product that vectorises).
+#[inline(always)]
+fn weigh_run(
+    out: &mut [Weight],
+    taus: &[Weight],
+    eta: &[Weight],
+    mask: &[u8],
+    floor: Weight,
+    alpha: Weight,
+) {
+    let n = out.len();
+    let (taus, eta, mask) = (&taus[..n], &eta[..n], &mask[..n]);
+    if alpha == 1.0 {
+        for c in 0..n {
+            let w = taus[c].max(floor) * eta[c];
+            out[c] = if mask[c] != 0 { w } else { 0.0 };
+        }
+    } else {
+        for c in 0..n {
+            let w = taus[c].max(floor).powf(alpha) * eta[c];
+            out[c] = if mask[c] != 0 { w } else { 0.0 };
         }
     }
 }
