@@ -219,7 +219,7 @@ impl<'a> MmasState<'a> {
             }
         }
         colony.evaporate(self.p.rho);
-        let depositor = if i % self.u_gb != 0 {
+        let depositor = if !i.is_multiple_of(self.u_gb) {
             iteration_best.as_ref()
         } else if self.u_gb == 1 && i - self.restart_found > BEST_SO_FAR_AFTER {
             self.best.as_ref()
@@ -241,7 +241,7 @@ impl<'a> MmasState<'a> {
             // clamps of earlier iterations are all below it and max(τmin, scale·τ') is exact.
             colony.floor = self.tau_min;
         }
-        if i % BRANCHING_EVERY == 0
+        if i.is_multiple_of(BRANCHING_EVERY)
             && let Some(rb) = &self.restart_best
         {
             let branching = branching_on(sc, colony, &rb.slots, self.p.branching_lambda);

@@ -54,7 +54,9 @@ pub fn pair_rows(
 
 /// The better of the pair at `alpha` (by A12), or `-` when the difference is not significant.
 pub fn verdict(row: &PairRow, alpha: f64) -> &str {
-    if !(row.p_adjusted < alpha) || row.a12 == 0.5 {
+    // A NaN p (never produced by the test) counts as not significant.
+    let significant = row.p_adjusted < alpha;
+    if !significant || row.a12 == 0.5 {
         "-"
     } else if row.a12 > 0.5 {
         &row.first
