@@ -116,6 +116,11 @@ fn set_then_get_returns_the_value() {
         ("heuristic", Value::Choice("goal")),
         ("tau0", Value::Real(0.125)),
         ("backward_share", Value::Real(0.25)),
+        ("alpha", Value::Real(1.5)),
+        ("p_best", Value::Real(0.01)),
+        ("branching_lambda", Value::Real(0.1)),
+        ("branching_limit", Value::Real(1.5)),
+        ("restart_wait", Value::Int(100)),
     ];
     assert_eq!(samples.len(), PARAMS.len(), "a sample for every parameter");
     for (name, value) in samples {
