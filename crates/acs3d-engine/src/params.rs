@@ -50,8 +50,14 @@ pub enum Bound {
 pub enum Applies {
     /// Every colony, the book program included.
     All,
-    /// Every ACS (not the book program).
+    /// Every ACS (not the book program, AS or MMAS): q0, μ, τ0.
     Acs,
+    /// Every colony that weighs pheromone against a heuristic (not the book program): ρ, β, η.
+    Pheromone,
+    /// The random-proportional colonies (AS, MMAS): α.
+    Alpha,
+    /// MAX–MIN Ant System: p_best and the stagnation rule.
+    TrailLimits,
     /// An ACS with the β schedule (eq. (3.4)).
     BetaSchedule,
     /// An ACS whose ants start at both ends (eq. (3.10)–(3.12)).
@@ -64,6 +70,9 @@ impl Applies {
         match self {
             Applies::All => true,
             Applies::Acs => colony.uses(Uses::AcsParameters),
+            Applies::Pheromone => colony.uses(Uses::Pheromone),
+            Applies::Alpha => colony.uses(Uses::Alpha),
+            Applies::TrailLimits => colony.uses(Uses::TrailLimits),
             Applies::BetaSchedule => colony.uses(Uses::BetaSchedule),
             Applies::TwoEnded => colony.uses(Uses::TwoEnded),
         }
@@ -73,11 +82,28 @@ impl Applies {
     pub fn describe(self) -> &'static str {
         match self {
             Applies::All => "every variant",
-            Applies::Acs => "the ACS variants (not the book program)",
+            Applies::Acs => "the ACS variants (not the book program, as or mmas)",
+            Applies::Pheromone => "the pheromone colonies (not the book program)",
+            Applies::Alpha => "as and mmas",
+            Applies::TrailLimits => "mmas",
             Applies::BetaSchedule => "the variants with a β schedule",
             Applies::TwoEnded => "the two-ended variants",
         }
     }
+}
+
+/// When a parameter has a `runs.csv` column and a line in a resolved `experiment.toml`. Parameters
+/// added after results were committed must leave those tables and spec hashes byte for byte as
+/// they were: the AS and MMAS parameters are `WhenUsed`; `dead_ends`, which every ACS reads, is
+/// `Never` a column and is written to `experiment.toml` only off its default (a run off its
+/// default is recorded by its cell key when it is a grid axis, or by `experiment.toml`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Column {
+    Always,
+    /// Only when a variant of the experiment reads it.
+    WhenUsed,
+    /// No column; in `experiment.toml` only off its default.
+    Never,
 }
 
 /// A parameter value. `Auto` is the absent optional value (τ0 from the ACS convention).
@@ -150,12 +176,9 @@ pub struct Param {
     pub log_scale: bool,
     /// Whether `auto` (no value) is allowed, and what it means.
     pub auto: Option<&'static str>,
+    /// When its `runs.csv` column is written ([`Column`]).
+    pub column: Column,
     pub applies: Applies,
-    /// Whether the parameter is a `runs.csv` column and is written to `experiment.toml` at its
-    /// default. False for a parameter added after results were committed (`dead_ends`), so that
-    /// every committed table and spec hash stays byte-identical: a run off its default is still
-    /// recorded, by its cell key (a grid axis) or by `experiment.toml` (a fixed value).
-    pub column: bool,
     pub get: fn(&ColonyParams) -> Value,
     pub set: fn(&mut ColonyParams, Value),
 }
@@ -192,8 +215,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: None,
+        column: Column::Always,
         applies: Applies::All,
-        column: true,
         get: |p| Value::Int(p.ants as u64),
         set: |p, v| p.ants = int(v),
     },
@@ -208,8 +231,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: None,
+        column: Column::Always,
         applies: Applies::All,
-        column: true,
         get: |p| Value::Int(p.iterations as u64),
         set: |p, v| p.iterations = int(v),
     },
@@ -224,8 +247,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
+        column: Column::Always,
         applies: Applies::Acs,
-        column: true,
         get: |p| Value::Real(p.q0),
         set: |p, v| p.q0 = real(v),
     },
@@ -240,8 +263,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: None,
-        applies: Applies::Acs,
-        column: true,
+        column: Column::Always,
+        applies: Applies::Pheromone,
         get: |p| Value::Real(p.rho),
         set: |p, v| p.rho = real(v),
     },
@@ -256,8 +279,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: None,
+        column: Column::Always,
         applies: Applies::Acs,
-        column: true,
         get: |p| Value::Real(p.mu),
         set: |p, v| p.mu = real(v),
     },
@@ -272,8 +295,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
-        applies: Applies::Acs,
-        column: true,
+        column: Column::Always,
+        applies: Applies::Pheromone,
         get: |p| Value::Real(p.beta),
         set: |p, v| p.beta = real(v),
     },
@@ -288,8 +311,8 @@ pub const PARAMS: &[Param] = &[
         unit: "iterations",
         log_scale: true,
         auto: None,
+        column: Column::Always,
         applies: Applies::BetaSchedule,
-        column: true,
         get: |p| Value::Int(p.critical_t as u64),
         set: |p, v| p.critical_t = int(v),
     },
@@ -304,8 +327,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
-        applies: Applies::Acs,
-        column: true,
+        column: Column::Always,
+        applies: Applies::Pheromone,
         get: |p| Value::Choice(p.heuristic.name()),
         set: |p, v| {
             p.heuristic = match v {
@@ -325,8 +348,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: true,
         auto: Some("1 / (N · L_greedy)"),
+        column: Column::Always,
         applies: Applies::Acs,
-        column: true,
         get: |p| p.tau0.map_or(Value::Auto, Value::Real),
         set: |p, v| {
             p.tau0 = match v {
@@ -346,8 +369,8 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
+        column: Column::Always,
         applies: Applies::TwoEnded,
-        column: true,
         get: |p| Value::Real(p.backward_share),
         set: |p, v| p.backward_share = real(v),
     },
@@ -363,7 +386,7 @@ pub const PARAMS: &[Param] = &[
         log_scale: false,
         auto: None,
         applies: Applies::Acs,
-        column: false,
+        column: Column::Never,
         get: |p| Value::Choice(p.dead_ends.name()),
         set: |p, v| {
             p.dead_ends = match v {
@@ -371,6 +394,86 @@ pub const PARAMS: &[Param] = &[
                 _ => DeadEnds::Die,
             }
         },
+    },
+    Param {
+        name: "alpha",
+        reason: "must lie in [0, 100]",
+        symbol: "α",
+        help: "Weight of the pheromone in the random-proportional rule (τ^α·η^β)",
+        kind: Kind::Real,
+        low: Bound::Inclusive(0.0),
+        high: Bound::Inclusive(100.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::Alpha,
+        get: |p| Value::Real(p.alpha),
+        set: |p, v| p.alpha = real(v),
+    },
+    Param {
+        name: "p_best",
+        reason: "must lie in (0, 1)",
+        symbol: "p_best",
+        help: "MMAS: probability that a converged colony builds the best path (sets τmin)",
+        kind: Kind::Real,
+        low: Bound::Exclusive(0.0),
+        high: Bound::Exclusive(1.0),
+        unit: "",
+        log_scale: true,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::TrailLimits,
+        get: |p| Value::Real(p.p_best),
+        set: |p, v| p.p_best = real(v),
+    },
+    Param {
+        name: "branching_lambda",
+        reason: "must lie in (0, 1)",
+        symbol: "λ",
+        help: "MMAS: λ of the λ-branching factor of the stagnation test",
+        kind: Kind::Real,
+        low: Bound::Exclusive(0.0),
+        high: Bound::Exclusive(1.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::TrailLimits,
+        get: |p| Value::Real(p.branching_lambda),
+        set: |p, v| p.branching_lambda = real(v),
+    },
+    Param {
+        name: "branching_limit",
+        reason: "must lie in [1, 1000]",
+        symbol: "branching limit",
+        help: "MMAS: trails are re-initialised when the λ-branching factor is below this",
+        kind: Kind::Real,
+        low: Bound::Inclusive(1.0),
+        high: Bound::Inclusive(1_000.0),
+        unit: "",
+        log_scale: false,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::TrailLimits,
+        get: |p| Value::Real(p.branching_limit),
+        set: |p, v| p.branching_limit = real(v),
+    },
+    Param {
+        name: "restart_wait",
+        reason: "must be an integer in [0, 10000000]",
+        symbol: "restart wait",
+        help: "MMAS: …and the restart-best has not improved for more than this many iterations",
+        kind: Kind::Integer,
+        low: Bound::Inclusive(0.0),
+        high: Bound::Inclusive(10_000_000.0),
+        unit: "iterations",
+        log_scale: false,
+        auto: None,
+        column: Column::WhenUsed,
+        applies: Applies::TrailLimits,
+        get: |p| Value::Int(p.restart_wait as u64),
+        set: |p, v| p.restart_wait = int(v),
     },
 ];
 
@@ -385,9 +488,6 @@ impl PartialEq for Param {
 pub fn param(name: &str) -> Option<&'static Param> {
     PARAMS.iter().find(|p| p.name == name)
 }
-
-#[path = "params_range.rs"]
-mod range;
 
 /// The registry validates colony parameters: it is where their ranges are written.
 impl ColonyParams {
@@ -407,6 +507,9 @@ impl ColonyParams {
         Ok(())
     }
 }
+
+#[path = "params_text.rs"]
+mod text;
 
 #[cfg(test)]
 #[path = "params_tests.rs"]

@@ -216,7 +216,7 @@ proptest! {
         heights in prop::collection::vec(0.0..900.0f64, 20),
         cell_km in prop::sample::select(vec![0.1, 0.3, 1.0]),
         limits in limits_strategy(),
-        variant in prop::sample::select(vec!["basic", "improved", "improved-literal"]),
+        variant in prop::sample::select(vec!["basic", "improved", "improved-literal", "as", "mmas"]),
         prune in any::<bool>(),
         seed in any::<u64>(),
     ) {

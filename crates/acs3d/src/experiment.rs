@@ -504,9 +504,6 @@ impl Experiment {
                 let _ = writeln!(s, "scenarios = [{names}]");
             }
             match v.algorithm {
-                Algorithm::Book => {
-                    let _ = writeln!(s, "program = \"book\"");
-                }
                 Algorithm::Acs(sw) => {
                     let _ = writeln!(s, "program = \"acs\"");
                     let _ = writeln!(s, "store = {}", quote(&kebab(&sw.store)));
@@ -515,15 +512,27 @@ impl Experiment {
                     let _ = writeln!(s, "ends = {}", quote(&kebab(&sw.ends)));
                     let _ = writeln!(s, "meet = {}", quote(&kebab(&sw.meet)));
                 }
+                // A colony without switches is named by its preset (book, as, mmas, …).
+                other => {
+                    let program = other.preset_name().unwrap_or("book");
+                    let _ = writeln!(s, "program = {}", quote(program));
+                }
             }
         }
         let _ = writeln!(s, "\n[params]");
         for param in acs3d_engine::params::PARAMS {
             let value = (param.get)(&self.fixed);
-            // A parameter without a column is written only off its default, so that the spec
-            // hashes of experiments from before it existed stay the same.
-            let hidden = !param.column && value.same(param.default_value());
-            if value != acs3d_engine::params::Value::Auto && !hidden {
+            // Parameters added after results were committed are written only where they matter,
+            // so that the resolved files (and spec hashes) of older experiments stay the same: an
+            // AS/MMAS parameter when a variant reads it, `dead_ends` off its default.
+            let written = match param.column {
+                acs3d_engine::params::Column::Always => true,
+                acs3d_engine::params::Column::WhenUsed => {
+                    self.variants.iter().any(|v| param.applies.to(&v.algorithm))
+                }
+                acs3d_engine::params::Column::Never => !value.same(param.default_value()),
+            };
+            if written && value != acs3d_engine::params::Value::Auto {
                 let _ = writeln!(s, "{} = {}", param.name, toml_text(value));
             }
         }
@@ -612,7 +621,8 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
                     .map_err(bad_input_in(format!("variant {}: base", c.name)))?
                 {
                     Algorithm::Acs(sw) => Some(sw),
-                    Algorithm::Book => {
+                    // A colony without switches (book, as, mmas, any later one).
+                    other => {
                         let switches = [
                             c.store.is_some(),
                             c.beta.is_some(),
@@ -622,13 +632,13 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
                         ];
                         if switches.contains(&true) {
                             return Err(input(format!(
-                                "variant {}: base = \"book\" has no switches to change",
+                                "variant {}: base = \"{b}\" has no switches to change",
                                 c.name
                             )));
                         }
                         return Ok(Variant {
                             name: c.name,
-                            algorithm: Algorithm::Book,
+                            algorithm: other,
                             only,
                         });
                     }

@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use acs3d_engine::params::{Kind, PARAMS, Param, Value};
+use acs3d_engine::params::{Column, Kind, PARAMS, Param, Value};
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 
@@ -12,10 +12,10 @@ pub fn axes() -> impl Iterator<Item = &'static Param> {
     PARAMS.iter()
 }
 
-/// The parameters that are `runs.csv` columns (every axis whose registry entry has `column`),
-/// in registry order.
+/// The parameters that may be `runs.csv` columns (every axis but those whose registry entry is
+/// [`Column::Never`]; a `WhenUsed` one is written only when a run has a value), in registry order.
 pub fn columns() -> impl Iterator<Item = &'static Param> {
-    axes().filter(|p| p.column)
+    axes().filter(|p| p.column != Column::Never)
 }
 
 /// Names of [`columns`]: the parameter columns of `runs.csv` and compare's matching columns.

@@ -16,7 +16,7 @@ fn pruned_ants_never_die_on_the_suite_and_every_run_finds_a_path() {
         }
         let sc = entry.spec.build().unwrap();
         assert!(sc.optimum().is_some(), "{}", sc.name());
-        for variant in ["basic", "improved"] {
+        for variant in ["basic", "improved", "as", "mmas"] {
             for seed in 0..3 {
                 let params = ColonyParams {
                     ants: 6,

@@ -1,8 +1,8 @@
-//! The ranges of registry parameters in words, their checks and their parsing: a child of
-//! `params.rs` (the table of parameters), apart so that the table's file stays under 500 lines.
+//! The registry's words about one parameter: its range and refusal texts, parsing a value from
+//! text, its default and its flag. A child of `params.rs`, kept apart so that the registry file
+//! holds the table itself.
 
-use super::{Bound, Kind, Param, ParamError, Value};
-use crate::colony::ColonyParams;
+use super::{Bound, ColonyParams, Kind, Param, ParamError, Value};
 
 fn bound_text(b: Bound, low: bool) -> String {
     match (b, low) {

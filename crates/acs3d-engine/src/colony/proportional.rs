@@ -1,0 +1,339 @@
+//! The random-proportional construction that Ant System and MAX–MIN Ant System share: ants one
+//! after another from the start, each move drawn with probability ∝ τ^α·η^β over the allowed
+//! set (no q0, no local update), on edge pheromone. The colonies (`ant_system.rs`, `mmas.rs`)
+//! add their pheromone updates on top.
+
+use super::candidates::Filter;
+use super::eta::EtaCache;
+use super::kernels::{Move, Weight, roulette_weights, sum};
+use super::pheromone::Pheromone;
+use super::random::UnitRng;
+use super::{ColonyCaches, ColonyParams, IterationRecord, PheromoneStore};
+use crate::graph::for_each_window_row;
+use crate::model::{Path, Scenario};
+
+/// One ant's path of the iteration, start to goal, and whether it reached the goal.
+pub(super) struct Trail {
+    pub slots: Vec<u32>,
+    pub cost: f64,
+    pub alive: bool,
+}
+
+/// Below this the scale of the stored trails is folded into them (one pass), so that f32 keeps
+/// their precision and 1/scale stays finite (ρ = 1 folds every iteration).
+const FOLD_BELOW: f64 = 1e-12;
+
+/// The colony's shared state: edge pheromone, the η^β cache, the ants and their scratch.
+///
+/// Evaporating every edge every iteration (ACOTSP's `evaporation`) costs a pass over the whole
+/// edge store, ten times the construction on paper-seabed; so τ is kept lazily as
+/// τ = max(floor, scale·τ'), with τ' the stored values: evaporation multiplies `scale` and
+/// `floor` by (1 − ρ), a deposit adds 1/(L·scale) to τ' on a path's edges, and MMAS's lower
+/// limit raises `floor` (its upper limit binds only on deposited edges, see `mmas.rs`). The
+/// rule weighs τ'^α against the window's η^β: the common factor scale^α cancels in the roulette.
+/// [`Proportional::effective`] gives τ itself.
+pub(super) struct Proportional<'a> {
+    sc: &'a Scenario,
+    p: &'a ColonyParams,
+    /// The stored τ' (0 on forbidden edges, which the weighing masks anyway).
+    pub tau: Pheromone,
+    pub scale: f64,
+    pub floor: f64,
+    eta: EtaCache<'a>,
+    /// Dead-end pruning and the turn limit (`candidates.rs`); inactive: never called.
+    filter: Filter<'a>,
+    weights: Vec<Weight>,
+    pub ants: Vec<Trail>,
+    pub candidates: u64,
+    pub dead_ants: u64,
+    pub evaluations: u64,
+}
+
+/// What one iteration's ants did: how many finished, their cost sum and the cheapest one.
+pub(super) struct Summary {
+    pub finished: u32,
+    pub sum: f64,
+    pub best: Option<usize>,
+}
+
+impl<'a> Proportional<'a> {
+    /// Every allowed edge starts at `tau_init`; η^β is brought to the run's constant β.
+    pub(super) fn new(
+        sc: &'a Scenario,
+        caches: &'a ColonyCaches,
+        p: &'a ColonyParams,
+        tau_init: f64,
+    ) -> Self {
+        let mut eta = EtaCache::new(sc, &caches.goal_exponents, p.heuristic);
+        eta.refresh(sc, p.beta, true);
+        Proportional {
+            sc,
+            p,
+            tau: Pheromone::new(sc, PheromoneStore::Edge, tau_init),
+            scale: 1.0,
+            floor: 0.0,
+            eta,
+            filter: Filter::new(sc, p.dead_ends),
+            weights: vec![0.0; sc.slots()],
+            ants: (0..p.ants)
+                .map(|_| Trail {
+                    slots: vec![0; sc.planes()],
+                    cost: 0.0,
+                    alive: false,
+                })
+                .collect(),
+            candidates: 0,
+            dead_ants: 0,
+            evaluations: 0,
+        }
+    }
+
+    /// Builds every ant's path, one ant after another (without a local update the order of the
+    /// moves changes nothing but the order of the random draws, fixed here by the ant index).
+    ///
+    /// As for the ACS, on x86-64 CPUs with AVX2 the construction is compiled a second time for
+    /// it: the same IEEE operations in the same order (no fused multiply-add), hence the same bits.
+    pub(super) fn construct(&mut self, rng: &mut UnitRng) -> Summary {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the only requirement of a `#[target_feature]` function is that the CPU
+            // has the feature, checked just above.
+            return unsafe { self.construct_avx2(rng) };
+        }
+        self.construct_portable(rng)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn construct_avx2(&mut self, rng: &mut UnitRng) -> Summary {
+        self.construct_portable(rng)
+    }
+
+    #[inline(always)]
+    fn construct_portable(&mut self, rng: &mut UnitRng) -> Summary {
+        let sc = self.sc;
+        let mut summary = Summary {
+            finished: 0,
+            sum: 0.0,
+            best: None,
+        };
+        for k in 0..self.ants.len() {
+            let mut slot = sc.start_slot();
+            let mut cost = 0.0;
+            let mut alive = true;
+            self.ants[k].slots[0] = slot as u32;
+            for a in 0..sc.segments() {
+                let previous = a.checked_sub(1).map(|p| self.ants[k].slots[p] as usize);
+                let Some(to) = self.choose(rng, a, slot, previous) else {
+                    alive = false;
+                    break;
+                };
+                cost += sc.edge_cost(a, slot, to);
+                slot = to;
+                self.ants[k].slots[a + 1] = to as u32;
+            }
+            let ant = &mut self.ants[k];
+            ant.alive = alive;
+            ant.cost = cost;
+            if !alive {
+                self.dead_ants += 1;
+                continue;
+            }
+            summary.finished += 1;
+            summary.sum += cost;
+            if summary.best.is_none_or(|b| cost < self.ants[b].cost) {
+                summary.best = Some(k);
+            }
+        }
+        self.evaluations += self.ants.len() as u64;
+        summary
+    }
+
+    /// The random-proportional rule: a target drawn with probability ∝ τ^α·η^β over the
+    /// allowed set of `from` across segment `a`; `None` when nothing has positive weight.
+    #[inline(always)]
+    fn choose(
+        &mut self,
+        rng: &mut UnitRng,
+        a: usize,
+        from: usize,
+        previous: Option<usize>,
+    ) -> Option<usize> {
+        let sc = self.sc;
+        let (window, mask) = (sc.forward_window(a, from), sc.forward_mask(a, from));
+        if window.is_empty() {
+            return None;
+        }
+        let mv = Move {
+            forward: true,
+            a,
+            from,
+            window,
+            mask,
+        };
+        let (area, width, nk) = (window.area(), (window.k1 - window.k0) as usize, sc.grid().1);
+        let source = sc.grid_index(from);
+        let beta = self.p.beta;
+        let cached = (!self.eta.by_offset()).then(|| self.eta.source_row(sc, &mv, beta));
+        let alpha = self.p.alpha as Weight;
+        let floor = (self.floor / self.scale) as Weight;
+        let taus = &self.tau.values()[sc.forward_offset(a, from)..][..area];
+        let (eta, weights) = (&self.eta, &mut self.weights);
+        // η^β is one contiguous run for a source's own row, or for whole grid rows of the
+        // offset table: then one flat loop, else one loop per window row.
+        let flat = match cached {
+            Some(row) => Some(eta.row_entries(row, 0, area)),
+            None if width == nk => Some(eta.whole_rows(sc, source, window.i0 as usize, area)),
+            None => None,
+        };
+        if let Some(eta_run) = flat {
+            weigh_run(&mut weights[..area], taus, eta_run, mask, floor, alpha);
+        } else {
+            for_each_window_row(
+                window,
+                nk,
+                #[inline(always)]
+                |position, i, _| {
+                    let eta_row = eta.offset_row(sc, source, i, window.k0 as usize, width);
+                    let range = position..position + width;
+                    weigh_run(
+                        &mut weights[range.clone()],
+                        &taus[range.clone()],
+                        eta_row,
+                        &mask[range],
+                        floor,
+                        alpha,
+                    );
+                },
+            );
+        }
+        self.candidates += area as u64;
+        if self.filter.is_active() {
+            let weights = &mut self.weights[..area];
+            self.filter.apply(true, a, from, previous, window, weights);
+        }
+        let weights = &self.weights[..area];
+        let total = f64::from(sum(weights));
+        if total <= 0.0 || !total.is_finite() {
+            return None;
+        }
+        let position = roulette_weights(weights, rng.unit() * total, total);
+        let i = window.i0 as usize + position / width;
+        let k = window.k0 as usize + position % width;
+        Some(i * nk + k)
+    }
+
+    /// Evaporation τ ← (1 − ρ)·τ on every edge, as a factor on `scale` and `floor`; folded
+    /// into the stored values when the scale gets small.
+    pub(super) fn evaporate(&mut self, rho: f64) {
+        self.floor = evaporation_rule(self.floor, rho);
+        let scale = evaporation_rule(self.scale, rho);
+        if scale >= FOLD_BELOW {
+            self.scale = scale;
+            return;
+        }
+        let (old, floor) = (self.scale, self.floor);
+        for tau in self.tau.values_mut() {
+            *tau = (evaporation_rule(f64::from(*tau) * old, rho)).max(floor) as Weight;
+        }
+        self.scale = 1.0;
+    }
+
+    /// τ ← τ + 1/L on every edge of a start-to-goal path of length L, then at most `cap`.
+    pub(super) fn deposit(&mut self, slots: &[u32], cost: f64, cap: f64) {
+        let (scale, floor) = (self.scale, self.floor);
+        self.tau.for_each_on_trail(self.sc, slots, |t| {
+            let tau = deposit_rule(f64::from(*t).max(floor / scale) * scale, cost);
+            *t = (tau.min(cap) / scale) as Weight
+        });
+    }
+
+    /// τ ← min(max(τ, lo), hi) on every edge in one pass, for limits that went down (the
+    /// lazy floor can only rise); the floor becomes `lo`.
+    pub(super) fn clamp_all(&mut self, lo: f64, hi: f64) {
+        let (scale, floor) = (self.scale, self.floor);
+        for tau in self.tau.values_mut() {
+            *tau = (f64::from(*tau) * scale).max(floor).clamp(lo, hi) as Weight;
+        }
+        self.scale = 1.0;
+        self.floor = lo;
+    }
+
+    /// Every trail to `value` (MMAS's re-initialisation), the lower limit kept as `floor`.
+    pub(super) fn reset(&mut self, value: f64) {
+        for tau in self.tau.values_mut() {
+            *tau = value as Weight;
+        }
+        self.scale = 1.0;
+    }
+
+    /// τ of every edge of the store, max(floor, scale·τ') (forbidden edges read `floor`).
+    #[cfg(test)]
+    pub(super) fn effective(&self) -> Vec<f64> {
+        self.tau
+            .values()
+            .iter()
+            .map(|&t| (f64::from(t) * self.scale).max(self.floor))
+            .collect()
+    }
+
+    /// The iteration's best ant as a path, when it beats `best` (or there is none yet).
+    pub(super) fn improves(&self, summary: &Summary, best: Option<&Path>) -> Option<Path> {
+        let ant = &self.ants[summary.best?];
+        best.is_none_or(|b| ant.cost < b.cost).then(|| Path {
+            slots: ant.slots.clone(),
+            cost: ant.cost,
+        })
+    }
+
+    /// The record of an iteration.
+    pub(super) fn record(&self, summary: &Summary, best: Option<&Path>) -> IterationRecord {
+        IterationRecord {
+            best_so_far: best.map(|b| b.cost),
+            iteration_best: summary.best.map(|k| self.ants[k].cost),
+            iteration_mean: (summary.finished > 0).then(|| summary.sum / summary.finished as f64),
+            ants_finished: summary.finished,
+            beta: self.p.beta,
+            join_best: false,
+            evaluations: self.evaluations,
+        }
+    }
+}
+
+/// out = max(τ', floor)^α·η^β where the mask allows the move, else 0 (α = 1, the default,
+/// keeps it a plain product that vectorises).
+#[inline(always)]
+fn weigh_run(
+    out: &mut [Weight],
+    taus: &[Weight],
+    eta: &[Weight],
+    mask: &[u8],
+    floor: Weight,
+    alpha: Weight,
+) {
+    let n = out.len();
+    let (taus, eta, mask) = (&taus[..n], &eta[..n], &mask[..n]);
+    if alpha == 1.0 {
+        for c in 0..n {
+            let w = taus[c].max(floor) * eta[c];
+            out[c] = if mask[c] != 0 { w } else { 0.0 };
+        }
+    } else {
+        for c in 0..n {
+            let w = taus[c].max(floor).powf(alpha) * eta[c];
+            out[c] = if mask[c] != 0 { w } else { 0.0 };
+        }
+    }
+}
+
+/// The evaporation of AS and MMAS: τ ← (1 − ρ)·τ.
+#[inline]
+pub(crate) fn evaporation_rule(tau: f64, rho: f64) -> f64 {
+    (1.0 - rho) * tau
+}
+
+/// The deposit of AS and MMAS: τ ← τ + 1/L on every edge of a path of length L.
+#[inline]
+pub(crate) fn deposit_rule(tau: f64, length: f64) -> f64 {
+    tau + 1.0 / length
+}
