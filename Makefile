@@ -12,6 +12,8 @@
 #   make paper      the paper's experiment, comparison and figures -> results/paper/
 #   make ablation   the ablation of the paper's four changes -> results/ablation/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
+#   make currents   basic vs improved on the NorKyst-800m currents (time objective), comparison,
+#                   figures and the time- vs length-optimal routes table -> results/currents/
 #   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
 #   make anytime    ERT and runtime ECDFs of results/paper (needs its convergence.csv: make paper first)
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
@@ -19,7 +21,7 @@
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: build sweep sweep-full run test layers bench lint paper ablation real tuned anytime
+.PHONY: build sweep sweep-full run test layers bench lint paper ablation real currents tuned anytime
 
 # Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
 build:
@@ -68,6 +70,14 @@ real: build
 	$(ACS3D) sweep experiments/real.toml --out results/real --force
 	$(ACS3D) compare results/real
 	$(ACS3D) plot results/real
+
+# docs/currents.md: the shortest-time route through real currents; routes.md sets the exact time
+# optimum beside the exact length optimum of the same scenario (objective = "length").
+currents: build
+	$(ACS3D) sweep experiments/currents.toml --out results/currents --force
+	$(ACS3D) compare results/currents
+	$(ACS3D) plot results/currents
+	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-currents.toml --routes results/currents/routes.md > /dev/null
 
 # Fair comparison (docs/tuning.md): each variant tuned by iterated racing with the same budget on
 # training seeds, then its elite run on test seeds fixed in experiments/tune.toml. A finished

@@ -253,7 +253,8 @@ pub(crate) const SHARED_EXPONENT_CELL: u64 = 32;
 pub(crate) const RECENT_ETA_ROWS: usize = 64;
 
 /// An upper bound on the memory a build plus one run needs, from the candidate windows alone
-/// (before anything large is allocated), and the total candidate-window area.
+/// (before anything large is allocated), plus the environment's own data
+/// ([`Environment::data_bytes`]: a current field), and the total candidate-window area.
 pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u64) {
     let (ni, nk) = env.grid();
     let slots = ni * nk;
@@ -273,7 +274,7 @@ pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool]) -> (u64, u
     let nodes = (env.planes() * slots) as u64;
     let recent_rows = (RECENT_ETA_ROWS * slots * 4) as u64;
     (
-        entries * BYTES_PER_ENTRY + nodes * BYTES_PER_NODE + recent_rows,
+        entries * BYTES_PER_ENTRY + nodes * BYTES_PER_NODE + recent_rows + env.data_bytes(),
         entries,
     )
 }

@@ -89,6 +89,20 @@ impl ScenarioSpec {
         }
     }
 
+    /// The same scenario under the length objective, for a scenario with another objective
+    /// (a sea with currents: the same grid, land and lattice, without the current field);
+    /// `None` for a scenario that already minimises length.
+    pub fn length_twin(&self) -> Option<ScenarioSpec> {
+        match self {
+            ScenarioSpec::Sea(spec) if spec.currents.is_some() => {
+                let mut twin = spec.clone();
+                twin.currents = None;
+                Some(ScenarioSpec::Sea(twin))
+            }
+            _ => None,
+        }
+    }
+
     /// Validates the spec and builds the scenario: nodes, allowed sets and the exact optimum.
     pub fn build(&self) -> Result<Scenario, ScenarioError> {
         self.build_with(&BuildOptions::default())

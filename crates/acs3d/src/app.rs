@@ -234,8 +234,9 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
     Ok(ExitCode::from(status::SUCCESS))
 }
 
-/// A scenario named in a sweep's tables: a built-in, or a `[[scenario]]` of its experiment.toml.
-fn resolve_for_plot(dir: &Path, name: &str) -> Result<Scenario> {
+/// A scenario named in a sweep's tables: a built-in, or a `[[scenario]]` of its experiment.toml;
+/// with its length twin when it minimises time.
+fn resolve_for_plot(dir: &Path, name: &str) -> Result<(Scenario, Option<Scenario>)> {
     let spec = match acs3d_engine::builtin(name) {
         Ok(spec) => spec,
         Err(_) => {
@@ -264,8 +265,17 @@ fn resolve_for_plot(dir: &Path, name: &str) -> Result<Scenario> {
             scenario_file::load_file(path)?.spec
         }
     };
-    spec.build()
-        .map_err(bad_input_in(format!("scenario {name}")))
+    let built = spec
+        .build()
+        .map_err(bad_input_in(format!("scenario {name}")))?;
+    let twin = match spec.length_twin() {
+        Some(twin) => Some(
+            twin.build()
+                .map_err(bad_input_in(format!("scenario {name} (length objective)")))?,
+        ),
+        None => None,
+    };
+    Ok((built, twin))
 }
 
 fn load_scenario(args: &ScenarioArgs) -> Result<LoadedScenario> {
@@ -314,8 +324,12 @@ fn write_geojson(
 
 fn optimum(args: &OptimumArgs) -> Result<()> {
     check_geojson_target(args.geojson.as_deref())?;
+    check_geojson_target(args.routes.as_deref())?;
     let loaded = load_scenario(&args.scenario)?;
     let scenario = build(&loaded, &args.scenario)?;
+    if let Some(file) = &args.routes {
+        crate::routes::write(file, &loaded.spec, &scenario, &args.scenario.scenario)?;
+    }
     let best = scenario.optimum().ok_or_else(|| {
         input(format!(
             "scenario {} has no feasible path from start to goal",

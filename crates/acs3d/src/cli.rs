@@ -149,6 +149,10 @@ pub struct OptimumArgs {
     /// Also write the optimal path as a GeoJSON LineString Feature (map coordinates).
     #[arg(long, value_name = "FILE")]
     pub geojson: Option<PathBuf>,
+    /// A time scenario: also write a markdown table of its optimum and its length twin's
+    /// (the same scenario with objective = "length"), each route's length and time.
+    #[arg(long, value_name = "FILE")]
+    pub routes: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

@@ -12,8 +12,9 @@
 //!    parameter registry's view, CF-NetCDF currents and sea floors
 //! 2. `lock`, `signals`, `rows`, `scenario_currents`: folder locks, Ctrl-C, the rows of the pinned
 //!    tables with their headers, the sea-level inputs of a scenario file (grids, currents)
-//! 3. `scenario_file`, `experiment`, `compare`, `plot`, `traces`: scenario and experiment files;
-//!    the comparison and figures of a folder; the best-so-far traces of its runs by evaluations
+//! 3. `scenario_file`, `experiment`, `compare`, `plot`, `traces`, `routes`: scenario and
+//!    experiment files; the comparison and figures of a folder; the best-so-far traces of its
+//!    runs by evaluations; a time scenario's optimum beside its length twin's
 //! 4. `anytime`, `ioh`: ERT and runtime ECDFs of a folder; its IOHprofiler export
 //! 5. `tables`: one run and the rows it contributes
 //! 6. `journal`, `assemble`, `export`: the journal of finished runs, the tables assembled from it,
@@ -42,6 +43,7 @@ mod merge;
 pub mod plot;
 pub mod progress;
 mod registry;
+mod routes;
 mod rows;
 mod scenario_currents;
 mod scenario_file;

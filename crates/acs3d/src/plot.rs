@@ -169,6 +169,8 @@ impl Group<'_> {
 /// One figure group: a scenario, a maximal cell and the variant cells it shows.
 pub(crate) struct Group<'a> {
     pub scenario: &'a Scenario,
+    /// The scenario under the length objective, when its own objective is another (time).
+    pub twin: Option<&'a Scenario>,
     pub cell: String,
     /// (variant, the variant's own cell, colour index), in sweep order.
     pub variants: Vec<(String, String, usize)>,
@@ -249,10 +251,13 @@ fn scenario_cells<'r>(listed: impl Iterator<Item = (&'r String, &'r String)>) ->
 /// the file names) and an index page `DIR/figures/index.md` linking every one.
 ///
 /// `scenarios` resolves a `scenario` field of the tables (a built-in name or a scenario file) to
-/// the built scenario; each name is resolved once, and only when per-cell figures are drawn.
+/// the built scenario and, for a scenario with another objective than length (time through
+/// currents), its length twin ([`acs3d_engine::ScenarioSpec::length_twin`]), whose optimum the
+/// path figures draw beside the scenario's own; each name is resolved once, and only when
+/// per-cell figures are drawn.
 pub fn plot(
     dir: &Path,
-    scenarios: &dyn Fn(&str) -> Result<Scenario>,
+    scenarios: &dyn Fn(&str) -> Result<(Scenario, Option<Scenario>)>,
     options: &PlotOptions,
 ) -> Result<PlotReport> {
     ensure_font()?;
@@ -348,7 +353,7 @@ pub fn plot(
         }
     }
 
-    let mut cache: HashMap<String, Scenario> = HashMap::new();
+    let mut cache: HashMap<String, (Scenario, Option<Scenario>)> = HashMap::new();
     let mut used_stems: Vec<String> = Vec::new();
     let mut written = Vec::new();
     let mut sections = Vec::new();
@@ -387,7 +392,7 @@ pub fn plot(
             let built = scenarios(name).with_context(|| format!("resolving scenario '{name}'"))?;
             cache.insert(name.clone(), built);
         }
-        let scenario = &cache[name];
+        let (scenario, twin) = &cache[name];
         for cell in &cells.maximal {
             let mut variants: Vec<(String, String, usize)> = cells
                 .pairs
@@ -410,6 +415,7 @@ pub fn plot(
             used_stems.push(stem.clone());
             let group = Group {
                 scenario,
+                twin: twin.as_ref(),
                 cell: cell.clone(),
                 variants,
                 stem,
@@ -468,6 +474,7 @@ mod tests {
             .unwrap();
         let group = Group {
             scenario: &scenario,
+            twin: None,
             cell: "q0=0.9;critical_t=50".into(),
             variants: vec![
                 ("basic".into(), "q0=0.9".into(), 0),

@@ -18,8 +18,8 @@ const VARIANTS: [(&str, &str); 2] = [
 const SEEDS: usize = 3;
 const ITERATIONS: usize = 60;
 
-fn build(name: &str) -> Result<Scenario> {
-    Ok(builtin(name)?.build()?)
+fn build(name: &str) -> Result<(Scenario, Option<Scenario>)> {
+    Ok((builtin(name)?.build()?, None))
 }
 
 /// Writes runs.csv, convergence_summary.csv and paths.csv for both scenarios × two variants.
@@ -33,7 +33,7 @@ fn write_sweep(dir: &Path) -> Result<()> {
     let mut paths = String::from("run_id,position,plane,i,k,x,y,z,east,north,elevation_m\n");
     let mut run_id = 0;
     for name in SCENARIOS {
-        let scenario = build(name)?;
+        let (scenario, _) = build(name)?;
         let optimum = scenario.optimum().expect("built-ins have a feasible path");
         let opt = optimum.cost;
         let lateral = scenario.axes().lateral;
@@ -349,8 +349,9 @@ fn count(texts: &[String], text: &str) -> usize {
 fn a_grid_sweep_gets_heat_maps_and_an_index_not_per_cell_figures() -> Result<()> {
     let tmp = tempfile::tempdir()?;
     write_grid_sweep(tmp.path())?;
-    let resolver =
-        |name: &str| -> Result<Scenario> { panic!("{name} resolved without per-cell figures") };
+    let resolver = |name: &str| -> Result<(Scenario, Option<Scenario>)> {
+        panic!("{name} resolved without per-cell figures")
+    };
     let report = plot(tmp.path(), &resolver, &PlotOptions::default())?;
     let mut names: Vec<String> = report
         .files

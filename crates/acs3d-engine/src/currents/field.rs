@@ -155,6 +155,12 @@ impl CurrentField {
         }
     }
 
+    /// Bytes the field holds: its three axes and two components, f64 each.
+    pub fn memory_bytes(&self) -> u64 {
+        let values = self.x.len() + self.y.len() + self.depth.len() + self.u.len() + self.v.len();
+        (values * std::mem::size_of::<f64>() + std::mem::size_of::<Self>()) as u64
+    }
+
     /// The largest current speed |c| at any node with data (0 for a field without data).
     pub fn max_speed(&self) -> f64 {
         self.u

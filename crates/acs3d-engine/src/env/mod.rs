@@ -202,6 +202,12 @@ pub trait Environment: fmt::Debug + Send + Sync {
     fn map_position(&self, _plane: usize, _i: usize, _k: usize) -> Option<[f64; 3]> {
         None
     }
+
+    /// Bytes of the environment's own data that a run keeps (a current field), for the
+    /// memory estimate; node and window tables are counted by the graph.
+    fn data_bytes(&self) -> u64 {
+        0
+    }
 }
 
 /// A drawing layer of a scenario, in model coordinates (travel, lateral, vertical).
@@ -216,6 +222,16 @@ pub enum Layer {
         lateral: Vec<f64>,
         heights: Vec<f64>,
         clearance: f64,
+    },
+    /// The horizontal current at every node, in m/s along the model's travel and lateral axes:
+    /// `along[(t * lateral.len() + l) * depth_m.len() + k]` at (`travel[t]`, `lateral[l]`) and
+    /// the node level `k`, `depth_m[k]` metres below the surface; NaN where there is none.
+    Currents {
+        travel: Vec<f64>,
+        lateral: Vec<f64>,
+        depth_m: Vec<f64>,
+        along: Vec<f64>,
+        across: Vec<f64>,
     },
 }
 

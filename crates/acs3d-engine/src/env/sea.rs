@@ -259,6 +259,10 @@ impl Environment for SeaEnv {
             .map_or(1.0, |t| 1000.0 / (t.cost.speed_mps() + t.field.max_speed()))
     }
 
+    fn data_bytes(&self) -> u64 {
+        self.currents.as_ref().map_or(0, |t| t.field.memory_bytes())
+    }
+
     fn map_position(&self, plane: usize, i: usize, k: usize) -> Option<[f64; 3]> {
         let [x, y, z] = self.metres(plane, i, k);
         let (east, north) = self.grid.to_map(x, y);
@@ -274,12 +278,15 @@ impl Environment for SeaEnv {
                 heights.push(self.grid.seabed(x, y).map_or(f64::NAN, |s| s / 1000.0));
             }
         }
-        vec![Layer::Surface {
+        let surface = Layer::Surface {
             travel: self.travel.clone(),
             lateral: self.lateral.clone(),
             heights,
             clearance: self.frame.clearance_m() / 1000.0,
-        }]
+        };
+        std::iter::once(surface)
+            .chain(self.currents_layer())
+            .collect()
     }
 }
 

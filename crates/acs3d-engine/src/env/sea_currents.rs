@@ -5,7 +5,7 @@
 use super::SeaEnv;
 use super::SeaSpec;
 use crate::currents::{Currents, TimeObjective};
-use crate::env::{EnvError, invalid};
+use crate::env::{EnvError, Layer, invalid};
 use crate::sea::{CellUnits, SeaFrame, SeaGrid};
 
 impl SeaEnv {
@@ -27,6 +27,48 @@ impl SeaEnv {
         let t = self.currents.as_ref()?;
         let (p, q) = (self.field_point(a, fi, fk), self.field_point(a + 1, ti, tk));
         t.cost.segment_time(&t.field, p, q).ok()
+    }
+
+    /// The current at every node along the travel and lateral axes ([`Layer::Currents`]);
+    /// nothing without currents. The axes' map directions come from the node lattice itself.
+    pub(super) fn currents_layer(&self) -> Option<Layer> {
+        let t = self.currents.as_ref()?;
+        let (planes, nl, nd) = (self.travel.len(), self.lateral.len(), self.vertical.len());
+        let unit = |a: [f64; 3], b: [f64; 3], span: f64| {
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let n = d[0].hypot(d[1]) * span.signum();
+            [d[0] / n, d[1] / n]
+        };
+        let node = |plane, i| self.frame.node_position(plane, i, 0);
+        let e_travel = unit(node(0, 0), node(1, 0), self.travel[1] - self.travel[0]);
+        let e_lateral = if nl > 1 {
+            unit(node(0, 0), node(0, 1), self.lateral[1] - self.lateral[0])
+        } else {
+            [-e_travel[1], e_travel[0]]
+        };
+        let mut along = Vec::with_capacity(planes * nl * nd);
+        let mut across = Vec::with_capacity(planes * nl * nd);
+        let mut depth_m = Vec::with_capacity(nd);
+        for k in 0..nd {
+            depth_m.push(-self.frame.node_position(0, 0, k)[2]);
+        }
+        for plane in 0..planes {
+            for i in 0..nl {
+                for k in 0..nd {
+                    let c = t.field.current(self.field_point(plane, i, k));
+                    let [u, v] = c.unwrap_or([f64::NAN; 2]);
+                    along.push(u * e_travel[0] + v * e_travel[1]);
+                    across.push(u * e_lateral[0] + v * e_lateral[1]);
+                }
+            }
+        }
+        Some(Layer::Currents {
+            travel: self.travel.clone(),
+            lateral: self.lateral.clone(),
+            depth_m,
+            along,
+            across,
+        })
     }
 
     /// Without currents every segment is passable; with them, one whose time exists.

@@ -7,6 +7,7 @@
 //! [`spheres`]), each owning its bounds, legend entries and drawing in every view, so a new
 //! layer kind adds one module and one [`Layer`] arm.
 
+mod currents;
 mod frame;
 mod sea;
 mod seabed;
@@ -28,6 +29,7 @@ use plotters::prelude::*;
 use super::convergence::short;
 use super::legend::{Entry, Swatch, draw_legend};
 use super::{Figure, Group, Paths, RunRow, variant_colour};
+use currents::CurrentArrows;
 use frame::Frame;
 use seabed::Seabed;
 use spheres::Spheres;
@@ -55,12 +57,14 @@ struct Line {
 enum Layer {
     Seabed(Seabed),
     Spheres(Spheres),
+    Currents(CurrentArrows),
 }
 
 impl Layer {
     /// The environment's drawing layers ([`Scenario::layers`]) in the figure's units: `frame`.
-    /// A layer kind this module cannot draw yet is left out.
-    fn of(scenario: &Scenario, frame: &Frame) -> Vec<Layer> {
+    /// A layer kind this module cannot draw yet is left out. Currents are drawn at the level
+    /// nearest `depth_m`, the route's median depth.
+    fn of(scenario: &Scenario, frame: &Frame, depth_m: f64) -> Vec<Layer> {
         scenario
             .layers()
             .into_iter()
@@ -73,6 +77,21 @@ impl Layer {
                 } => Seabed::new(&travel, &lateral, &heights, frame.scale, frame.unit)
                     .map(Layer::Seabed),
                 EnvLayer::Spheres(spheres) => Some(Layer::Spheres(Spheres { spheres })),
+                EnvLayer::Currents {
+                    travel,
+                    lateral,
+                    depth_m: depths,
+                    along,
+                    across,
+                } => CurrentArrows::new(
+                    &travel,
+                    &lateral,
+                    &depths,
+                    (&along, &across),
+                    depth_m,
+                    [frame.scale[0], frame.scale[1]],
+                )
+                .map(Layer::Currents),
             })
             .collect()
     }
@@ -84,6 +103,8 @@ struct Scene {
     cell: String,
     lines: Vec<Line>,
     optimum: Option<Line>,
+    /// The length twin's optimum (a time scenario's length-optimal route).
+    twin: Option<Line>,
     /// Unit of the coordinates (km on a seabed).
     coord_unit: String,
     /// Physical axis index of (travel, lateral, vertical).
@@ -139,17 +160,39 @@ pub(super) fn write(
             points: points.clone(),
         });
     }
-    let mut optimum = scenario.optimum().map(|p| Line {
-        label: "exact optimum".into(),
-        detail: format!("(dynamic programme) cost {}", short(p.cost, unit)),
-        colour: BLACK,
-        width: 2,
-        points: p
-            .slots
+    let route = |slots: &[u32]| -> Vec<[f64; 3]> {
+        slots
             .iter()
             .enumerate()
             .map(|(plane, &slot)| scenario.position(plane, slot as usize))
-            .collect(),
+            .collect()
+    };
+    let mut optimum = scenario.optimum().map(|p| Line {
+        label: "exact optimum".into(),
+        detail: match group.twin {
+            Some(_) => format!(
+                "(dynamic programme) {} · {}",
+                time_text(p.cost, unit),
+                short(route_km(&route(&p.slots)), "km")
+            ),
+            None => format!("(dynamic programme) cost {}", short(p.cost, unit)),
+        },
+        colour: BLACK,
+        width: 2,
+        points: route(&p.slots),
+    });
+    let mut twin = group.twin.and_then(|t| t.optimum()).map(|p| Line {
+        label: "length optimum (exact)".into(),
+        detail: format!(
+            "{} · {}",
+            short(p.cost, "km"),
+            scenario
+                .path_cost(&p.slots)
+                .map_or("impassable in the currents".into(), |c| time_text(c, unit))
+        ),
+        colour: TWIN,
+        width: 2,
+        points: route(&p.slots),
     });
     if lines.is_empty() && optimum.is_none() {
         return Ok(());
@@ -176,9 +219,17 @@ pub(super) fn write(
         .iter()
         .any(|l| matches!(l, EnvLayer::Surface { .. }));
     let frame = Frame::of(scenario, on_seabed);
-    let layers = Layer::of(scenario, &frame);
+    let layers = Layer::of(
+        scenario,
+        &frame,
+        median_depth_m(optimum.as_ref(), map.vertical),
+    );
     let coord_unit = frame.unit.to_string();
-    for line in lines.iter_mut().chain(optimum.iter_mut()) {
+    for line in lines
+        .iter_mut()
+        .chain(optimum.iter_mut())
+        .chain(twin.iter_mut())
+    {
         for p in &mut line.points {
             *p = frame.apply(axes, *p);
         }
@@ -199,11 +250,13 @@ pub(super) fn write(
         match layer {
             Layer::Seabed(sb) => sb.extend_bounds(&mut bounds),
             Layer::Spheres(sp) => sp.extend_bounds(&mut bounds),
+            Layer::Currents(_) => {}
         }
     }
     for p in lines
         .iter()
         .chain(optimum.iter())
+        .chain(twin.iter())
         .flat_map(|l| l.points.iter())
     {
         for (m, &a) in axes.iter().enumerate() {
@@ -216,6 +269,7 @@ pub(super) fn write(
         cell: group.title(),
         lines,
         optimum,
+        twin,
         coord_unit,
         axes,
         bounds,
@@ -240,6 +294,41 @@ pub(super) fn write(
     Ok(())
 }
 
+/// The length-optimal route's colour (dashed, beside the black time optimum).
+const TWIN: RGBColor = RGBColor(0x99, 0x00, 0x99);
+
+/// A time in seconds with its minutes: "17034 s (283.9 min)".
+fn time_text(seconds: f64, unit: &str) -> String {
+    if unit == "s" {
+        format!("{} ({:.1} min)", short(seconds, unit), seconds / 60.0)
+    } else {
+        short(seconds, unit)
+    }
+}
+
+/// A polyline's length in its coordinates (km on a sea).
+fn route_km(points: &[[f64; 3]]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| {
+            w[0].iter()
+                .zip(&w[1])
+                .map(|(a, b)| (b - a) * (b - a))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum()
+}
+
+/// The median node depth (metres, positive down) of a route in km coordinates; the vertical
+/// coordinate is the elevation. 0 without a route.
+fn median_depth_m(route: Option<&Line>, vertical: usize) -> f64 {
+    let Some(route) = route else { return 0.0 };
+    let mut depths: Vec<f64> = route.points.iter().map(|p| -p[vertical] * 1000.0).collect();
+    depths.sort_by(f64::total_cmp);
+    depths.get(depths.len() / 2).copied().unwrap_or(0.0)
+}
+
 /// Whether two polylines visit the same points (to a nanometre of the model unit).
 fn same_path(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
     a.len() == b.len()
@@ -252,7 +341,7 @@ impl Scene {
     fn seabed(&self) -> Option<&Seabed> {
         self.layers.iter().find_map(|l| match l {
             Layer::Seabed(sb) => Some(sb),
-            Layer::Spheres(_) => None,
+            Layer::Spheres(_) | Layer::Currents(_) => None,
         })
     }
 
@@ -285,6 +374,13 @@ impl Scene {
                 swatch: Swatch::Dashed(BLACK),
             });
         }
+        if let Some(t) = &self.twin {
+            entries.push(Entry {
+                label: t.label.clone(),
+                detail: Some(t.detail.clone()),
+                swatch: Swatch::Dashed(TWIN),
+            });
+        }
         entries.push(Entry {
             label: "start".into(),
             detail: None,
@@ -299,6 +395,8 @@ impl Scene {
             match layer {
                 Layer::Seabed(sb) => sb.legend_entries(self, view, &mut entries),
                 Layer::Spheres(sp) => sp.legend_entries(view, &mut entries),
+                Layer::Currents(c) if view == View::Top => c.legend_entries(&mut entries),
+                Layer::Currents(_) => {}
             }
         }
         entries

@@ -43,6 +43,7 @@ fn sea_scene() -> Scene {
             width: 2,
             points: path(0.06),
         }),
+        twin: None,
         coord_unit: "km".into(),
         axes: [0, 1, 2],
         bounds,

@@ -76,6 +76,8 @@ pub(super) fn draw_2d<DB: DrawingBackend>(
             }
             Layer::Seabed(sb) => sb.draw_side(s, &mut chart, v_lo)?,
             Layer::Spheres(sp) => sp.draw_2d(&mut chart, vertical)?,
+            Layer::Currents(c) if vertical == 1 => c.draw_top(&mut chart)?,
+            Layer::Currents(_) => {}
         }
     }
 
@@ -109,13 +111,13 @@ pub(super) fn draw_2d<DB: DrawingBackend>(
             )
             .map_err(draw_err)?;
     }
-    if let Some(o) = &s.optimum {
+    for o in s.twin.iter().chain(s.optimum.iter()) {
         chart
             .draw_series(DashedLineSeries::new(
                 o.points.iter().map(project),
                 10,
                 6,
-                BLACK.stroke_width(2),
+                o.colour.stroke_width(2),
             ))
             .map_err(draw_err)?;
     }
@@ -202,6 +204,7 @@ pub(super) fn draw_3d<DB: DrawingBackend>(s: &Scene, area: &DrawingArea<DB, Shif
         match layer {
             Layer::Seabed(sb) => sb.draw_3d(&mut chart)?,
             Layer::Spheres(sp) => sp.draw_3d(&mut chart)?,
+            Layer::Currents(_) => {}
         }
     }
     let to3 = |p: &[f64; 3]| {
@@ -245,13 +248,13 @@ pub(super) fn draw_3d<DB: DrawingBackend>(s: &Scene, area: &DrawingArea<DB, Shif
             .draw_series(pts.iter().map(|&p| Circle::new(p, 3, line.colour.filled())))
             .map_err(draw_err)?;
     }
-    if let Some(o) = &s.optimum {
+    for o in s.twin.iter().chain(s.optimum.iter()) {
         chart
             .draw_series(DashedLineSeries::new(
                 o.points.iter().map(to3),
                 10,
                 6,
-                BLACK.stroke_width(2),
+                o.colour.stroke_width(2),
             ))
             .map_err(draw_err)?;
     }
