@@ -327,15 +327,12 @@ fn optimum(args: &OptimumArgs) -> Result<()> {
     check_geojson_target(args.routes.as_deref())?;
     let loaded = load_scenario(&args.scenario)?;
     let scenario = build(&loaded, &args.scenario)?;
+    let best = scenario
+        .optimum()
+        .ok_or_else(|| input(crate::routes::no_path_message(&loaded.spec, &scenario)))?;
     if let Some(file) = &args.routes {
         crate::routes::write(file, &loaded.spec, &scenario, &args.scenario.scenario)?;
     }
-    let best = scenario.optimum().ok_or_else(|| {
-        input(format!(
-            "scenario {} has no feasible path from start to goal",
-            scenario.name()
-        ))
-    })?;
     let report = OptimumReport {
         scenario: scenario.name().to_string(),
         unit: scenario.unit().to_string(),

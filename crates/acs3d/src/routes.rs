@@ -137,6 +137,30 @@ pub(crate) fn write(
     write_atomic(file, md.as_bytes())
 }
 
+/// Why a scenario has no path: for a time scenario whose length twin has one, that the
+/// currents beat the vehicle on every route, with its speed and the field's largest current.
+pub(crate) fn no_path_message(spec: &ScenarioSpec, scenario: &Scenario) -> String {
+    let plain = format!(
+        "scenario {} has no feasible path from start to goal",
+        scenario.name()
+    );
+    let (ScenarioSpec::Sea(sea), Some(twin)) = (spec, spec.length_twin()) else {
+        return plain;
+    };
+    let Some(t) = &sea.currents else {
+        return plain;
+    };
+    match twin.build().ok().and_then(|b| b.optimum().map(|p| p.cost)) {
+        Some(km) => format!(
+            "{plain}: at speed_mps = {} every route crosses a current the vehicle cannot stem \
+             (the length objective has a {km:.3} km path; the field's currents reach {:.3} m/s)",
+            t.cost.speed_mps(),
+            t.field.max_speed()
+        ),
+        None => plain,
+    }
+}
+
 fn row(scenario: &Scenario, name: &'static str, slots: &[u32], time_s: Option<f64>) -> Row {
     let points: Vec<[f64; 3]> = slots
         .iter()

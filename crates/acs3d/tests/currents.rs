@@ -163,6 +163,10 @@ fn bad_currents_input_is_one_line_exit_2() {
             vec![("currents", format!("{{ file = \"{nc}\", hour = 1 }}"))],
             "unknown field `hour`",
         ),
+        (
+            vec![("speed_mps", "0.1".into())],
+            "at speed_mps = 0.1 every route crosses a current the vehicle cannot stem",
+        ),
     ];
     for (n, (extra, needle)) in cases.iter().enumerate() {
         let name = format!("bad{n}.toml");
