@@ -210,6 +210,15 @@ fn paths_carry_map_coordinates_and_geojson_is_written_for_gis_tools() {
     assert_bad_input(&o, "--geojson no/such/x.geojson");
 }
 
+/// Allowed (source, target) pairs between consecutive planes.
+fn allowed_edges(sc: &acs3d_engine::Scenario) -> usize {
+    (0..sc.segments())
+        .flat_map(|a| (0..sc.slots()).map(move |s| (a, s)))
+        .filter(|&(a, s)| sc.is_active(a, s))
+        .map(|(a, s)| sc.forward_mask(a, s).iter().filter(|&&m| m == 1).count())
+        .sum()
+}
+
 /// The benchmark suite parses, has at least 8 scenarios, and every one but the 2.06-million-node
 /// synthetic seabed builds with a feasible exact optimum (that one is checked by its spec only).
 #[test]
@@ -220,6 +229,7 @@ fn the_benchmark_suite_parses_and_its_scenarios_build() {
     assert!(suite.scenarios.len() >= 8, "{}", suite.scenarios.len());
     assert_eq!((suite.fixed.ants, suite.fixed.iterations), (20, 400));
     let mut real = 0;
+    let mut slow = 0;
     for entry in &suite.scenarios {
         if let ScenarioSpec::Seabed(spec) = &entry.spec
             && spec.name == "synthetic-201x201x51"
@@ -236,6 +246,14 @@ fn the_benchmark_suite_parses_and_its_scenarios_build() {
         real += usize::from(matches!(entry.spec, ScenarioSpec::Sea(_)));
         let sc = entry.spec.build().unwrap();
         assert!(sc.optimum().is_some(), "{} has an optimum", sc.name());
+        // The slow currents scenario: the current beats the vehicle on some crossings that its
+        // length twin (the same lattice without currents) allows.
+        if sc.name() == "norkyst-currents-slow" {
+            let twin = entry.spec.length_twin().unwrap().build().unwrap();
+            assert!(allowed_edges(&sc) < allowed_edges(&twin));
+            slow += 1;
+        }
     }
     assert!(real >= 2, "{real} real-data scenarios");
+    assert_eq!(slow, 1, "the slow currents scenario is in the suite");
 }
