@@ -247,6 +247,9 @@ fn scenario_cells<'r>(listed: impl Iterator<Item = (&'r String, &'r String)>) ->
     ScenarioCells { pairs, maximal }
 }
 
+/// A resolved scenario and its length twin (`None` unless it minimises another objective).
+pub type Resolved = (Scenario, Option<Scenario>);
+
 /// Builds the figures of a sweep folder into `DIR/figures/` (see the module documentation for
 /// the file names) and an index page `DIR/figures/index.md` linking every one.
 ///
@@ -257,7 +260,7 @@ fn scenario_cells<'r>(listed: impl Iterator<Item = (&'r String, &'r String)>) ->
 /// per-cell figures are drawn.
 pub fn plot(
     dir: &Path,
-    scenarios: &dyn Fn(&str) -> Result<(Scenario, Option<Scenario>)>,
+    scenarios: &dyn Fn(&str) -> Result<Resolved>,
     options: &PlotOptions,
 ) -> Result<PlotReport> {
     ensure_font()?;
@@ -353,7 +356,7 @@ pub fn plot(
         }
     }
 
-    let mut cache: HashMap<String, (Scenario, Option<Scenario>)> = HashMap::new();
+    let mut cache: HashMap<String, Resolved> = HashMap::new();
     let mut used_stems: Vec<String> = Vec::new();
     let mut written = Vec::new();
     let mut sections = Vec::new();

@@ -177,3 +177,38 @@ fn bad_currents_input_is_one_line_exit_2() {
         assert_bad_input(&o, needle);
     }
 }
+
+/// `optimum --routes`: the time optimum beside the length twin's optimum, both timed in the
+/// currents (pinned, as results/currents/routes.md).
+#[test]
+fn routes_table_sets_the_time_optimum_beside_the_length_optimum() {
+    let t = tempfile::tempdir().expect("tempdir");
+    let d = t.path();
+    write(d, "norkyst.toml", &currents_file(&[]));
+    let o = acs3d(
+        d,
+        &[
+            "optimum",
+            "--scenario",
+            "norkyst.toml",
+            "--routes",
+            "routes.md",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let md = std::fs::read_to_string(d.join("routes.md")).expect("routes.md");
+    assert!(
+        md.contains("| time optimum | 26.705 | 17034.372 | 283.91 |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| length optimum | 26.703 | 19378.271 | 322.97 |"),
+        "{md}"
+    );
+    // A scenario that minimises length has no twin to set beside it.
+    let o = acs3d(
+        d,
+        &["optimum", "--scenario", "paper-seabed", "--routes", "x.md"],
+    );
+    assert_bad_input(&o, "minimises length already");
+}
