@@ -223,3 +223,43 @@ fn currents_bad_input_names_what_is_wrong() {
         assert!(err.contains(needle), "{needle}: {err}");
     }
 }
+
+/// The length twin drops the field (same lattice, objective length); the currents layer gives the
+/// current along and across the travel axis at every node; the memory estimate counts the field.
+#[test]
+fn the_length_twin_the_currents_layer_and_the_field_in_the_memory_estimate() {
+    let spec = ScenarioSpec::Sea(ridge(Some(uniform(0.3, 0.0, 1.0))));
+    let timed = spec.build().unwrap();
+    let twin = spec
+        .length_twin()
+        .expect("a time scenario has a length twin");
+    assert!(twin.length_twin().is_none());
+    let twin = twin.build().unwrap();
+    assert_eq!(twin.objective(), Objective::Length);
+    assert_eq!(
+        (twin.planes(), twin.slots()),
+        (timed.planes(), timed.slots())
+    );
+    let field = match &spec {
+        ScenarioSpec::Sea(s) => s.currents.as_ref().unwrap().field.memory_bytes(),
+        _ => unreachable!(),
+    };
+    assert!(timed.memory_estimate_bytes() >= twin.memory_estimate_bytes() + field);
+    let layer = timed.layers().into_iter().find_map(|l| match l {
+        acs3d_engine::Layer::Currents { along, across, .. } => Some((along, across)),
+        _ => None,
+    });
+    let (along, across) = layer.expect("a currents layer");
+    assert!(!along.is_empty() && along.len() == across.len());
+    // A rotation into the travel and lateral axes: the speed is kept, and the ridge's line runs
+    // nearly along x, so a current along x is mostly along the travel axis.
+    for (a, c) in along.iter().zip(&across) {
+        assert!((a.hypot(*c) - 0.3).abs() < 1e-12, "{a} {c}");
+        assert!(a.abs() > 0.29, "{a} {c}");
+    }
+    assert!(
+        twin.layers()
+            .iter()
+            .all(|l| !matches!(l, acs3d_engine::Layer::Currents { .. }))
+    );
+}
