@@ -13,6 +13,8 @@
 #   make ablation   the ablation of the paper's four changes (comparison, anytime) -> results/ablation/
 #   make suite      the benchmark suite, comparison and anytime view -> results/suite/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
+#   make currents   basic vs improved on the NorKyst-800m currents (time objective), comparison,
+#                   figures and the time- vs length-optimal routes table -> results/currents/
 #   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
 #   make tuned-all  the same for basic, improved, as and mmas (experiments/tune-mmas.toml) -> results/tune-all/
 #   make anytime    ERT and runtime ECDFs of results/paper again (needs its convergence.csv: make paper)
@@ -21,7 +23,7 @@
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: build sweep sweep-full run test layers bench lint paper ablation suite real tuned tuned-all anytime
+.PHONY: build sweep sweep-full run test layers bench lint paper ablation suite real currents tuned tuned-all anytime
 
 # Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
 build:
@@ -79,6 +81,14 @@ real: build
 	$(ACS3D) sweep experiments/real.toml --out results/real --force
 	$(ACS3D) compare results/real
 	$(ACS3D) plot results/real
+
+# docs/currents.md: the shortest-time route through real currents; routes.md sets the exact time
+# optimum beside the exact length optimum of the same scenario (objective = "length").
+currents: build
+	$(ACS3D) sweep experiments/currents.toml --out results/currents --force
+	$(ACS3D) compare results/currents
+	$(ACS3D) plot results/currents
+	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-currents.toml --routes results/currents/routes.md > /dev/null
 
 # Fair comparison (docs/tuning.md): each variant tuned by iterated racing with the same budget on
 # training seeds, then its elite run on test seeds fixed in experiments/tune.toml. A finished

@@ -223,7 +223,8 @@ pub(crate) struct AllowedSets {
 }
 
 /// An upper bound on the memory a build plus one run needs, from the candidate windows alone
-/// (before anything large is allocated), and the total candidate-window area.
+/// (before anything large is allocated), plus the environment's own data
+/// ([`Environment::data_bytes`]: a current field), and the total candidate-window area.
 ///
 /// The count stops once the estimate passes `limit` (the build is refused then, and counting
 /// every window of 200 million nodes once took 150 s before the refusal); the estimate returned
@@ -253,7 +254,8 @@ pub(crate) fn estimate_memory(env: &dyn Environment, active: &[bool], limit: u64
     (
         entries
             .saturating_mul(BYTES_PER_ENTRY)
-            .saturating_add(fixed),
+            .saturating_add(fixed)
+            .saturating_add(env.data_bytes()),
         entries,
     )
 }

@@ -163,6 +163,10 @@ fn bad_currents_input_is_one_line_exit_2() {
             vec![("currents", format!("{{ file = \"{nc}\", hour = 1 }}"))],
             "unknown field `hour`",
         ),
+        (
+            vec![("speed_mps", "0.1".into())],
+            "at speed_mps = 0.1 every route crosses a current the vehicle cannot stem",
+        ),
     ];
     for (n, (extra, needle)) in cases.iter().enumerate() {
         let name = format!("bad{n}.toml");
@@ -172,4 +176,39 @@ fn bad_currents_input_is_one_line_exit_2() {
         eprintln!("{name} {extra:?}: {}", stderr(&o).trim());
         assert_bad_input(&o, needle);
     }
+}
+
+/// `optimum --routes`: the time optimum beside the length twin's optimum, both timed in the
+/// currents (pinned, as results/currents/routes.md).
+#[test]
+fn routes_table_sets_the_time_optimum_beside_the_length_optimum() {
+    let t = tempfile::tempdir().expect("tempdir");
+    let d = t.path();
+    write(d, "norkyst.toml", &currents_file(&[]));
+    let o = acs3d(
+        d,
+        &[
+            "optimum",
+            "--scenario",
+            "norkyst.toml",
+            "--routes",
+            "routes.md",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let md = std::fs::read_to_string(d.join("routes.md")).expect("routes.md");
+    assert!(
+        md.contains("| time optimum | 26.705 | 17034.372 | 283.91 |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| length optimum | 26.703 | 19378.271 | 322.97 |"),
+        "{md}"
+    );
+    // A scenario that minimises length has no twin to set beside it.
+    let o = acs3d(
+        d,
+        &["optimum", "--scenario", "paper-seabed", "--routes", "x.md"],
+    );
+    assert_bad_input(&o, "minimises length already");
 }
