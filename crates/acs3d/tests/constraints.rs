@@ -35,7 +35,7 @@ fn pruned_ants_never_die_on_the_suite_and_every_run_finds_a_path() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 7);
+    assert_eq!(checked, 9, "the suite scenarios but the synthetic seabed");
 }
 
 /// Under `die` ants do die on the tight suite scenarios: the property above is not vacuous.

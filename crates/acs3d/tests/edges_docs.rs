@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use acs3d::tables::{CONVERGENCE_HEADER, PATHS_HEADER, runs_header};
+use acs3d::tables::{CONVERGENCE_HEADER, PATHS_HEADER};
 use common::*;
 
 fn repo() -> &'static Path {
@@ -37,9 +37,12 @@ fn the_readme_examples_are_rows_of_the_committed_tables() {
     let comparison = committed("comparison.csv");
     let comparison_header = comparison.lines().next().unwrap().to_string();
     let runs = committed("runs.csv");
+    // The committed header: a paper table has no AS/MMAS columns (they appear only when a
+    // variant reads them), so it is not the writer's full list of columns.
+    let runs_header_line = runs.lines().next().unwrap().to_string();
     // (header, committed table if it is committed)
     let tables: [(String, Option<&str>); 3] = [
-        (runs_header(), Some(runs.as_str())),
+        (runs_header_line.clone(), Some(runs.as_str())),
         (CONVERGENCE_HEADER.to_string(), None),
         (comparison_header, Some(comparison.as_str())),
     ];
