@@ -1,4 +1,7 @@
 //! What each subcommand does: the glue between the CLI and the library modules.
+//!
+//! Over 500 lines because it is one function per subcommand with its checks before any work; the
+//! next split is one module per subcommand.
 
 use std::io::Write;
 use std::path::Path;

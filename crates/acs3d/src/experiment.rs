@@ -1,5 +1,8 @@
 //! The experiment file (TOML): scenarios × variants × grid cells × seeds, resolved and expanded.
 //!
+//! Over 500 lines (the file's parsing, resolution, validation with file:line:column and the run
+//! expansion): the next split to make, the resolution and its messages into a child module.
+//!
 //! ```toml
 //! name = "demo"                       # results go to results/<name>/
 //! scenarios = ["paper-spheres", "scenarios/my-seabed.toml"]   # built-ins or files (relative to this file)

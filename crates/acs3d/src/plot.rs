@@ -1,6 +1,9 @@
 //! `acs3d plot`: a sweep folder's figures, each written as SVG and PNG into `DIR/figures/`, and an
 //! index page `DIR/figures/index.md` linking every one.
 //!
+//! Just over 500 lines because it dispatches every figure kind and writes the index; the figures
+//! themselves are in `plot/`.
+//!
 //! * `sweep_<scenario>_a12_<variant>`, `sweep_<scenario>_gap_<variant>` (a grid sweep, from the
 //!   committed `runs.csv` and `comparison.csv`; [`sweep`]): heat maps over the grid axes of A12 of
 //!   each variant against the baseline (final cost) and of each variant's median gap.
