@@ -4,8 +4,9 @@
 //!
 //! Layers, lowest first (a module names only modules of its own layer or below;
 //! `scripts/check-layers.py`, run by `make lint` and `make test`, checks it):
-//! 1. `terrain`, `budget`: height grids, their parsers and their errors; the memory budget of a
-//!    build (bytes per node and entry, the refusals above the limit)
+//! 1. `terrain`, `budget`, `relief`: height grids, their parsers and their errors; the memory
+//!    budget of a build (bytes per node and entry, the refusals above the limit); the seeded
+//!    synthetic relief of the synthetic seabeds (ridges, canyons, pinnacles)
 //! 2. `geometry`, `profile`, `sea`, `currents`: segment tests against spheres and terrain;
 //!    sea-level grids and the frame along a start→goal line; current fields and the time cost
 //! 3. `env`: the environment seam (geometry, segment test, edge cost, layers, the objective, the
@@ -44,6 +45,7 @@ pub mod optimum;
 pub mod params;
 pub mod profile;
 pub mod reach;
+pub mod relief;
 pub mod run;
 pub mod scenario;
 pub mod sea;
@@ -60,6 +62,7 @@ pub use env::{EnvError, Environment, Layer, Objective, TableOrientation, Vehicle
 pub use error::EngineError;
 pub use graph::{BuildOptions, BuildProgress, DEFAULT_MAX_MEMORY_BYTES, GraphError};
 pub use model::{Path, Scenario, Turning};
+pub use relief::Relief;
 pub use run::{Planner, run};
 pub use scenario::{BUILTIN, ScenarioError, ScenarioSpec, builtin};
 pub use sea::SeaError;

@@ -1,9 +1,10 @@
 //! Checks of file values made before anything is built from them: names (they become folder
-//! and file names), arrays of exactly the length a key takes, and the size of a synthetic
-//! seabed against the memory limit.
+//! and file names), arrays of exactly the length a key takes, the `synthetic` key's two forms,
+//! and the size of a synthetic seabed against the memory limit.
 
 use std::path::Path;
 
+use acs3d_engine::Relief;
 use anyhow::Result;
 use serde::Deserialize;
 
@@ -39,6 +40,97 @@ pub fn check_synthetic(
         )));
     }
     Ok(())
+}
+
+/// `synthetic = [planes, lateral, levels]` (the smooth seabed) or
+/// `synthetic = { size = [planes, lateral, levels], relief = "smooth" | "ridges", seed = N }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SyntheticKey {
+    pub size: [usize; 3],
+    pub relief: Relief,
+}
+
+const SYNTHETIC_FORMS: &str = "[planes, lateral, levels] or { size = [planes, lateral, levels], relief = \"smooth\" | \"ridges\", seed = N }";
+
+impl SyntheticKey {
+    /// The key's value, or the one-line reason it is refused (the caller adds file, line, column).
+    fn from_value(value: toml::Value) -> Result<Self, String> {
+        let mut table = match value {
+            toml::Value::Table(table) => table,
+            toml::Value::Array(_) => {
+                let size = synthetic_size(&value)
+                    .ok_or_else(|| format!("synthetic = {value} must be {SYNTHETIC_FORMS}"))?;
+                return Ok(SyntheticKey {
+                    size,
+                    relief: Relief::Smooth,
+                });
+            }
+            other => return Err(format!("synthetic = {other} must be {SYNTHETIC_FORMS}")),
+        };
+        let size = table.remove("size").ok_or_else(|| {
+            format!("synthetic needs size = [planes, lateral, levels]: {SYNTHETIC_FORMS}")
+        })?;
+        let size = synthetic_size(&size).ok_or_else(|| {
+            format!(
+                "synthetic.size = {size} must be [planes, lateral, levels], three whole numbers ≥ 0"
+            )
+        })?;
+        let ridges = match table.remove("relief") {
+            None => false,
+            Some(toml::Value::String(r)) if r == "smooth" => false,
+            Some(toml::Value::String(r)) if r == "ridges" => true,
+            Some(other) => {
+                return Err(format!(
+                    "synthetic.relief = {other} must be \"smooth\" or \"ridges\""
+                ));
+            }
+        };
+        let seed = match table.remove("seed") {
+            None => None,
+            Some(toml::Value::Integer(n)) if n >= 0 => Some(n.unsigned_abs()),
+            Some(other) => {
+                return Err(format!(
+                    "synthetic.seed = {other} must be a whole number from 0 to {}",
+                    i64::MAX
+                ));
+            }
+        };
+        if let Some(key) = table.keys().next() {
+            return Err(format!(
+                "synthetic: unknown key {key} (the keys are size, relief, seed)"
+            ));
+        }
+        let relief = match (ridges, seed) {
+            (true, Some(seed)) => Relief::Ridges { seed },
+            (true, None) => {
+                return Err(
+                    "synthetic: relief = \"ridges\" needs seed = N (a whole number ≥ 0)".into(),
+                );
+            }
+            (false, Some(_)) => {
+                return Err("synthetic.seed: only relief = \"ridges\" takes a seed (the smooth seabed has none)".into());
+            }
+            (false, None) => Relief::Smooth,
+        };
+        Ok(SyntheticKey { size, relief })
+    }
+}
+
+/// Three whole numbers ≥ 0 (a size), or `None`.
+fn synthetic_size(value: &toml::Value) -> Option<[usize; 3]> {
+    let items = value.as_array()?;
+    let numbers: Vec<usize> = items
+        .iter()
+        .map(|v| v.as_integer().and_then(|n| usize::try_from(n).ok()))
+        .collect::<Option<_>>()?;
+    numbers.as_slice().try_into().ok()
+}
+
+impl<'de> Deserialize<'de> for SyntheticKey {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let value = toml::Value::deserialize(d)?;
+        SyntheticKey::from_value(value).map_err(serde::de::Error::custom)
+    }
 }
 
 /// A TOML array of exactly `N` values. serde reads a tuple or a fixed array from a longer array

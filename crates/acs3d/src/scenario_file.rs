@@ -21,7 +21,7 @@ use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
 use crate::error::{bad_input_in, input, toml_error};
-use crate::file_values::{Exact, check_synthetic};
+use crate::file_values::{Exact, SyntheticKey, check_synthetic};
 pub use crate::file_values::{MAX_NAME_LEN, check_name};
 use crate::scenario_currents;
 
@@ -115,8 +115,8 @@ pub fn load_file_within(path: &Path, max_memory_bytes: u64) -> Result<LoadedScen
                 }
                 None => None,
             };
-            if let Some(Exact([planes, lateral, levels])) = file.synthetic {
-                check_synthetic(path, &text, [planes, lateral, levels], max_memory_bytes)?;
+            if let Some(synthetic) = file.synthetic {
+                check_synthetic(path, &text, synthetic.size, max_memory_bytes)?;
             }
             ScenarioSpec::Seabed(file.into_spec(stem, terrain))
         }
@@ -302,18 +302,22 @@ struct SeabedFile {
     max_heading_deg: Option<f64>,
     max_pitch_deg: Option<f64>,
     max_turn_deg: Option<f64>,
-    /// `[planes, lateral, levels]`: the smooth synthetic seabed of the size benchmarks
-    /// ([`SeabedSpec::synthetic`]) replaces the book terrain and its defaults.
-    synthetic: Option<Exact<usize, 3>>,
+    /// `[planes, lateral, levels]` (the smooth synthetic seabed of the size benchmarks,
+    /// [`SeabedSpec::synthetic`]) or `{ size, relief, seed }` ([`SeabedSpec::synthetic_relief`])
+    /// replaces the book terrain and its defaults.
+    synthetic: Option<SyntheticKey>,
 }
 
 impl SeabedFile {
     fn into_spec(self, stem: String, terrain: Option<Terrain>) -> SeabedSpec {
         let orientation = self.orientation.unwrap_or(TableOrientation::RowIsTravel);
-        let paper = match self.synthetic.map(<(usize, usize, usize)>::from) {
-            Some((planes, lateral, levels)) => SeabedSpec {
+        let paper = match self.synthetic {
+            Some(SyntheticKey {
+                size: [planes, lateral, levels],
+                relief,
+            }) => SeabedSpec {
                 orientation,
-                ..SeabedSpec::synthetic(planes, lateral, levels, VehicleLimits::NONE)
+                ..SeabedSpec::synthetic_relief(planes, lateral, levels, relief, VehicleLimits::NONE)
             },
             None => SeabedSpec::paper(orientation),
         };

@@ -3,15 +3,19 @@
 
 use acs3d_engine::{Algorithm, ColonyParams, DeadEnds, run};
 
-/// Every suite scenario but the 2.06-million-node synthetic seabed (too large for a test of
-/// seconds; its optimum is the straight line at the top level, which no ant can miss).
+/// The suite's scenarios of 2.06 million lattice nodes, left out of tests that build scenarios.
+const LARGE: [&str; 2] = ["synthetic-201x201x51", "synthetic-ridges-201x201x51"];
+
+/// Every suite scenario but the two 2.06-million-node synthetic seabeds (too large for a test of
+/// seconds: the smooth one's optimum is the straight line at the top level, which no ant can
+/// miss; the ridged one's generator is checked at 41 × 41 × 21 in the engine's `tests/relief.rs`).
 #[test]
 fn pruned_ants_never_die_on_the_suite_and_every_run_finds_a_path() {
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/suite.toml");
     let suite = acs3d::experiment::Experiment::load(std::path::Path::new(file)).unwrap();
     let mut checked = 0;
     for entry in &suite.scenarios {
-        if entry.spec.name() == "synthetic-201x201x51" {
+        if LARGE.contains(&entry.spec.name()) {
             continue;
         }
         let sc = entry.spec.build().unwrap();
@@ -35,7 +39,7 @@ fn pruned_ants_never_die_on_the_suite_and_every_run_finds_a_path() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 9, "the suite scenarios but the synthetic seabed");
+    assert_eq!(checked, 10, "the suite scenarios but the synthetic seabeds");
 }
 
 /// Under `die` ants do die on the tight suite scenarios: the property above is not vacuous.

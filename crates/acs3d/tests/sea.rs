@@ -219,8 +219,9 @@ fn allowed_edges(sc: &acs3d_engine::Scenario) -> usize {
         .sum()
 }
 
-/// The benchmark suite parses, has at least 8 scenarios, and every one but the 2.06-million-node
-/// synthetic seabed builds with a feasible exact optimum (that one is checked by its spec only).
+/// The benchmark suite parses, has at least 8 scenarios, and every one but the two
+/// 2.06-million-node synthetic seabeds builds with a feasible exact optimum (those are checked by
+/// their specs only).
 #[test]
 fn the_benchmark_suite_parses_and_its_scenarios_build() {
     use acs3d_engine::{ScenarioSpec, VehicleLimits};
@@ -232,7 +233,7 @@ fn the_benchmark_suite_parses_and_its_scenarios_build() {
     let mut slow = 0;
     for entry in &suite.scenarios {
         if let ScenarioSpec::Seabed(spec) = &entry.spec
-            && spec.name == "synthetic-201x201x51"
+            && ["synthetic-201x201x51", "synthetic-ridges-201x201x51"].contains(&spec.name.as_str())
         {
             assert_eq!((spec.terrain.rows(), spec.terrain.cols()), (201, 201));
             assert_eq!((spec.lateral_range, spec.level_range), ((1, 201), (1, 51)));

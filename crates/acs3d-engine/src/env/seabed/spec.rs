@@ -2,6 +2,7 @@
 //! teaching program and the size benchmarks.
 
 use crate::env::{Objective, TableOrientation, VehicleLimits};
+use crate::relief::{Relief, ridges};
 use crate::terrain::{Terrain, book_terrain};
 
 /// A seabed read from a terrain table (§4): planes along one table axis, levels above it.
@@ -99,6 +100,38 @@ impl SeabedSpec {
             goal: (planes, lateral / 2 + 1, levels),
             limits,
             ..SeabedSpec::paper(TableOrientation::RowIsTravel)
+        }
+    }
+}
+
+impl SeabedSpec {
+    /// A synthetic seabed of the given relief. [`Relief::Smooth`] is [`SeabedSpec::synthetic`]
+    /// itself. [`Relief::Ridges`] has the same cells, levels and start–goal line, but the ends
+    /// lie at level ⌈levels / 5⌉ (on the floor, deep below the crests) rather than at the top:
+    /// with both ends at the top level no route would ever leave it (every column free at some
+    /// level is free at the top, and a level segment keeps every pitch limit), and the ridges
+    /// make the straight line impassable, so the optimum has to climb and swing into the canyons.
+    pub fn synthetic_relief(
+        planes: usize,
+        lateral: usize,
+        levels: usize,
+        relief: Relief,
+        limits: VehicleLimits,
+    ) -> Self {
+        let Relief::Ridges { seed } = relief else {
+            return SeabedSpec::synthetic(planes, lateral, levels, limits);
+        };
+        let smooth = SeabedSpec::synthetic(planes, lateral, levels, limits);
+        let top_m = levels as f64 * smooth.level_m;
+        let heights = ridges(planes, lateral, top_m, seed);
+        let end_level = levels.div_ceil(5).max(1);
+        SeabedSpec {
+            name: format!("synthetic-ridges-{planes}x{lateral}x{levels}-seed{seed}"),
+            terrain: Terrain::from_elevations(planes.max(1), lateral.max(1), heights)
+                .unwrap_or(smooth.terrain),
+            start: (smooth.start.0, smooth.start.1, end_level),
+            goal: (smooth.goal.0, smooth.goal.1, end_level),
+            ..smooth
         }
     }
 }
