@@ -1,13 +1,16 @@
 //! Prints the benchmark suite's table (docs/suite.md): per scenario of an experiment file its
 //! nodes, allowed edges, build time (allowed sets + exact optimum) and exact optimum; then, for
 //! each scenario with currents, how many of its length twin's allowed edges the currents make
-//! impassable.
+//! impassable; for each length scenario how far its optimum lies above the straight start–goal
+//! line (how much the obstacles and limits force a detour); and for each scenario with a turn
+//! limit, its optimum without that limit and the largest turn of each (whether the limit binds).
 //!
 //! `cargo run --release -p acs3d --example suite_stats -- experiments/suite.toml`
 use std::path::Path;
 use std::time::Instant;
 
 use acs3d::experiment::Experiment;
+use acs3d_engine::ScenarioSpec;
 
 fn main() -> anyhow::Result<()> {
     let file = std::env::args()
@@ -33,6 +36,31 @@ fn main() -> anyhow::Result<()> {
                 twin_edges - edges
             ));
         }
+        if sc.objective() == acs3d_engine::Objective::Length
+            && let Some(best) = sc.optimum()
+        {
+            let line = sc.distance(0, sc.start_slot(), sc.segments(), sc.goal_slot());
+            notes.push(format!(
+                "- `{}`: straight start–goal line {line:.6} {}, optimum {:.2} % above it",
+                sc.name(),
+                sc.unit(),
+                100.0 * (best.cost / line - 1.0)
+            ));
+        }
+        if let (Some(limit), Some(unlimited)) =
+            (turn_limit(&entry.spec), without_turn_limit(&entry.spec))
+            && let (Some(best), Some(free)) = (sc.optimum(), unlimited.build()?.optimum())
+        {
+            notes.push(format!(
+                "- `{}`: turns within {limit}°: largest turn {:.1}°; without the turn limit the optimum is {:.6} {} ({:.3} % shorter) with a largest turn of {:.1}°",
+                sc.name(),
+                sc.turning(&best.slots).max_deg,
+                free.cost,
+                sc.unit(),
+                100.0 * (1.0 - free.cost / best.cost),
+                sc.turning(&free.slots).max_deg,
+            ));
+        }
         let optimum = sc
             .optimum()
             .map_or_else(|| "none".into(), |p| format!("{:.6} {}", p.cost, sc.unit()));
@@ -49,6 +77,27 @@ fn main() -> anyhow::Result<()> {
         println!("{note}");
     }
     Ok(())
+}
+
+/// The scenario's `max_turn_deg`, if it has one.
+fn turn_limit(spec: &ScenarioSpec) -> Option<f64> {
+    match spec {
+        ScenarioSpec::Spheres(s) => s.limits.max_turn_deg,
+        ScenarioSpec::Seabed(s) => s.limits.max_turn_deg,
+        ScenarioSpec::Sea(s) => s.limits.max_turn_deg,
+    }
+}
+
+/// The same scenario without its turn limit (`None` if it has none).
+fn without_turn_limit(spec: &ScenarioSpec) -> Option<ScenarioSpec> {
+    turn_limit(spec)?;
+    let mut free = spec.clone();
+    match &mut free {
+        ScenarioSpec::Spheres(s) => s.limits.max_turn_deg = None,
+        ScenarioSpec::Seabed(s) => s.limits.max_turn_deg = None,
+        ScenarioSpec::Sea(s) => s.limits.max_turn_deg = None,
+    }
+    Some(free)
 }
 
 /// Free nodes (start and goal included) and allowed edges between consecutive planes.

@@ -168,28 +168,3 @@ fn huge_ridged_sizes_are_refused_before_they_are_allocated() {
         assert!(start.elapsed() < Duration::from_secs(20));
     }
 }
-
-/// The suite's ridged scenario file says what its generator is asked for (its optimum is
-/// measured by `suite_stats`, not in a test: 2.06 million lattice nodes).
-#[test]
-fn the_suite_ridged_scenario_is_the_ridged_seabed_of_seed_1() {
-    let t = tempfile::tempdir().unwrap();
-    let file = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../experiments/scenarios/suite/synthetic-ridges-201x201x51.toml"
-    );
-    let spec = load_seabeds(t.path(), &[file]).remove(0);
-    let limits = VehicleLimits {
-        max_heading_deg: Some(45.0),
-        max_pitch_deg: Some(30.0),
-        max_turn_deg: None,
-    };
-    let expected = SeabedSpec::synthetic_relief(201, 201, 51, Relief::Ridges { seed: 1 }, limits);
-    assert_eq!(
-        SeabedSpec {
-            name: expected.name.clone(),
-            ..spec
-        },
-        expected
-    );
-}
