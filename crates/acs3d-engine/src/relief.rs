@@ -12,8 +12,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// The relief of a synthetic seabed (`synthetic = { size, relief, seed }` in a scenario file).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Relief {
-    /// The smooth seabed of the size benchmarks (`SeabedSpec::synthetic`), well below the top
-    /// level everywhere.
+    /// The smooth seabed of the size benchmarks (`SeabedSpec::synthetic`): at most 2.4 km above
+    /// its deepest point, so below the top level of 25 or more levels of 100 m.
     Smooth,
     /// Ridges across the route that rise above the top level, each passable only through one
     /// canyon on alternating sides of the start–goal line, and pinnacles ([`ridges`]).
