@@ -5,7 +5,7 @@
 #   make sweep      the q0 × ρ × μ × t sweep of experiments/sweep.toml and its comparison -> results/sweep/
 #                   (--resume: an interrupted sweep continues, a finished one is only re-assembled)
 #   make run        one paper run (improved ACS on paper-seabed)
-#   make test       every test of the workspace (the engine is optimised even in test builds)
+#   make test       every test of the workspace, in the release profile (shares make build's dependencies)
 #   make bench      criterion benchmarks (engine and runner)
 #   make lint       the layer check, rustfmt check + clippy -D warnings
 #   make layers     the modules of each crate in one direction (scripts/check-layers.py)
@@ -42,8 +42,10 @@ sweep-full: build
 run: build
 	$(ACS3D) run --scenario paper-seabed --variant improved
 
+# --release: the tests share the dependencies `make build` compiled for the release binary
+# (a debug test build compiled all ~200 of them again; README "Two commands" has the times).
 test: layers
-	$(CARGO) test --workspace
+	$(CARGO) test --release --workspace
 
 # The modules of each crate in one direction (the layers written in each lib.rs).
 layers:
