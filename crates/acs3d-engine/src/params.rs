@@ -97,7 +97,7 @@ impl Applies {
 
 /// When a parameter has a `runs.csv` column and a line in a resolved `experiment.toml`. Parameters
 /// added after results were committed must leave those tables and spec hashes byte for byte as
-/// they were: the AS and MMAS parameters are `WhenUsed`; `dead_ends`, which every ACS reads, is
+/// they were: the AS and MMAS parameters are `WhenUsed`; `dead_ends`, which every colony but the book program reads, is
 /// `Never` a column and is written to `experiment.toml` only off its default (a run off its
 /// default is recorded by its cell key when it is a grid axis, or by `experiment.toml`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -388,7 +388,9 @@ pub const PARAMS: &[Param] = &[
         unit: "",
         log_scale: false,
         auto: None,
-        applies: Applies::Acs,
+        // AS and MMAS filter their candidates like every ACS (`proportional.rs`), so a grid axis
+        // over `dead_ends` multiplies them too; only the book program has no filter.
+        applies: Applies::Pheromone,
         column: Column::Never,
         get: |p| Value::Choice(p.dead_ends.name()),
         set: |p, v| {

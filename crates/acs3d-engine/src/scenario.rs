@@ -89,6 +89,16 @@ impl ScenarioSpec {
         }
     }
 
+    /// The scenario's turn limit ([`crate::env::VehicleLimits::turn`]: none at 180°), read from
+    /// the spec, before any build.
+    pub fn turn_limit(&self) -> Option<crate::env::limits::TurnLimit> {
+        match self {
+            ScenarioSpec::Spheres(s) => s.limits.turn(),
+            ScenarioSpec::Seabed(s) => s.limits.turn(),
+            ScenarioSpec::Sea(s) => s.limits.turn(),
+        }
+    }
+
     /// The same scenario under the length objective, for a scenario with another objective
     /// (a sea with currents: the same grid, land and lattice, without the current field);
     /// `None` for a scenario that already minimises length.

@@ -262,6 +262,8 @@ fn a_turn_limit_of_180_degrees_gives_the_optimum_without_one() {
         ..limits
     };
     let limited = with_limits(spec, turn).build().unwrap();
+    // 180° allows every turn: it is normalised to no limit (the node programme, no turn filter).
+    assert!(limited.turn_limit().is_none());
     assert_eq!(free.optimum(), limited.optimum());
     assert!(free.optimum().is_some());
 }

@@ -188,6 +188,17 @@ fn dispatch(command: Command) -> Result<ExitCode> {
                 a.out.display()
             )?;
         }
+        Command::Summary(a) => {
+            require_folder(&a.dir)?;
+            if let Some(file) = &a.out {
+                crate::fsutil::check_file_target("--out", file)?;
+            }
+            let table = crate::summary::summary(&a.dir)?;
+            match &a.out {
+                Some(file) => crate::fsutil::write_atomic(file, table.as_bytes())?,
+                None => write!(stdout.lock(), "{table}")?,
+            }
+        }
         Command::Plot(a) => {
             require_folder(&a.dir)?;
             let options = crate::plot::PlotOptions {
@@ -230,6 +241,7 @@ fn compare(a: &CompareArgs) -> Result<ExitCode> {
         report: a.out.clone(),
         alpha: a.alpha,
         require_improvement: a.require_improvement,
+        matching: a.matching,
         ..CompareOptions::default()
     };
     if let Some(file) = &a.out {

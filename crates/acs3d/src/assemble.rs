@@ -88,6 +88,7 @@ impl Group {
 pub fn assemble(
     out: &Path,
     ids: impl Iterator<Item = usize>,
+    turning: bool,
     mut entry: impl FnMut(usize) -> Result<RunRows>,
 ) -> Result<usize> {
     let mut files = Vec::new();
@@ -119,7 +120,7 @@ pub fn assemble(
         count += 1;
     }
     group.flush(summary)?;
-    let columns = table_columns(&run_rows);
+    let columns = table_columns(&run_rows, turning);
     writeln!(runs, "{}", columns.join(","))?;
     for row in &run_rows {
         writeln!(runs, "{}", row.line_in(&columns))?;

@@ -42,6 +42,18 @@ pub enum Command {
     Anytime(AnytimeArgs),
     /// Export a sweep folder for other tools: IOHprofiler's format (IOHanalyzer, iohinspector).
     Export(ExportArgs),
+    /// The suite table of a sweep folder (Markdown, from runs.csv): per scenario × variant × cell,
+    /// runs with a path, median gap, median turning, median dead ants.
+    Summary(SummaryArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SummaryArgs {
+    /// A sweep folder (runs.csv).
+    pub dir: PathBuf,
+    /// Write the table to FILE instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -241,8 +253,20 @@ pub struct CompareArgs {
     /// absent, as in a committed folder); success (share of runs with a path, Fisher's exact
     /// test) only when named. The report is DIR/comparison.csv|md for the default selection,
     /// else DIR/comparison-<metrics>.csv|md, so a committed report is not replaced by another one.
+    /// The turning metrics (turning, max-turn, turns) need runs.csv's turning columns and leave
+    /// out the runs without a path.
     #[arg(long = "metric", value_name = "METRIC", value_enum)]
     pub metrics: Vec<crate::compare::Metric>,
+    /// Which baseline cells a variant cell is compared with: those whose parameters agree
+    /// (parameters), or the one of the same cell key whatever its parameters (cell: for a tuned
+    /// baseline with its own values).
+    #[arg(
+        long = "match",
+        value_name = "RULE",
+        value_enum,
+        default_value = "parameters"
+    )]
+    pub matching: crate::compare::Matching,
     /// Write the report to FILE.csv and FILE.md instead.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,

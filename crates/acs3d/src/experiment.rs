@@ -45,6 +45,10 @@ use crate::registry::{FixedValues, toml_text};
 use crate::rows::CellKey;
 use crate::scenario_file::{self, check_name, hex};
 
+/// The key of the resolved `experiment.toml` that turns the turning columns of runs.csv on (merge
+/// reads it there).
+pub const TURNING_KEY: &str = "turning_columns";
+
 /// The master seed when the file gives none.
 pub const DEFAULT_MASTER_SEED: u64 = 1;
 
@@ -80,6 +84,8 @@ struct ExperimentFile {
     params: FixedValues,
     #[serde(default)]
     grid: GridAxes,
+    /// The turning columns in runs.csv (docs/tables.md); on anyway with a turn-limited scenario.
+    turning: Option<bool>,
 }
 
 #[derive(Debug)]
@@ -172,6 +178,9 @@ struct CustomVariant {
     meet: Option<MeetRule>,
     /// Run this variant only on these scenarios (names or sources as listed in `scenarios`).
     scenarios: Option<Vec<String>>,
+    /// The variant's own parameter values ([`crate::variant_params`]).
+    #[serde(default)]
+    params: FixedValues,
 }
 
 impl<'de> Deserialize<'de> for VariantEntry {
@@ -201,6 +210,8 @@ pub struct Variant {
     pub algorithm: Algorithm,
     /// The scenarios (indices into `Experiment::scenarios`) it runs on; `None`: every one.
     pub only: Option<Vec<usize>>,
+    /// Its own parameter values, over `[params]` ([`crate::variant_params`]).
+    pub params: FixedValues,
 }
 
 /// A scenario of the experiment: how it was named in the file and its spec.
@@ -242,6 +253,9 @@ pub struct Experiment {
     pub grid: GridAxes,
     /// `cells[v]`: the cells of variant v.
     pub cells: Vec<Vec<Cell>>,
+    /// Whether runs.csv has the turning columns: asked for (`turning = true`) or a scenario with
+    /// a turn limit (docs/tables.md).
+    pub turning_columns: bool,
 }
 
 impl Experiment {
@@ -400,7 +414,13 @@ impl Experiment {
         check_size(&variants, &scenarios, g, seed_count)?;
         let cells: Vec<Vec<Cell>> = variants
             .iter()
-            .map(|v| expand_cells(&v.algorithm, &fixed, g))
+            .map(|v| {
+                expand_cells(
+                    &v.algorithm,
+                    &crate::variant_params::apply(&fixed, &v.params),
+                    &crate::variant_params::axes(g, &v.params),
+                )
+            })
             .collect();
         for (v, list) in variants.iter().zip(&cells) {
             for cell in list {
@@ -415,6 +435,8 @@ impl Experiment {
                 }
             }
         }
+        let turning_columns = file.turning.unwrap_or(false)
+            || scenarios.iter().any(|s| s.spec.turn_limit().is_some());
         Ok(Experiment {
             name: file.name,
             master_seed: file.master_seed.unwrap_or(DEFAULT_MASTER_SEED),
@@ -424,6 +446,7 @@ impl Experiment {
             fixed,
             grid: file.grid,
             cells,
+            turning_columns,
         })
     }
 
@@ -487,6 +510,10 @@ impl Experiment {
         let _ = writeln!(s, "seeds = [{}]", join(self.seed_indices.iter()));
         let _ = writeln!(s, "runs = {}", self.run_count());
         let _ = writeln!(s, "cells = {}", self.cell_count());
+        // Written only when on, so that older experiments keep their resolved files and hashes.
+        if self.turning_columns {
+            let _ = writeln!(s, "{TURNING_KEY} = true");
+        }
         for sc in &self.scenarios {
             let _ = writeln!(s, "\n[[scenario]]");
             let _ = writeln!(s, "name = {}", quote(sc.spec.name()));
@@ -520,6 +547,9 @@ impl Experiment {
                     let program = other.preset_name().unwrap_or("book");
                     let _ = writeln!(s, "program = {}", quote(program));
                 }
+            }
+            if let Some(line) = crate::variant_params::toml_line(&v.params) {
+                let _ = writeln!(s, "{line}");
             }
         }
         let _ = writeln!(s, "\n[params]");
@@ -614,11 +644,13 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
                 name,
                 algorithm,
                 only: None,
+                params: FixedValues::default(),
             })
         }
         VariantEntry::Custom(c) => {
             check_name("variant name", &c.name)?;
             let only = resolve_only(&c.name, c.scenarios.clone(), scenarios)?;
+            let params = c.params.clone();
             let base = match &c.base {
                 Some(b) => match Algorithm::preset(b)
                     .map_err(bad_input_in(format!("variant {}: base", c.name)))?
@@ -639,10 +671,12 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
                                 c.name
                             )));
                         }
+                        crate::variant_params::check(&c.name, &other, &params)?;
                         return Ok(Variant {
                             name: c.name,
                             algorithm: other,
                             only,
+                            params,
                         });
                     }
                 },
@@ -674,16 +708,19 @@ fn resolve_variant(entry: VariantEntry, scenarios: &[ScenarioEntry]) -> Result<V
                 .meet
                 .or(base.map(|b| b.meet))
                 .unwrap_or(MeetRule::SharedNode);
+            let algorithm = Algorithm::Acs(Switches {
+                store,
+                beta,
+                global,
+                ends,
+                meet,
+            });
+            crate::variant_params::check(&c.name, &algorithm, &params)?;
             Ok(Variant {
                 name: c.name,
-                algorithm: Algorithm::Acs(Switches {
-                    store,
-                    beta,
-                    global,
-                    ends,
-                    meet,
-                }),
+                algorithm,
                 only,
+                params,
             })
         }
     }

@@ -6,7 +6,7 @@
 //! copied from another experiment or renamed to another run is detected and redone:
 //!
 //! ```text
-//! acs3d-journal 4 run 17 spec <spec_hash>
+//! acs3d-journal 5 run 17 spec <spec_hash>
 //! runs 1
 //! <runs.csv row>
 //! convergence 400
@@ -91,8 +91,9 @@ pub fn write_meta(dir: &Path, meta: &Meta) -> Result<()> {
 }
 
 /// The format version written in the first line of every entry; entries of another version are
-/// redone. 3: paths rows carry `east,north,elevation_m`; 4: convergence rows carry `evaluations`.
-pub const FORMAT: u32 = 4;
+/// redone. 3: paths rows carry `east,north,elevation_m`; 4: convergence rows carry `evaluations`;
+/// 5: runs rows carry the turning columns.
+pub const FORMAT: u32 = 5;
 
 /// The bytes of run `id`'s journal entry, for the experiment with this spec hash.
 pub fn encode(id: usize, spec_hash: &str, rows: &RunRows) -> String {
@@ -258,6 +259,11 @@ mod tests {
                 gap: None,
                 dead_ants: Some(0),
                 status: "ok".into(),
+                turning: Some(acs3d_engine::Turning {
+                    total_deg: 90.5,
+                    max_deg: 45.25,
+                    turns_over_1deg: 2,
+                }),
             },
             convergence: iterations
                 .iter()

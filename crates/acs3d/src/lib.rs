@@ -11,11 +11,13 @@
 //!    `currents_file`, `shell`, `file_values`: exit statuses, atomic writes, sizes, progress on
 //!    stderr, GeoJSON, the parameter registry's view, CF-NetCDF currents and sea floors, commands
 //!    quoted for the shell, scenario-file values checked before use
-//! 2. `lock`, `signals`, `rows`, `scenario_currents`: folder locks, Ctrl-C, the rows of the pinned
-//!    tables with their headers, the sea-level inputs of a scenario file (grids, currents)
-//! 3. `scenario_file`, `experiment`, `compare`, `plot`, `traces`, `routes`: scenario and
+//! 2. `lock`, `signals`, `rows`, `scenario_currents`, `variant_params`: folder locks, Ctrl-C, the
+//!    rows of the pinned tables with their headers, the sea-level inputs of a scenario file (grids,
+//!    currents), a variant's own parameter values in an experiment file
+//! 3. `scenario_file`, `experiment`, `compare`, `plot`, `traces`, `routes`, `summary`: scenario and
 //!    experiment files; the comparison and figures of a folder; the best-so-far traces of its
-//!    runs by evaluations; a time scenario's optimum beside its length twin's
+//!    runs by evaluations; a time scenario's optimum beside its length twin's; the suite table of
+//!    a folder
 //! 4. `anytime`, `ioh`: ERT and runtime ECDFs of a folder; its IOHprofiler export
 //! 5. `tables`: one run and the rows it contributes
 //! 6. `journal`, `assemble`, `export`: the journal of finished runs, the tables assembled from it,
@@ -51,7 +53,9 @@ mod scenario_currents;
 mod scenario_file;
 mod shell;
 mod signals;
+mod summary;
 pub mod sweep;
 pub mod tables;
 pub mod traces;
 pub mod tune;
+mod variant_params;

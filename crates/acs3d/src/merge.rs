@@ -26,6 +26,8 @@ struct Spec {
     spec_hash: String,
     name: String,
     runs: usize,
+    /// runs.csv has the turning columns ([`crate::experiment::TURNING_KEY`]).
+    turning: bool,
 }
 
 /// Reads `DIR/experiment.toml` and checks that its content hashes to the `spec_hash` it states.
@@ -59,11 +61,16 @@ fn read_spec(dir: &Path) -> Result<Spec> {
         .and_then(|v| v.as_integer())
         .and_then(|r| usize::try_from(r).ok())
         .ok_or_else(edited)?;
+    let turning = table
+        .get(crate::experiment::TURNING_KEY)
+        .and_then(toml::Value::as_bool)
+        .unwrap_or(false);
     Ok(Spec {
         bytes: bytes.clone(),
         spec_hash: head.to_string(),
         name,
         runs,
+        turning,
     })
 }
 
@@ -276,7 +283,7 @@ pub fn merge(out: &Path, shard_dirs: &[PathBuf], force: bool) -> Result<usize> {
         }
         journal::remove_temp_files(out);
         write_atomic(&out.join("experiment.toml"), &spec.bytes)?;
-        assemble(out, 0..spec.runs, |id| {
+        assemble(out, 0..spec.runs, spec.turning, |id| {
             let dir = owner(id);
             journal::read_entry(dir, id, &spec.spec_hash)?
                 .ok_or_else(|| anyhow!("{}: run {id} is missing", dir.display()))

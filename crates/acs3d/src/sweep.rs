@@ -433,7 +433,7 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         ))
         .into());
     }
-    let assembled = assemble(&out, meta.run_ids(), |id| {
+    let assembled = assemble(&out, meta.run_ids(), exp.turning_columns, |id| {
         journal::read_entry(&out, id, &meta.spec_hash)?
             .ok_or_else(|| anyhow!("run {id} is missing from the journal"))
     })?;

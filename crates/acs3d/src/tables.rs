@@ -88,6 +88,8 @@ pub fn run_rows(
         gap: record.and_then(RunRecord::gap),
         dead_ants: record.map(|r| r.dead_ants),
         status: status.to_string(),
+        // Always computed (the journal keeps it); runs.csv shows it only when the experiment asks.
+        turning: best.map(|b| scenario.turning(&b.slots)),
     };
     let convergence = record
         .map(|r| {

@@ -53,9 +53,10 @@ impl VehicleLimits {
         Ok(())
     }
 
-    /// The turn limit, if one is set.
+    /// The turn limit, if one is set. `max_turn_deg = 180` allows every turn, so it is no limit:
+    /// the scenario keeps the node programme and its tables (no turning columns) as without it.
     pub fn turn(&self) -> Option<TurnLimit> {
-        self.max_turn_deg.map(TurnLimit::new)
+        self.max_turn_deg.filter(|&v| v < 180.0).map(TurnLimit::new)
     }
 
     /// tan of a limit, `None` when the limit is absent or 90° (no bound).

@@ -27,6 +27,8 @@ pub(super) struct Run {
     pub(super) gap_sum: f64,
     pub(super) gap_max: Option<f64>,
     pub(super) missing: u64,
+    /// The best path's turning (runs.csv's turning columns), `None` without a path.
+    pub(super) turning: Option<acs3d_engine::Turning>,
 }
 
 /// The runs of `runs.csv`; with `need_status` (the metric `success`), a `status` other than `ok`
@@ -83,6 +85,11 @@ pub(super) fn read_runs(path: &Path, need_status: bool) -> Result<Vec<Run>> {
             variant: row.variant,
             cell: row.cell.to_string(),
             params: row.params,
+            turning: if row.status == "ok" {
+                row.turning
+            } else {
+                None
+            },
             iterations,
             optimum,
             hit1: None,

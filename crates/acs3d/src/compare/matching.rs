@@ -54,9 +54,39 @@ fn cell_has_key(cell: &str, key: &str) -> bool {
     cell.parse::<CellKey>().is_ok_and(|c| c.has(key))
 }
 
+/// The value of `key` in a cell key, if it has one.
+fn cell_value(cell: &str, key: &str) -> Option<String> {
+    let cell = cell.parse::<CellKey>().ok()?;
+    cell.pairs()
+        .iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| v.clone())
+}
+
 /// Whether a variant group (parameters `vp`, cell `variant_cell`) matches a baseline group
-/// (parameters `bp`), see the module docs.
-pub(super) fn parameters_match_with(vp: &[String], variant_cell: &str, bp: &[String]) -> bool {
+/// (parameters `bp`, cell `baseline_cell`), see the module docs. A parameter without a runs.csv
+/// column (`dead_ends`) is known only from the cell keys: where both cells have it, it must agree,
+/// so that a `dead_ends=prune` cell is not compared with a `dead_ends=die` one.
+pub(super) fn parameters_match_with(
+    vp: &[String],
+    variant_cell: &str,
+    bp: &[String],
+    baseline_cell: &str,
+) -> bool {
+    let keyed_only = crate::registry::axes()
+        .filter(|p| p.column == acs3d_engine::params::Column::Never)
+        .all(|p| {
+            match (
+                cell_value(variant_cell, p.name),
+                cell_value(baseline_cell, p.name),
+            ) {
+                (Some(a), Some(b)) => a == b,
+                _ => true,
+            }
+        });
+    if !keyed_only {
+        return false;
+    }
     let columns = match_columns();
     let critical_t = columns.iter().position(|c| *c == "critical_t");
     let scheduled = critical_t.is_some_and(|i| !vp[i].is_empty());
@@ -97,18 +127,49 @@ mod tests {
         assert!(parameters_match_with(
             &columns_with(&base),
             "default",
-            &baseline
+            &baseline,
+            "default"
         ));
         let other_tau0 = columns_with(&[("ants", "20"), ("q0", "0.9"), ("tau0", "0.01")]);
-        assert!(!parameters_match_with(&other_tau0, "tau0=0.01", &baseline));
+        assert!(!parameters_match_with(
+            &other_tau0,
+            "tau0=0.01",
+            &baseline,
+            "default"
+        ));
         let a = columns_with(&[("ants", "20"), ("backward_share", "0.25")]);
         let b = columns_with(&[("ants", "20"), ("backward_share", "0.5")]);
-        assert!(!parameters_match_with(&a, "backward_share=0.25", &b));
+        assert!(!parameters_match_with(
+            &a,
+            "backward_share=0.25",
+            &b,
+            "default"
+        ));
         // A start-only baseline has no backward share: it matches any two-ended cell.
         assert!(parameters_match_with(
             &a,
             "backward_share=0.25",
-            &columns_with(&[("ants", "20")])
+            &columns_with(&[("ants", "20")]),
+            "default"
         ));
+    }
+
+    #[test]
+    fn dead_ends_known_only_from_the_cell_keys_must_agree_where_both_have_it() {
+        let p = columns_with(&[("ants", "20"), ("q0", "0.9")]);
+        assert!(parameters_match_with(
+            &p,
+            "dead_ends=prune",
+            &p,
+            "dead_ends=prune"
+        ));
+        assert!(!parameters_match_with(
+            &p,
+            "dead_ends=prune",
+            &p,
+            "dead_ends=die"
+        ));
+        // A baseline cell without the key (dead_ends not a grid axis there) matches either.
+        assert!(parameters_match_with(&p, "dead_ends=die", &p, "default"));
     }
 }

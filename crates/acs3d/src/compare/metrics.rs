@@ -8,8 +8,8 @@ use anyhow::{Result, anyhow};
 
 use super::load::Run;
 
-/// A per-run quantity to compare. Smaller is better for `final`, `hit1` and `auc`; for `success`
-/// (1 for a run that found a path, else 0) larger is.
+/// A per-run quantity to compare. Smaller is better for `final`, `hit1`, `auc` and the turning
+/// metrics; for `success` (1 for a run that found a path, else 0) larger is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
 pub enum Metric {
     /// Final best cost (`best` of `runs.csv`).
@@ -24,6 +24,15 @@ pub enum Metric {
     /// Whether the run found a path (`status` `ok`), tested with Fisher's exact test.
     #[value(name = "success")]
     Success,
+    /// Total turning of the best path in degrees (`turning_deg`; runs without a path left out).
+    #[value(name = "turning")]
+    Turning,
+    /// Largest turn of the best path in degrees (`largest_turn_deg`; runs without a path left out).
+    #[value(name = "max-turn")]
+    MaxTurn,
+    /// Turns over 1° of the best path (`turns_over_1deg`; runs without a path left out).
+    #[value(name = "turns")]
+    Turns,
 }
 
 impl Metric {
@@ -32,7 +41,15 @@ impl Metric {
     pub const ALL: [Metric; 3] = [Metric::Final, Metric::Hit1, Metric::Auc];
 
     /// Every metric, in report order.
-    pub const CHOICES: [Metric; 4] = [Metric::Final, Metric::Hit1, Metric::Auc, Metric::Success];
+    pub const CHOICES: [Metric; 7] = [
+        Metric::Final,
+        Metric::Hit1,
+        Metric::Auc,
+        Metric::Success,
+        Metric::Turning,
+        Metric::MaxTurn,
+        Metric::Turns,
+    ];
 
     /// The name used on the command line and in the tables.
     pub fn name(self) -> &'static str {
@@ -41,7 +58,15 @@ impl Metric {
             Metric::Hit1 => "hit1",
             Metric::Auc => "auc",
             Metric::Success => "success",
+            Metric::Turning => "turning",
+            Metric::MaxTurn => "max-turn",
+            Metric::Turns => "turns",
         }
+    }
+
+    /// Whether the metric is one of the best path's turning (runs.csv's turning columns).
+    pub fn is_turning(self) -> bool {
+        matches!(self, Metric::Turning | Metric::MaxTurn | Metric::Turns)
     }
 
     /// Whether a smaller value is better (all but `success`).
@@ -62,14 +87,21 @@ impl FromStr for Metric {
         Metric::CHOICES
             .into_iter()
             .find(|m| m.name() == s)
-            .ok_or_else(|| anyhow!("unknown metric `{s}` (expected final, hit1, auc or success)"))
+            .ok_or_else(|| {
+                anyhow!(
+                    "unknown metric `{s}` (expected final, hit1, auc, success, turning, max-turn or turns)"
+                )
+            })
     }
 }
 
 /// Value of `metric` for `run`, and whether it is censored (`success` never is: a run without a
-/// path is an observed failure, 0).
-pub(super) fn metric_value(run: &Run, metric: Metric) -> (f64, bool) {
-    match metric {
+/// path is an observed failure, 0); `None` for a run a turning metric leaves out (no path, so no
+/// turning: not the worst turning but none at all).
+pub(super) fn metric_value(run: &Run, metric: Metric) -> Option<(f64, bool)> {
+    let turning =
+        |f: fn(&acs3d_engine::Turning) -> f64| run.turning.as_ref().map(|t| (f(t), false));
+    let value = match metric {
         Metric::Final => match run.best {
             Some(b) => (b, false),
             None => (f64::INFINITY, true),
@@ -88,5 +120,9 @@ pub(super) fn metric_value(run: &Run, metric: Metric) -> (f64, bool) {
             None => (f64::INFINITY, true),
         },
         Metric::Success => (f64::from(u8::from(run.found_path)), false),
-    }
+        Metric::Turning => return turning(|t| t.total_deg),
+        Metric::MaxTurn => return turning(|t| t.max_deg),
+        Metric::Turns => return turning(|t| t.turns_over_1deg as f64),
+    };
+    Some(value)
 }

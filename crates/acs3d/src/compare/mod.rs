@@ -99,6 +99,19 @@ pub struct CompareOptions {
     pub require_improvement: bool,
     /// Seed of the bootstrap intervals.
     pub bootstrap_seed: u64,
+    /// Which baseline cells a variant cell is compared with.
+    pub matching: Matching,
+}
+
+/// How a variant cell finds its baseline cells (module docs, "Matching cells").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Matching {
+    /// Cells whose parameters agree where both have one (a sweep's grid).
+    #[default]
+    Parameters,
+    /// The baseline's cell of the same key, whatever the parameters: for a baseline with its own
+    /// (tuned) values, such as the suite's `as-tuned` and `mmas-tuned`.
+    Cell,
 }
 
 impl Default for CompareOptions {
@@ -110,6 +123,7 @@ impl Default for CompareOptions {
             alpha: 0.05,
             require_improvement: false,
             bootstrap_seed: DEFAULT_BOOTSTRAP_SEED,
+            matching: Matching::Parameters,
         }
     }
 }
@@ -377,6 +391,18 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
     options.metrics = metrics;
 
     let need_status = options.metrics.contains(&Metric::Success);
+    if let Some(m) = options.metrics.iter().find(|m| m.is_turning()) {
+        let header = crate::rows::runs_header_of(&runs_csv)?;
+        let missing = crate::rows::TURNING_COLUMNS
+            .iter()
+            .find(|c| !header.iter().any(|h| h == *c));
+        if let Some(column) = missing {
+            return Err(crate::error::input(format!(
+                "{}: no column `{column}`, which the metric {m} needs: runs.csv has the turning columns when its experiment says `turning = true` or has a turn-limited scenario (docs/tables.md)",
+                runs_csv.display()
+            )));
+        }
+    }
     let mut runs = load::read_runs(&runs_csv, need_status)?;
     if options
         .metrics
@@ -406,12 +432,14 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
         let matches: Vec<&matching::Group> = groups
             .iter()
             .filter(|b| b.variant == options.baseline && b.scenario == g.scenario)
-            .filter(|b| {
-                matching::parameters_match_with(
+            .filter(|b| match options.matching {
+                Matching::Parameters => matching::parameters_match_with(
                     matching::group_params(&runs, g),
                     &g.cell,
                     matching::group_params(&runs, b),
-                )
+                    &b.cell,
+                ),
+                Matching::Cell => g.cell == b.cell,
             })
             .collect();
         if matches.is_empty() {
@@ -429,14 +457,8 @@ pub fn compare(dir: &Path, options: &CompareOptions) -> Result<CompareReport> {
                 format!("{}@{}", options.baseline, b.cell)
             };
             for &metric in &options.metrics {
-                rows.push(stats::compare_groups(
-                    &runs,
-                    g,
-                    b,
-                    baseline.clone(),
-                    metric,
-                    &options,
-                )?);
+                let row = stats::compare_groups(&runs, g, b, baseline.clone(), metric, &options)?;
+                rows.extend(row);
             }
         }
     }

@@ -90,20 +90,25 @@ pub(super) fn compare_groups(
     baseline: String,
     metric: Metric,
     options: &CompareOptions,
-) -> Result<ComparisonRow> {
+) -> Result<Option<ComparisonRow>> {
+    // A run a turning metric leaves out (no path) counts as censored.
     let values = |grp: &Group| -> (Vec<f64>, usize) {
-        let vals: Vec<(f64, bool)> = grp
+        let vals: Vec<Option<(f64, bool)>> = grp
             .runs
             .iter()
             .map(|&i| metric_value(&runs[i], metric))
             .collect();
         (
-            vals.iter().map(|v| v.0).collect(),
-            vals.iter().filter(|v| v.1).count(),
+            vals.iter().flatten().map(|v| v.0).collect(),
+            vals.iter().filter(|v| v.is_none_or(|v| v.1)).count(),
         )
     };
     let (xv, cv) = values(g);
     let (xb, cb) = values(b);
+    if xv.is_empty() || xb.is_empty() {
+        // Only a turning metric leaves a side empty (no run with a path): nothing to compare.
+        return Ok(None);
+    }
     let context = || {
         format!(
             "{} / {} / {} vs {} / {metric}",
@@ -132,7 +137,7 @@ pub(super) fn compare_groups(
     }
     .with_context(context)?;
     let successes = |grp: &Group| grp.runs.iter().filter(|&&i| runs[i].found_path).count();
-    Ok(ComparisonRow {
+    Ok(Some(ComparisonRow {
         scenario: g.scenario.clone(),
         cell: g.cell.clone(),
         metric,
@@ -159,7 +164,7 @@ pub(super) fn compare_groups(
         ci_low: t.ci.low,
         ci_high: t.ci.high,
         verdict: Verdict::NoSignificantDifference,
-    })
+    }))
 }
 
 /// Holm over every comparison, on the one-sided "better" and, separately, "worse" p-values

@@ -165,6 +165,19 @@ impl Header {
         })
     }
 
+    /// As [`Header::optional`] for a column that only some tables have (`None` without it).
+    pub(super) fn added<T: FromStr>(
+        &self,
+        rec: &csv::StringRecord,
+        name: &str,
+    ) -> Result<Option<T>> {
+        if self.index.contains_key(name) {
+            self.optional(rec, name)
+        } else {
+            Ok(None)
+        }
+    }
+
     pub(super) fn required<T: FromStr>(&self, rec: &csv::StringRecord, name: &str) -> Result<T> {
         self.optional(rec, name)?.ok_or_else(|| {
             anyhow!(
@@ -186,6 +199,15 @@ fn open(path: &Path) -> Result<csv::Reader<std::fs::File>> {
         .trim(csv::Trim::All)
         .from_path(path)
         .with_context(|| format!("{}: cannot open", path.display()))
+}
+
+/// The column names of a `runs.csv` (its header line).
+pub fn runs_header_of(path: &Path) -> Result<Vec<String>> {
+    let mut reader = open(path)?;
+    let headers = reader
+        .headers()
+        .with_context(|| format!("{}: cannot read the header", path.display()))?;
+    Ok(headers.iter().map(|h| h.trim().to_string()).collect())
 }
 
 /// Every row of a `runs.csv`, in file order.

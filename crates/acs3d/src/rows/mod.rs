@@ -17,7 +17,7 @@ mod io;
 
 pub use cell_key::CellKey;
 use io::{Header, record_of_line};
-pub use io::{line, parse_line, parse_lines, read_each, read_runs, table};
+pub use io::{line, parse_line, parse_lines, read_each, read_runs, runs_header_of, table};
 
 /// The columns of `runs.csv` before the parameter columns (one per registry parameter, in
 /// [`crate::registry::axes`] order) and after them.
@@ -33,12 +33,16 @@ const RUNS_TAIL: [&str; 9] = [
     "dead_ants",
     "status",
 ];
+/// The turning columns of `runs.csv` (the best path's [`acs3d_engine::Turning`]), after
+/// [`RUNS_TAIL`]; a table has them only when its experiment asks for them ([`table_columns`]).
+pub const TURNING_COLUMNS: [&str; 3] = ["turning_deg", "largest_turn_deg", "turns_over_1deg"];
 
 /// Every column of `runs.csv`, in order.
 pub fn runs_columns() -> Vec<&'static str> {
     let mut columns = RUNS_LEAD.to_vec();
     columns.extend(crate::registry::axis_names());
     columns.extend(RUNS_TAIL);
+    columns.extend(TURNING_COLUMNS);
     columns
 }
 
@@ -46,8 +50,12 @@ pub fn runs_columns() -> Vec<&'static str> {
 /// and one added with AS and MMAS ([`Column::WhenUsed`]) only when some row has a value for it
 /// (a variant that reads it), so that tables without those variants keep their old columns.
 ///
+/// The [`TURNING_COLUMNS`] come last, with `turning` (the experiment's `turning_columns`,
+/// docs/tables.md): a rule of the experiment, not of the rows, so that they are there even when
+/// no run found a path.
+///
 /// [`Column::WhenUsed`]: acs3d_engine::params::Column::WhenUsed
-pub fn table_columns(rows: &[RunRow]) -> Vec<&'static str> {
+pub fn table_columns(rows: &[RunRow], turning: bool) -> Vec<&'static str> {
     let names = crate::registry::axis_names();
     let mut columns = RUNS_LEAD.to_vec();
     for (i, param) in crate::registry::columns().enumerate() {
@@ -61,6 +69,9 @@ pub fn table_columns(rows: &[RunRow]) -> Vec<&'static str> {
         }
     }
     columns.extend(RUNS_TAIL);
+    if turning {
+        columns.extend(TURNING_COLUMNS);
+    }
     columns
 }
 
@@ -264,6 +275,9 @@ pub struct RunRow {
     pub dead_ants: Option<u64>,
     /// `ok` or `no_path`.
     pub status: String,
+    /// The best path's turning (`turning_deg`, `largest_turn_deg`, `turns_over_1deg`); `None`
+    /// without a path, or read from a table without those columns.
+    pub turning: Option<acs3d_engine::Turning>,
 }
 
 fn opt_text<T: fmt::Display>(x: Option<T>) -> String {
@@ -299,6 +313,9 @@ impl RunRow {
             opt_text(self.gap),
             opt_text(self.dead_ants),
             self.status.clone(),
+            opt_text(self.turning.map(|t| t.total_deg)),
+            opt_text(self.turning.map(|t| t.max_deg)),
+            opt_text(self.turning.map(|t| t.turns_over_1deg)),
         ]);
         fields.join(",")
     }
@@ -341,6 +358,20 @@ impl RunRow {
             gap: header.optional(rec, "gap")?,
             dead_ants: header.optional(rec, "dead_ants")?,
             status: header.required_text(rec, "status")?.to_string(),
+            turning: match (
+                header.added(rec, "turning_deg")?,
+                header.added(rec, "largest_turn_deg")?,
+                header.added(rec, "turns_over_1deg")?,
+            ) {
+                (Some(total_deg), Some(max_deg), Some(turns_over_1deg)) => {
+                    Some(acs3d_engine::Turning {
+                        total_deg,
+                        max_deg,
+                        turns_over_1deg,
+                    })
+                }
+                _ => None,
+            },
         })
     }
 
