@@ -11,7 +11,7 @@
 #   make layers     the modules of each crate in one direction (scripts/check-layers.py)
 #   make paper      the paper's experiment, comparison, figures and anytime view -> results/paper/
 #   make ablation   the ablation of the paper's four changes (comparison, anytime) -> results/ablation/
-#   make suite      the benchmark suite, comparison and anytime view -> results/suite/
+#   make suite      the benchmark suite, comparisons, anytime view and suite table -> results/suite/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
 #   make currents   basic vs improved on the NorKyst-800m currents (time objective), comparison,
 #                   figures and the time- vs length-optimal routes table -> results/currents/
@@ -70,12 +70,19 @@ ablation: build
 	$(ACS3D) compare results/ablation
 	$(ACS3D) anytime results/ablation
 
-# The benchmark suite (docs/suite.md): basic vs improved on eight scenarios, comparison and the
-# anytime view -> results/suite/ (about 1.5 minutes on 2 cores).
+# The benchmark suite (docs/suite.md): basic, improved and its ablations at dead_ends die and
+# prune, tuned AS and MMAS at prune; the comparisons with basic (per dead_ends) and with tuned
+# MMAS and AS (same cell, --match cell), the turning comparison, the anytime view and the suite
+# table summary.md (shown in docs/suite.md) -> results/suite/.
 suite: build
 	$(ACS3D) sweep experiments/suite.toml --out results/suite --force
 	$(ACS3D) compare results/suite
+	$(ACS3D) compare results/suite --metric success
+	$(ACS3D) compare results/suite --metric turning
+	$(ACS3D) compare results/suite --baseline mmas-tuned --match cell --metric final --metric success --out results/suite/vs-mmas-tuned
+	$(ACS3D) compare results/suite --baseline as-tuned --match cell --metric final --metric success --out results/suite/vs-as-tuned
 	$(ACS3D) anytime results/suite
+	$(ACS3D) summary results/suite --out results/suite/summary.md
 
 real: build
 	$(ACS3D) sweep experiments/real.toml --out results/real --force
