@@ -7,9 +7,11 @@
 //! name = "demo"                       # results go to results/<name>/
 //! scenarios = ["paper-spheres", "scenarios/my-seabed.toml"]   # built-ins or files (relative to this file)
 //! variants = ["basic", "improved",
-//!             { name = "improved-constant-beta", base = "improved", beta = "constant" }]
+//!             { name = "improved-constant-beta", base = "improved", beta = "constant" },
+//!             { name = "mmas-tuned", base = "mmas", params = { rho = 0.0143 } }]  # own values
 //! seeds = 10                          # seed indices 0 … 9, or a list such as [0, 4, 7]
 //! master_seed = 1                     # default 1
+//! turning = true                      # runs.csv's turning columns (docs/tables.md); default off
 //!
 //! [params]                            # fixed values (defaults: ColonyParams::default())
 //! ants = 20
