@@ -16,7 +16,8 @@ fn repo() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
 }
 
-const SEABED_45_10: &str = "kind = \"seabed\"\nname = \"t\"\nmax_heading_deg = 45.0\nmax_pitch_deg = 10.0\n";
+const SEABED_45_10: &str =
+    "kind = \"seabed\"\nname = \"t\"\nmax_heading_deg = 45.0\nmax_pitch_deg = 10.0\n";
 
 /// An experiment over scenario file `t.toml` of `dir` (basic and improved, short runs).
 fn experiment(extra_top: &str, extra_variants: &str, grid: &str) -> String {
@@ -29,7 +30,10 @@ fn experiment(extra_top: &str, extra_variants: &str, grid: &str) -> String {
 fn sweep(dir: &Path, scenario: &str, exp: &str) -> String {
     write(dir, "t.toml", scenario);
     write(dir, "x.toml", exp);
-    let out = acs3d(dir, &["sweep", "x.toml", "--out", "out", "--quiet", "--force"]);
+    let out = acs3d(
+        dir,
+        &["sweep", "x.toml", "--out", "out", "--quiet", "--force"],
+    );
     assert!(out.status.success(), "{}", common::stderr(&out));
     std::fs::read_to_string(dir.join("out/runs.csv")).unwrap()
 }
@@ -115,7 +119,11 @@ fn turning_columns_are_the_turning_of_the_best_path() {
         assert_eq!(f[col("turning_deg")], t.total_deg.to_string());
         assert_eq!(f[col("largest_turn_deg")], t.max_deg.to_string());
         assert_eq!(f[col("turns_over_1deg")], t.turns_over_1deg.to_string());
-        assert!(t.max_deg <= 60.0 + 1e-6, "the turn limit holds: {}", t.max_deg);
+        assert!(
+            t.max_deg <= 60.0 + 1e-6,
+            "the turn limit holds: {}",
+            t.max_deg
+        );
         checked += 1;
     }
     assert_eq!(checked, 6);
@@ -128,7 +136,10 @@ fn merged_shards_keep_the_turning_columns() {
     sweep(d, SEABED_45_10, &experiment("turning = true", "", ""));
     for k in ["1/2", "2/2"] {
         let name = format!("shard-{}", &k[..1]);
-        let out = acs3d(d, &["sweep", "x.toml", "--out", &name, "--shard", k, "--quiet"]);
+        let out = acs3d(
+            d,
+            &["sweep", "x.toml", "--out", &name, "--shard", k, "--quiet"],
+        );
         assert!(out.status.success(), "{}", common::stderr(&out));
     }
     let out = acs3d(d, &["merge", "--out", "merged", "shard-1", "shard-2"]);
@@ -153,7 +164,11 @@ fn a_variant_carries_its_own_parameter_values() {
     );
     let h = header(&runs);
     let col = |name: &str| h.iter().position(|c| *c == name).unwrap();
-    let rows: Vec<Vec<&str>> = runs.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = runs
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     let cells = |v: &str| {
         let mut c: Vec<&str> = rows
             .iter()
@@ -237,7 +252,11 @@ fn compare_turning_is_a_rank_test_over_the_runs_with_a_path_smaller_better() {
     let lost: Vec<Option<f64>> = vec![None; 12];
     write_turning_runs(
         dir.path(),
-        &[("basic", basic.clone()), ("smooth", smooth.clone()), ("lost", lost)],
+        &[
+            ("basic", basic.clone()),
+            ("smooth", smooth.clone()),
+            ("lost", lost),
+        ],
     );
     let options = CompareOptions {
         metrics: vec![Metric::Turning, Metric::MaxTurn, Metric::Turns],
@@ -257,14 +276,22 @@ fn compare_turning_is_a_rank_test_over_the_runs_with_a_path_smaller_better() {
     assert_eq!(r.median_variant, median(&xv).unwrap());
     assert_eq!(r.median_baseline, median(&xb).unwrap());
     let p = mann_whitney_u(&xv, &xb, Alternative::Less).unwrap().p;
-    assert!((r.p_one_sided - p).abs() < 1e-12, "{} vs {p}", r.p_one_sided);
+    assert!(
+        (r.p_one_sided - p).abs() < 1e-12,
+        "{} vs {p}",
+        r.p_one_sided
+    );
     assert_eq!(r.verdict, Verdict::Better);
     assert_eq!(r.a12, 1.0);
     // max-turn (a quarter of the total here) ranks the same way.
     assert_eq!(report.rows[1].metric, Metric::MaxTurn);
     assert_eq!(report.rows[1].median_variant, median(&xv).unwrap() / 4.0);
     assert_eq!(report.rows[1].verdict, Verdict::Better);
-    assert!(dir.path().join("comparison-turning-max-turn-turns.csv").is_file());
+    assert!(
+        dir.path()
+            .join("comparison-turning-max-turn-turns.csv")
+            .is_file()
+    );
 
     // The other way round, smooth is the baseline and basic is worse.
     let report = compare(
@@ -325,7 +352,13 @@ fn match_cell_compares_with_a_tuned_baseline_of_the_same_cell() {
     let pairs: Vec<(&str, &str, &str)> = report
         .rows
         .iter()
-        .map(|r| (r.variant.as_str(), r.cell.as_str(), r.baseline_cell.as_str()))
+        .map(|r| {
+            (
+                r.variant.as_str(),
+                r.cell.as_str(),
+                r.baseline_cell.as_str(),
+            )
+        })
         .collect();
     assert_eq!(
         pairs,
@@ -360,7 +393,10 @@ fn summary_gives_runs_with_a_path_median_gap_turning_and_dead_ants() {
     assert_eq!(lines[3], "| s | lost | default | 2/5 | none | 30.0 | 1 |");
     let out = acs3d(dir.path(), &["summary", ".", "--out", "t.md"]);
     assert!(out.status.success());
-    assert_eq!(std::fs::read_to_string(dir.path().join("t.md")).unwrap(), text);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("t.md")).unwrap(),
+        text
+    );
     assert_bad_input(&acs3d(dir.path(), &["summary", "nowhere"]), "nowhere");
 }
 
