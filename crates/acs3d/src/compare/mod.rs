@@ -30,6 +30,12 @@
 //!   one, since the best-so-far only improves); a run that never has a best-so-far counts as `+∞`.
 //! * `success` (only with `--metric success`, never in the default selection): 1 for a run whose
 //!   `status` is `ok`, 0 for `no_path` (any other status is refused); larger is better.
+//! * `turning`, `max-turn`, `turns` (only when named; they need runs.csv's turning columns): the
+//!   best path's total turning, largest turn and turns over 1°. A run without a path has none and
+//!   is left out (counted in `censored_*`); a comparison with no run left on one side is not made.
+//!
+//! With [`Matching::Cell`] (`--match cell`) a variant cell is compared with the baseline's cell of
+//! the same key whatever the parameters, for a baseline with its own tuned values.
 //!
 //! # Statistics of one comparison
 //! `n`, median and IQR of each side (numpy's linear quartiles); the Mann-Whitney U of the variant
