@@ -42,9 +42,9 @@ fn the_suite_ridged_scenario_is_the_ridged_seabed_of_seed_1() {
     );
 }
 
-/// Issue #18, 5 (b): lateral nodes a fifth of the plane spacing apart, and the 25° turn limit
-/// binds: the optimum without it turns by more than 25°, so the turn-limited optimum is longer,
-/// and it keeps every turn within 25°.
+/// Issue #18, 5 (b): lateral nodes at most a fifth of the plane spacing apart, and the 25° turn
+/// limit binds: the optimum without it turns by more than 25°, so the turn-limited optimum is
+/// longer, and it keeps every turn within 25°.
 #[test]
 fn the_fine_lateral_scenario_has_a_binding_turn_limit() {
     let spec = load("salish-haro-turns.toml");
@@ -52,18 +52,14 @@ fn the_fine_lateral_scenario_has_a_binding_turn_limit() {
         panic!("a sea-level seabed");
     };
     assert_eq!(sea.limits.max_turn_deg, Some(25.0));
-    let requested = sea.frame.plane_spacing_m.expect("plane_spacing_m");
-    assert!(5.0 * sea.frame.lateral_spacing_m <= requested);
     let sc = spec.build().unwrap();
-    // The frame rounds the plane spacing down so that whole planes span the line (981.96 m for
-    // the 1 km asked for): the lateral step stays within 1.05 fifths of it. Plane 0 holds only
-    // the start, so the spacing is the travel step from it.
-    let plane_km =
+    // Plane 0 holds only the start: the plane spacing is the travel step from it.
+    let plane_step =
         sc.model_position(1, sc.start_slot())[0] - sc.model_position(0, sc.start_slot())[0];
-    assert!(plane_km > 0.0 && plane_km <= requested / 1000.0);
+    assert!(plane_step > 0.0);
     assert!(
-        sea.frame.lateral_spacing_m / 1000.0 <= 1.05 * plane_km / 5.0,
-        "{plane_km} km"
+        sea.frame.lateral_spacing_m / 1000.0 <= plane_step / 5.0,
+        "{plane_step} km planes"
     );
     let mut free = sea.clone();
     free.limits.max_turn_deg = None;
