@@ -8,9 +8,10 @@
 //! Layers, lowest first (a module names only modules of its own layer or below;
 //! `scripts/check-layers.py`, run by `make lint`, checks it):
 //! 1. `error`, `fsutil`, `memory_size`, `progress`, `build_progress`, `geojson`, `registry`,
-//!    `currents_file`, `shell`, `file_values`: exit statuses, atomic writes, sizes, progress on
-//!    stderr, GeoJSON, the parameter registry's view, CF-NetCDF currents and sea floors, commands
-//!    quoted for the shell, scenario-file values checked before use
+//!    `currents_file`, `shell`, `file_values`, `digits`: exit statuses, atomic writes, sizes,
+//!    progress on stderr, GeoJSON, the parameter registry's view, CF-NetCDF currents and sea
+//!    floors, commands quoted for the shell, scenario-file values checked before use, numbers
+//!    printed with the digits that tell compared values apart
 //! 2. `lock`, `signals`, `rows`, `scenario_currents`: folder locks, Ctrl-C, the rows of the pinned
 //!    tables with their headers, the sea-level inputs of a scenario file (grids, currents)
 //! 3. `scenario_file`, `experiment`, `compare`, `plot`, `traces`, `routes`: scenario and
@@ -31,6 +32,7 @@ mod build_progress;
 mod cli;
 pub mod compare;
 pub mod currents_file;
+mod digits;
 mod error;
 pub mod experiment;
 mod export;

@@ -42,7 +42,9 @@ mod read;
 mod sweep;
 
 pub(crate) use cells::{cell_pairs, cell_subset, cell_title, scenario_slug, slug, symbol};
-pub(crate) use layout::{draw_header, header, padded, split_header, tick_format};
+pub(crate) use layout::{
+    draw_header, header, house_mesh, line_chart, padded, split_header, tick_format,
+};
 pub(crate) use read::{Paths, RunRow, SummaryRow};
 use read::{read_paths, read_runs, read_summary};
 

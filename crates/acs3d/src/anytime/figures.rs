@@ -12,7 +12,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::compute::{Settings, budget_grid, ecdf_points};
-use crate::plot::{FONT, Figure, draw_err, header, variant_colour, write_figure};
+use crate::plot::{Figure, draw_err, header, house_mesh, line_chart, variant_colour, write_figure};
 use crate::plot::{legend::Entry, legend::Swatch, legend::draw_legend};
 use crate::traces::{Trace, Traces};
 use acs3d_stats::ert::{Outcome, ert};
@@ -135,13 +135,7 @@ impl Figure for Curves {
         } else {
             (0.0, 1.02)
         };
-        let mut chart = ChartBuilder::on(&plot_area)
-            .margin_top(15)
-            .margin_left(10)
-            .margin_right(20)
-            .margin_bottom(10)
-            .x_label_area_size(70)
-            .y_label_area_size(95)
+        let mut chart = line_chart(&plot_area, 20)
             .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)
             .map_err(draw_err)?;
         let y_fmt = |v: &f64| {
@@ -151,19 +145,13 @@ impl Figure for Curves {
                 format!("{v:.1}")
             }
         };
-        chart
-            .configure_mesh()
+        house_mesh(&mut chart.configure_mesh())
             .x_desc(self.x_desc.as_str())
             .y_desc(self.y_desc.as_str())
             .x_label_formatter(&power_label)
             .y_label_formatter(&y_fmt)
             .x_labels(12)
             .y_labels(11)
-            .label_style((FONT, 20))
-            .axis_desc_style((FONT, 23))
-            .bold_line_style(RGBColor(0, 0, 0).mix(0.12))
-            .light_line_style(RGBColor(0, 0, 0).mix(0.04))
-            .axis_style(RGBColor(60, 60, 60))
             .draw()
             .map_err(draw_err)?;
         for Line(_, colour, points) in &self.lines {

@@ -275,8 +275,8 @@ impl CompareReport {
                     "verdict {} (p_holm = {}, median {} vs {})",
                     r.verdict,
                     render::fmt_p(r.p_holm),
-                    render::fmt_num(r.median_variant),
-                    render::fmt_num(r.median_baseline)
+                    render::fmt_median(r, r.median_variant),
+                    render::fmt_median(r, r.median_baseline)
                 ));
             }
             if r.a12.is_nan() || r.a12 < REQUIRED_A12 {

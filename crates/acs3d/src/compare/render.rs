@@ -6,6 +6,7 @@ use std::path::Path;
 use anyhow::{Result, anyhow};
 
 use super::{CompareOptions, ComparisonRow, Metric, UnmatchedCell};
+use crate::digits::{BASE_DIGITS, distinct_digits, significant};
 
 /// The text of one cell of a row.
 type Text = fn(&ComparisonRow) -> String;
@@ -73,12 +74,16 @@ pub const COLUMNS: [Column; 17] = [
             if r.metric == Metric::Success {
                 format!(
                     "{} ({}/{})",
-                    fmt_num(r.median_variant),
+                    fmt_median(r, r.median_variant),
                     r.successes_variant,
                     r.n_variant
                 )
             } else {
-                format!("{} ({})", fmt_num(r.median_variant), fmt_num(r.iqr_variant))
+                format!(
+                    "{} ({})",
+                    fmt_median(r, r.median_variant),
+                    fmt_num(r.iqr_variant)
+                )
             }
         })),
     ),
@@ -89,14 +94,14 @@ pub const COLUMNS: [Column; 17] = [
             if r.metric == Metric::Success {
                 format!(
                     "{} ({}/{})",
-                    fmt_num(r.median_baseline),
+                    fmt_median(r, r.median_baseline),
                     r.successes_baseline,
                     r.n_baseline
                 )
             } else {
                 format!(
                     "{} ({})",
-                    fmt_num(r.median_baseline),
+                    fmt_median(r, r.median_baseline),
                     fmt_num(r.iqr_baseline)
                 )
             }
@@ -174,23 +179,13 @@ pub(super) fn fmt_p(p: f64) -> String {
 
 /// Other numbers: 4 significant digits, trailing zeros dropped; scientific when very large or small.
 pub(super) fn fmt_num(x: f64) -> String {
-    if !x.is_finite() {
-        return x.to_string();
-    }
-    if x == 0.0 {
-        return "0".to_owned();
-    }
-    let e = x.abs().log10().floor() as i32;
-    if !(-3..6).contains(&e) {
-        return format!("{x:.3e}");
-    }
-    let decimals = (3 - e).max(0) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_owned()
-    } else {
-        s
-    }
+    significant(x, BASE_DIGITS)
+}
+
+/// One of a row's two medians, with the digits that print the two apart when they differ
+/// (`149.840` against `149.839`, where 4 digits showed `149.8` twice).
+pub(super) fn fmt_median(r: &ComparisonRow, x: f64) -> String {
+    significant(x, distinct_digits(&[r.median_variant, r.median_baseline]))
 }
 
 /// `comparison.md`.
@@ -316,4 +311,71 @@ pub(super) fn note_narrowed(dir: &Path, convergence: &Path, tests: usize, asked:
         "acs3d: {} is absent (it is not committed): comparing `final` only, from runs.csv; Holm's correction runs over these {tests} tests{family}; this report is {written}",
         convergence.display()
     ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Verdict;
+    use super::*;
+
+    fn row(median_variant: f64, median_baseline: f64) -> ComparisonRow {
+        ComparisonRow {
+            scenario: "salish-sea".into(),
+            cell: "default".into(),
+            metric: Metric::Final,
+            variant: "improved".into(),
+            baseline: "basic".into(),
+            baseline_cell: "default".into(),
+            n_variant: 30,
+            n_baseline: 30,
+            successes_variant: 30,
+            successes_baseline: 30,
+            median_variant,
+            median_baseline,
+            iqr_variant: 0.3955,
+            iqr_baseline: 1.647e-4,
+            censored_variant: 0,
+            censored_baseline: 0,
+            u: Some(830.5),
+            p_two_sided: 1.9e-8,
+            p_one_sided: 1.0,
+            p_holm: 1.0,
+            p_one_sided_worse: 1e-8,
+            p_holm_worse: 3e-8,
+            a12: 0.077,
+            ci_low: 3.674e-4,
+            ci_high: 0.3956,
+            verdict: Verdict::Worse,
+        }
+    }
+
+    /// The median cells of one row of `comparison.md`.
+    fn medians(r: ComparisonRow) -> (String, String) {
+        let md = markdown(&[r], &[], &CompareOptions::default());
+        let line = md
+            .lines()
+            .find(|l| l.starts_with("| salish-sea"))
+            .expect("the row");
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        (cells[7].to_owned(), cells[8].to_owned())
+    }
+
+    #[test]
+    fn medians_that_differ_print_apart() {
+        // results/real: once "149.8 (0.3955)" against "149.8 (1.647e-4)".
+        let (v, b) = medians(row(149.83979077769726, 149.83895757613413));
+        assert_eq!(v, "149.840 (0.3955)");
+        assert_eq!(b, "149.839 (1.647e-4)");
+    }
+
+    #[test]
+    fn medians_apart_at_four_digits_print_as_before() {
+        let (v, b) = medians(row(98.30, 98.13));
+        assert_eq!(
+            (v.as_str(), b.as_str()),
+            ("98.3 (0.3955)", "98.13 (1.647e-4)")
+        );
+        let (v, b) = medians(row(98.13, 98.13));
+        assert_eq!(v.split(' ').next(), b.split(' ').next());
+    }
 }

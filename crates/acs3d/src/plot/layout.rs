@@ -1,7 +1,10 @@
-//! Layout helpers every figure shares: the title strip, padded bounds and tick labels.
+//! Layout helpers every figure shares: the title strip, padded bounds, tick labels, and the frame
+//! and mesh style of the line charts.
 
 use anyhow::Result;
+use plotters::chart::MeshStyle;
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 
 use super::{FONT, draw_err};
@@ -85,4 +88,37 @@ pub(crate) fn tick_format(span: f64) -> impl Fn(&f64) -> String {
             s
         }
     }
+}
+
+/// The builder of a line chart (convergence, anytime, tuning): its margins and the room for its
+/// tick labels and axis titles, so that every such chart has the same frame.
+pub(crate) fn line_chart<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    margin_right: u32,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .margin_top(15)
+        .margin_left(10)
+        .margin_right(margin_right)
+        .margin_bottom(10)
+        .x_label_area_size(70)
+        .y_label_area_size(95);
+    builder
+}
+
+/// The house style of a line chart's mesh: tick and axis-title fonts, grid lines, axes.
+pub(crate) fn house_mesh<'a, 'b, 'm, X, Y, XT, YT, DB>(
+    mesh: &'m mut MeshStyle<'a, 'b, X, Y, DB>,
+) -> &'m mut MeshStyle<'a, 'b, X, Y, DB>
+where
+    X: Ranged<ValueType = XT> + ValueFormatter<XT>,
+    Y: Ranged<ValueType = YT> + ValueFormatter<YT>,
+    DB: DrawingBackend,
+{
+    mesh.label_style((FONT, 20))
+        .axis_desc_style((FONT, 23))
+        .bold_line_style(RGBColor(0, 0, 0).mix(0.12))
+        .light_line_style(RGBColor(0, 0, 0).mix(0.04))
+        .axis_style(RGBColor(60, 60, 60))
 }

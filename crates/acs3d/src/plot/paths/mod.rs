@@ -26,7 +26,7 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::convergence::short;
+use super::convergence::{cost_digits, short, short_digits};
 use super::legend::{Entry, Swatch, draw_legend};
 use super::{Figure, Group, Paths, RunRow, variant_colour};
 use currents::CurrentArrows;
@@ -139,19 +139,30 @@ pub(super) fn write(
     let scenario = group.scenario;
     let unit = scenario.unit();
     let n = group.variants.len();
+    let chosen: Vec<_> = group
+        .variants
+        .iter()
+        .enumerate()
+        .filter_map(|(index, (variant, cell, colour))| {
+            let chosen = select::median_run(runs, paths, variant, cell)?;
+            let points = paths.get(&chosen.run.run_id)?;
+            Some((index, variant, colour, chosen, points))
+        })
+        .collect();
+    // The costs of the legend are read side by side: printed with the digits that tell them apart.
+    let digits = cost_digits(
+        chosen
+            .iter()
+            .map(|c| c.3.cost)
+            .chain(scenario.optimum().map(|p| p.cost)),
+    );
     let mut lines = Vec::new();
-    for (index, (variant, cell, colour)) in group.variants.iter().enumerate() {
-        let Some(chosen) = select::median_run(runs, paths, variant, cell) else {
-            continue;
-        };
-        let Some(points) = paths.get(&chosen.run.run_id) else {
-            continue;
-        };
+    for (index, variant, colour, chosen, points) in chosen {
         lines.push(Line {
             label: variant.clone(),
             detail: format!(
                 "cost {} · seed {} (median of {})",
-                short(chosen.cost, unit),
+                short_digits(chosen.cost, unit, digits),
                 chosen.run.seed_index,
                 chosen.of
             ),
@@ -175,7 +186,10 @@ pub(super) fn write(
                 time_text(p.cost, unit),
                 short(route_km(&route(&p.slots)), "km")
             ),
-            None => format!("(dynamic programme) cost {}", short(p.cost, unit)),
+            None => format!(
+                "(dynamic programme) cost {}",
+                short_digits(p.cost, unit, digits)
+            ),
         },
         colour: BLACK,
         width: 2,
