@@ -376,3 +376,73 @@ fn contiguous_quartiles(
     }
     runs
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A curve falling from `start` to `end` over 400 iterations, with a band of ± `band`.
+    fn curve(label: &str, start: f64, end: f64, band: f64) -> Curve {
+        let points = (0..400)
+            .map(|i| {
+                let m = end + (start - end) * (-(i as f64) / 40.0).exp();
+                (i as f64, m, Some(m - band), Some(m + band))
+            })
+            .collect();
+        Curve {
+            label: label.into(),
+            detail: String::new(),
+            colour: BLACK,
+            points,
+        }
+    }
+
+    #[test]
+    fn a_far_off_curve_gets_the_others_a_zoom_panel() {
+        // results/paper's book-case: three ACS curves within 3 units, the book's 15 % above.
+        let curves = [
+            curve("basic", 100.5, 98.13, 0.2),
+            curve("improved", 100.5, 98.3, 0.5),
+            curve("improved-literal", 100.8, 99.4, 0.6),
+            curve("book", 138.0, 113.6, 1.5),
+        ];
+        assert_eq!(zoomed(&curves, Some(98.13)), Some(vec![0, 1, 2]));
+    }
+
+    #[test]
+    fn curves_on_one_scale_get_no_zoom() {
+        // results/paper's paper-seabed: the worst curve is within the span of the others.
+        let curves = [
+            curve("basic", 24.7, 22.92, 0.3),
+            curve("improved", 24.6, 22.65, 0.05),
+            curve("improved-literal", 24.7, 24.39, 0.25),
+        ];
+        assert_eq!(zoomed(&curves, Some(22.54)), None);
+        assert_eq!(zoomed(&curves[..1], Some(22.54)), None, "one curve");
+    }
+
+    #[test]
+    fn legend_finals_and_gaps_print_apart() {
+        // results/real: the finals and the optimum, once all "149.8 km (+0.0 %)".
+        let (opt, basic, improved) = (149.83872, 149.83896, 149.83979);
+        let d = cost_digits([basic, improved, opt]);
+        let texts: Vec<String> = [basic, improved, opt]
+            .iter()
+            .map(|&v| short_digits(v, "km", d))
+            .collect();
+        assert_eq!(texts, ["149.8390 km", "149.8398 km", "149.8387 km"]);
+        let gaps = [basic, improved].map(|f| (f / opt - 1.0) * 100.0);
+        let k = percent_decimals(gaps.iter().copied().chain([0.0]));
+        let printed: Vec<String> = gaps.iter().map(|&g| signed_percent(g, k)).collect();
+        assert_eq!(printed, ["+0.0002", "+0.0007"]);
+        assert_eq!(cost_digits([98.13, 98.30, 113.6]), BASE_DIGITS);
+        assert_eq!(short(98.13, "grid units"), "98.13 grid units");
+    }
+
+    #[test]
+    fn a_gap_rounding_to_zero_has_no_minus_sign() {
+        assert_eq!(signed_percent(-1e-12, 1), "+0.0");
+        assert_eq!(signed_percent(0.26, 2), "+0.26");
+        assert_eq!(signed_percent(-0.5, 1), "-0.5");
+    }
+}
