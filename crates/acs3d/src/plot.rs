@@ -67,13 +67,15 @@ static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 pub(crate) const FONT: &str = "sans-serif";
 
 /// Okabe & Ito's colour-blind-safe palette, without black (kept for the optimum) and with yellow
-/// last (it reads poorly on white).
+/// last (it reads poorly on white). The first two (the baseline and the first variant, basic
+/// and improved in every experiment) are warm, so that they stand out on the blue water of a
+/// sea's path figures; blue, once basic's colour, sat on that water unseen.
 pub const PALETTE: [RGBColor; 7] = [
-    RGBColor(0x00, 0x72, 0xB2), // blue
+    RGBColor(0xE6, 0x9F, 0x00), // orange
     RGBColor(0xD5, 0x5E, 0x00), // vermillion
     RGBColor(0x00, 0x9E, 0x73), // bluish green
     RGBColor(0xCC, 0x79, 0xA7), // reddish purple
-    RGBColor(0xE6, 0x9F, 0x00), // orange
+    RGBColor(0x00, 0x72, 0xB2), // blue
     RGBColor(0x56, 0xB4, 0xE9), // sky blue
     RGBColor(0xF0, 0xE4, 0x42), // yellow
 ];

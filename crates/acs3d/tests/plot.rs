@@ -212,7 +212,7 @@ fn plot_writes_convergence_and_path_figures() -> Result<()> {
         "stroke=\"#FFFFFF\" stroke-width=\"7\"",
     ];
     let lines = [
-        "stroke=\"#0072B2\" stroke-width=\"5\"",
+        "stroke=\"#E69F00\" stroke-width=\"5\"",
         "stroke=\"#D55E00\" stroke-width=\"3\"",
     ];
     for halo in halos {

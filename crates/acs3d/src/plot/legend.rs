@@ -16,6 +16,8 @@ pub(crate) enum Swatch {
     Line(RGBColor, u32),
     /// A dashed line.
     Dashed(RGBColor),
+    /// A dotted line (the sea surface), unlike a path or the dashed optimum.
+    Dotted(RGBColor),
     /// A filled shape (terrain, obstacles).
     Fill(RGBColor, f64),
     /// A round marker (start, goal).
@@ -83,6 +85,16 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                     let a = x0 + k * 17;
                     area.draw(&PathElement::new(
                         vec![(a, cy), ((a + 11).min(x1), cy)],
+                        c.stroke_width(2),
+                    ))
+                    .map_err(draw_err)?;
+                }
+            }
+            Swatch::Dotted(c) => {
+                for k in 0..6 {
+                    let a = x0 + k * 8;
+                    area.draw(&PathElement::new(
+                        vec![(a, cy), ((a + 3).min(x1), cy)],
                         c.stroke_width(2),
                     ))
                     .map_err(draw_err)?;

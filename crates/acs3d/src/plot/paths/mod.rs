@@ -9,6 +9,8 @@
 
 mod currents;
 mod frame;
+mod labels;
+mod scale;
 mod sea;
 mod seabed;
 mod select;
@@ -39,6 +41,8 @@ const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 /// Width of the chart part of every path figure; the rest is the legend panel.
 const CHART_W: u32 = 1160;
 const LEGEND_W: u32 = 470;
+/// Height of the title strip ([`crate::plot::split_header`]).
+const HEADER_H: i32 = 92;
 
 /// The 3-D chart's coordinates: (travel, vertical, lateral).
 type Cartesian3dF64 =
@@ -74,8 +78,7 @@ impl Layer {
                     lateral,
                     heights,
                     ..
-                } => Seabed::new(&travel, &lateral, &heights, frame.scale, frame.unit)
-                    .map(Layer::Seabed),
+                } => Seabed::new(&travel, &lateral, &heights, frame.scale).map(Layer::Seabed),
                 EnvLayer::Spheres(spheres) => Some(Layer::Spheres(Spheres { spheres })),
                 EnvLayer::Currents {
                     travel,
@@ -114,6 +117,39 @@ struct Scene {
     /// Lateral extent of the node grid (the side view's seabed silhouette spans it).
     grid_lateral: (f64, f64),
     layers: Vec<Layer>,
+    /// How heights and depths are labelled ([`Depths::of`]).
+    depths: Depths,
+}
+
+/// The unit heights and depths are labelled in, and its factor from the coordinates: metres
+/// when a scene in km is less than a kilometre deep (−50 m reads better than −0.05 km at a ×193
+/// exaggeration), the coordinates' unit otherwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Depths {
+    pub unit: &'static str,
+    pub factor: f64,
+}
+
+impl Depths {
+    fn of(coord_unit: &'static str, vertical: (f64, f64)) -> Depths {
+        if coord_unit == "km" && vertical.1 - vertical.0 < 1.0 {
+            Depths {
+                unit: "m",
+                factor: 1000.0,
+            }
+        } else {
+            Depths {
+                unit: coord_unit,
+                factor: 1.0,
+            }
+        }
+    }
+
+    /// Tick labels of heights in coordinates spanning `span`, printed in this unit.
+    pub fn ticks(self, span: f64) -> impl Fn(&f64) -> String {
+        let plain = crate::plot::tick_format(span * self.factor);
+        move |v: &f64| plain(&(v * self.factor))
+    }
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -278,7 +314,9 @@ pub(super) fn write(
         }
     }
 
+    let depths = Depths::of(frame.unit, bounds[2]);
     let scene = Scene {
+        depths,
         title: scenario.name().to_string(),
         cell: group.title(),
         lines,
@@ -368,7 +406,12 @@ impl Scene {
             (2, None) => "vertical",
             _ => "",
         };
-        format!("{name}, {role} ({})", self.coord_unit)
+        let unit = if model_axis == 2 {
+            self.depths.unit
+        } else {
+            &self.coord_unit
+        };
+        format!("{name}, {role} ({unit})")
     }
 
     fn legend_entries(&self, view: View) -> Vec<Entry> {
@@ -435,20 +478,32 @@ fn layout_2d(h_span: f64, v_span: f64) -> u32 {
     (inner_h + 190.0) as u32
 }
 
+/// Height of the legend panel's entries (and the gap under them) as [`draw_legend`] draws them.
+fn legend_height(entries: &[Entry]) -> i32 {
+    entries
+        .iter()
+        .map(|e| if e.detail.is_some() { 58 } else { 38 })
+        .sum::<i32>()
+        + 60
+}
+
 impl Figure for PathFigure<'_> {
     fn size(&self) -> (u32, u32) {
         let b = &self.scene.bounds;
-        match self.view {
-            View::ThreeD => (CHART_W + LEGEND_W, 1050),
-            View::Top => (
-                CHART_W + LEGEND_W,
-                layout_2d(b[0].1 - b[0].0, b[1].1 - b[1].0),
-            ),
-            View::Side => (
-                CHART_W + LEGEND_W,
-                layout_2d(b[0].1 - b[0].0, b[2].1 - b[2].0),
-            ),
-        }
+        let height = match self.view {
+            View::ThreeD => 1050,
+            View::Top => layout_2d(b[0].1 - b[0].0, b[1].1 - b[1].0),
+            View::Side => layout_2d(b[0].1 - b[0].0, b[2].1 - b[2].0),
+        };
+        // A figure with a colour scale is at least tall enough for the scale across the panel.
+        let scale = self.view != View::Side && self.scene.seabed().is_some();
+        let needed = if scale {
+            let legend = legend_height(&self.scene.legend_entries(self.view));
+            (HEADER_H + legend + scale::ACROSS_HEIGHT + 20) as u32
+        } else {
+            0
+        };
+        (CHART_W + LEGEND_W, height.max(needed))
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
@@ -462,13 +517,9 @@ impl Figure for PathFigure<'_> {
         let (chart_area, legend_area) = body.split_horizontally(CHART_W);
         let entries = s.legend_entries(self.view);
         draw_legend(&legend_area, &entries, 20)?;
-        let legend_h: i32 = entries
-            .iter()
-            .map(|e| if e.detail.is_some() { 58 } else { 38 })
-            .sum::<i32>()
-            + 60;
+        let legend_h = legend_height(&entries);
         if let (Some(seabed), false) = (s.seabed(), self.view == View::Side) {
-            seabed.draw_colour_scale(&legend_area, legend_h)?;
+            seabed.draw_colour_scale(&legend_area, legend_h, s.depths)?;
         }
         let note = match self.view {
             View::ThreeD => {

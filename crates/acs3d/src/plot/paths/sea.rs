@@ -6,10 +6,11 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
+use super::scale::Scale;
 use super::seabed::{DEEP, LAND, SEA_SURFACE, SHALLOW, Seabed, TERRAIN_HIGH, contour_step, lerp};
-use super::{Scene, View};
+use super::{Depths, Scene, View};
+use crate::plot::draw_err;
 use crate::plot::legend::{Entry, Swatch};
-use crate::plot::{FONT, draw_err};
 
 impl Seabed {
     pub(super) fn sea_legend_entries(&self, scene: &Scene, view: View, entries: &mut Vec<Entry>) {
@@ -17,7 +18,7 @@ impl Seabed {
             entries.push(Entry {
                 label: "sea surface".into(),
                 detail: None,
-                swatch: Swatch::Line(SEA_SURFACE, 2),
+                swatch: Swatch::Dotted(SEA_SURFACE),
             });
             if scene.optimum.is_some() {
                 entries.push(Entry {
@@ -34,8 +35,8 @@ impl Seabed {
             detail: Some(if view == View::Top {
                 format!(
                     "shade = depth, contours every {} {}",
-                    contour_step(depth_m, 8.0) / self.metres_per_unit,
-                    self.unit
+                    contour_step(depth_m, 8.0) / self.metres_per_unit * scene.depths.factor,
+                    scene.depths.unit
                 )
             } else {
                 "shade = depth, see the scale".into()
@@ -90,11 +91,14 @@ impl Seabed {
                 )))
                 .map_err(draw_err)?;
         }
+        // Dotted and thin, unlike any path (a solid blue line at 0 once read as basic's path).
         chart
-            .draw_series(std::iter::once(PathElement::new(
+            .draw_series(DashedLineSeries::new(
                 vec![(travel.0, 0.0), (travel.1, 0.0)],
+                3,
+                5,
                 SEA_SURFACE.stroke_width(2),
-            )))
+            ))
             .map_err(draw_err)?;
         Ok(())
     }
@@ -104,44 +108,17 @@ impl Seabed {
         &self,
         area: &DrawingArea<DB, Shift>,
         top: i32,
+        depths: Depths,
     ) -> Result<()> {
-        let (w, h) = area.dim_in_pixel();
-        let bottom = (h as i32 - 20).max(top + 120);
-        let height = (bottom - top).min(380);
-        let sub = area.margin(
-            top as u32,
-            (h as i32 - top - height).max(0) as u32,
-            10,
-            (w as i32 - 260).max(0) as u32,
-        );
         let deepest = self.max_depth();
         let max = if deepest > 0.0 { deepest } else { 1.0 };
-        let mut chart = ChartBuilder::on(&sub)
-            .margin(8)
-            .y_label_area_size(90)
-            .caption(format!("water depth ({})", self.unit), (FONT, 19))
-            .build_cartesian_2d(0.0..1.0, -max..0.0)
-            .map_err(draw_err)?;
-        let plain = crate::plot::tick_format(max);
-        let fmt = |v: &f64| plain(&-v);
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .disable_y_mesh()
-            .disable_x_axis()
-            .y_labels(6)
-            .y_label_formatter(&fmt)
-            .label_style((FONT, 17))
-            .draw()
-            .map_err(draw_err)?;
-        let steps = 60;
-        chart
-            .draw_series((0..steps).map(|k| {
-                let a = -max * k as f64 / steps as f64;
-                let b = -max * (k + 1) as f64 / steps as f64;
-                Rectangle::new([(0.0, b), (1.0, a)], self.colour((a + b) / 2.0).filled())
-            }))
-            .map_err(draw_err)?;
-        Ok(())
+        Scale {
+            caption: format!("water depth ({})", depths.unit),
+            range: (0.0, max),
+            colour: &|d| self.colour(-d),
+            label: &depths.ticks(max),
+            downward: true,
+        }
+        .draw(area, top)
     }
 }

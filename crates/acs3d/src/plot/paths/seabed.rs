@@ -6,9 +6,10 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::{Cartesian3dF64, Scene, View};
+use super::scale::Scale;
+use super::{Cartesian3dF64, Depths, Scene, View};
+use crate::plot::draw_err;
 use crate::plot::legend::{Entry, Swatch};
-use crate::plot::{FONT, draw_err};
 
 const TERRAIN_LOW: RGBColor = RGBColor(247, 247, 245);
 pub(super) const TERRAIN_HIGH: RGBColor = RGBColor(128, 126, 120);
@@ -25,8 +26,6 @@ pub(super) struct Seabed {
     pub(super) cell: f64,
     /// Metres per figure unit of height (1000 for km), for contour steps in round metres.
     pub(super) metres_per_unit: f64,
-    /// The figure's length unit, for the scale and legend.
-    pub(super) unit: &'static str,
     /// A sea at sea-level datum: heights are elevations, water below 0, land at or above 0 and
     /// NODATA as NaN (never entered). Drawn as land and water shaded by depth.
     pub(super) sea: bool,
@@ -41,13 +40,7 @@ impl Seabed {
     /// A surface layer (model units: km) with its axes scaled by `scale` (travel, lateral,
     /// vertical) into the figure's `unit`; `None` if it has fewer than 2 × 2 nodes or its size
     /// does not match.
-    pub fn new(
-        travel: &[f64],
-        lateral: &[f64],
-        heights: &[f64],
-        scale: [f64; 3],
-        unit: &'static str,
-    ) -> Option<Self> {
+    pub fn new(travel: &[f64], lateral: &[f64], heights: &[f64], scale: [f64; 3]) -> Option<Self> {
         if travel.len() < 2 || lateral.len() < 2 || heights.len() != travel.len() * lateral.len() {
             return None;
         }
@@ -60,7 +53,6 @@ impl Seabed {
             lateral: lateral.iter().map(|l| l * scale[1]).collect(),
             heights: heights.iter().map(|h| h * scale[2]).collect(),
             metres_per_unit: 1000.0 / scale[2],
-            unit,
         })
     }
 
@@ -185,8 +177,9 @@ impl Seabed {
                 detail: Some(format!(
                     "shade = height, contours every {} {}",
                     contour_step(self.max_height() * self.metres_per_unit, 8.0)
-                        / self.metres_per_unit,
-                    self.unit
+                        / self.metres_per_unit
+                        * scene.depths.factor,
+                    scene.depths.unit
                 )),
                 swatch: Swatch::Fill(TERRAIN_HIGH, 0.6),
             }),
@@ -315,6 +308,19 @@ impl Seabed {
         Ok(())
     }
 
+    /// Height of a surface node as the 3-D view draws it: over a sea, land and NODATA lie flat
+    /// at the sea surface, a mask rather than a relief (their heights, up to kilometres, once
+    /// stood as a wall in front of the paths in a box a few hundred metres deep).
+    pub(super) fn height_3d(&self, h: f64) -> f64 {
+        if !self.sea {
+            h
+        } else if h.is_nan() {
+            0.0
+        } else {
+            h.min(0.0)
+        }
+    }
+
     /// The table as shaded quads, far ones first (3-D view: x = travel, y = vertical, z = lateral).
     pub fn draw_3d<DB: DrawingBackend>(
         &self,
@@ -326,7 +332,7 @@ impl Seabed {
             for li in 0..nl.saturating_sub(1) {
                 let corner = |a: usize, c: usize| {
                     let (t, l) = self.at(a, c);
-                    (t, self.node(a, c), l)
+                    (t, self.height_3d(self.node(a, c)), l)
                 };
                 let pts = vec![
                     corner(ti, li),
@@ -338,6 +344,15 @@ impl Seabed {
                 if !mean.is_finite() {
                     continue; // NODATA: nothing to draw
                 }
+                // A coast quad mostly on land is land, as the top view shades it.
+                let dry = [(ti, li), (ti + 1, li), (ti + 1, li + 1), (ti, li + 1)]
+                    .iter()
+                    .filter(|&&(a, c)| {
+                        let h = self.node(a, c);
+                        h.is_nan() || h >= 0.0
+                    })
+                    .count();
+                let mean = if self.sea && dry > 2 { 0.0 } else { mean };
                 let (t0, l0) = self.at(ti, li);
                 let (t1, l1) = self.at(ti + 1, li + 1);
                 let centre = (t0 + (t1 - t0) / 2.0, mean, l0 + (l1 - l0) / 2.0);
@@ -365,57 +380,27 @@ impl Seabed {
         Ok(())
     }
 
-    /// A vertical colour scale of the seabed height in the legend panel, from `top` down, in the
-    /// vertical axis's unit.
+    /// The colour scale of the seabed height in the legend panel, from `top` down, labelled in
+    /// `depths`' unit.
     pub fn draw_colour_scale<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         top: i32,
+        depths: Depths,
     ) -> Result<()> {
         if self.sea {
-            return self.draw_depth_scale(area, top);
+            return self.draw_depth_scale(area, top, depths);
         }
         let max_height = self.max_height();
-        let caption = format!("seabed height ({})", self.unit);
-        let (w, h) = area.dim_in_pixel();
-        let bottom = (h as i32 - 20).max(top + 120);
-        let height = (bottom - top).min(380);
-        let sub = area.margin(
-            top as u32,
-            (h as i32 - top - height).max(0) as u32,
-            10,
-            (w as i32 - 260).max(0) as u32,
-        );
         let max = if max_height > 0.0 { max_height } else { 1.0 };
-        let mut chart = ChartBuilder::on(&sub)
-            .margin(8)
-            .y_label_area_size(90)
-            .caption(caption, (FONT, 19))
-            .build_cartesian_2d(0.0..1.0, 0.0..max)
-            .map_err(draw_err)?;
-        let fmt = crate::plot::tick_format(max);
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .disable_y_mesh()
-            .disable_x_axis()
-            .y_labels(6)
-            .y_label_formatter(&fmt)
-            .label_style((FONT, 17))
-            .draw()
-            .map_err(draw_err)?;
-        let steps = 60;
-        chart
-            .draw_series((0..steps).map(|k| {
-                let a = max * k as f64 / steps as f64;
-                let b = max * (k + 1) as f64 / steps as f64;
-                Rectangle::new(
-                    [(0.0, a), (1.0, b)],
-                    terrain_colour((a + b) / 2.0, max).filled(),
-                )
-            }))
-            .map_err(draw_err)?;
-        Ok(())
+        Scale {
+            caption: format!("seabed height ({})", depths.unit),
+            range: (0.0, max),
+            colour: &|h| terrain_colour(h, max),
+            label: &depths.ticks(max),
+            downward: false,
+        }
+        .draw(area, top)
     }
 }
 

@@ -22,7 +22,7 @@ fn sea_scene() -> Scene {
             });
         }
     }
-    let seabed = Seabed::new(&travel, &lateral, &heights, [1.0; 3], "km").unwrap();
+    let seabed = Seabed::new(&travel, &lateral, &heights, [1.0; 3]).unwrap();
     let path = |depth: f64| -> Vec<[f64; 3]> { (0..8).map(|t| [t as f64, 2.5, -depth]).collect() };
     let mut bounds = [(0.0, 7.0), (1.0, 4.0), (-0.1, -0.02)];
     seabed.extend_bounds(&mut bounds);
@@ -49,6 +49,7 @@ fn sea_scene() -> Scene {
         bounds,
         grid_lateral: (1.0, 4.0),
         layers: vec![Layer::Seabed(seabed)],
+        depths: super::Depths::of("km", bounds[2]),
     }
 }
 
@@ -74,7 +75,8 @@ fn a_sea_is_drawn_as_land_and_water_by_depth_with_the_seabed_along_the_route() {
     );
     let land = "#D9C8A0";
     let top = svg_of(&scene, View::Top);
-    for text in ["water", "land or no data", "water depth (km)"] {
+    // 0.28 km deep: depths in metres.
+    for text in ["water", "land or no data", "water depth (m)", "contours every 50 m"] {
         assert!(top.contains(text), "top view lacks '{text}'");
     }
     assert!(top.contains(land), "land is drawn as land");
@@ -97,7 +99,7 @@ fn a_sea_is_drawn_as_land_and_water_by_depth_with_the_seabed_along_the_route() {
     for text in [
         "sea surface",
         "seabed beneath the optimum",
-        "z, elevation, sea level = 0 (km)",
+        "z, elevation, sea level = 0 (m)",
     ] {
         assert!(side.contains(text), "side view lacks '{text}'");
     }
@@ -122,7 +124,7 @@ fn a_sea_is_drawn_as_land_and_water_by_depth_with_the_seabed_along_the_route() {
         }
     }
     let three_d = svg_of(&scene, View::ThreeD);
-    assert!(three_d.contains("water depth (km)"));
+    assert!(three_d.contains("water depth (m)"));
     assert!(!three_d.contains("NaN"), "NODATA quads are left out");
     assert!(!top.contains("NaN") && !side.contains("NaN"));
 }
@@ -162,7 +164,7 @@ fn seabed_mapping_follows_the_orientation() {
         else {
             panic!("{name} is a seabed");
         };
-        let sb = Seabed::new(travel, lateral, heights, [1.0; 3], "km").unwrap();
+        let sb = Seabed::new(travel, lateral, heights, [1.0; 3]).unwrap();
         let axes = scenario.axes();
         let opt = scenario.optimum().unwrap();
         let mut closest = f64::INFINITY;
@@ -185,23 +187,15 @@ fn surface_heights_are_bilinear_between_nodes() {
         &[1.0, 2.0, 3.0],
         &[0.0, 1.0, 2.0, 4.0, 5.0, 6.0],
         [1.0; 3],
-        "km",
     )
     .unwrap();
     assert_eq!(sb.height(2.0, 3.0), 6.0);
     assert_eq!(sb.height(1.5, 1.5), (0.0 + 1.0 + 4.0 + 5.0) / 4.0);
     assert_eq!(sb.height(0.0, 9.0), 2.0, "clamped");
     assert_eq!(sb.max_height(), 6.0);
-    let scaled = Seabed::new(
-        &[1.0, 2.0],
-        &[1.0, 2.0, 3.0],
-        &[0.0; 6],
-        [1.0, 1.0, 5.0],
-        "grid units",
-    )
-    .unwrap();
+    let scaled = Seabed::new(&[1.0, 2.0], &[1.0, 2.0, 3.0], &[0.0; 6], [1.0, 1.0, 5.0]).unwrap();
     assert_eq!(scaled.metres_per_unit, 200.0);
-    assert!(Seabed::new(&[1.0], &[1.0, 2.0], &[0.0, 0.0], [1.0; 3], "km").is_none());
+    assert!(Seabed::new(&[1.0], &[1.0, 2.0], &[0.0, 0.0], [1.0; 3]).is_none());
 }
 
 #[test]
@@ -209,4 +203,36 @@ fn contour_steps_are_nice_numbers_covering_about_eight_levels() {
     assert_eq!(contour_step(800.0, 8.0), 100.0);
     assert_eq!(contour_step(900.0, 8.0), 200.0);
     assert_eq!(contour_step(0.0, 8.0), 1.0);
+}
+
+#[test]
+fn depths_are_in_metres_when_a_scene_in_km_is_under_a_kilometre_deep() {
+    let m = super::Depths::of("km", (-0.3, 0.0));
+    assert_eq!(m.unit, "m");
+    assert_eq!(m.ticks(0.3)(&-0.05), "-50");
+    assert_eq!(super::Depths::of("km", (0.0, 4.2)).unit, "km");
+    let grid = super::Depths::of("grid units", (0.0, 0.5));
+    assert_eq!((grid.unit, grid.factor), ("grid units", 1.0));
+}
+
+#[test]
+fn land_lies_flat_at_the_surface_in_3d_and_the_surface_line_is_no_path() {
+    let scene = sea_scene();
+    let Layer::Seabed(sb) = &scene.layers[0] else {
+        unreachable!()
+    };
+    assert_eq!(sb.height_3d(0.05), 0.0, "land at the surface");
+    assert_eq!(sb.height_3d(f64::NAN), 0.0, "NODATA at the surface");
+    assert_eq!(sb.height_3d(-0.12), -0.12, "water as deep as it is");
+    // The sea surface is drawn in its own colour, in short dashes, and named on the chart.
+    let side = svg_of(&scene, View::Side);
+    let hex = "#3182BD";
+    assert_eq!(super::seabed::SEA_SURFACE, RGBColor(0x31, 0x82, 0xBD));
+    assert!(
+        scene.lines.iter().all(|l| l.colour != super::seabed::SEA_SURFACE),
+        "a path in the sea surface's colour"
+    );
+    let segments = side.matches(&format!("stroke=\"{hex}\"")).count();
+    assert!(segments > 20, "{segments} pieces: not dotted");
+    assert!(side.matches("sea surface").count() >= 2, "legend and chart");
 }

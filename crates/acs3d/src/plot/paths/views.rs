@@ -6,6 +6,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::labels::{self, Polyline, Side};
+use super::seabed::SEA_SURFACE;
 use super::{Layer, Scene};
 use crate::plot::{FONT, draw_err, padded, tick_format};
 
@@ -18,6 +20,11 @@ pub(super) fn draw_2d<DB: DrawingBackend>(
 ) -> Result<f64> {
     let (mut h_lo, mut h_hi) = padded(s.bounds[0].0, s.bounds[0].1, 0.02);
     let (mut v_lo, mut v_hi) = padded(s.bounds[vertical].0, s.bounds[vertical].1, 0.03);
+    // Over a sea the side view leaves room above the surface line for its label and the ends'.
+    let sea_side = vertical == 2 && s.seabed().is_some_and(|sb| sb.sea);
+    if sea_side {
+        v_hi += 0.12 * (v_hi - v_lo);
+    }
     let builder = || {
         let mut b = ChartBuilder::on(area);
         b.margin_top(10)
@@ -55,7 +62,15 @@ pub(super) fn draw_2d<DB: DrawingBackend>(
         .build_cartesian_2d(h_lo..h_hi, v_lo..v_hi)
         .map_err(draw_err)?;
     let x_fmt = tick_format(h_hi - h_lo);
-    let y_fmt = tick_format(v_hi - v_lo);
+    let y_plain = tick_format(v_hi - v_lo);
+    let y_depth = s.depths.ticks(v_hi - v_lo);
+    let y_fmt = |v: &f64| {
+        if vertical == 2 {
+            y_depth(v)
+        } else {
+            y_plain(v)
+        }
+    };
     chart
         .configure_mesh()
         .x_desc(s.axis_label(0))
@@ -121,40 +136,100 @@ pub(super) fn draw_2d<DB: DrawingBackend>(
             ))
             .map_err(draw_err)?;
     }
+    let mut drawn: Vec<Polyline> = s
+        .lines
+        .iter()
+        .chain(s.twin.iter())
+        .chain(s.optimum.iter())
+        .map(|l| {
+            l.points
+                .iter()
+                .map(|p| chart.plotting_area().map_coordinate(&project(p)))
+                .collect()
+        })
+        .collect();
+    if sea_side {
+        let surface = [(s.bounds[0].0, 0.0), (s.bounds[0].1, 0.0)];
+        drawn.push(
+            surface
+                .iter()
+                .map(|p| chart.plotting_area().map_coordinate(p))
+                .collect(),
+        );
+    }
     if let Some((a, b)) = s.ends() {
         let pa = (a[0], a[vertical]);
         let pb = (b[0], b[vertical]);
-        draw_end_markers(&chart, pa, pb)?;
+        draw_end_markers(&chart, pa, pb, &drawn)?;
+    }
+    if sea_side {
+        // Named on the chart as well: a plain line at 0 was once read as a path.
+        let at = ((s.bounds[0].0 + s.bounds[0].1) / 2.0, 0.0);
+        draw_label(
+            &chart,
+            at,
+            "sea surface",
+            Side::AboveRight,
+            &drawn,
+            SEA_SURFACE,
+        )?;
     }
     Ok(exaggeration)
 }
 
+/// Draws `text` beside the point `at`, on the first side where it crosses none of `lines`.
+fn draw_label<DB: DrawingBackend, CT: plotters::coord::CoordTranslate>(
+    chart: &ChartContext<'_, DB, CT>,
+    at: CT::From,
+    text: &str,
+    preferred: Side,
+    lines: &[Polyline],
+    colour: RGBColor,
+) -> Result<()> {
+    let area = chart.plotting_area();
+    let style = (FONT, 20).into_font().color(&colour);
+    let size = area.estimate_text_size(text, &style).map_err(draw_err)?;
+    let (xs, ys) = area.get_pixel_range();
+    let bounds = (xs.start, ys.start, xs.end, ys.end);
+    let offset = labels::place(
+        chart.plotting_area().map_coordinate(&at),
+        size,
+        preferred,
+        lines,
+        bounds,
+    );
+    area.draw(
+        &(EmptyElement::at(at)
+            + Text::new(
+                text.to_string(),
+                offset,
+                style.pos(Pos::new(HPos::Left, VPos::Top)),
+            )),
+    )
+    .map_err(draw_err)
+}
+
+/// The start and goal markers, each labelled on a side where its label crosses none of `lines`
+/// ("start" above right by preference, "goal" below left: goals sit at the right edge).
 fn draw_end_markers<DB: DrawingBackend, CT: plotters::coord::CoordTranslate>(
     chart: &ChartContext<'_, DB, CT>,
     start: CT::From,
     goal: CT::From,
+    lines: &[Polyline],
 ) -> Result<()>
 where
     CT::From: Clone,
 {
     let area = chart.plotting_area();
-    let style = (FONT, 20)
-        .into_font()
-        .color(&BLACK)
-        .pos(Pos::new(HPos::Left, VPos::Bottom));
-    for (p, fill, text) in [(start, WHITE, "start"), (goal, BLACK, "goal")] {
+    for (p, fill, text, side) in [
+        (start, WHITE, "start", Side::AboveRight),
+        (goal, BLACK, "goal", Side::BelowLeft),
+    ] {
         area.draw(&Circle::new(p.clone(), 9, fill.filled()))
             .map_err(draw_err)?;
         area.draw(&Circle::new(p.clone(), 9, BLACK.stroke_width(2)))
             .map_err(draw_err)?;
-        // "start" above right of its marker, "goal" below left (goals sit at the right edge).
-        let (offset, anchor) = if text == "goal" {
-            ((-10, 12), Pos::new(HPos::Right, VPos::Top))
-        } else {
-            ((10, -10), Pos::new(HPos::Left, VPos::Bottom))
-        };
-        area.draw(&(EmptyElement::at(p) + Text::new(text, offset, style.pos(anchor))))
-            .map_err(draw_err)?;
+        draw_label(chart, p, text, side, lines, BLACK)?;
     }
     Ok(())
 }
@@ -175,7 +250,7 @@ pub(super) fn draw_3d<DB: DrawingBackend>(s: &Scene, area: &DrawingArea<DB, Shif
         pb.into_matrix()
     });
     let t_fmt = tick_format(t_hi - t_lo);
-    let v_fmt = tick_format(v_hi - v_lo);
+    let v_fmt = s.depths.ticks(v_hi - v_lo);
     // The lateral and travel axes meet at the front corner (travel high, lateral high): the
     // lateral label nearest it would run into the travel axis's last label.
     let l_plain = tick_format(l_hi - l_lo);
@@ -259,7 +334,19 @@ pub(super) fn draw_3d<DB: DrawingBackend>(s: &Scene, area: &DrawingArea<DB, Shif
             .map_err(draw_err)?;
     }
     if let Some((a, b)) = s.ends() {
-        draw_end_markers(&chart, (a[0], a[2], a[1]), (b[0], b[2], b[1]))?;
+        let drawn: Vec<Polyline> = s
+            .lines
+            .iter()
+            .chain(s.twin.iter())
+            .chain(s.optimum.iter())
+            .map(|l| {
+                l.points
+                    .iter()
+                    .map(|p| chart.plotting_area().map_coordinate(&to3(p)))
+                    .collect()
+            })
+            .collect();
+        draw_end_markers(&chart, (a[0], a[2], a[1]), (b[0], b[2], b[1]), &drawn)?;
     }
     // Axis titles beside the three edges that carry tick labels.
     let style = (FONT, 21).into_font().color(&BLACK);
