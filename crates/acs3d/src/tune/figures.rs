@@ -1,16 +1,29 @@
-//! The figures of a tuning, into `DIR/figures/` as SVG and PNG: the race (configurations alive
-//! per instance step, iterations one after another, per variant) and the elites' parameter values
-//! placed on each parameter's range.
+//! The figures of a tuning, into `DIR/figures/` as SVG and PNG, in the house style of `plot`
+//! (its fonts, mesh and legend panel): the race (configurations alive per instance step, one
+//! panel per variant, its races one after another with their boundaries and the steps that
+//! eliminated configurations marked) and the elites' parameter values placed on each parameter's
+//! range, with the range's values and the categories named.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::VariantOutcome;
-use super::space::Domain;
-use crate::plot::{Figure, draw_err, ensure_font, header, variant_colour, write_figure};
+use super::race::RaceTrace;
+use super::space::{Domain, Parameter};
+use crate::digits::{BASE_DIGITS, significant};
+use crate::plot::legend::{Entry, Swatch, draw_legend};
+use crate::plot::{
+    FONT, Figure, draw_err, ensure_font, header, house_mesh, line_chart, variant_colour,
+    write_figure,
+};
+
+/// Width of the chart part of each figure; the rest is the legend panel (as in `plot`).
+const CHART_W: u32 = 1160;
+const BOUNDARY: RGBColor = RGBColor(110, 110, 110);
 
 /// Writes `race.{svg,png}` and `elites.{svg,png}`; returns the files written.
 pub fn write(dir: &Path, outcomes: &[VariantOutcome]) -> Result<Vec<PathBuf>> {
@@ -23,73 +36,140 @@ pub fn write(dir: &Path, outcomes: &[VariantOutcome]) -> Result<Vec<PathBuf>> {
     Ok(written)
 }
 
+/// One variant's races laid end to end: the steps of each race as (x, alive), x counting every
+/// instance step of every race from 1; the x between two races; the steps at which configurations
+/// were eliminated (fewer alive than at the race's previous step).
+#[derive(Debug, PartialEq)]
+struct RaceLayout {
+    races: Vec<Vec<(f64, f64)>>,
+    boundaries: Vec<f64>,
+    eliminations: Vec<(f64, f64)>,
+}
+
+fn race_layout(traces: &[RaceTrace]) -> RaceLayout {
+    let mut x = 0.0;
+    let mut layout = RaceLayout {
+        races: Vec::new(),
+        boundaries: Vec::new(),
+        eliminations: Vec::new(),
+    };
+    for (k, t) in traces.iter().enumerate() {
+        if k > 0 {
+            layout.boundaries.push(x + 0.5);
+        }
+        let mut race = Vec::new();
+        let mut before: Option<usize> = None;
+        for &alive in &t.alive_per_step {
+            x += 1.0;
+            race.push((x, alive as f64));
+            if before.is_some_and(|b| alive < b) {
+                layout.eliminations.push((x, alive as f64));
+            }
+            before = Some(alive);
+        }
+        layout.races.push(race);
+    }
+    layout
+}
+
 struct Race<'a> {
     outcomes: &'a [VariantOutcome],
 }
 
 impl Figure for Race<'_> {
     fn size(&self) -> (u32, u32) {
-        (1200, 700)
+        let panels = self.outcomes.len().max(1) as u32;
+        (CHART_W + 480, (92 + 300 * panels).max(820))
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = header(
             root,
             "Iterated racing — configurations alive",
-            "per instance step, the races of successive iterations one after another",
+            "per instance step, each variant's races one after another; dashed: a new race \
+             begins; dots: configurations eliminated",
         )?;
-        let series: Vec<(String, Vec<(usize, usize)>)> = self
+        let (plot_area, legend_area) = area.split_horizontally(CHART_W);
+        let layouts: Vec<RaceLayout> = self
             .outcomes
             .iter()
-            .map(|(name, _, _, o)| {
-                let mut x = 0;
-                let mut points = Vec::new();
-                for t in &o.traces {
-                    for &alive in &t.alive_per_step {
-                        x += 1;
-                        points.push((x, alive));
-                    }
-                }
-                (name.clone(), points)
+            .map(|(_, _, _, o)| race_layout(&o.traces))
+            .collect();
+        let x_max = layouts
+            .iter()
+            .flat_map(|l| l.races.iter().flatten().map(|p| p.0))
+            .fold(1.0, f64::max);
+        let y_max = layouts
+            .iter()
+            .flat_map(|l| l.races.iter().flatten().map(|p| p.1))
+            .fold(1.0, f64::max);
+        let panels = plot_area.split_evenly((layouts.len().max(1), 1));
+        for (i, ((name, _, _, _), layout)) in self.outcomes.iter().zip(&layouts).enumerate() {
+            let colour = variant_colour(i);
+            let mut builder = line_chart(&panels[i], 20);
+            builder.caption(name.as_str(), (FONT, 22));
+            let mut chart = builder
+                .build_cartesian_2d(0.0..x_max + 1.0, 0.0..y_max * 1.08 + 1.0)
+                .map_err(draw_err)?;
+            let whole = |v: &f64| format!("{v:.0}");
+            house_mesh(&mut chart.configure_mesh())
+                .x_desc("instance step (every race, one after another)")
+                .y_desc("alive")
+                .x_label_formatter(&whole)
+                .y_label_formatter(&whole)
+                .x_labels(12)
+                .y_labels(6)
+                .draw()
+                .map_err(draw_err)?;
+            let top = y_max * 1.08 + 1.0;
+            for &b in &layout.boundaries {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        vec![(b, 0.0), (b, top)],
+                        8,
+                        6,
+                        BOUNDARY.stroke_width(2),
+                    ))
+                    .map_err(draw_err)?;
+            }
+            for race in &layout.races {
+                chart
+                    .draw_series(LineSeries::new(
+                        race.iter().copied(),
+                        colour.stroke_width(3),
+                    ))
+                    .map_err(draw_err)?;
+            }
+            chart
+                .draw_series(
+                    layout
+                        .eliminations
+                        .iter()
+                        .map(|&p| Circle::new(p, 6, colour.filled())),
+                )
+                .map_err(draw_err)?;
+        }
+        let mut entries: Vec<Entry> = self
+            .outcomes
+            .iter()
+            .zip(&layouts)
+            .enumerate()
+            .map(|(i, ((name, _, _, _), l))| Entry {
+                label: name.clone(),
+                detail: Some(format!(
+                    "{} races, {} steps eliminating",
+                    l.races.len(),
+                    l.eliminations.len()
+                )),
+                swatch: Swatch::Line(variant_colour(i), 3),
             })
             .collect();
-        let x_max = series.iter().map(|s| s.1.len()).max().unwrap_or(1).max(1);
-        let y_max = series
-            .iter()
-            .flat_map(|s| s.1.iter().map(|p| p.1))
-            .max()
-            .unwrap_or(1)
-            .max(1);
-        let mut chart = ChartBuilder::on(&area)
-            .margin(20)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(0..x_max + 1, 0..y_max + 1)
-            .map_err(draw_err)?;
-        chart
-            .configure_mesh()
-            .x_desc("instance steps (all races)")
-            .y_desc("configurations alive")
-            .draw()
-            .map_err(draw_err)?;
-        for (i, (name, points)) in series.iter().enumerate() {
-            let colour = variant_colour(i);
-            chart
-                .draw_series(LineSeries::new(
-                    points.iter().copied(),
-                    colour.stroke_width(2),
-                ))
-                .map_err(draw_err)?
-                .label(name.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
-            .map_err(draw_err)?;
-        Ok(())
+        entries.push(Entry {
+            label: "a new race begins".into(),
+            detail: Some("its first configurations: elites and new ones".into()),
+            swatch: Swatch::Dashed(BOUNDARY),
+        });
+        draw_legend(&legend_area, &entries, 25)
     }
 }
 
@@ -119,75 +199,215 @@ fn position(domain: &Domain, v: f64) -> f64 {
     }
 }
 
+/// A parameter's value as the elites' table writes it: a category's name, a whole number, or a
+/// real with 4 significant digits.
+fn value_text(domain: &Domain, v: f64) -> String {
+    match domain {
+        Domain::Categorical(values) => values
+            .get(v.round().max(0.0) as usize)
+            .cloned()
+            .unwrap_or_else(|| v.to_string()),
+        Domain::Integer { .. } => format!("{v:.0}"),
+        Domain::Real { .. } => significant(v, BASE_DIGITS),
+    }
+}
+
+/// The labels along a parameter's column: every category at its position, or the range's ends.
+fn range_labels(domain: &Domain) -> Vec<(f64, String)> {
+    match domain {
+        Domain::Categorical(values) => values
+            .iter()
+            .enumerate()
+            .map(|(k, name)| (position(domain, k as f64), name.clone()))
+            .collect(),
+        Domain::Real { min, max, .. } => [*min, *max]
+            .iter()
+            .map(|&v| (position(domain, v), value_text(domain, v)))
+            .collect(),
+        Domain::Integer { min, max, .. } => [*min as f64, *max as f64]
+            .iter()
+            .map(|&v| (position(domain, v), value_text(domain, v)))
+            .collect(),
+    }
+}
+
+/// A column's name: the parameter, and its scale when it is not linear.
+fn column_name(p: &Parameter) -> String {
+    match p.domain {
+        Domain::Real { log: true, .. } | Domain::Integer { log: true, .. } => {
+            format!("{} (log)", p.name)
+        }
+        Domain::Categorical(_) => format!("{} (choice)", p.name),
+        _ => p.name.clone(),
+    }
+}
+
 impl Figure for Elites<'_> {
     fn size(&self) -> (u32, u32) {
-        (1200, 700)
+        (CHART_W + 480, 820)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = header(
             root,
             "Elites over the parameter ranges",
-            "each parameter's range scaled to 0 … 1 (log ranges on a log scale); large dot = best elite",
+            "each parameter's range from bottom to top (its ends or categories named); the best \
+             elite's value beside its dot",
         )?;
-        let mut names: Vec<String> = Vec::new();
+        let (plot_area, legend_area) = area.split_horizontally(CHART_W);
+        let mut columns: Vec<&Parameter> = Vec::new();
         for (_, _, space, _) in self.outcomes {
             for p in space {
-                if !names.contains(&p.name) {
-                    names.push(p.name.clone());
+                if !columns.iter().any(|q| q.name == p.name) {
+                    columns.push(p);
                 }
             }
         }
-        let n = names.len().max(1);
-        let mut chart = ChartBuilder::on(&area)
-            .margin(20)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(-0.5f64..n as f64 - 0.5, -0.05f64..1.05)
+        let n = columns.len().max(1);
+        let mut chart = line_chart(&plot_area, 20)
+            .build_cartesian_2d(-0.5f64..n as f64 - 0.5, -0.08f64..1.08)
             .map_err(draw_err)?;
-        let labels = names.clone();
-        chart
-            .configure_mesh()
+        let names: Vec<String> = columns.iter().map(|p| column_name(p)).collect();
+        let x_fmt = |x: &f64| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 {
+                names.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
+        let y_fmt = |v: &f64| format!("{v:.1}");
+        house_mesh(&mut chart.configure_mesh())
+            .disable_x_mesh()
             .x_labels(n)
-            .x_label_formatter(&move |x| {
-                let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 {
-                    labels.get(i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
-            .y_desc("position in range")
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
+            .y_desc("position in the parameter's range")
+            .y_labels(6)
             .draw()
             .map_err(draw_err)?;
+        let plot = chart.plotting_area();
+        let small = (FONT, 17).into_font().color(&RGBColor(70, 70, 70));
+        for (c, p) in columns.iter().enumerate() {
+            let x = c as f64;
+            plot.draw(&PathElement::new(
+                vec![(x, 0.0), (x, 1.0)],
+                RGBColor(0, 0, 0).mix(0.35).stroke_width(2),
+            ))
+            .map_err(draw_err)?;
+            for (y, text) in range_labels(&p.domain) {
+                plot.draw(&PathElement::new(
+                    vec![(x - 0.03, y), (x + 0.03, y)],
+                    BLACK.stroke_width(2),
+                ))
+                .map_err(draw_err)?;
+                // Ends and categories sit at the column's left, values of elites at its right.
+                plot.draw(
+                    &(EmptyElement::at((x, y))
+                        + Text::new(
+                            text,
+                            (-16, 0),
+                            small.clone().pos(Pos::new(HPos::Right, VPos::Center)),
+                        )),
+                )
+                .map_err(draw_err)?;
+            }
+        }
         let k = self.outcomes.len().max(1) as f64;
-        for (vi, (name, _, space, outcome)) in self.outcomes.iter().enumerate() {
+        let spread = 0.3 / k;
+        for (vi, (_, _, space, outcome)) in self.outcomes.iter().enumerate() {
             let colour = variant_colour(vi);
-            let offset = (vi as f64 - (k - 1.0) / 2.0) * 0.12;
-            let mut points = Vec::new();
-            for (rank, &e) in outcome.elites.iter().enumerate() {
-                let c = &outcome.configurations[e];
-                for (p, &v) in space.iter().zip(&c.values) {
-                    let x = names.iter().position(|q| *q == p.name).unwrap_or(0) as f64 + offset;
-                    points.push((x, position(&p.domain, v), if rank == 0 { 7 } else { 3 }));
+            let offset = 0.06 + vi as f64 * spread;
+            for (rank, &e) in outcome.elites.iter().enumerate().rev() {
+                let config = &outcome.configurations[e];
+                for (p, &v) in space.iter().zip(&config.values) {
+                    let c = columns.iter().position(|q| q.name == p.name).unwrap_or(0);
+                    let at = (c as f64 + offset, position(&p.domain, v));
+                    let r = if rank == 0 { 8 } else { 4 };
+                    plot.draw(&Circle::new(at, r, colour.filled()))
+                        .map_err(draw_err)?;
+                    if rank == 0 {
+                        plot.draw(&Circle::new(at, r, BLACK.stroke_width(1)))
+                            .map_err(draw_err)?;
+                        plot.draw(
+                            &(EmptyElement::at(at)
+                                + Text::new(
+                                    value_text(&p.domain, v),
+                                    (12, 0),
+                                    (FONT, 17)
+                                        .into_font()
+                                        .color(&colour.mix(1.0))
+                                        .pos(Pos::new(HPos::Left, VPos::Center)),
+                                )),
+                        )
+                        .map_err(draw_err)?;
+                    }
                 }
             }
-            chart
-                .draw_series(
-                    points
-                        .iter()
-                        .map(|&(x, y, r)| Circle::new((x, y), r, colour.filled())),
-                )
-                .map_err(draw_err)?
-                .label(name.clone())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 5, colour.filled()));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
-            .map_err(draw_err)?;
-        Ok(())
+        let entries: Vec<Entry> = self
+            .outcomes
+            .iter()
+            .enumerate()
+            .map(|(vi, (name, _, _, o))| Entry {
+                label: name.clone(),
+                detail: Some(format!(
+                    "best elite: large dot and its value; {} more: small dots",
+                    o.elites.len().saturating_sub(1)
+                )),
+                swatch: Swatch::Marker(variant_colour(vi)),
+            })
+            .collect();
+        draw_legend(&legend_area, &entries, 25)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trace(iteration: usize, alive: &[usize]) -> RaceTrace {
+        RaceTrace {
+            iteration,
+            alive_per_step: alive.to_vec(),
+        }
+    }
+
+    #[test]
+    fn races_are_laid_end_to_end_with_their_boundaries_and_eliminations() {
+        let layout = race_layout(&[trace(1, &[16, 16, 16, 12, 8]), trace(2, &[14, 14, 10])]);
+        assert_eq!(layout.boundaries, [5.5]);
+        assert_eq!(layout.races[1], [(6.0, 14.0), (7.0, 14.0), (8.0, 10.0)]);
+        assert_eq!(layout.eliminations, [(4.0, 12.0), (5.0, 8.0), (8.0, 10.0)]);
+        // A new race starting with more configurations is no elimination.
+        let up = race_layout(&[trace(1, &[6]), trace(2, &[14])]);
+        assert!(up.eliminations.is_empty());
+    }
+
+    #[test]
+    fn columns_name_their_ends_and_categories() {
+        let heuristic = Domain::Categorical(vec!["segment".into(), "goal".into()]);
+        assert_eq!(
+            range_labels(&heuristic),
+            [(0.0, "segment".to_string()), (1.0, "goal".to_string())]
+        );
+        assert_eq!(value_text(&heuristic, 1.0), "goal");
+        let rho = Domain::Real {
+            min: 0.01,
+            max: 1.0,
+            log: true,
+        };
+        assert_eq!(
+            range_labels(&rho),
+            [(0.0, "0.01".to_string()), (1.0, "1".to_string())]
+        );
+        assert_eq!(value_text(&rho, 0.1234), "0.1234");
+        let t = Domain::Integer {
+            min: 1,
+            max: 400,
+            log: false,
+        };
+        assert_eq!(value_text(&t, 243.0), "243");
+        assert_eq!(range_labels(&t)[1], (1.0, "400".to_string()));
     }
 }

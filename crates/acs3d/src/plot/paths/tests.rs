@@ -76,7 +76,12 @@ fn a_sea_is_drawn_as_land_and_water_by_depth_with_the_seabed_along_the_route() {
     let land = "#D9C8A0";
     let top = svg_of(&scene, View::Top);
     // 0.28 km deep: depths in metres.
-    for text in ["water", "land or no data", "water depth (m)", "contours every 50 m"] {
+    for text in [
+        "water",
+        "land or no data",
+        "water depth (m)",
+        "contours every 50 m",
+    ] {
         assert!(top.contains(text), "top view lacks '{text}'");
     }
     assert!(top.contains(land), "land is drawn as land");
@@ -229,7 +234,10 @@ fn land_lies_flat_at_the_surface_in_3d_and_the_surface_line_is_no_path() {
     let hex = "#3182BD";
     assert_eq!(super::seabed::SEA_SURFACE, RGBColor(0x31, 0x82, 0xBD));
     assert!(
-        scene.lines.iter().all(|l| l.colour != super::seabed::SEA_SURFACE),
+        scene
+            .lines
+            .iter()
+            .all(|l| l.colour != super::seabed::SEA_SURFACE),
         "a path in the sea surface's colour"
     );
     let segments = side.matches(&format!("stroke=\"{hex}\"")).count();
