@@ -231,6 +231,29 @@ fn range_labels(domain: &Domain) -> Vec<(f64, String)> {
     }
 }
 
+/// Pixels between a best elite's dot and its value.
+const LABEL_GAP: i32 = 12;
+
+/// The vertical shift that keeps a value label of `size`, right of the dot at `at`, off every
+/// label `placed` so far (two variants' best elites often share a value: "goal" and "goal"
+/// were once printed over each other); the label's box is added to `placed`.
+fn clear_of(placed: &mut Vec<(i32, i32, i32, i32)>, at: (i32, i32), size: (u32, u32)) -> i32 {
+    let (w, h) = (size.0 as i32, size.1 as i32);
+    let boxed = |dy: i32| {
+        let (x, y) = (at.0 + LABEL_GAP, at.1 + dy - h / 2);
+        (x, y, x + w, y + h)
+    };
+    let overlaps = |a: (i32, i32, i32, i32), b: &(i32, i32, i32, i32)| {
+        a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+    };
+    let mut dy = 0;
+    while placed.iter().any(|b| overlaps(boxed(dy), b)) {
+        dy += h + 2;
+    }
+    placed.push(boxed(dy));
+    dy
+}
+
 /// A column's name: the parameter, and its scale when it is not linear.
 fn column_name(p: &Parameter) -> String {
     match p.domain {
@@ -313,6 +336,8 @@ impl Figure for Elites<'_> {
                 .map_err(draw_err)?;
             }
         }
+        let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+        let mut values: Vec<((f64, f64), String, RGBColor)> = Vec::new();
         let k = self.outcomes.len().max(1) as f64;
         let spread = 0.3 / k;
         for (vi, (_, _, space, outcome)) in self.outcomes.iter().enumerate() {
@@ -329,21 +354,33 @@ impl Figure for Elites<'_> {
                     if rank == 0 {
                         plot.draw(&Circle::new(at, r, BLACK.stroke_width(1)))
                             .map_err(draw_err)?;
-                        plot.draw(
-                            &(EmptyElement::at(at)
-                                + Text::new(
-                                    value_text(&p.domain, v),
-                                    (12, 0),
-                                    (FONT, 17)
-                                        .into_font()
-                                        .color(&colour.mix(1.0))
-                                        .pos(Pos::new(HPos::Left, VPos::Center)),
-                                )),
-                        )
-                        .map_err(draw_err)?;
+                        values.push((at, value_text(&p.domain, v), colour));
                     }
                 }
             }
+        }
+        // Values last, each on a white ground over any dot, and off the values before it.
+        for (at, text, colour) in values {
+            let font = (FONT, 17).into_font().color(&colour);
+            let size = plot.estimate_text_size(&text, &font).map_err(draw_err)?;
+            let dy = clear_of(&mut placed, plot.map_coordinate(&at), size);
+            let (w, h) = (size.0 as i32, size.1 as i32);
+            plot.draw(
+                &(EmptyElement::at(at)
+                    + Rectangle::new(
+                        [
+                            (LABEL_GAP - 2, dy - h / 2 - 1),
+                            (LABEL_GAP + w + 2, dy + h / 2 + 1),
+                        ],
+                        WHITE.mix(0.85).filled(),
+                    )
+                    + Text::new(
+                        text,
+                        (LABEL_GAP, dy),
+                        font.pos(Pos::new(HPos::Left, VPos::Center)),
+                    )),
+            )
+            .map_err(draw_err)?;
         }
         let entries: Vec<Entry> = self
             .outcomes
@@ -382,6 +419,24 @@ mod tests {
         // A new race starting with more configurations is no elimination.
         let up = race_layout(&[trace(1, &[6]), trace(2, &[14])]);
         assert!(up.eliminations.is_empty());
+    }
+
+    #[test]
+    fn value_labels_never_overlap() {
+        let mut placed = Vec::new();
+        // Two variants' best elites at one height, their dots 30 px apart ("goal", "goal").
+        assert_eq!(clear_of(&mut placed, (100, 50), (40, 18)), 0);
+        let dy = clear_of(&mut placed, (130, 50), (40, 18));
+        assert!(dy >= 18, "shifted by {dy}");
+        // Far apart: unshifted.
+        assert_eq!(clear_of(&mut placed, (100, 300), (40, 18)), 0);
+        let [a, b, c] = [placed[0], placed[1], placed[2]];
+        for (p, q) in [(a, b), (a, c), (b, c)] {
+            assert!(
+                p.2 <= q.0 || q.2 <= p.0 || p.3 <= q.1 || q.3 <= p.1,
+                "{p:?} {q:?}"
+            );
+        }
     }
 
     #[test]
