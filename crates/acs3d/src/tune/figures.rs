@@ -235,8 +235,8 @@ fn range_labels(domain: &Domain) -> Vec<(f64, String)> {
 const LABEL_GAP: i32 = 12;
 
 /// The vertical shift that keeps a value label of `size`, right of the dot at `at`, off every
-/// label `placed` so far (two variants' best elites often share a value: "goal" and "goal"
-/// were once printed over each other); the label's box is added to `placed`.
+/// box `placed` so far, dots and labels (two variants' best elites often share a value: "goal"
+/// and "goal" were once printed over each other); the label's box is added to `placed`.
 fn clear_of(placed: &mut Vec<(i32, i32, i32, i32)>, at: (i32, i32), size: (u32, u32)) -> i32 {
     let (w, h) = (size.0 as i32, size.1 as i32);
     let boxed = |dy: i32| {
@@ -359,7 +359,11 @@ impl Figure for Elites<'_> {
                 }
             }
         }
-        // Values last, each on a white ground over any dot, and off the values before it.
+        // Values last, each on a white ground, off every best elite's dot and the values before.
+        for (at, _, _) in &values {
+            let (x, y) = plot.map_coordinate(at);
+            placed.push((x - 9, y - 9, x + 9, y + 9));
+        }
         for (at, text, colour) in values {
             let font = (FONT, 17).into_font().color(&colour);
             let size = plot.estimate_text_size(&text, &font).map_err(draw_err)?;

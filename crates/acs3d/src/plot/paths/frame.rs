@@ -1,4 +1,5 @@
-//! The figure's frame: its length unit and the factors from a scenario's coordinates to it.
+//! The figure's frame: its length unit and the factors from a scenario's coordinates to it, and
+//! the unit its heights and depths are labelled in.
 
 use acs3d_engine::Scenario;
 
@@ -60,5 +61,36 @@ impl Frame {
             out[a] = p[a] * self.scale[m];
         }
         out
+    }
+}
+
+/// The unit heights and depths are labelled in, and its factor from the coordinates: metres
+/// when a scene in km is less than a kilometre deep (−50 m reads better than −0.05 km at a ×193
+/// exaggeration), the coordinates' unit otherwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Depths {
+    pub unit: &'static str,
+    pub factor: f64,
+}
+
+impl Depths {
+    pub fn of(coord_unit: &'static str, vertical: (f64, f64)) -> Depths {
+        if coord_unit == "km" && vertical.1 - vertical.0 < 1.0 {
+            Depths {
+                unit: "m",
+                factor: 1000.0,
+            }
+        } else {
+            Depths {
+                unit: coord_unit,
+                factor: 1.0,
+            }
+        }
+    }
+
+    /// Tick labels of heights in coordinates spanning `span`, printed in this unit.
+    pub fn ticks(self, span: f64) -> impl Fn(&f64) -> String {
+        let plain = crate::plot::tick_format(span * self.factor);
+        move |v: &f64| plain(&(v * self.factor))
     }
 }

@@ -32,8 +32,9 @@ use super::convergence::{cost_digits, short, short_digits};
 use super::legend::{Entry, Swatch, draw_legend};
 use super::{Figure, Group, Paths, RunRow, variant_colour};
 use currents::CurrentArrows;
-use frame::Frame;
+use frame::{Depths, Frame};
 use seabed::Seabed;
+use select::{median_depth_m, route_km, same_path};
 use spheres::Spheres;
 use views::{draw_2d, draw_3d};
 
@@ -119,37 +120,6 @@ struct Scene {
     layers: Vec<Layer>,
     /// How heights and depths are labelled ([`Depths::of`]).
     depths: Depths,
-}
-
-/// The unit heights and depths are labelled in, and its factor from the coordinates: metres
-/// when a scene in km is less than a kilometre deep (−50 m reads better than −0.05 km at a ×193
-/// exaggeration), the coordinates' unit otherwise.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Depths {
-    pub unit: &'static str,
-    pub factor: f64,
-}
-
-impl Depths {
-    fn of(coord_unit: &'static str, vertical: (f64, f64)) -> Depths {
-        if coord_unit == "km" && vertical.1 - vertical.0 < 1.0 {
-            Depths {
-                unit: "m",
-                factor: 1000.0,
-            }
-        } else {
-            Depths {
-                unit: coord_unit,
-                factor: 1.0,
-            }
-        }
-    }
-
-    /// Tick labels of heights in coordinates spanning `span`, printed in this unit.
-    pub fn ticks(self, span: f64) -> impl Fn(&f64) -> String {
-        let plain = crate::plot::tick_format(span * self.factor);
-        move |v: &f64| plain(&(v * self.factor))
-    }
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -356,37 +326,6 @@ fn time_text(seconds: f64, unit: &str) -> String {
     } else {
         short(seconds, unit)
     }
-}
-
-/// A polyline's length in its coordinates (km on a sea).
-fn route_km(points: &[[f64; 3]]) -> f64 {
-    points
-        .windows(2)
-        .map(|w| {
-            w[0].iter()
-                .zip(&w[1])
-                .map(|(a, b)| (b - a) * (b - a))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .sum()
-}
-
-/// The median node depth (metres, positive down) of a route in km coordinates; the vertical
-/// coordinate is the elevation. 0 without a route.
-fn median_depth_m(route: Option<&Line>, vertical: usize) -> f64 {
-    let Some(route) = route else { return 0.0 };
-    let mut depths: Vec<f64> = route.points.iter().map(|p| -p[vertical] * 1000.0).collect();
-    depths.sort_by(f64::total_cmp);
-    depths.get(depths.len() / 2).copied().unwrap_or(0.0)
-}
-
-/// Whether two polylines visit the same points (to a nanometre of the model unit).
-fn same_path(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
-    a.len() == b.len()
-        && a.iter()
-            .zip(b)
-            .all(|(p, q)| p.iter().zip(q).all(|(x, y)| (x - y).abs() <= 1e-9))
 }
 
 impl Scene {
