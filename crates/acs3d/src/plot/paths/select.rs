@@ -38,6 +38,37 @@ pub(crate) fn median_run<'r>(
     })
 }
 
+/// A polyline's length in its coordinates (km on a sea).
+pub(super) fn route_km(points: &[[f64; 3]]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| {
+            w[0].iter()
+                .zip(&w[1])
+                .map(|(a, b)| (b - a) * (b - a))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum()
+}
+
+/// The median node depth (metres, positive down) of a route in km coordinates; the vertical
+/// coordinate is the elevation. 0 without a route.
+pub(super) fn median_depth_m(route: Option<&super::Line>, vertical: usize) -> f64 {
+    let Some(route) = route else { return 0.0 };
+    let mut depths: Vec<f64> = route.points.iter().map(|p| -p[vertical] * 1000.0).collect();
+    depths.sort_by(f64::total_cmp);
+    depths.get(depths.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// Whether two polylines visit the same points (to a nanometre of the model unit).
+pub(super) fn same_path(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(p, q)| p.iter().zip(q).all(|(x, y)| (x - y).abs() <= 1e-9))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,35 +127,4 @@ mod tests {
         let m = median_run(&refs, &with_paths(&[0, 1, 2]), "a", "default").unwrap();
         assert_eq!((m.run.run_id, m.of), (2, 1));
     }
-}
-
-/// A polyline's length in its coordinates (km on a sea).
-pub(super) fn route_km(points: &[[f64; 3]]) -> f64 {
-    points
-        .windows(2)
-        .map(|w| {
-            w[0].iter()
-                .zip(&w[1])
-                .map(|(a, b)| (b - a) * (b - a))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .sum()
-}
-
-/// The median node depth (metres, positive down) of a route in km coordinates; the vertical
-/// coordinate is the elevation. 0 without a route.
-pub(super) fn median_depth_m(route: Option<&super::Line>, vertical: usize) -> f64 {
-    let Some(route) = route else { return 0.0 };
-    let mut depths: Vec<f64> = route.points.iter().map(|p| -p[vertical] * 1000.0).collect();
-    depths.sort_by(f64::total_cmp);
-    depths.get(depths.len() / 2).copied().unwrap_or(0.0)
-}
-
-/// Whether two polylines visit the same points (to a nanometre of the model unit).
-pub(super) fn same_path(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
-    a.len() == b.len()
-        && a.iter()
-            .zip(b)
-            .all(|(p, q)| p.iter().zip(q).all(|(x, y)| (x - y).abs() <= 1e-9))
 }
