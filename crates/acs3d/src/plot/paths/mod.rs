@@ -9,6 +9,8 @@
 
 mod currents;
 mod frame;
+mod labels;
+mod scale;
 mod sea;
 mod seabed;
 mod select;
@@ -26,12 +28,13 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::convergence::short;
+use super::convergence::{cost_digits, short, short_digits};
 use super::legend::{Entry, Swatch, draw_legend};
 use super::{Figure, Group, Paths, RunRow, variant_colour};
 use currents::CurrentArrows;
-use frame::Frame;
+use frame::{Depths, Frame};
 use seabed::Seabed;
+use select::{median_depth_m, route_km, same_path};
 use spheres::Spheres;
 use views::{draw_2d, draw_3d};
 
@@ -39,6 +42,8 @@ const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 /// Width of the chart part of every path figure; the rest is the legend panel.
 const CHART_W: u32 = 1160;
 const LEGEND_W: u32 = 470;
+/// Height of the title strip ([`crate::plot::split_header`]).
+const HEADER_H: i32 = 92;
 
 /// The 3-D chart's coordinates: (travel, vertical, lateral).
 type Cartesian3dF64 =
@@ -74,8 +79,7 @@ impl Layer {
                     lateral,
                     heights,
                     ..
-                } => Seabed::new(&travel, &lateral, &heights, frame.scale, frame.unit)
-                    .map(Layer::Seabed),
+                } => Seabed::new(&travel, &lateral, &heights, frame.scale).map(Layer::Seabed),
                 EnvLayer::Spheres(spheres) => Some(Layer::Spheres(Spheres { spheres })),
                 EnvLayer::Currents {
                     travel,
@@ -114,6 +118,8 @@ struct Scene {
     /// Lateral extent of the node grid (the side view's seabed silhouette spans it).
     grid_lateral: (f64, f64),
     layers: Vec<Layer>,
+    /// How heights and depths are labelled ([`Depths::of`]).
+    depths: Depths,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -139,19 +145,30 @@ pub(super) fn write(
     let scenario = group.scenario;
     let unit = scenario.unit();
     let n = group.variants.len();
+    let chosen: Vec<_> = group
+        .variants
+        .iter()
+        .enumerate()
+        .filter_map(|(index, (variant, cell, colour))| {
+            let chosen = select::median_run(runs, paths, variant, cell)?;
+            let points = paths.get(&chosen.run.run_id)?;
+            Some((index, variant, colour, chosen, points))
+        })
+        .collect();
+    // The costs of the legend are read side by side: printed with the digits that tell them apart.
+    let digits = cost_digits(
+        chosen
+            .iter()
+            .map(|c| c.3.cost)
+            .chain(scenario.optimum().map(|p| p.cost)),
+    );
     let mut lines = Vec::new();
-    for (index, (variant, cell, colour)) in group.variants.iter().enumerate() {
-        let Some(chosen) = select::median_run(runs, paths, variant, cell) else {
-            continue;
-        };
-        let Some(points) = paths.get(&chosen.run.run_id) else {
-            continue;
-        };
+    for (index, variant, colour, chosen, points) in chosen {
         lines.push(Line {
             label: variant.clone(),
             detail: format!(
                 "cost {} · seed {} (median of {})",
-                short(chosen.cost, unit),
+                short_digits(chosen.cost, unit, digits),
                 chosen.run.seed_index,
                 chosen.of
             ),
@@ -175,7 +192,10 @@ pub(super) fn write(
                 time_text(p.cost, unit),
                 short(route_km(&route(&p.slots)), "km")
             ),
-            None => format!("(dynamic programme) cost {}", short(p.cost, unit)),
+            None => format!(
+                "(dynamic programme) cost {}",
+                short_digits(p.cost, unit, digits)
+            ),
         },
         colour: BLACK,
         width: 2,
@@ -264,7 +284,9 @@ pub(super) fn write(
         }
     }
 
+    let depths = Depths::of(frame.unit, bounds[2]);
     let scene = Scene {
+        depths,
         title: scenario.name().to_string(),
         cell: group.title(),
         lines,
@@ -306,37 +328,6 @@ fn time_text(seconds: f64, unit: &str) -> String {
     }
 }
 
-/// A polyline's length in its coordinates (km on a sea).
-fn route_km(points: &[[f64; 3]]) -> f64 {
-    points
-        .windows(2)
-        .map(|w| {
-            w[0].iter()
-                .zip(&w[1])
-                .map(|(a, b)| (b - a) * (b - a))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .sum()
-}
-
-/// The median node depth (metres, positive down) of a route in km coordinates; the vertical
-/// coordinate is the elevation. 0 without a route.
-fn median_depth_m(route: Option<&Line>, vertical: usize) -> f64 {
-    let Some(route) = route else { return 0.0 };
-    let mut depths: Vec<f64> = route.points.iter().map(|p| -p[vertical] * 1000.0).collect();
-    depths.sort_by(f64::total_cmp);
-    depths.get(depths.len() / 2).copied().unwrap_or(0.0)
-}
-
-/// Whether two polylines visit the same points (to a nanometre of the model unit).
-fn same_path(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
-    a.len() == b.len()
-        && a.iter()
-            .zip(b)
-            .all(|(p, q)| p.iter().zip(q).all(|(x, y)| (x - y).abs() <= 1e-9))
-}
-
 impl Scene {
     fn seabed(&self) -> Option<&Seabed> {
         self.layers.iter().find_map(|l| match l {
@@ -354,7 +345,12 @@ impl Scene {
             (2, None) => "vertical",
             _ => "",
         };
-        format!("{name}, {role} ({})", self.coord_unit)
+        let unit = if model_axis == 2 {
+            self.depths.unit
+        } else {
+            &self.coord_unit
+        };
+        format!("{name}, {role} ({unit})")
     }
 
     fn legend_entries(&self, view: View) -> Vec<Entry> {
@@ -421,20 +417,32 @@ fn layout_2d(h_span: f64, v_span: f64) -> u32 {
     (inner_h + 190.0) as u32
 }
 
+/// Height of the legend panel's entries (and the gap under them) as [`draw_legend`] draws them.
+fn legend_height(entries: &[Entry]) -> i32 {
+    entries
+        .iter()
+        .map(|e| if e.detail.is_some() { 58 } else { 38 })
+        .sum::<i32>()
+        + 60
+}
+
 impl Figure for PathFigure<'_> {
     fn size(&self) -> (u32, u32) {
         let b = &self.scene.bounds;
-        match self.view {
-            View::ThreeD => (CHART_W + LEGEND_W, 1050),
-            View::Top => (
-                CHART_W + LEGEND_W,
-                layout_2d(b[0].1 - b[0].0, b[1].1 - b[1].0),
-            ),
-            View::Side => (
-                CHART_W + LEGEND_W,
-                layout_2d(b[0].1 - b[0].0, b[2].1 - b[2].0),
-            ),
-        }
+        let height = match self.view {
+            View::ThreeD => 1050,
+            View::Top => layout_2d(b[0].1 - b[0].0, b[1].1 - b[1].0),
+            View::Side => layout_2d(b[0].1 - b[0].0, b[2].1 - b[2].0),
+        };
+        // A figure with a colour scale is at least tall enough for the scale across the panel.
+        let scale = self.view != View::Side && self.scene.seabed().is_some();
+        let needed = if scale {
+            let legend = legend_height(&self.scene.legend_entries(self.view));
+            (HEADER_H + legend + scale::ACROSS_HEIGHT + 20) as u32
+        } else {
+            0
+        };
+        (CHART_W + LEGEND_W, height.max(needed))
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
@@ -448,13 +456,9 @@ impl Figure for PathFigure<'_> {
         let (chart_area, legend_area) = body.split_horizontally(CHART_W);
         let entries = s.legend_entries(self.view);
         draw_legend(&legend_area, &entries, 20)?;
-        let legend_h: i32 = entries
-            .iter()
-            .map(|e| if e.detail.is_some() { 58 } else { 38 })
-            .sum::<i32>()
-            + 60;
+        let legend_h = legend_height(&entries);
         if let (Some(seabed), false) = (s.seabed(), self.view == View::Side) {
-            seabed.draw_colour_scale(&legend_area, legend_h)?;
+            seabed.draw_colour_scale(&legend_area, legend_h, s.depths)?;
         }
         let note = match self.view {
             View::ThreeD => {
