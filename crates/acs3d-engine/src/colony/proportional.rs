@@ -8,6 +8,7 @@ use super::eta::EtaCache;
 use super::kernels::{Move, Weight, roulette_weights, sum};
 use super::pheromone::Pheromone;
 use super::random::UnitRng;
+use super::weighed::WeighedRows;
 use super::{ColonyCaches, ColonyParams, IterationRecord, PheromoneStore};
 use crate::graph::for_each_window_row;
 use crate::model::{Path, Scenario};
@@ -42,7 +43,12 @@ pub(super) struct Proportional<'a> {
     eta: EtaCache<'a>,
     /// Dead-end pruning and the turn limit (`candidates.rs`); inactive: never called.
     filter: Filter<'a>,
+    /// Whether the turn limit makes a window's weights depend on the ant's previous node.
+    by_direction: bool,
+    /// One move's weights when they depend on the previous node.
     weights: Vec<Weight>,
+    /// The windows weighed so far, while their trails stay as they were.
+    rows: WeighedRows,
     pub ants: Vec<Trail>,
     pub candidates: u64,
     pub dead_ants: u64,
@@ -74,7 +80,9 @@ impl<'a> Proportional<'a> {
             floor: 0.0,
             eta,
             filter: Filter::new(sc, p.dead_ends),
+            by_direction: sc.turn_limit().is_some(),
             weights: vec![0.0; sc.slots()],
+            rows: WeighedRows::new(sc),
             ants: (0..p.ants)
                 .map(|_| Trail {
                     slots: vec![0; sc.planes()],
@@ -112,6 +120,7 @@ impl<'a> Proportional<'a> {
     #[inline(always)]
     fn construct_portable(&mut self, rng: &mut UnitRng) -> Summary {
         let sc = self.sc;
+        self.rows.set_floor((self.floor / self.scale) as Weight);
         let mut summary = Summary {
             finished: 0,
             sum: 0.0,
@@ -151,6 +160,9 @@ impl<'a> Proportional<'a> {
 
     /// The random-proportional rule: a target drawn with probability ∝ τ^α·η^β over the
     /// allowed set of `from` across segment `a`; `None` when nothing has positive weight.
+    ///
+    /// The window is weighed once and kept ([`WeighedRows`]) unless the turn limit makes its
+    /// weights depend on `previous`: then it is weighed for every move, as the ACS does.
     #[inline(always)]
     fn choose(
         &mut self,
@@ -160,64 +172,48 @@ impl<'a> Proportional<'a> {
         previous: Option<usize>,
     ) -> Option<usize> {
         let sc = self.sc;
-        let (window, mask) = (sc.forward_window(a, from), sc.forward_mask(a, from));
+        let window = sc.forward_window(a, from);
         if window.is_empty() {
             return None;
         }
+        let area = window.area();
         let mv = Move {
             forward: true,
             a,
             from,
             window,
-            mask,
+            mask: sc.forward_mask(a, from),
         };
-        let (area, width, nk) = (window.area(), (window.k1 - window.k0) as usize, sc.grid().1);
-        let source = sc.grid_index(from);
-        let beta = self.p.beta;
-        let cached = (!self.eta.by_offset()).then(|| self.eta.source_row(sc, &mv, beta));
-        let alpha = self.p.alpha as Weight;
-        let floor = (self.floor / self.scale) as Weight;
-        let taus = &self.tau.values()[sc.forward_offset(a, from)..][..area];
-        let (eta, weights) = (&self.eta, &mut self.weights);
-        // η^β is one contiguous run for a source's own row, or for whole grid rows of the
-        // offset table: then one flat loop, else one loop per window row.
-        let flat = match cached {
-            Some(row) => Some(eta.row_entries(row, 0, area)),
-            None if width == nk => Some(eta.whole_rows(sc, source, window.i0 as usize, area)),
-            None => None,
-        };
-        if let Some(eta_run) = flat {
-            weigh_run(&mut weights[..area], taus, eta_run, mask, floor, alpha);
-        } else {
-            for_each_window_row(
-                window,
-                nk,
-                #[inline(always)]
-                |position, i, _| {
-                    let eta_row = eta.offset_row(sc, source, i, window.k0 as usize, width);
-                    let range = position..position + width;
-                    weigh_run(
-                        &mut weights[range.clone()],
-                        &taus[range.clone()],
-                        eta_row,
-                        &mask[range],
-                        floor,
-                        alpha,
-                    );
-                },
-            );
-        }
+        let (width, nk) = ((window.k1 - window.k0) as usize, sc.grid().1);
         self.candidates += area as u64;
-        if self.filter.is_active() {
+        let (offset, source) = (sc.forward_offset(a, from), a * sc.slots() + from);
+        let taus = &self.tau.values()[offset..][..area];
+        let (beta, alpha, floor) = (self.p.beta, self.p.alpha as Weight, self.rows.floor());
+        let position = if self.by_direction {
             let weights = &mut self.weights[..area];
+            weigh(sc, &mut self.eta, &mv, beta, taus, floor, alpha, weights);
             self.filter.apply(true, a, from, previous, window, weights);
-        }
-        let weights = &self.weights[..area];
-        let total = f64::from(sum(weights));
-        if total <= 0.0 || !total.is_finite() {
-            return None;
-        }
-        let position = roulette_weights(weights, rng.unit() * total, total);
+            let total = f64::from(sum(weights));
+            if total <= 0.0 || !total.is_finite() {
+                return None;
+            }
+            roulette_weights(weights, rng.unit() * total, total)
+        } else {
+            if !self.rows.is_fresh(source) {
+                let weights = self.rows.slot_mut(offset, area);
+                weigh(sc, &mut self.eta, &mv, beta, taus, floor, alpha, weights);
+                if self.filter.is_active() {
+                    self.filter.apply(true, a, from, None, window, weights);
+                }
+                let total = f64::from(sum(weights));
+                self.rows.seal(source, offset, area, total);
+            }
+            let total = self.rows.total(source);
+            if total <= 0.0 || !total.is_finite() {
+                return None;
+            }
+            self.rows.draw(source, offset, area, rng.unit() * total)
+        };
         let i = window.i0 as usize + position / width;
         let k = window.k0 as usize + position % width;
         Some(i * nk + k)
@@ -237,6 +233,7 @@ impl<'a> Proportional<'a> {
             *tau = (evaporation_rule(f64::from(*tau) * old, rho)).max(floor) as Weight;
         }
         self.scale = 1.0;
+        self.rows.clear();
     }
 
     /// τ ← τ + 1/L on every edge of a start-to-goal path of length L, then at most `cap`.
@@ -246,6 +243,10 @@ impl<'a> Proportional<'a> {
             let tau = deposit_rule(f64::from(*t).max(floor / scale) * scale, cost);
             *t = (tau.min(cap) / scale) as Weight
         });
+        let plane = self.sc.slots();
+        for (a, &from) in slots[..self.sc.segments()].iter().enumerate() {
+            self.rows.invalidate(a * plane + from as usize);
+        }
     }
 
     /// τ ← min(max(τ, lo), hi) on every edge in one pass, for limits that went down (the
@@ -257,6 +258,7 @@ impl<'a> Proportional<'a> {
         }
         self.scale = 1.0;
         self.floor = lo;
+        self.rows.clear();
     }
 
     /// Every trail to `value` (MMAS's re-initialisation), the lower limit kept as `floor`.
@@ -265,6 +267,7 @@ impl<'a> Proportional<'a> {
             *tau = value as Weight;
         }
         self.scale = 1.0;
+        self.rows.clear();
     }
 
     /// τ of every edge of the store, max(floor, scale·τ') (forbidden edges read `floor`).
@@ -297,6 +300,54 @@ impl<'a> Proportional<'a> {
             join_best: false,
             evaluations: self.evaluations,
         }
+    }
+}
+
+/// The weights max(τ', floor)^α·η^β of `mv`'s window into `out` (its area), 0 where the mask
+/// forbids the move. η^β is one contiguous run for a source's own row, or for whole grid rows
+/// of the offset table: then one flat loop, else one loop per window row.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn weigh<'a>(
+    sc: &'a Scenario,
+    eta: &mut EtaCache<'a>,
+    mv: &Move,
+    beta: f64,
+    taus: &[Weight],
+    floor: Weight,
+    alpha: Weight,
+    out: &mut [Weight],
+) {
+    let (window, mask) = (mv.window, mv.mask);
+    let (area, width, nk) = (window.area(), (window.k1 - window.k0) as usize, sc.grid().1);
+    let source = sc.grid_index(mv.from);
+    let cached = (!eta.by_offset()).then(|| eta.source_row(sc, mv, beta));
+    let eta = &*eta;
+    let flat = match cached {
+        Some(row) => Some(eta.row_entries(row, 0, area)),
+        None if width == nk => Some(eta.whole_rows(sc, source, window.i0 as usize, area)),
+        None => None,
+    };
+    if let Some(eta_run) = flat {
+        weigh_run(out, taus, eta_run, mask, floor, alpha);
+    } else {
+        for_each_window_row(
+            window,
+            nk,
+            #[inline(always)]
+            |position, i, _| {
+                let eta_row = eta.offset_row(sc, source, i, window.k0 as usize, width);
+                let range = position..position + width;
+                weigh_run(
+                    &mut out[range.clone()],
+                    &taus[range.clone()],
+                    eta_row,
+                    &mask[range],
+                    floor,
+                    alpha,
+                );
+            },
+        );
     }
 }
 

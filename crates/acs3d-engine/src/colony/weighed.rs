@@ -1,0 +1,215 @@
+//! The weighed windows of the random-proportional rule (AS and MMAS), kept per source until the
+//! trails under them change, with what a roulette draw over them needs: the weight sum, whether
+//! its cumulative sums are exact, and the cumulative sum at the end of every block.
+//!
+//! AS and MMAS have no local update, so the weights τ'^α·η^β of a window (ACOTSP's `total`
+//! matrix) stay the same for every ant of an iteration, and, where no ant deposited, longer.
+//! ACOTSP recomputes the whole matrix once per iteration; the layered graph's edge store is ten
+//! times the construction of an iteration on paper-seabed, so a row is weighed here when an ant
+//! first needs it and kept until a deposit on it, or a change of the whole store (a new lower
+//! limit, a fold of the scale, a clamp or a reset), makes it stale. A draw then reads the same f32
+//! weights, the same lane sum and the same roulette position as weighing the window again would:
+//! runs stay bit-identical.
+
+use super::kernels::{Weight, roulette};
+use crate::model::Scenario;
+
+/// Weights per block of the cumulative sums (the block of `kernels::roulette_weights`).
+const BLOCK: usize = 32;
+
+/// 2^28, the exact-sum ratio of `kernels::roulette_weights`.
+const EXACT_SUM_RATIO: f64 = (1u64 << 28) as f64;
+
+/// What a draw over one weighed window needs besides its weights.
+#[derive(Clone, Copy)]
+struct Row {
+    /// The epoch the row was weighed in; 0: never, or stale after a deposit.
+    stamp: u32,
+    /// The lane sum of the weights ([`super::kernels::sum`]), in f64.
+    total: f64,
+    /// Whether every cumulative sum of the weights is exact in f64 (then the cumulative sums of
+    /// the blocks are too, and a draw may start from the block that holds its target).
+    exact: bool,
+    /// The last position with a positive weight (where rounding at the very end falls).
+    last_positive: u32,
+    /// Where the row's block sums start in [`WeighedRows::cumulative`].
+    blocks: usize,
+}
+
+/// The weighed windows of one run, in the layout of the forward edge store.
+pub(super) struct WeighedRows {
+    weights: Vec<Weight>,
+    rows: Vec<Row>,
+    /// Per row and block, the exact sum of the row's weights up to the end of the block.
+    cumulative: Vec<f64>,
+    epoch: u32,
+    /// The lower limit in stored units the rows were weighed with.
+    floor: Weight,
+}
+
+impl WeighedRows {
+    pub(super) fn new(sc: &Scenario) -> WeighedRows {
+        let (segments, slots) = (sc.segments(), sc.slots());
+        let mut blocks = 0usize;
+        let mut rows = Vec::with_capacity(segments * slots);
+        for a in 0..segments {
+            for from in 0..slots {
+                rows.push(Row {
+                    stamp: 0,
+                    total: 0.0,
+                    exact: false,
+                    last_positive: 0,
+                    blocks,
+                });
+                blocks += sc.forward_window(a, from).area().div_ceil(BLOCK);
+            }
+        }
+        WeighedRows {
+            // Zeroed pages are mapped on first touch: only the rows ants visit cost memory.
+            weights: vec![0.0; sc.forward_area()],
+            rows,
+            cumulative: vec![0.0; blocks],
+            epoch: 1,
+            floor: 0.0,
+        }
+    }
+
+    /// Every row is stale (the stored trails changed everywhere).
+    pub(super) fn clear(&mut self) {
+        self.epoch += 1;
+    }
+
+    /// The lower limit in stored units for the coming construction; rows weighed with another
+    /// one are stale.
+    pub(super) fn set_floor(&mut self, floor: Weight) {
+        if floor.to_bits() != self.floor.to_bits() {
+            self.floor = floor;
+            self.clear();
+        }
+    }
+
+    /// The lower limit the fresh rows were weighed with.
+    #[inline(always)]
+    pub(super) fn floor(&self) -> Weight {
+        self.floor
+    }
+
+    /// The row of `source` (a·slots + from) is stale (a deposit changed one of its trails).
+    #[inline]
+    pub(super) fn invalidate(&mut self, source: usize) {
+        self.rows[source].stamp = 0;
+    }
+
+    /// Whether the row of `source` holds its current weights.
+    #[inline(always)]
+    pub(super) fn is_fresh(&self, source: usize) -> bool {
+        self.rows[source].stamp == self.epoch
+    }
+
+    /// The `area` weights of the row at `offset` of the edge store, to be weighed and then
+    /// handed to [`WeighedRows::seal`].
+    #[inline(always)]
+    pub(super) fn slot_mut(&mut self, offset: usize, area: usize) -> &mut [Weight] {
+        &mut self.weights[offset..offset + area]
+    }
+
+    /// Marks the row of `source` (weights at `offset`, `area` of them) fresh, with the lane sum
+    /// `total` of its weights: finds whether its cumulative sums are exact (the test of
+    /// `roulette_weights`) and, if so, the cumulative sum at the end of every block.
+    #[inline(always)]
+    pub(super) fn seal(&mut self, source: usize, offset: usize, area: usize, total: f64) {
+        let weights = &self.weights[offset..offset + area];
+        let smallest = smallest_positive(weights);
+        let exact = total <= f64::from(smallest) * EXACT_SUM_RATIO && area <= (1 << 20);
+        let row = &mut self.rows[source];
+        row.stamp = self.epoch;
+        row.total = total;
+        row.exact = exact;
+        row.last_positive = weights.iter().rposition(|&w| w > 0.0).unwrap_or(0) as u32;
+        if exact {
+            let start = row.blocks;
+            let out = &mut self.cumulative[start..start + area.div_ceil(BLOCK)];
+            let mut acc = 0.0;
+            for (cell, chunk) in out.iter_mut().zip(weights.chunks(BLOCK)) {
+                acc += block_sum(chunk);
+                *cell = acc;
+            }
+        }
+    }
+
+    /// The lane sum of the weights of the fresh row of `source`.
+    #[inline(always)]
+    pub(super) fn total(&self, source: usize) -> f64 {
+        self.rows[source].total
+    }
+
+    /// The roulette position of `target` (at most the row's total) over the fresh row of `source`
+    /// at `offset`: the position `roulette_weights` finds over the same weights.
+    #[inline(always)]
+    pub(super) fn draw(&self, source: usize, offset: usize, area: usize, target: f64) -> usize {
+        let row = self.rows[source];
+        let weights = &self.weights[offset..offset + area];
+        if !row.exact {
+            return roulette(weights, target);
+        }
+        // The first block whose cumulative sum passes the target; before it the sum is exact,
+        // so the scan inside it adds the same numbers to the same value as the whole scan would.
+        let start = row.blocks;
+        let cumulative = &self.cumulative[start..start + area.div_ceil(BLOCK)];
+        let block = cumulative.partition_point(|&c| c <= target);
+        if block == cumulative.len() {
+            return row.last_positive as usize;
+        }
+        let mut acc = if block == 0 {
+            0.0
+        } else {
+            cumulative[block - 1]
+        };
+        let first = block * BLOCK;
+        for (offset, &w) in weights[first..].iter().take(BLOCK).enumerate() {
+            if w > 0.0 {
+                acc += f64::from(w);
+                if acc > target {
+                    return first + offset;
+                }
+            }
+        }
+        row.last_positive as usize
+    }
+}
+
+/// The smallest positive weight (∞ for none), in eight lanes as `roulette_weights` finds it.
+#[inline(always)]
+fn smallest_positive(weights: &[Weight]) -> Weight {
+    let mut lanes = [Weight::INFINITY; 8];
+    let mut chunks = weights.chunks_exact(8);
+    for chunk in &mut chunks {
+        for lane in 0..8 {
+            let w = chunk[lane];
+            lanes[lane] = if w > 0.0 && w < lanes[lane] {
+                w
+            } else {
+                lanes[lane]
+            };
+        }
+    }
+    let mut smallest = lanes.iter().copied().fold(Weight::INFINITY, Weight::min);
+    for &w in chunks.remainder() {
+        smallest = if w > 0.0 && w < smallest { w } else { smallest };
+    }
+    smallest
+}
+
+/// Sum of one block in four f64 lanes (exact whenever the row is).
+#[inline(always)]
+fn block_sum(weights: &[Weight]) -> f64 {
+    let mut lanes = [0.0f64; 4];
+    let mut chunks = weights.chunks_exact(4);
+    for chunk in &mut chunks {
+        for lane in 0..4 {
+            lanes[lane] += f64::from(chunk[lane]);
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|&w| f64::from(w)).sum();
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + rest
+}
