@@ -151,7 +151,7 @@ impl Pheromone {
 
 /// Index in the edge store of the allowed edge `from` (plane a) → `to` (plane a + 1).
 #[inline]
-fn edge_index(sc: &Scenario, a: usize, from: usize, to: usize) -> usize {
+pub(super) fn edge_index(sc: &Scenario, a: usize, from: usize, to: usize) -> usize {
     let position = position_in(sc.forward_window(a, from), sc.grid().1, to)
         .expect("an allowed edge lies inside its source's window");
     sc.forward_offset(a, from) + position

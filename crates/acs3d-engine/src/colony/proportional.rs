@@ -6,8 +6,9 @@
 use super::candidates::Filter;
 use super::eta::EtaCache;
 use super::kernels::{Move, Weight, roulette_weights, sum};
-use super::pheromone::Pheromone;
+use super::pheromone::{Pheromone, edge_index};
 use super::random::UnitRng;
+use super::trail_powers::TrailPowers;
 use super::weighed::WeighedRows;
 use super::{ColonyCaches, ColonyParams, IterationRecord, PheromoneStore};
 use crate::graph::for_each_window_row;
@@ -49,6 +50,9 @@ pub(super) struct Proportional<'a> {
     weights: Vec<Weight>,
     /// The windows weighed so far, while their trails stay as they were.
     rows: WeighedRows,
+    /// τ'^α per edge when α ≠ 1, and f^α for the lower limit f of the construction.
+    powers: Option<TrailPowers>,
+    floor_power: Weight,
     pub ants: Vec<Trail>,
     pub candidates: u64,
     pub dead_ants: u64,
@@ -83,6 +87,8 @@ impl<'a> Proportional<'a> {
             by_direction: sc.turn_limit().is_some(),
             weights: vec![0.0; sc.slots()],
             rows: WeighedRows::new(sc),
+            powers: TrailPowers::new(sc, p.alpha as Weight, tau_init as Weight),
+            floor_power: 0.0,
             ants: (0..p.ants)
                 .map(|_| Trail {
                     slots: vec![0; sc.planes()],
@@ -121,6 +127,9 @@ impl<'a> Proportional<'a> {
     fn construct_portable(&mut self, rng: &mut UnitRng) -> Summary {
         let sc = self.sc;
         self.rows.set_floor((self.floor / self.scale) as Weight);
+        if let Some(powers) = &self.powers {
+            self.floor_power = powers.floor_power(self.rows.floor());
+        }
         let mut summary = Summary {
             finished: 0,
             sum: 0.0,
@@ -188,10 +197,16 @@ impl<'a> Proportional<'a> {
         self.candidates += area as u64;
         let (offset, source) = (sc.forward_offset(a, from), a * sc.slots() + from);
         let taus = &self.tau.values()[offset..][..area];
-        let (beta, alpha, floor) = (self.p.beta, self.p.alpha as Weight, self.rows.floor());
+        let beta = self.p.beta;
         let position = if self.by_direction {
+            let trails = Trails {
+                taus,
+                powers: (self.powers.as_mut()).map(|p| p.row(source, offset, taus, mv.mask)),
+                floor: self.rows.floor(),
+                floor_power: self.floor_power,
+            };
             let weights = &mut self.weights[..area];
-            weigh(sc, &mut self.eta, &mv, beta, taus, floor, alpha, weights);
+            weigh(sc, &mut self.eta, &mv, beta, trails, weights);
             self.filter.apply(true, a, from, previous, window, weights);
             let total = f64::from(sum(weights));
             if total <= 0.0 || !total.is_finite() {
@@ -200,8 +215,14 @@ impl<'a> Proportional<'a> {
             roulette_weights(weights, rng.unit() * total, total)
         } else {
             if !self.rows.is_fresh(source) {
+                let trails = Trails {
+                    taus,
+                    powers: (self.powers.as_mut()).map(|p| p.row(source, offset, taus, mv.mask)),
+                    floor: self.rows.floor(),
+                    floor_power: self.floor_power,
+                };
                 let weights = self.rows.slot_mut(offset, area);
-                weigh(sc, &mut self.eta, &mv, beta, taus, floor, alpha, weights);
+                weigh(sc, &mut self.eta, &mv, beta, trails, weights);
                 if self.filter.is_active() {
                     self.filter.apply(true, a, from, None, window, weights);
                 }
@@ -234,18 +255,33 @@ impl<'a> Proportional<'a> {
         }
         self.scale = 1.0;
         self.rows.clear();
+        if let Some(powers) = &mut self.powers {
+            powers.rewritten();
+        }
     }
 
     /// τ ← τ + 1/L on every edge of a start-to-goal path of length L, then at most `cap`.
     pub(super) fn deposit(&mut self, slots: &[u32], cost: f64, cap: f64) {
-        let (scale, floor) = (self.scale, self.floor);
-        self.tau.for_each_on_trail(self.sc, slots, |t| {
+        let (sc, scale, floor) = (self.sc, self.scale, self.floor);
+        for a in 0..sc.segments() {
+            let (from, to) = (slots[a] as usize, slots[a + 1] as usize);
+            let source = a * sc.slots() + from;
+            let edge = edge_index(sc, a, from, to);
+            if let Some(powers) = &mut self.powers {
+                let (offset, area) = (
+                    sc.forward_offset(a, from),
+                    sc.forward_window(a, from).area(),
+                );
+                let taus = &self.tau.values()[offset..offset + area];
+                powers.row(source, offset, taus, sc.forward_mask(a, from));
+            }
+            let t = &mut self.tau.values_mut()[edge];
             let tau = deposit_rule(f64::from(*t).max(floor / scale) * scale, cost);
-            *t = (tau.min(cap) / scale) as Weight
-        });
-        let plane = self.sc.slots();
-        for (a, &from) in slots[..self.sc.segments()].iter().enumerate() {
-            self.rows.invalidate(a * plane + from as usize);
+            *t = (tau.min(cap) / scale) as Weight;
+            if let Some(powers) = &mut self.powers {
+                powers.set(edge, *t);
+            }
+            self.rows.invalidate(source);
         }
     }
 
@@ -259,6 +295,9 @@ impl<'a> Proportional<'a> {
         self.scale = 1.0;
         self.floor = lo;
         self.rows.clear();
+        if let Some(powers) = &mut self.powers {
+            powers.rewritten();
+        }
     }
 
     /// Every trail to `value` (MMAS's re-initialisation), the lower limit kept as `floor`.
@@ -268,6 +307,9 @@ impl<'a> Proportional<'a> {
         }
         self.scale = 1.0;
         self.rows.clear();
+        if let Some(powers) = &mut self.powers {
+            powers.reset(value as Weight);
+        }
     }
 
     /// τ of every edge of the store, max(floor, scale·τ') (forbidden edges read `floor`).
@@ -303,19 +345,26 @@ impl<'a> Proportional<'a> {
     }
 }
 
-/// The weights max(τ', floor)^α·η^β of `mv`'s window into `out` (its area), 0 where the mask
+/// What the weighing reads of a window's trails: the stored τ', their powers τ'^α when α ≠ 1
+/// (`None`: α = 1), the lower limit f in stored units and f^α.
+#[derive(Clone, Copy)]
+struct Trails<'t> {
+    taus: &'t [Weight],
+    powers: Option<&'t [Weight]>,
+    floor: Weight,
+    floor_power: Weight,
+}
+
+/// The weights max(τ', f)^α·η^β of `mv`'s window into `out` (its area), 0 where the mask
 /// forbids the move. η^β is one contiguous run for a source's own row, or for whole grid rows
 /// of the offset table: then one flat loop, else one loop per window row.
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn weigh<'a>(
     sc: &'a Scenario,
     eta: &mut EtaCache<'a>,
     mv: &Move,
     beta: f64,
-    taus: &[Weight],
-    floor: Weight,
-    alpha: Weight,
+    trails: Trails,
     out: &mut [Weight],
 ) {
     let (window, mask) = (mv.window, mv.mask);
@@ -329,7 +378,7 @@ fn weigh<'a>(
         None => None,
     };
     if let Some(eta_run) = flat {
-        weigh_run(out, taus, eta_run, mask, floor, alpha);
+        weigh_run(out, trails, eta_run, mask);
     } else {
         for_each_window_row(
             window,
@@ -338,41 +387,42 @@ fn weigh<'a>(
             |position, i, _| {
                 let eta_row = eta.offset_row(sc, source, i, window.k0 as usize, width);
                 let range = position..position + width;
-                weigh_run(
-                    &mut out[range.clone()],
-                    &taus[range.clone()],
-                    eta_row,
-                    &mask[range],
-                    floor,
-                    alpha,
-                );
+                let trails = Trails {
+                    taus: &trails.taus[range.clone()],
+                    powers: trails.powers.map(|p| &p[range.clone()]),
+                    ..trails
+                };
+                weigh_run(&mut out[range.clone()], trails, eta_row, &mask[range]);
             },
         );
     }
 }
 
-/// out = max(τ', floor)^α·η^β where the mask allows the move, else 0 (α = 1, the default,
-/// keeps it a plain product that vectorises).
+/// out = max(τ', f)^α·η^β where the mask allows the move, else 0. With α = 1 a plain product;
+/// else τ'^α where τ' > f and f^α elsewhere, the two values max(τ', f)^α takes (ties give the
+/// same f32), so that the loop has no `powf` and vectorises.
 #[inline(always)]
-fn weigh_run(
-    out: &mut [Weight],
-    taus: &[Weight],
-    eta: &[Weight],
-    mask: &[u8],
-    floor: Weight,
-    alpha: Weight,
-) {
+fn weigh_run(out: &mut [Weight], trails: Trails, eta: &[Weight], mask: &[u8]) {
     let n = out.len();
-    let (taus, eta, mask) = (&taus[..n], &eta[..n], &mask[..n]);
-    if alpha == 1.0 {
-        for c in 0..n {
-            let w = taus[c].max(floor) * eta[c];
-            out[c] = if mask[c] != 0 { w } else { 0.0 };
+    let (taus, eta, mask, floor) = (&trails.taus[..n], &eta[..n], &mask[..n], trails.floor);
+    match trails.powers {
+        None => {
+            for c in 0..n {
+                let w = taus[c].max(floor) * eta[c];
+                out[c] = if mask[c] != 0 { w } else { 0.0 };
+            }
         }
-    } else {
-        for c in 0..n {
-            let w = taus[c].max(floor).powf(alpha) * eta[c];
-            out[c] = if mask[c] != 0 { w } else { 0.0 };
+        Some(powers) => {
+            let (powers, floor_power) = (&powers[..n], trails.floor_power);
+            for c in 0..n {
+                let power = if taus[c] > floor {
+                    powers[c]
+                } else {
+                    floor_power
+                };
+                let w = power * eta[c];
+                out[c] = if mask[c] != 0 { w } else { 0.0 };
+            }
         }
     }
 }
