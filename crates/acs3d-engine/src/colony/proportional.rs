@@ -226,8 +226,7 @@ impl<'a> Proportional<'a> {
                 if self.filter.is_active() {
                     self.filter.apply(true, a, from, None, window, weights);
                 }
-                let total = f64::from(sum(weights));
-                self.rows.seal(source, offset, area, total);
+                self.rows.seal(source, offset, area);
             }
             let total = self.rows.total(source);
             if total <= 0.0 || !total.is_finite() {

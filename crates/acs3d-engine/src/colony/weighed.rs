@@ -1,6 +1,6 @@
 //! The weighed windows of the random-proportional rule (AS and MMAS), kept per source until the
-//! trails under them change, with what a roulette draw over them needs: the weight sum, whether
-//! its cumulative sums are exact, and the cumulative sum at the end of every block.
+//! trails under them change, with what a roulette draw over them needs: the weight sum and the
+//! roulette's running sum at the end of every block of 32 weights.
 //!
 //! AS and MMAS have no local update, so the weights τ'^α·η^β of a window (ACOTSP's `total`
 //! matrix) stay the same for every ant of an iteration, and, where no ant deposited, longer.
@@ -8,13 +8,14 @@
 //! times the construction of an iteration on paper-seabed, so a row is weighed here when an ant
 //! first needs it and kept until a deposit on it, or a change of the whole store (a new lower
 //! limit, a fold of the scale, a clamp or a reset), makes it stale. A draw then reads the same f32
-//! weights, the same lane sum and the same roulette position as weighing the window again would:
-//! runs stay bit-identical.
+//! weights and the same lane sum, and finds the position `kernels::roulette` finds (the running
+//! sums at the block ends are its own), so runs stay bit-identical; it scans one block instead of
+//! the window up to the target.
 
-use super::kernels::{Weight, roulette};
+use super::kernels::Weight;
 use crate::model::Scenario;
 
-/// Weights per block of the cumulative sums (the block of `kernels::roulette_weights`).
+/// Weights per block of the running sums (a multiple of 4, the lanes of `kernels::sum`).
 const BLOCK: usize = 32;
 
 /// 2^28, the exact-sum ratio of `kernels::roulette_weights`.
@@ -27,12 +28,9 @@ struct Row {
     stamp: u32,
     /// The lane sum of the weights ([`super::kernels::sum`]), in f64.
     total: f64,
-    /// Whether every cumulative sum of the weights is exact in f64 (then the cumulative sums of
-    /// the blocks are too, and a draw may start from the block that holds its target).
-    exact: bool,
     /// The last position with a positive weight (where rounding at the very end falls).
     last_positive: u32,
-    /// Where the row's block sums start in [`WeighedRows::cumulative`].
+    /// Where the row's running sums start in [`WeighedRows::cumulative`].
     blocks: usize,
 }
 
@@ -40,7 +38,7 @@ struct Row {
 pub(super) struct WeighedRows {
     weights: Vec<Weight>,
     rows: Vec<Row>,
-    /// Per row and block, the exact sum of the row's weights up to the end of the block.
+    /// Per row and block, the running sum of `roulette` over the row at the end of the block.
     cumulative: Vec<f64>,
     epoch: u32,
     /// The lower limit in stored units the rows were weighed with.
@@ -57,7 +55,6 @@ impl WeighedRows {
                 rows.push(Row {
                     stamp: 0,
                     total: 0.0,
-                    exact: false,
                     last_positive: 0,
                     blocks,
                 });
@@ -113,28 +110,66 @@ impl WeighedRows {
         &mut self.weights[offset..offset + area]
     }
 
-    /// Marks the row of `source` (weights at `offset`, `area` of them) fresh, with the lane sum
-    /// `total` of its weights: finds whether its cumulative sums are exact (the test of
-    /// `roulette_weights`) and, if so, the cumulative sum at the end of every block.
+    /// Marks the row of `source` (weights at `offset`, `area` of them) fresh, in one pass over
+    /// its weights when their cumulative sums are exact (the test of `roulette_weights`, where
+    /// the order of the additions changes nothing), else in a second, one weight after another:
+    /// their lane sum (in the order of [`super::kernels::sum`]) and the running sum at the end of
+    /// every block.
     #[inline(always)]
-    pub(super) fn seal(&mut self, source: usize, offset: usize, area: usize, total: f64) {
+    pub(super) fn seal(&mut self, source: usize, offset: usize, area: usize) {
         let weights = &self.weights[offset..offset + area];
-        let smallest = smallest_positive(weights);
+        let start = self.rows[source].blocks;
+        let cumulative = &mut self.cumulative[start..start + area.div_ceil(BLOCK)];
+        // BLOCK is a multiple of 4, so the lane sum's groups of four never straddle two blocks
+        // and its remainder is the last block's.
+        let mut lanes: [Weight; 4] = [0.0; 4];
+        let mut least = [Weight::INFINITY; 4];
+        let mut acc = 0.0;
+        for (cell, block) in cumulative.iter_mut().zip(weights.chunks(BLOCK)) {
+            let mut sums = [0.0f64; 4];
+            let mut groups = block.chunks_exact(4);
+            for group in &mut groups {
+                for lane in 0..4 {
+                    let w = group[lane];
+                    lanes[lane] += w;
+                    sums[lane] += f64::from(w);
+                    least[lane] = if w > 0.0 && w < least[lane] {
+                        w
+                    } else {
+                        least[lane]
+                    };
+                }
+            }
+            let mut rest = 0.0;
+            for &w in groups.remainder() {
+                rest += f64::from(w);
+                least[0] = if w > 0.0 && w < least[0] { w } else { least[0] };
+            }
+            // In any order: when the row is exact every partial sum is (see `roulette_weights`).
+            acc += (sums[0] + sums[1]) + (sums[2] + sums[3]) + rest;
+            *cell = acc;
+        }
+        let tail = &weights[area / 4 * 4..];
+        let total = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail.iter().sum::<Weight>();
+        let total = f64::from(total);
+        let smallest = least.iter().copied().fold(Weight::INFINITY, Weight::min);
         let exact = total <= f64::from(smallest) * EXACT_SUM_RATIO && area <= (1 << 20);
-        let row = &mut self.rows[source];
-        row.stamp = self.epoch;
-        row.total = total;
-        row.exact = exact;
-        row.last_positive = weights.iter().rposition(|&w| w > 0.0).unwrap_or(0) as u32;
-        if exact {
-            let start = row.blocks;
-            let out = &mut self.cumulative[start..start + area.div_ceil(BLOCK)];
+        if !exact {
+            // The running sums of `roulette` itself, one weight after another.
             let mut acc = 0.0;
-            for (cell, chunk) in out.iter_mut().zip(weights.chunks(BLOCK)) {
-                acc += block_sum(chunk);
+            for (cell, block) in cumulative.iter_mut().zip(weights.chunks(BLOCK)) {
+                for &w in block {
+                    if w > 0.0 {
+                        acc += f64::from(w);
+                    }
+                }
                 *cell = acc;
             }
         }
+        let row = &mut self.rows[source];
+        row.stamp = self.epoch;
+        row.total = total;
+        row.last_positive = weights.iter().rposition(|&w| w > 0.0).unwrap_or(0) as u32;
     }
 
     /// The lane sum of the weights of the fresh row of `source`.
@@ -149,11 +184,8 @@ impl WeighedRows {
     pub(super) fn draw(&self, source: usize, offset: usize, area: usize, target: f64) -> usize {
         let row = self.rows[source];
         let weights = &self.weights[offset..offset + area];
-        if !row.exact {
-            return roulette(weights, target);
-        }
-        // The first block whose cumulative sum passes the target; before it the sum is exact,
-        // so the scan inside it adds the same numbers to the same value as the whole scan would.
+        // The running sum only grows, so the first block whose sum at its end passes the target
+        // holds the draw; the scan inside it starts from the sum `roulette` has there.
         let start = row.blocks;
         let cumulative = &self.cumulative[start..start + area.div_ceil(BLOCK)];
         let block = cumulative.partition_point(|&c| c <= target);
@@ -176,40 +208,4 @@ impl WeighedRows {
         }
         row.last_positive as usize
     }
-}
-
-/// The smallest positive weight (∞ for none), in eight lanes as `roulette_weights` finds it.
-#[inline(always)]
-fn smallest_positive(weights: &[Weight]) -> Weight {
-    let mut lanes = [Weight::INFINITY; 8];
-    let mut chunks = weights.chunks_exact(8);
-    for chunk in &mut chunks {
-        for lane in 0..8 {
-            let w = chunk[lane];
-            lanes[lane] = if w > 0.0 && w < lanes[lane] {
-                w
-            } else {
-                lanes[lane]
-            };
-        }
-    }
-    let mut smallest = lanes.iter().copied().fold(Weight::INFINITY, Weight::min);
-    for &w in chunks.remainder() {
-        smallest = if w > 0.0 && w < smallest { w } else { smallest };
-    }
-    smallest
-}
-
-/// Sum of one block in four f64 lanes (exact whenever the row is).
-#[inline(always)]
-fn block_sum(weights: &[Weight]) -> f64 {
-    let mut lanes = [0.0f64; 4];
-    let mut chunks = weights.chunks_exact(4);
-    for chunk in &mut chunks {
-        for lane in 0..4 {
-            lanes[lane] += f64::from(chunk[lane]);
-        }
-    }
-    let rest: f64 = chunks.remainder().iter().map(|&w| f64::from(w)).sum();
-    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + rest
 }
