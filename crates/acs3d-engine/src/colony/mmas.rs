@@ -110,7 +110,9 @@ pub(crate) fn half_mean_candidates(sc: &Scenario) -> f64 {
     for a in 0..sc.segments() {
         let (mut sources, mut candidates) = (0usize, 0usize);
         for from in 0..sc.slots() {
-            let allowed = sc.forward_mask(a, from).iter().filter(|&&m| m == 1).count();
+            let mask = sc.forward_mask(a, from);
+            // A sum rather than a filtered count, so that it vectorises (once per run).
+            let allowed: usize = mask.iter().map(|&m| usize::from(m == 1)).sum();
             if allowed > 0 {
                 sources += 1;
                 candidates += allowed;

@@ -31,14 +31,14 @@ impl Pheromone {
             ),
             PheromoneStore::Edge => {
                 let mut taus = vec![0.0; sc.forward_area()];
+                let tau0 = tau0 as Weight;
                 for a in 0..sc.segments() {
                     for from in 0..slots {
                         let mask = sc.forward_mask(a, from);
                         let run = &mut taus[sc.forward_offset(a, from)..][..mask.len()];
+                        // Every entry written, so that the loop vectorises.
                         for (tau, &allowed) in run.iter_mut().zip(mask) {
-                            if allowed == 1 {
-                                *tau = tau0 as Weight;
-                            }
+                            *tau = if allowed == 1 { tau0 } else { 0.0 };
                         }
                     }
                 }

@@ -250,7 +250,7 @@ impl<'a> Proportional<'a> {
         }
         let (old, floor) = (self.scale, self.floor);
         for tau in self.tau.values_mut() {
-            *tau = (evaporation_rule(f64::from(*tau) * old, rho)).max(floor) as Weight;
+            *tau = at_least(evaporation_rule(f64::from(*tau) * old, rho), floor) as Weight;
         }
         self.scale = 1.0;
         self.rows.clear();
@@ -288,8 +288,16 @@ impl<'a> Proportional<'a> {
     /// lazy floor can only rise); the floor becomes `lo`.
     pub(super) fn clamp_all(&mut self, lo: f64, hi: f64) {
         let (scale, floor) = (self.scale, self.floor);
+        assert!(lo <= hi, "trail limits [{lo}, {hi}]");
         for tau in self.tau.values_mut() {
-            *tau = (f64::from(*tau) * scale).max(floor).clamp(lo, hi) as Weight;
+            let tau_lo = at_least(f64::from(*tau) * scale, floor);
+            *tau = if tau_lo < lo {
+                lo
+            } else if tau_lo > hi {
+                hi
+            } else {
+                tau_lo
+            } as Weight;
         }
         self.scale = 1.0;
         self.floor = lo;
@@ -424,6 +432,13 @@ fn weigh_run(out: &mut [Weight], trails: Trails, eta: &[Weight], mask: &[u8]) {
             }
         }
     }
+}
+
+/// max(τ, floor) for the passes over the whole store: `f64::max` on the non-negative, non-NaN
+/// values trails hold (the same value), as a comparison that vectorises.
+#[inline(always)]
+fn at_least(tau: f64, floor: f64) -> f64 {
+    if tau > floor { tau } else { floor }
 }
 
 /// The evaporation of AS and MMAS: τ ← (1 − ρ)·τ.
