@@ -221,18 +221,18 @@ impl<'a> Proportional<'a> {
                     floor: self.rows.floor(),
                     floor_power: self.floor_power,
                 };
-                let weights = self.rows.slot_mut(offset, area);
+                let weights = self.rows.slot_mut(source, area);
                 weigh(sc, &mut self.eta, &mv, beta, trails, weights);
                 if self.filter.is_active() {
                     self.filter.apply(true, a, from, None, window, weights);
                 }
-                self.rows.seal(source, offset, area);
+                self.rows.seal(source, area);
             }
             let total = self.rows.total(source);
             if total <= 0.0 || !total.is_finite() {
                 return None;
             }
-            self.rows.draw(source, offset, area, rng.unit() * total)
+            self.rows.draw(source, area, rng.unit() * total)
         };
         let i = window.i0 as usize + position / width;
         let k = window.k0 as usize + position % width;

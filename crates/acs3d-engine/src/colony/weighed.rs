@@ -21,25 +21,34 @@ const BLOCK: usize = 32;
 /// 2^28, the exact-sum ratio of `kernels::roulette_weights`.
 const EXACT_SUM_RATIO: f64 = (1u64 << 28) as f64;
 
+/// Rows kept at once, direct-mapped by source: the sources one iteration's ants leave from
+/// (at most ants × planes, a few hundred on the paper's scenarios) mostly find a row of their
+/// own, and the table stays small enough for the caches, where a row per source would spread
+/// the weights over a store as large as the pheromone's.
+const TABLE_ROWS: usize = 1024;
+
 /// What a draw over one weighed window needs besides its weights.
 #[derive(Clone, Copy)]
 struct Row {
+    /// The source whose window the row holds.
+    source: usize,
     /// The epoch the row was weighed in; 0: never, or stale after a deposit.
     stamp: u32,
     /// The lane sum of the weights ([`super::kernels::sum`]), in f64.
     total: f64,
     /// The last position with a positive weight (where rounding at the very end falls).
     last_positive: u32,
-    /// Where the row's running sums start in [`WeighedRows::cumulative`].
-    blocks: usize,
 }
 
-/// The weighed windows of one run, in the layout of the forward edge store.
+/// The weighed windows of one run: [`TABLE_ROWS`] rows of the largest window's area.
 pub(super) struct WeighedRows {
     weights: Vec<Weight>,
     rows: Vec<Row>,
     /// Per row and block, the running sum of `roulette` over the row at the end of the block.
     cumulative: Vec<f64>,
+    /// The largest window's area, and its number of blocks.
+    capacity: usize,
+    blocks: usize,
     epoch: u32,
     /// The lower limit in stored units the rows were weighed with.
     floor: Weight,
@@ -47,28 +56,35 @@ pub(super) struct WeighedRows {
 
 impl WeighedRows {
     pub(super) fn new(sc: &Scenario) -> WeighedRows {
-        let (segments, slots) = (sc.segments(), sc.slots());
-        let mut blocks = 0usize;
-        let mut rows = Vec::with_capacity(segments * slots);
-        for a in 0..segments {
-            for from in 0..slots {
-                rows.push(Row {
+        let capacity = (0..sc.segments())
+            .flat_map(|a| (0..sc.slots()).map(move |from| sc.forward_window(a, from).area()))
+            .max()
+            .unwrap_or(0);
+        let blocks = capacity.div_ceil(BLOCK);
+        WeighedRows {
+            weights: vec![0.0; TABLE_ROWS * capacity],
+            rows: vec![
+                Row {
+                    source: usize::MAX,
                     stamp: 0,
                     total: 0.0,
                     last_positive: 0,
-                    blocks,
-                });
-                blocks += sc.forward_window(a, from).area().div_ceil(BLOCK);
-            }
-        }
-        WeighedRows {
-            // Zeroed pages are mapped on first touch: only the rows ants visit cost memory.
-            weights: vec![0.0; sc.forward_area()],
-            rows,
-            cumulative: vec![0.0; blocks],
+                };
+                TABLE_ROWS
+            ],
+            cumulative: vec![0.0; TABLE_ROWS * blocks],
+            capacity,
+            blocks,
             epoch: 1,
             floor: 0.0,
         }
+    }
+
+    /// The table row of `source` (Fibonacci hashing, so that neighbouring sources spread).
+    #[inline(always)]
+    fn slot(source: usize) -> usize {
+        const SHIFT: u32 = u64::BITS - TABLE_ROWS.trailing_zeros();
+        ((source as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> SHIFT) as usize
     }
 
     /// Every row is stale (the stored trails changed everywhere).
@@ -94,20 +110,31 @@ impl WeighedRows {
     /// The row of `source` (a·slots + from) is stale (a deposit changed one of its trails).
     #[inline]
     pub(super) fn invalidate(&mut self, source: usize) {
-        self.rows[source].stamp = 0;
+        let row = &mut self.rows[Self::slot(source)];
+        if row.source == source {
+            row.stamp = 0;
+        }
     }
 
-    /// Whether the row of `source` holds its current weights.
+    /// Whether the table holds the current weights of `source`'s window.
     #[inline(always)]
     pub(super) fn is_fresh(&self, source: usize) -> bool {
-        self.rows[source].stamp == self.epoch
+        let row = &self.rows[Self::slot(source)];
+        row.source == source && row.stamp == self.epoch
     }
 
-    /// The `area` weights of the row at `offset` of the edge store, to be weighed and then
-    /// handed to [`WeighedRows::seal`].
+    /// The `area` weights of `source`'s row (taking it from the source it held), to be weighed
+    /// and then handed to [`WeighedRows::seal`].
     #[inline(always)]
-    pub(super) fn slot_mut(&mut self, offset: usize, area: usize) -> &mut [Weight] {
-        &mut self.weights[offset..offset + area]
+    pub(super) fn slot_mut(&mut self, source: usize, area: usize) -> &mut [Weight] {
+        let slot = Self::slot(source);
+        self.rows[slot] = Row {
+            source,
+            stamp: 0,
+            total: 0.0,
+            last_positive: 0,
+        };
+        &mut self.weights[slot * self.capacity..][..area]
     }
 
     /// Marks the row of `source` (weights at `offset`, `area` of them) fresh, in one pass over
@@ -116,10 +143,10 @@ impl WeighedRows {
     /// their lane sum (in the order of [`super::kernels::sum`]) and the running sum at the end of
     /// every block.
     #[inline(always)]
-    pub(super) fn seal(&mut self, source: usize, offset: usize, area: usize) {
-        let weights = &self.weights[offset..offset + area];
-        let start = self.rows[source].blocks;
-        let cumulative = &mut self.cumulative[start..start + area.div_ceil(BLOCK)];
+    pub(super) fn seal(&mut self, source: usize, area: usize) {
+        let slot = Self::slot(source);
+        let weights = &self.weights[slot * self.capacity..][..area];
+        let cumulative = &mut self.cumulative[slot * self.blocks..][..area.div_ceil(BLOCK)];
         // BLOCK is a multiple of 4, so the lane sum's groups of four never straddle two blocks
         // and its remainder is the last block's.
         let mut lanes: [Weight; 4] = [0.0; 4];
@@ -166,7 +193,7 @@ impl WeighedRows {
                 *cell = acc;
             }
         }
-        let row = &mut self.rows[source];
+        let row = &mut self.rows[slot];
         row.stamp = self.epoch;
         row.total = total;
         row.last_positive = weights.iter().rposition(|&w| w > 0.0).unwrap_or(0) as u32;
@@ -175,19 +202,19 @@ impl WeighedRows {
     /// The lane sum of the weights of the fresh row of `source`.
     #[inline(always)]
     pub(super) fn total(&self, source: usize) -> f64 {
-        self.rows[source].total
+        self.rows[Self::slot(source)].total
     }
 
     /// The roulette position of `target` (at most the row's total) over the fresh row of `source`
     /// at `offset`: the position `roulette_weights` finds over the same weights.
     #[inline(always)]
-    pub(super) fn draw(&self, source: usize, offset: usize, area: usize, target: f64) -> usize {
-        let row = self.rows[source];
-        let weights = &self.weights[offset..offset + area];
+    pub(super) fn draw(&self, source: usize, area: usize, target: f64) -> usize {
+        let slot = Self::slot(source);
+        let row = self.rows[slot];
+        let weights = &self.weights[slot * self.capacity..][..area];
         // The running sum only grows, so the first block whose sum at its end passes the target
         // holds the draw; the scan inside it starts from the sum `roulette` has there.
-        let start = row.blocks;
-        let cumulative = &self.cumulative[start..start + area.div_ceil(BLOCK)];
+        let cumulative = &self.cumulative[slot * self.blocks..][..area.div_ceil(BLOCK)];
         let block = cumulative.partition_point(|&c| c <= target);
         if block == cumulative.len() {
             return row.last_positive as usize;
