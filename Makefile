@@ -15,15 +15,14 @@
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
 #   make currents   basic vs improved on the NorKyst-800m currents (time objective), comparison,
 #                   figures and the time- vs length-optimal routes table -> results/currents/
-#   make tuned      tune basic and improved with the same budget, test the elites -> results/tune/
-#   make tuned-all  the same for basic, improved, as and mmas (experiments/tune-mmas.toml) -> results/tune-all/
+#   make tuned      tune basic, improved, as and mmas with the same budget, test the elites -> results/tune/
 #   make anytime    ERT and runtime ECDFs of results/paper again (needs its convergence.csv: make paper)
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
 
 CARGO ?= cargo
 ACS3D := $(CARGO) run --release -q -p acs3d --
 
-.PHONY: build sweep sweep-full run test layers bench lint paper ablation suite real currents tuned tuned-all anytime
+.PHONY: build sweep sweep-full run test layers bench lint paper ablation suite real currents tuned anytime
 
 # Not behind -q: the first build compiles every dependency (about 5 minutes on 2 cores).
 build:
@@ -95,11 +94,6 @@ currents: build
 # tuning in results/tune/ is continued from its journal, so this only re-runs the test.
 tuned: build
 	$(ACS3D) tune experiments/tune.toml --out results/tune --test
-
-# The four colonies (basic, improved, as, mmas) tuned with the same budget and tested on the same
-# test seeds (docs/tuning.md, "Four colonies"); results/tune/ is not touched.
-tuned-all: build
-	$(ACS3D) tune experiments/tune-mmas.toml --out results/tune-all --test
 
 # docs/anytime.md. Rewrites results/paper/anytime*.csv and figures/anytime_* (committed, and
 # written by make paper too). convergence.csv is not committed, so `make paper` must have run here.

@@ -268,3 +268,61 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, .. ProptestConfig::default() })]
+
+    /// The kept windows, powers and block sums change no draw: AS and MMAS build the same paths
+    /// as a colony that weighs every move with one `powf` per candidate, through deposits,
+    /// folds of the scale (large ρ), the clamp of a falling τmax and a restart.
+    #[test]
+    fn kept_windows_draw_what_weighing_every_move_draws(
+        seed in any::<u64>(),
+        rho in prop_oneof![0.01..0.2f64, 0.8..1.0f64],
+        p_best in 0.001..0.9f64,
+        alpha in prop_oneof![Just(1.0f64), 0.0..3.0f64],
+        goal in any::<bool>(),
+        mmas in any::<bool>(),
+    ) {
+        static SPHERES: std::sync::OnceLock<Scenario> = std::sync::OnceLock::new();
+        let sc = SPHERES.get_or_init(|| crate::builtin("paper-spheres").unwrap().build().unwrap());
+        let p = ColonyParams {
+            ants: 6,
+            rho,
+            p_best,
+            alpha,
+            heuristic: if goal { crate::Heuristic::Goal } else { crate::Heuristic::Segment },
+            ..ColonyParams::default()
+        };
+        let optimum = sc.optimum().unwrap().cost;
+        let greedy = greedy_length(sc, &p, optimum);
+        let mut states = [MmasState::new(sc, &p, greedy), MmasState::new(sc, &p, greedy)];
+        let tau_init = if mmas { states[0].tau_max } else { 1.0 / (p.rho * greedy) };
+        let mut kept = Proportional::new(sc, caches(), &p, tau_init);
+        let mut reference = Proportional::new(sc, caches(), &p, tau_init);
+        reference.weigh_every_move();
+        let mut rngs = [UnitRng::new(seed), UnitRng::new(seed)];
+        for it in 0..20 {
+            for (k, colony) in [&mut kept, &mut reference].into_iter().enumerate() {
+                if mmas && it == 0 {
+                    colony.floor = states[k].tau_min;
+                }
+                let summary = colony.construct(&mut rngs[k]);
+                if mmas {
+                    let ib = colony.improves(&summary, None);
+                    states[k].update(sc, colony, it, ib);
+                    if it == 12 {
+                        states[k].restart(colony, it + 1);
+                    }
+                } else {
+                    as_update(colony, p.rho);
+                }
+            }
+            for (a, b) in kept.ants.iter().zip(&reference.ants) {
+                prop_assert_eq!(&a.slots, &b.slots, "iteration {}", it);
+                prop_assert_eq!(a.cost.to_bits(), b.cost.to_bits());
+                prop_assert_eq!(a.alive, b.alive);
+            }
+        }
+    }
+}

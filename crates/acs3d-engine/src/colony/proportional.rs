@@ -204,6 +204,7 @@ impl<'a> Proportional<'a> {
                 powers: (self.powers.as_mut()).map(|p| p.row(source, offset, taus, mv.mask)),
                 floor: self.rows.floor(),
                 floor_power: self.floor_power,
+                alpha: self.p.alpha as Weight,
             };
             let weights = &mut self.weights[..area];
             weigh(sc, &mut self.eta, &mv, beta, trails, weights);
@@ -220,6 +221,7 @@ impl<'a> Proportional<'a> {
                     powers: (self.powers.as_mut()).map(|p| p.row(source, offset, taus, mv.mask)),
                     floor: self.rows.floor(),
                     floor_power: self.floor_power,
+                    alpha: self.p.alpha as Weight,
                 };
                 let weights = self.rows.slot_mut(source, area);
                 weigh(sc, &mut self.eta, &mv, beta, trails, weights);
@@ -319,6 +321,14 @@ impl<'a> Proportional<'a> {
         }
     }
 
+    /// The colony as it was before windows and powers were kept: every move weighs its window
+    /// with one `powf` per candidate (the tests' reference).
+    #[cfg(test)]
+    pub(super) fn weigh_every_move(&mut self) {
+        self.by_direction = true;
+        self.powers = None;
+    }
+
     /// τ of every edge of the store, max(floor, scale·τ') (forbidden edges read `floor`).
     #[cfg(test)]
     pub(super) fn effective(&self) -> Vec<f64> {
@@ -360,6 +370,7 @@ struct Trails<'t> {
     powers: Option<&'t [Weight]>,
     floor: Weight,
     floor_power: Weight,
+    alpha: Weight,
 }
 
 /// The weights max(τ', f)^α·η^β of `mv`'s window into `out` (its area), 0 where the mask
@@ -413,9 +424,17 @@ fn weigh_run(out: &mut [Weight], trails: Trails, eta: &[Weight], mask: &[u8]) {
     let n = out.len();
     let (taus, eta, mask, floor) = (&trails.taus[..n], &eta[..n], &mask[..n], trails.floor);
     match trails.powers {
-        None => {
+        None if trails.alpha == 1.0 => {
             for c in 0..n {
                 let w = taus[c].max(floor) * eta[c];
+                out[c] = if mask[c] != 0 { w } else { 0.0 };
+            }
+        }
+        // The rule as written, one `powf` per candidate: only for the tests' reference colony
+        // (`weigh_every_move`), since a run with α ≠ 1 always keeps the powers.
+        None => {
+            for c in 0..n {
+                let w = taus[c].max(floor).powf(trails.alpha) * eta[c];
                 out[c] = if mask[c] != 0 { w } else { 0.0 };
             }
         }
@@ -451,4 +470,47 @@ pub(crate) fn evaporation_rule(tau: f64, rho: f64) -> f64 {
 #[inline]
 pub(crate) fn deposit_rule(tau: f64, length: f64) -> f64 {
     tau + 1.0 / length
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        /// τ^α·η^β with kept powers: τ'^α above the floor and f^α below it give the bits of
+        /// max(τ', f)^α·η^β computed with one `powf` per candidate.
+        #[test]
+        fn tau_alpha_eta_beta_from_kept_powers_is_the_powf_weight(
+            cells in proptest::collection::vec((0.0f32..4.0, 1e-6f32..2.0, 0u8..4), 1..80),
+            floor in prop_oneof![Just(0.0f32), 0.0f32..4.0],
+            alpha in prop_oneof![Just(0.0f32), Just(2.0f32), 0.0f32..3.0],
+        ) {
+            let taus: Vec<Weight> = cells.iter().map(|c| c.0).collect();
+            let eta: Vec<Weight> = cells.iter().map(|c| c.1).collect();
+            // Some trails exactly at the floor, where max(τ', f) ties.
+            let taus: Vec<Weight> = taus.iter().enumerate()
+                .map(|(i, &t)| if i % 7 == 3 { floor } else { t }).collect();
+            let mask: Vec<u8> = cells.iter().map(|c| u8::from(c.2 != 0)).collect();
+            let powers: Vec<Weight> = taus.iter().map(|t| t.powf(alpha)).collect();
+            let trails = Trails {
+                taus: &taus,
+                powers: Some(&powers),
+                floor,
+                floor_power: floor.powf(alpha),
+                alpha,
+            };
+            let mut kept = vec![0.0; taus.len()];
+            weigh_run(&mut kept, trails, &eta, &mask);
+            let mut reference = vec![0.0; taus.len()];
+            weigh_run(&mut reference, Trails { powers: None, ..trails }, &eta, &mask);
+            for c in 0..taus.len() {
+                let expected = if mask[c] != 0 { taus[c].max(floor).powf(alpha) * eta[c] } else { 0.0 };
+                prop_assert_eq!(reference[c].to_bits(), expected.to_bits());
+                prop_assert_eq!(kept[c].to_bits(), expected.to_bits(), "at {}", c);
+            }
+        }
+    }
 }

@@ -60,6 +60,11 @@ impl WeighedRows {
             .flat_map(|a| (0..sc.slots()).map(move |from| sc.forward_window(a, from).area()))
             .max()
             .unwrap_or(0);
+        Self::with_capacity(capacity)
+    }
+
+    /// A table for windows of at most `capacity` candidates.
+    fn with_capacity(capacity: usize) -> WeighedRows {
         let blocks = capacity.div_ceil(BLOCK);
         WeighedRows {
             weights: vec![0.0; TABLE_ROWS * capacity],
@@ -234,5 +239,108 @@ impl WeighedRows {
             }
         }
         row.last_positive as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::colony::kernels::{roulette, sum};
+    use proptest::prelude::*;
+
+    /// Weight runs as the colonies make them (zeros for forbidden moves), with a spread of
+    /// magnitudes that sometimes passes the exact-sum ratio, and a draw in [0, 1).
+    fn weight_runs() -> impl Strategy<Value = (Vec<Weight>, f64)> {
+        (
+            proptest::collection::vec((0u8..4, 0.0f64..1.0, 1.0f32..2.0), 1..500),
+            0u32..60,
+            -60i32..20,
+            0.0f64..1.0,
+        )
+            .prop_map(|(parts, spread, lowest, unit)| {
+                let weights = parts
+                    .into_iter()
+                    .map(|(zero, position, mantissa)| {
+                        let exponent = lowest + (position * f64::from(spread)) as i32;
+                        if zero == 0 {
+                            0.0
+                        } else {
+                            mantissa * (exponent as Weight).exp2()
+                        }
+                    })
+                    .collect();
+                (weights, unit)
+            })
+    }
+
+    fn sealed(weights: &[Weight], source: usize) -> WeighedRows {
+        let mut rows = WeighedRows::with_capacity(500);
+        rows.slot_mut(source, weights.len())
+            .copy_from_slice(weights);
+        rows.seal(source, weights.len());
+        rows
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(3000))]
+
+        /// Eq. (3.2) over a kept window: the lane sum of the weights, and the position the
+        /// one-by-one roulette wheel draws, wherever the target falls.
+        #[test]
+        fn eq_3_2_a_kept_window_draws_what_the_roulette_draws(
+            (weights, unit) in weight_runs(),
+            source in 0usize..100_000,
+        ) {
+            let rows = sealed(&weights, source);
+            let total = rows.total(source);
+            prop_assert_eq!(total.to_bits(), f64::from(sum(&weights)).to_bits());
+            prop_assume!(total > 0.0 && total.is_finite());
+            let n = weights.len();
+            prop_assert_eq!(rows.draw(source, n, unit * total), roulette(&weights, unit * total));
+            prop_assert_eq!(rows.draw(source, n, total), roulette(&weights, total));
+            let mut acc = 0.0;
+            for &w in &weights {
+                if w > 0.0 {
+                    acc += f64::from(w);
+                }
+                for probe in [acc, acc.next_down(), acc.next_up()] {
+                    prop_assert_eq!(rows.draw(source, n, probe), roulette(&weights, probe));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_kept_window_goes_stale_on_a_deposit_a_new_floor_or_a_rewrite() {
+        let weights = [1.0, 0.0, 2.0];
+        let mut rows = sealed(&weights, 7);
+        assert!(rows.is_fresh(7));
+        rows.invalidate(7);
+        assert!(!rows.is_fresh(7), "a deposit on the source");
+        let mut rows = sealed(&weights, 7);
+        rows.set_floor(0.0);
+        assert!(rows.is_fresh(7), "the same floor");
+        rows.set_floor(0.5);
+        assert!(!rows.is_fresh(7), "a new floor");
+        let mut rows = sealed(&weights, 7);
+        rows.clear();
+        assert!(!rows.is_fresh(7), "a pass over the whole store");
+    }
+
+    #[test]
+    fn a_source_sharing_a_row_takes_it_and_the_first_one_is_stale() {
+        let mut rows = sealed(&[1.0, 2.0], 3);
+        let other = (0..1_000_000)
+            .find(|&s| s != 3 && WeighedRows::slot(s) == WeighedRows::slot(3))
+            .expect("two sources share a row");
+        rows.slot_mut(other, 2).copy_from_slice(&[5.0, 0.0]);
+        rows.seal(other, 2);
+        assert!(rows.is_fresh(other) && !rows.is_fresh(3));
+        rows.invalidate(3);
+        assert!(
+            rows.is_fresh(other),
+            "invalidating the evicted source leaves the row alone"
+        );
+        assert_eq!(rows.draw(other, 2, 4.9), 0);
     }
 }
