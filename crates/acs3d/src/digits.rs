@@ -91,7 +91,7 @@ mod tests {
     #[test]
     fn equal_values_and_noise_keep_four_digits() {
         assert_eq!(distinct_digits(&[98.13, 98.13]), BASE_DIGITS);
-        // Two medians equal but for the rounding of their sums (results/tune-all).
+        // Two medians equal but for the rounding of their sums (results/tune, test.md).
         let (a, b) = (0.008055457925513883, 0.008055457925513734);
         assert_eq!(distinct_digits(&[a, b]), BASE_DIGITS);
         assert_eq!(distinct_digits(&[]), BASE_DIGITS);

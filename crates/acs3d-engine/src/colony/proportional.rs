@@ -6,8 +6,10 @@
 use super::candidates::Filter;
 use super::eta::EtaCache;
 use super::kernels::{Move, Weight, roulette_weights, sum};
-use super::pheromone::Pheromone;
+use super::pheromone::{Pheromone, edge_index};
 use super::random::UnitRng;
+use super::trail_powers::TrailPowers;
+use super::weighed::WeighedRows;
 use super::{ColonyCaches, ColonyParams, IterationRecord, PheromoneStore};
 use crate::graph::for_each_window_row;
 use crate::model::{Path, Scenario};
@@ -42,7 +44,15 @@ pub(super) struct Proportional<'a> {
     eta: EtaCache<'a>,
     /// Dead-end pruning and the turn limit (`candidates.rs`); inactive: never called.
     filter: Filter<'a>,
+    /// Whether the turn limit makes a window's weights depend on the ant's previous node.
+    by_direction: bool,
+    /// One move's weights when they depend on the previous node.
     weights: Vec<Weight>,
+    /// The windows weighed so far, while their trails stay as they were.
+    rows: WeighedRows,
+    /// τ'^α per edge when α ≠ 1, and f^α for the lower limit f of the construction.
+    powers: Option<TrailPowers>,
+    floor_power: Weight,
     pub ants: Vec<Trail>,
     pub candidates: u64,
     pub dead_ants: u64,
@@ -74,7 +84,11 @@ impl<'a> Proportional<'a> {
             floor: 0.0,
             eta,
             filter: Filter::new(sc, p.dead_ends),
+            by_direction: sc.turn_limit().is_some(),
             weights: vec![0.0; sc.slots()],
+            rows: WeighedRows::new(sc),
+            powers: TrailPowers::new(sc, p.alpha as Weight, tau_init as Weight),
+            floor_power: 0.0,
             ants: (0..p.ants)
                 .map(|_| Trail {
                     slots: vec![0; sc.planes()],
@@ -112,6 +126,10 @@ impl<'a> Proportional<'a> {
     #[inline(always)]
     fn construct_portable(&mut self, rng: &mut UnitRng) -> Summary {
         let sc = self.sc;
+        self.rows.set_floor((self.floor / self.scale) as Weight);
+        if let Some(powers) = &self.powers {
+            self.floor_power = powers.floor_power(self.rows.floor());
+        }
         let mut summary = Summary {
             finished: 0,
             sum: 0.0,
@@ -151,6 +169,9 @@ impl<'a> Proportional<'a> {
 
     /// The random-proportional rule: a target drawn with probability ∝ τ^α·η^β over the
     /// allowed set of `from` across segment `a`; `None` when nothing has positive weight.
+    ///
+    /// The window is weighed once and kept ([`WeighedRows`]) unless the turn limit makes its
+    /// weights depend on `previous`: then it is weighed for every move, as the ACS does.
     #[inline(always)]
     fn choose(
         &mut self,
@@ -160,64 +181,61 @@ impl<'a> Proportional<'a> {
         previous: Option<usize>,
     ) -> Option<usize> {
         let sc = self.sc;
-        let (window, mask) = (sc.forward_window(a, from), sc.forward_mask(a, from));
+        let window = sc.forward_window(a, from);
         if window.is_empty() {
             return None;
         }
+        let area = window.area();
         let mv = Move {
             forward: true,
             a,
             from,
             window,
-            mask,
+            mask: sc.forward_mask(a, from),
         };
-        let (area, width, nk) = (window.area(), (window.k1 - window.k0) as usize, sc.grid().1);
-        let source = sc.grid_index(from);
-        let beta = self.p.beta;
-        let cached = (!self.eta.by_offset()).then(|| self.eta.source_row(sc, &mv, beta));
-        let alpha = self.p.alpha as Weight;
-        let floor = (self.floor / self.scale) as Weight;
-        let taus = &self.tau.values()[sc.forward_offset(a, from)..][..area];
-        let (eta, weights) = (&self.eta, &mut self.weights);
-        // η^β is one contiguous run for a source's own row, or for whole grid rows of the
-        // offset table: then one flat loop, else one loop per window row.
-        let flat = match cached {
-            Some(row) => Some(eta.row_entries(row, 0, area)),
-            None if width == nk => Some(eta.whole_rows(sc, source, window.i0 as usize, area)),
-            None => None,
-        };
-        if let Some(eta_run) = flat {
-            weigh_run(&mut weights[..area], taus, eta_run, mask, floor, alpha);
-        } else {
-            for_each_window_row(
-                window,
-                nk,
-                #[inline(always)]
-                |position, i, _| {
-                    let eta_row = eta.offset_row(sc, source, i, window.k0 as usize, width);
-                    let range = position..position + width;
-                    weigh_run(
-                        &mut weights[range.clone()],
-                        &taus[range.clone()],
-                        eta_row,
-                        &mask[range],
-                        floor,
-                        alpha,
-                    );
-                },
-            );
-        }
+        let (width, nk) = ((window.k1 - window.k0) as usize, sc.grid().1);
         self.candidates += area as u64;
-        if self.filter.is_active() {
+        let (offset, source) = (sc.forward_offset(a, from), a * sc.slots() + from);
+        let taus = &self.tau.values()[offset..][..area];
+        let beta = self.p.beta;
+        let position = if self.by_direction {
+            let trails = Trails {
+                taus,
+                powers: (self.powers.as_mut()).map(|p| p.row(source, offset, taus, mv.mask)),
+                floor: self.rows.floor(),
+                floor_power: self.floor_power,
+                alpha: self.p.alpha as Weight,
+            };
             let weights = &mut self.weights[..area];
+            weigh(sc, &mut self.eta, &mv, beta, trails, weights);
             self.filter.apply(true, a, from, previous, window, weights);
-        }
-        let weights = &self.weights[..area];
-        let total = f64::from(sum(weights));
-        if total <= 0.0 || !total.is_finite() {
-            return None;
-        }
-        let position = roulette_weights(weights, rng.unit() * total, total);
+            let total = f64::from(sum(weights));
+            if total <= 0.0 || !total.is_finite() {
+                return None;
+            }
+            roulette_weights(weights, rng.unit() * total, total)
+        } else {
+            if !self.rows.is_fresh(source) {
+                let trails = Trails {
+                    taus,
+                    powers: (self.powers.as_mut()).map(|p| p.row(source, offset, taus, mv.mask)),
+                    floor: self.rows.floor(),
+                    floor_power: self.floor_power,
+                    alpha: self.p.alpha as Weight,
+                };
+                let weights = self.rows.slot_mut(source, area);
+                weigh(sc, &mut self.eta, &mv, beta, trails, weights);
+                if self.filter.is_active() {
+                    self.filter.apply(true, a, from, None, window, weights);
+                }
+                self.rows.seal(source, area);
+            }
+            let total = self.rows.total(source);
+            if total <= 0.0 || !total.is_finite() {
+                return None;
+            }
+            self.rows.draw(source, area, rng.unit() * total)
+        };
         let i = window.i0 as usize + position / width;
         let k = window.k0 as usize + position % width;
         Some(i * nk + k)
@@ -234,29 +252,61 @@ impl<'a> Proportional<'a> {
         }
         let (old, floor) = (self.scale, self.floor);
         for tau in self.tau.values_mut() {
-            *tau = (evaporation_rule(f64::from(*tau) * old, rho)).max(floor) as Weight;
+            *tau = at_least(evaporation_rule(f64::from(*tau) * old, rho), floor) as Weight;
         }
         self.scale = 1.0;
+        self.rows.clear();
+        if let Some(powers) = &mut self.powers {
+            powers.rewritten();
+        }
     }
 
     /// τ ← τ + 1/L on every edge of a start-to-goal path of length L, then at most `cap`.
     pub(super) fn deposit(&mut self, slots: &[u32], cost: f64, cap: f64) {
-        let (scale, floor) = (self.scale, self.floor);
-        self.tau.for_each_on_trail(self.sc, slots, |t| {
+        let (sc, scale, floor) = (self.sc, self.scale, self.floor);
+        for a in 0..sc.segments() {
+            let (from, to) = (slots[a] as usize, slots[a + 1] as usize);
+            let source = a * sc.slots() + from;
+            let edge = edge_index(sc, a, from, to);
+            if let Some(powers) = &mut self.powers {
+                let (offset, area) = (
+                    sc.forward_offset(a, from),
+                    sc.forward_window(a, from).area(),
+                );
+                let taus = &self.tau.values()[offset..offset + area];
+                powers.row(source, offset, taus, sc.forward_mask(a, from));
+            }
+            let t = &mut self.tau.values_mut()[edge];
             let tau = deposit_rule(f64::from(*t).max(floor / scale) * scale, cost);
-            *t = (tau.min(cap) / scale) as Weight
-        });
+            *t = (tau.min(cap) / scale) as Weight;
+            if let Some(powers) = &mut self.powers {
+                powers.set(edge, *t);
+            }
+            self.rows.invalidate(source);
+        }
     }
 
     /// τ ← min(max(τ, lo), hi) on every edge in one pass, for limits that went down (the
     /// lazy floor can only rise); the floor becomes `lo`.
     pub(super) fn clamp_all(&mut self, lo: f64, hi: f64) {
         let (scale, floor) = (self.scale, self.floor);
+        assert!(lo <= hi, "trail limits [{lo}, {hi}]");
         for tau in self.tau.values_mut() {
-            *tau = (f64::from(*tau) * scale).max(floor).clamp(lo, hi) as Weight;
+            let tau_lo = at_least(f64::from(*tau) * scale, floor);
+            *tau = if tau_lo < lo {
+                lo
+            } else if tau_lo > hi {
+                hi
+            } else {
+                tau_lo
+            } as Weight;
         }
         self.scale = 1.0;
         self.floor = lo;
+        self.rows.clear();
+        if let Some(powers) = &mut self.powers {
+            powers.rewritten();
+        }
     }
 
     /// Every trail to `value` (MMAS's re-initialisation), the lower limit kept as `floor`.
@@ -265,6 +315,18 @@ impl<'a> Proportional<'a> {
             *tau = value as Weight;
         }
         self.scale = 1.0;
+        self.rows.clear();
+        if let Some(powers) = &mut self.powers {
+            powers.reset(value as Weight);
+        }
+    }
+
+    /// The colony as it was before windows and powers were kept: every move weighs its window
+    /// with one `powf` per candidate (the tests' reference).
+    #[cfg(test)]
+    pub(super) fn weigh_every_move(&mut self) {
+        self.by_direction = true;
+        self.powers = None;
     }
 
     /// τ of every edge of the store, max(floor, scale·τ') (forbidden edges read `floor`).
@@ -300,30 +362,102 @@ impl<'a> Proportional<'a> {
     }
 }
 
-/// out = max(τ', floor)^α·η^β where the mask allows the move, else 0 (α = 1, the default,
-/// keeps it a plain product that vectorises).
-#[inline(always)]
-fn weigh_run(
-    out: &mut [Weight],
-    taus: &[Weight],
-    eta: &[Weight],
-    mask: &[u8],
+/// What the weighing reads of a window's trails: the stored τ', their powers τ'^α when α ≠ 1
+/// (`None`: α = 1), the lower limit f in stored units and f^α.
+#[derive(Clone, Copy)]
+struct Trails<'t> {
+    taus: &'t [Weight],
+    powers: Option<&'t [Weight]>,
     floor: Weight,
+    floor_power: Weight,
     alpha: Weight,
+}
+
+/// The weights max(τ', f)^α·η^β of `mv`'s window into `out` (its area), 0 where the mask
+/// forbids the move. η^β is one contiguous run for a source's own row, or for whole grid rows
+/// of the offset table: then one flat loop, else one loop per window row.
+#[inline(always)]
+fn weigh<'a>(
+    sc: &'a Scenario,
+    eta: &mut EtaCache<'a>,
+    mv: &Move,
+    beta: f64,
+    trails: Trails,
+    out: &mut [Weight],
 ) {
-    let n = out.len();
-    let (taus, eta, mask) = (&taus[..n], &eta[..n], &mask[..n]);
-    if alpha == 1.0 {
-        for c in 0..n {
-            let w = taus[c].max(floor) * eta[c];
-            out[c] = if mask[c] != 0 { w } else { 0.0 };
-        }
+    let (window, mask) = (mv.window, mv.mask);
+    let (area, width, nk) = (window.area(), (window.k1 - window.k0) as usize, sc.grid().1);
+    let source = sc.grid_index(mv.from);
+    let cached = (!eta.by_offset()).then(|| eta.source_row(sc, mv, beta));
+    let eta = &*eta;
+    let flat = match cached {
+        Some(row) => Some(eta.row_entries(row, 0, area)),
+        None if width == nk => Some(eta.whole_rows(sc, source, window.i0 as usize, area)),
+        None => None,
+    };
+    if let Some(eta_run) = flat {
+        weigh_run(out, trails, eta_run, mask);
     } else {
-        for c in 0..n {
-            let w = taus[c].max(floor).powf(alpha) * eta[c];
-            out[c] = if mask[c] != 0 { w } else { 0.0 };
+        for_each_window_row(
+            window,
+            nk,
+            #[inline(always)]
+            |position, i, _| {
+                let eta_row = eta.offset_row(sc, source, i, window.k0 as usize, width);
+                let range = position..position + width;
+                let trails = Trails {
+                    taus: &trails.taus[range.clone()],
+                    powers: trails.powers.map(|p| &p[range.clone()]),
+                    ..trails
+                };
+                weigh_run(&mut out[range.clone()], trails, eta_row, &mask[range]);
+            },
+        );
+    }
+}
+
+/// out = max(τ', f)^α·η^β where the mask allows the move, else 0. With α = 1 a plain product;
+/// else τ'^α where τ' > f and f^α elsewhere, the two values max(τ', f)^α takes (ties give the
+/// same f32), so that the loop has no `powf` and vectorises.
+#[inline(always)]
+fn weigh_run(out: &mut [Weight], trails: Trails, eta: &[Weight], mask: &[u8]) {
+    let n = out.len();
+    let (taus, eta, mask, floor) = (&trails.taus[..n], &eta[..n], &mask[..n], trails.floor);
+    match trails.powers {
+        None if trails.alpha == 1.0 => {
+            for c in 0..n {
+                let w = taus[c].max(floor) * eta[c];
+                out[c] = if mask[c] != 0 { w } else { 0.0 };
+            }
+        }
+        // The rule as written, one `powf` per candidate: only for the tests' reference colony
+        // (`weigh_every_move`), since a run with α ≠ 1 always keeps the powers.
+        None => {
+            for c in 0..n {
+                let w = taus[c].max(floor).powf(trails.alpha) * eta[c];
+                out[c] = if mask[c] != 0 { w } else { 0.0 };
+            }
+        }
+        Some(powers) => {
+            let (powers, floor_power) = (&powers[..n], trails.floor_power);
+            for c in 0..n {
+                let power = if taus[c] > floor {
+                    powers[c]
+                } else {
+                    floor_power
+                };
+                let w = power * eta[c];
+                out[c] = if mask[c] != 0 { w } else { 0.0 };
+            }
         }
     }
+}
+
+/// max(τ, floor) for the passes over the whole store: `f64::max` on the non-negative, non-NaN
+/// values trails hold (the same value), as a comparison that vectorises.
+#[inline(always)]
+fn at_least(tau: f64, floor: f64) -> f64 {
+    if tau > floor { tau } else { floor }
 }
 
 /// The evaporation of AS and MMAS: τ ← (1 − ρ)·τ.
@@ -337,3 +471,7 @@ pub(crate) fn evaporation_rule(tau: f64, rho: f64) -> f64 {
 pub(crate) fn deposit_rule(tau: f64, length: f64) -> f64 {
     tau + 1.0 / length
 }
+
+#[cfg(test)]
+#[path = "proportional_tests.rs"]
+mod tests;
