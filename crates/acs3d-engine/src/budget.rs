@@ -37,12 +37,13 @@ fn size(bytes: u64) -> String {
 /// forward and backward masks, edge pheromone, two cached η^β rows and the scenario's shared
 /// goal-heuristic exponents of two directions (f32 each).
 pub(crate) const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8 + 8;
-/// Per node: activity, windows, offsets and exception starts of two directions, cached
-/// positions and labels, the optimum's parents and two costs, node pheromone, meeting records,
-/// the goal heuristic's distances to the goal and to the start (f64 each) and the cells of the
-/// scenario's shared rows of exponents in two directions ([`SHARED_EXPONENT_CELL`] each).
+/// Per node: activity, windows, offsets and exception starts of two directions, the bounding
+/// boxes the backward sets are transposed through, cached positions and labels, the optimum's
+/// parents and two costs, node pheromone, meeting records, the goal heuristic's distances to the
+/// goal and to the start (f64 each) and the cells of the scenario's shared rows of exponents in
+/// two directions ([`SHARED_EXPONENT_CELL`] each).
 pub(crate) const BYTES_PER_NODE: u64 =
-    1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8 + 2 * SHARED_EXPONENT_CELL;
+    1 + 2 * (8 + 8 + 8 + 1) + 8 + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8 + 2 * SHARED_EXPONENT_CELL;
 
 /// One source's cell of the shared goal-heuristic exponents (colony/eta.rs): the reference, the
 /// row's pointer and length, and the once-state.

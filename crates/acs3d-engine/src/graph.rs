@@ -156,6 +156,15 @@ impl DirectionIndex {
         prefetch(&self.many_exceptions[source]);
     }
 
+    /// Bytes its tables hold (their capacities).
+    pub fn heap_bytes(&self) -> usize {
+        self.windows.capacity() * std::mem::size_of::<Window>()
+            + (self.start.capacity() + self.exception_start.capacity()) * 8
+            + self.mask.capacity()
+            + self.exception_slots.capacity() * 4
+            + self.many_exceptions.capacity()
+    }
+
     pub fn total_area(&self) -> usize {
         self.mask.len()
     }

@@ -10,8 +10,9 @@
 //!    sea-level grids and the frame along a start→goal line; current fields and the time cost
 //! 3. `env`: the environment seam (geometry, segment test, edge cost, layers, the objective, the
 //!    window type), each kind with its own spec and vehicle limits
-//! 4. `graph`, `reach`: windowed allowed sets, the memory estimate and the build options; the
-//!    reachability marks over the allowed sets (which moves lie on a start → goal path)
+//! 4. `graph`, `junction`, `reach`: windowed allowed sets, the memory estimate and the build
+//!    options; the moves into and out of a node under a turn limit; the reachability marks over
+//!    the allowed sets (which moves lie on a start → goal path)
 //! 5. `model`: the built layered graph over an environment ([`Scenario`]), paths
 //! 6. `optimum`: the exact optimum over a built graph
 //! 7. `scenario`: scenarios by kind and name, and their build (environment, graph, optimum)
@@ -39,6 +40,7 @@ pub mod env;
 pub mod error;
 pub mod geometry;
 pub mod graph;
+pub(crate) mod junction;
 pub mod model;
 pub mod optimum;
 pub mod params;

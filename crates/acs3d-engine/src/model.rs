@@ -11,6 +11,7 @@ use crate::env::{
     AxisMap, Environment, Layer, Objective, Obstacles, ScenarioMeta, TurnLimit, Window, euclid,
 };
 use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
+use crate::junction::Layout;
 use crate::reach::{self, Marks};
 
 /// A path: one grid slot per plane, start to goal, with its cost under the scenario's objective.
@@ -163,9 +164,43 @@ impl Scenario {
         self.env.as_ref()
     }
 
-    /// The estimate of build plus one run's memory that the build checked against its limit.
+    /// The estimate of build plus one run's memory that the build checked against its limit:
+    /// the allowed sets, one run's state, the reachability marks, and under a turn limit the
+    /// pair programme's tables.
     pub fn memory_estimate_bytes(&self) -> u64 {
         self.memory_estimate
+    }
+
+    /// An upper bound on the bytes [`Scenario::marks`] allocates, from the windows' areas.
+    pub fn marks_memory_bytes(&self) -> u64 {
+        reach::marks_memory_bytes(
+            self.meta.turn.is_some(),
+            self.active.len(),
+            self.slots(),
+            self.forward_area(),
+            self.backward_area(),
+        )
+    }
+
+    /// The bytes the built scenario holds on the heap, from the capacities of its tables (the
+    /// environment's own data and the marks excepted: [`Environment::data_bytes`],
+    /// [`Scenario::marks_bytes`]).
+    pub fn heap_bytes(&self) -> u64 {
+        let optimum = self.optimum.as_ref().map_or(0, |p| p.slots.capacity() * 4);
+        let costs = self.offset_cost.as_ref().map_or(0, |c| c.capacity() * 8);
+        (self.positions.capacity() * 24
+            + self.node_labels.capacity() * 24
+            + self.active.capacity()
+            + self.sets.forward.heap_bytes()
+            + self.sets.backward.heap_bytes()
+            + costs
+            + optimum) as u64
+    }
+
+    /// The scenario with the estimate its build checked last.
+    pub(crate) fn with_memory_estimate(mut self, bytes: u64) -> Self {
+        self.memory_estimate = bytes;
+        self
     }
 
     /// Number of planes Π_0 … Π_N, i.e. N + 1.
@@ -399,23 +434,26 @@ impl Scenario {
     /// The reachability marks of the allowed sets ([`Marks`]), built on the first call: two
     /// passes over the allowed sets, shared read-only by every run afterwards.
     pub fn marks(&self) -> &Marks {
-        self.marks.get_or_init(|| {
-            let layout = reach::Layout {
-                sets: &self.sets,
-                segments: self.segments(),
-                slots: self.slots(),
-                nk: self.nk,
-                start: self.start,
-                goal: self.goal,
-            };
-            match self.meta.turn {
-                None => reach::mark(&layout, None),
-                Some(_) => reach::mark(
-                    &layout,
-                    Some(&|plane, prev, mid, next| self.turn_allowed(plane, prev, mid, next)),
-                ),
-            }
-        })
+        self.marks
+            .get_or_init(|| reach::mark(&self.layout(), self.meta.turn))
+    }
+
+    /// Bytes the marks hold once built, `None` before any run has asked for them.
+    pub fn marks_bytes(&self) -> Option<usize> {
+        self.marks.get().map(Marks::bytes)
+    }
+
+    /// The graph as the passes over moves see it (the marks, the pair programme).
+    pub(crate) fn layout(&self) -> Layout<'_> {
+        Layout {
+            sets: &self.sets,
+            segments: self.segments(),
+            slots: self.slots(),
+            nk: self.nk,
+            start: self.start,
+            goal: self.goal,
+            positions: &self.positions,
+        }
     }
 
     /// The turning of a path given as one slot per plane ([`Turning`]), from its node positions.

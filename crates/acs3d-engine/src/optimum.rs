@@ -2,6 +2,7 @@
 //! moves (pairs of nodes) instead of nodes when the scenario has a turn limit.
 
 use crate::graph::{for_each_in_window, position_in};
+use crate::junction::{Junction, junction_bytes, turn_ok};
 use crate::model::{Path, Scenario};
 
 /// Shortest path from the start to the goal under the scenario's additive objective (and its
@@ -14,10 +15,14 @@ pub fn solve(scenario: &Scenario) -> Option<Path> {
     }
 }
 
-/// Bytes the pair programme allocates ([`solve`] under a turn limit): a cost (f64) and a parent
-/// slot (u32) per entry of the forward windows; known before anything is allocated.
+/// Bytes the pair programme allocates ([`solve`] under a turn limit), known before anything is
+/// allocated: a cost (f64) and a parent slot (u32) per entry of the forward windows, and one
+/// junction's moves with their order by cost.
 pub fn pair_memory_bytes(scenario: &Scenario) -> u64 {
+    let slots = scenario.slots();
     scenario.forward_area() as u64 * (8 + 4)
+        + junction_bytes(slots)
+        + (slots * std::mem::size_of::<u32>()) as u64
 }
 
 /// The forward dynamic programme plane by plane over nodes (the layered graph is a DAG),
@@ -76,6 +81,21 @@ fn entry(scenario: &Scenario, a: usize, from: usize, to: usize) -> Option<usize>
 /// segment a + 1 out of `to` extends it when the turn at `to` is allowed. Only allowed entries
 /// are touched, plane by plane.
 fn solve_pairs(scenario: &Scenario) -> Option<Path> {
+    solve_pairs_counting(scenario).0
+}
+
+/// [`solve_pairs`] with the bytes it allocated, the capacities of its tables (for the test that
+/// [`pair_memory_bytes`] bounds them); `(None, 0)` without a turn limit.
+///
+/// At each node the moves in are ordered by their value (then slot); a move out takes the first
+/// in that order whose turn is allowed, and among the moves whose sum with the move out's cost
+/// rounds to the same total, the lowest slot: the value and parent a scan of every move in, in
+/// slot order with a strict `<`, would keep, found mostly after a few tests instead of all.
+pub fn solve_pairs_counting(scenario: &Scenario) -> (Option<Path>, u64) {
+    let Some(limit) = scenario.turn_limit() else {
+        return (None, 0);
+    };
+    let g = scenario.layout();
     let slots = scenario.slots();
     let segments = scenario.segments();
     let nk = scenario.grid().1;
@@ -91,34 +111,52 @@ fn solve_pairs(scenario: &Scenario) -> Option<Path> {
             best[offset + position] = scenario.edge_cost(0, start, to);
         }
     });
-    for a in 0..segments.saturating_sub(1) {
-        for from in 0..slots {
-            let offset = scenario.forward_offset(a, from);
-            let mask = scenario.forward_mask(a, from);
-            for_each_in_window(scenario.forward_window(a, from), nk, |position, to| {
-                let cost = best[offset + position];
-                if mask[position] == 0 || !cost.is_finite() {
-                    return;
-                }
-                let next_offset = scenario.forward_offset(a + 1, to);
-                let next_mask = scenario.forward_mask(a + 1, to);
-                let next_window = scenario.forward_window(a + 1, to);
-                for_each_in_window(next_window, nk, |next_position, next| {
-                    if next_mask[next_position] == 0
-                        || !scenario.turn_allowed(a + 1, from, to, next)
-                    {
-                        return;
-                    }
-                    let total = cost + scenario.edge_cost(a + 1, to, next);
-                    let e = next_offset + next_position;
-                    if total < best[e] {
-                        best[e] = total;
-                        parent[e] = from as u32;
-                    }
-                });
+    let mut junction = Junction::default();
+    let mut order: Vec<u32> = Vec::with_capacity(slots);
+    for plane in 1..segments {
+        for mid in 0..slots {
+            if scenario.forward_window(plane, mid).is_empty() {
+                continue;
+            }
+            junction.gather_incoming(&g, plane, mid, |e| best[e].is_finite());
+            if junction.incoming.is_empty() {
+                continue;
+            }
+            junction.gather_outgoing(&g, plane, mid, |_| true);
+            let incoming = &junction.incoming;
+            order.clear();
+            order.extend(0..incoming.len() as u32);
+            // Slots are distinct, so the order is total and the unstable sort deterministic.
+            order.sort_unstable_by(|&x, &y| {
+                let (x, y) = (&incoming[x as usize], &incoming[y as usize]);
+                best[x.entry]
+                    .total_cmp(&best[y.entry])
+                    .then(x.slot.cmp(&y.slot))
             });
+            for out in &junction.outgoing {
+                let cost = scenario.edge_cost(plane, mid, out.slot as usize);
+                let mut ranked = order.iter().map(|&j| &incoming[j as usize]);
+                let Some(first) = ranked.find(|into| turn_ok(&limit, into, out)) else {
+                    continue;
+                };
+                let total = best[first.entry] + cost;
+                let mut from = first.slot;
+                // A larger value may round to the same total; the lowest slot among them wins.
+                for into in ranked {
+                    if best[into.entry] + cost > total {
+                        break;
+                    }
+                    if into.slot < from && turn_ok(&limit, into, out) {
+                        from = into.slot;
+                    }
+                }
+                best[out.entry] = total;
+                parent[out.entry] = from;
+            }
         }
     }
+    let allocation = (best.capacity() * 8 + parent.capacity() * 4 + order.capacity() * 4) as u64
+        + junction.bytes();
     let last = segments - 1;
     let goal = scenario.goal_slot();
     let mut end: Option<(f64, usize)> = None;
@@ -131,13 +169,17 @@ fn solve_pairs(scenario: &Scenario) -> Option<Path> {
             end = Some((best[e], from));
         }
     }
-    let (cost, from) = end?;
+    let Some((cost, from)) = end else {
+        return (None, allocation);
+    };
     let mut path = vec![0u32; segments + 1];
     path[segments] = goal as u32;
     path[last] = from as u32;
     for a in (0..last).rev() {
-        let e = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize)?;
+        let Some(e) = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize) else {
+            return (None, allocation);
+        };
         path[a] = parent[e];
     }
-    Some(Path { slots: path, cost })
+    (Some(Path { slots: path, cost }), allocation)
 }

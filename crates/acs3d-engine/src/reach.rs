@@ -1,13 +1,16 @@
-//! Reachability marks: one bit per allowed-set entry (each direction's own layout) saying whether
-//! the move lies on some start → goal path, so that a colony can keep its ants out of dead ends.
+//! Reachability marks: which allowed moves lie on some start → goal path, so that a colony can
+//! keep its ants out of dead ends.
 //!
 //! Without a turn limit a move `from → to` between planes a and a + 1 lies on a start → goal
-//! path iff `from` is reachable from the start and `to` reaches the goal: one forward and one
-//! backward pass over the nodes. Under a turn limit whether a move can be continued depends on
-//! the move that led into it, so both passes run over moves (pairs of nodes) instead: a move is
-//! continued by a next move whose turn at their shared node is allowed.
+//! path iff `from` is reachable from the start and `to` reaches the goal, so two bits per node
+//! say it for every move (one forward and one backward pass over the windows, row by row). Under
+//! a turn limit whether a move can be continued depends on the move that led into it, so both
+//! passes run over moves instead, junction by junction ([`crate::junction`]), and the marks are
+//! one bit per window entry of each direction.
 
-use crate::graph::{AllowedSets, DirectionIndex, for_each_in_window, position_in};
+use crate::env::TurnLimit;
+use crate::graph::{DirectionIndex, for_each_in_window, for_each_window_row};
+use crate::junction::{Junction, Layout, any_compatible, junction_bytes};
 
 /// A fixed-size bit vector.
 #[derive(Debug, Clone, Default)]
@@ -16,6 +19,21 @@ struct Bits(Vec<u64>);
 impl Bits {
     fn new(len: usize) -> Bits {
         Bits(vec![0; len.div_ceil(64)])
+    }
+
+    /// The bits of `flags` (0 or 1 each), 64 to a word.
+    fn pack(flags: &[u8]) -> Bits {
+        Bits(
+            flags
+                .chunks(64)
+                .map(|chunk| {
+                    chunk
+                        .iter()
+                        .enumerate()
+                        .fold(0u64, |word, (i, &f)| word | (u64::from(f) << i))
+                })
+                .collect(),
+        )
     }
 
     #[inline]
@@ -29,92 +47,105 @@ impl Bits {
     }
 
     fn bytes(&self) -> usize {
-        self.0.len() * 8
+        self.0.capacity() * 8
     }
 }
 
-/// The marks of both directions: bit `offset(source) + position` of a direction is set iff the
-/// allowed move from `source` to the target at `position` of its window lies on a start → goal
-/// path (a turn-limited path when the scenario has a turn limit).
-#[derive(Debug, Clone, Default)]
+/// Bytes of a bit vector of `len` bits.
+fn bits_bytes(len: usize) -> u64 {
+    len.div_ceil(64) as u64 * 8
+}
+
+#[derive(Debug, Clone)]
+enum Form {
+    /// Per node (plane · slots + slot): reachable from the start, and reaching the goal.
+    Nodes {
+        reached: Bits,
+        reaches: Bits,
+        slots: usize,
+    },
+    /// Per window entry of each direction's layout: the move lies on a turn-limited path.
+    Pairs { forward: Bits, backward: Bits },
+}
+
+/// The marks of a built graph: whether an allowed move lies on a start → goal path (a
+/// turn-limited path when the scenario has a turn limit).
+#[derive(Debug, Clone)]
 pub struct Marks {
-    forward: Bits,
-    backward: Bits,
+    form: Form,
 }
 
 impl Marks {
-    /// Whether the forward entry at `index` (forward offset of the source plus the position in its
-    /// window) lies on a start → goal path.
+    /// Whether the allowed move from `from` on plane `a` to `to` on plane `a + 1`, the forward
+    /// entry at `index` (forward offset of the source plus the position in its window), lies on a
+    /// start → goal path.
     #[inline]
-    pub fn forward(&self, index: usize) -> bool {
-        self.forward.get(index)
+    pub fn forward(&self, a: usize, from: usize, to: usize, index: usize) -> bool {
+        match &self.form {
+            Form::Nodes {
+                reached,
+                reaches,
+                slots,
+            } => reached.get(a * slots + from) && reaches.get((a + 1) * slots + to),
+            Form::Pairs { forward, .. } => forward.get(index),
+        }
     }
 
-    /// As [`Marks::forward`], for the backward sets' layout.
+    /// As [`Marks::forward`], for the allowed move from `from` on plane `a + 1` back to `to` on
+    /// plane `a`, the backward entry at `index`.
     #[inline]
-    pub fn backward(&self, index: usize) -> bool {
-        self.backward.get(index)
+    pub fn backward(&self, a: usize, from: usize, to: usize, index: usize) -> bool {
+        match &self.form {
+            Form::Nodes {
+                reached,
+                reaches,
+                slots,
+            } => reached.get(a * slots + to) && reaches.get((a + 1) * slots + from),
+            Form::Pairs { backward, .. } => backward.get(index),
+        }
     }
 
-    /// Bytes held: one bit per entry of each direction's windows.
+    /// Bytes held: two bits per node, or under a turn limit one bit per window entry of each
+    /// direction.
     pub fn bytes(&self) -> usize {
-        self.forward.bytes() + self.backward.bytes()
+        match &self.form {
+            Form::Nodes {
+                reached, reaches, ..
+            } => reached.bytes() + reaches.bytes(),
+            Form::Pairs { forward, backward } => forward.bytes() + backward.bytes(),
+        }
     }
 }
 
-/// The layered graph as the passes see it.
-pub(crate) struct Layout<'a> {
-    pub sets: &'a AllowedSets,
-    pub segments: usize,
-    pub slots: usize,
-    pub nk: usize,
-    pub start: usize,
-    pub goal: usize,
+/// An upper bound on the bytes [`mark`] allocates while it runs (what it keeps included), for
+/// `nodes` nodes of `slots` per plane and window areas `forward_area` and `backward_area`.
+pub(crate) fn marks_memory_bytes(
+    turn: bool,
+    nodes: usize,
+    slots: usize,
+    forward_area: usize,
+    backward_area: usize,
+) -> u64 {
+    if turn {
+        // Ahead, behind and the marks in the forward layout, the marks in the backward one.
+        3 * bits_bytes(forward_area) + bits_bytes(backward_area) + junction_bytes(slots)
+    } else {
+        // A byte per node for each pass, then their bits.
+        2 * nodes as u64 + 2 * bits_bytes(nodes)
+    }
 }
 
-/// Whether the turn at the middle node (plane `plane`, slot `mid`) of prev → mid → next is allowed.
-pub(crate) type TurnTest<'a> = &'a dyn Fn(usize, usize, usize, usize) -> bool;
-
-/// The marks of a built graph; `turn` is the turn test when the scenario has a turn limit.
-pub(crate) fn mark(g: &Layout<'_>, turn: Option<TurnTest<'_>>) -> Marks {
+/// The marks of a built graph; `turn` is the scenario's turn limit, if any.
+pub(crate) fn mark(g: &Layout<'_>, turn: Option<TurnLimit>) -> Marks {
     match turn {
         None => node_marks(g),
-        Some(turn) => {
-            let forward = pair_marks(g, turn);
-            let backward = transpose(g, &forward);
-            Marks { forward, backward }
-        }
+        Some(limit) => pair_marks(g, &limit),
     }
 }
 
-/// Sets bit `offset(source) + position` of every allowed entry of `index` whose source and
-/// target pass `keep` (source node and target node, by plane · slots + slot).
-fn entry_bits(
-    index: &DirectionIndex,
-    g: &Layout<'_>,
-    target_shift: isize,
-    keep: impl Fn(usize, usize) -> bool,
-) -> Bits {
-    let (slots, nk) = (g.slots, g.nk);
-    let mut bits = Bits::new(index.total_area());
-    for source in 0..g.segments * slots {
-        let window = index.window(source);
-        if window.is_empty() {
-            continue;
-        }
-        let target_base = ((source / slots) as isize + target_shift) as usize * slots;
-        let (mask, offset) = (index.mask(source), index.offset(source));
-        for_each_in_window(window, nk, |position, to| {
-            if mask[position] == 1 && keep(source, target_base + to) {
-                bits.set(offset + position);
-            }
-        });
-    }
-    bits
-}
-
-/// Without a turn limit: nodes reachable from the start and nodes that reach the goal, then one
-/// bit per entry of each direction.
+/// Without a turn limit: nodes reachable from the start (a pass from the first plane on) and
+/// nodes that reach the goal (a pass from the last plane back), each a byte-wise pass over the
+/// rows of the windows, which the compiler vectorises.
 fn node_marks(g: &Layout<'_>) -> Marks {
     let Layout {
         sets,
@@ -123,183 +154,145 @@ fn node_marks(g: &Layout<'_>) -> Marks {
         nk,
         start,
         goal,
+        ..
     } = *g;
     let f = &sets.forward;
-    let mut reached = vec![false; (segments + 1) * slots];
-    reached[start] = true;
+    let mut reached = vec![0u8; (segments + 1) * slots];
+    reached[start] = 1;
     for a in 0..segments {
+        let (here, next) = reached.split_at_mut((a + 1) * slots);
+        let next = &mut next[..slots];
         for from in 0..slots {
-            if !reached[a * slots + from] {
+            if here[a * slots + from] == 0 {
                 continue;
             }
             let source = a * slots + from;
-            let mask = f.mask(source);
-            for_each_in_window(f.window(source), nk, |position, to| {
-                if mask[position] == 1 {
-                    reached[(a + 1) * slots + to] = true;
+            let (window, mask) = (f.window(source), f.mask(source));
+            let width = (window.k1 - window.k0) as usize;
+            for_each_window_row(window, nk, |position, _, first| {
+                let row = &mut next[first..first + width];
+                for (r, &m) in row.iter_mut().zip(&mask[position..position + width]) {
+                    *r |= m;
                 }
             });
         }
     }
-    let mut reaches = vec![false; (segments + 1) * slots];
-    reaches[segments * slots + goal] = true;
+    let mut reaches = vec![0u8; (segments + 1) * slots];
+    reaches[segments * slots + goal] = 1;
     for a in (0..segments).rev() {
-        for from in 0..slots {
+        let (here, next) = reaches.split_at_mut((a + 1) * slots);
+        let next = &next[..slots];
+        for (from, out) in here[a * slots..].iter_mut().enumerate() {
             let source = a * slots + from;
-            let mask = f.mask(source);
-            let mut any = false;
-            for_each_in_window(f.window(source), nk, |position, to| {
-                any |= mask[position] == 1 && reaches[(a + 1) * slots + to];
-            });
-            reaches[source] = any;
+            *out = u8::from(reaches_any(f, source, nk, next));
         }
     }
-    // A move lies on a start → goal path iff its tail is reached and its head reaches the goal;
-    // the backward sets' source is the head (plane a + 1), their target the tail (plane a).
-    let forward = entry_bits(f, g, 1, |tail, head| reached[tail] && reaches[head]);
-    let backward = entry_bits(&sets.backward, g, 0, |head, tail| {
-        reached[tail] && reaches[head + slots]
+    Marks {
+        form: Form::Nodes {
+            reached: Bits::pack(&reached),
+            reaches: Bits::pack(&reaches),
+            slots,
+        },
+    }
+}
+
+/// Whether some allowed target of `source` is set in `next` (the target plane's flags).
+#[inline]
+fn reaches_any(f: &DirectionIndex, source: usize, nk: usize, next: &[u8]) -> bool {
+    let (window, mask) = (f.window(source), f.mask(source));
+    let width = (window.k1 - window.k0) as usize;
+    let mut any = false;
+    for_each_window_row(window, nk, |position, _, first| {
+        any = any
+            || mask[position..position + width]
+                .iter()
+                .zip(&next[first..first + width])
+                .any(|(&m, &r)| m & r != 0);
     });
-    Marks { forward, backward }
+    any
+}
+
+/// Sets the bit of every allowed forward entry of `source`.
+fn set_allowed(f: &DirectionIndex, source: usize, nk: usize, bits: &mut Bits) {
+    let (mask, offset) = (f.mask(source), f.offset(source));
+    for_each_in_window(f.window(source), nk, |position, _| {
+        if mask[position] == 1 {
+            bits.set(offset + position);
+        }
+    });
 }
 
 /// Under a turn limit: per forward entry, whether some turn-allowed continuation reaches the goal
-/// (a pass from the last plane back) and whether some turn-allowed prefix reaches it from the
-/// start (a pass from the first plane on); an entry is marked when both hold.
-fn pair_marks(g: &Layout<'_>, turn: TurnTest<'_>) -> Bits {
+/// (`ahead`, a pass from the last plane back) and whether some turn-allowed prefix reaches it
+/// from the start (`behind`, a pass from the first plane on); an entry is marked when both hold.
+/// Each pass visits every node as a junction of its moves in and out.
+fn pair_marks(g: &Layout<'_>, limit: &TurnLimit) -> Marks {
     let Layout {
         sets,
         segments,
         slots,
         nk,
-        ..
-    } = *g;
-    let f = &sets.forward;
-    let b = &sets.backward;
-    let area = f.total_area();
-    // Moves into the goal plane end a path; every allowed one continues.
-    let mut ahead = Bits::new(area);
-    for a in (0..segments).rev() {
-        for from in 0..slots {
-            let source = a * slots + from;
-            let (mask, offset) = (f.mask(source), f.offset(source));
-            for_each_in_window(f.window(source), nk, |position, to| {
-                if mask[position] == 0 {
-                    return;
-                }
-                let ok = a + 1 == segments
-                    || any_next(f, nk, slots, a + 1, to, |next, index| {
-                        ahead.get(index) && turn(a + 1, from, to, next)
-                    });
-                if ok {
-                    ahead.set(offset + position);
-                }
-            });
-        }
-    }
-    let mut behind = Bits::new(area);
-    let mut marks = Bits::new(area);
-    for a in 0..segments {
-        for from in 0..slots {
-            let source = a * slots + from;
-            let (mask, offset) = (f.mask(source), f.offset(source));
-            let window = f.window(source);
-            if window.is_empty() {
-                continue;
-            }
-            for_each_in_window(window, nk, |position, to| {
-                if mask[position] == 0 {
-                    return;
-                }
-                // Plane 0 holds only the start, so every move out of it has its prefix.
-                let ok = a == 0
-                    || any_previous(f, b, nk, slots, a, from, |prev, index| {
-                        behind.get(index) && turn(a, prev, from, to)
-                    });
-                if ok {
-                    behind.set(offset + position);
-                    if ahead.get(offset + position) {
-                        marks.set(offset + position);
-                    }
-                }
-            });
-        }
-    }
-    marks
-}
-
-/// Whether some allowed move out of `from` on plane `a` (target, its forward entry index)
-/// satisfies `test`.
-fn any_next(
-    f: &DirectionIndex,
-    nk: usize,
-    slots: usize,
-    a: usize,
-    from: usize,
-    mut test: impl FnMut(usize, usize) -> bool,
-) -> bool {
-    let source = a * slots + from;
-    let (mask, offset) = (f.mask(source), f.offset(source));
-    let mut any = false;
-    for_each_in_window(f.window(source), nk, |position, to| {
-        any = any || (mask[position] == 1 && test(to, offset + position));
-    });
-    any
-}
-
-/// Whether some allowed move into `to` on plane `a` from plane `a − 1` (its source, the forward
-/// entry index of the move) satisfies `test`.
-fn any_previous(
-    f: &DirectionIndex,
-    b: &DirectionIndex,
-    nk: usize,
-    slots: usize,
-    a: usize,
-    to: usize,
-    mut test: impl FnMut(usize, usize) -> bool,
-) -> bool {
-    let back = (a - 1) * slots + to;
-    let mask = b.mask(back);
-    let mut any = false;
-    for_each_in_window(b.window(back), nk, |position, prev| {
-        if any || mask[position] == 0 {
-            return;
-        }
-        let source = (a - 1) * slots + prev;
-        if let Some(inside) = position_in(f.window(source), nk, to) {
-            any = test(prev, f.offset(source) + inside);
-        }
-    });
-    any
-}
-
-/// The backward layout's bits: the backward entry `to → from` (plane a + 1 to a) is marked iff
-/// the forward entry `from → to` is.
-fn transpose(g: &Layout<'_>, forward: &Bits) -> Bits {
-    let Layout {
-        sets,
-        segments,
-        slots,
-        nk,
+        start,
         ..
     } = *g;
     let (f, b) = (&sets.forward, &sets.backward);
-    let mut bits = Bits::new(b.total_area());
-    for a in 0..segments {
-        for from in 0..slots {
-            let source = a * slots + from;
-            let offset = f.offset(source);
-            for_each_in_window(f.window(source), nk, |position, to| {
-                if forward.get(offset + position) {
-                    let back = a * slots + to;
-                    if let Some(inside) = position_in(b.window(back), nk, from) {
-                        bits.set(b.offset(back) + inside);
-                    }
+    let area = f.total_area();
+    let mut junction = Junction::default();
+    // Moves into the goal plane end a path; every allowed one continues.
+    let mut ahead = Bits::new(area);
+    for from in 0..slots {
+        set_allowed(f, (segments - 1) * slots + from, nk, &mut ahead);
+    }
+    for plane in (1..segments).rev() {
+        for mid in 0..slots {
+            if f.window(plane * slots + mid).is_empty() {
+                continue;
+            }
+            junction.gather_outgoing(g, plane, mid, |e| ahead.get(e));
+            if junction.outgoing.is_empty() {
+                continue;
+            }
+            junction.gather_incoming(g, plane, mid, |_| true);
+            let mut hint = 0;
+            for into in &junction.incoming {
+                if any_compatible(limit, into, &junction.outgoing, true, &mut hint) {
+                    ahead.set(into.entry);
                 }
-            });
+            }
         }
     }
-    bits
+    // Plane 0 holds only the start, so every move out of it has its prefix.
+    let mut behind = Bits::new(area);
+    set_allowed(f, start, nk, &mut behind);
+    let mut forward = Bits::new(area);
+    let mut backward = Bits::new(b.total_area());
+    for plane in 1..=segments {
+        for mid in 0..slots {
+            if b.window((plane - 1) * slots + mid).is_empty() {
+                continue;
+            }
+            junction.gather_incoming(g, plane, mid, |e| behind.get(e));
+            for into in &junction.incoming {
+                if ahead.get(into.entry) {
+                    forward.set(into.entry);
+                    backward.set(into.back);
+                }
+            }
+            if plane == segments || junction.incoming.is_empty() {
+                continue;
+            }
+            junction.gather_outgoing(g, plane, mid, |_| true);
+            let mut hint = 0;
+            for out in &junction.outgoing {
+                if any_compatible(limit, out, &junction.incoming, false, &mut hint) {
+                    behind.set(out.entry);
+                }
+            }
+        }
+    }
+    Marks {
+        form: Form::Pairs { forward, backward },
+    }
 }
 
 #[cfg(test)]
@@ -315,5 +308,12 @@ mod tests {
         let set: Vec<usize> = (0..130).filter(|&i| bits.get(i)).collect();
         assert_eq!(set, [0, 63, 64, 129]);
         assert_eq!(bits.bytes(), 24);
+        let mut flags = vec![0u8; 130];
+        for i in [0, 63, 64, 129] {
+            flags[i] = 1;
+        }
+        let packed = Bits::pack(&flags);
+        assert_eq!((0..130).filter(|&i| packed.get(i)).collect::<Vec<_>>(), set);
+        assert_eq!(bits_bytes(130), 24);
     }
 }

@@ -116,18 +116,21 @@ impl ScenarioSpec {
             ScenarioSpec::Sea(spec) => crate::env::sea::build(spec, options.max_memory_bytes)?,
         };
         let scenario = Scenario::assemble(env, meta, options)?;
+        // The windows' exact areas now bound what comes on top of the build and one run: the
+        // marks a pruned run builds and, under a turn limit, the pair programme's tables; both
+        // are checked here, before either is allocated.
+        let pairs = match scenario.turn_limit() {
+            Some(_) => crate::optimum::pair_memory_bytes(&scenario),
+            None => 0,
+        };
+        let estimate = scenario.memory_estimate_bytes() + scenario.marks_memory_bytes() + pairs;
+        crate::budget::check_memory(scenario.name(), estimate, options.max_memory_bytes)
+            .map_err(GraphError::from)?;
+        let scenario = scenario.with_memory_estimate(estimate);
         let Some(turn) = scenario.turn_limit() else {
             let optimum = crate::optimum::solve(&scenario);
             return Ok(scenario.with_optimum(optimum));
         };
-        // The pair programme's tables come on top of the build and one run.
-        let pairs = crate::optimum::pair_memory_bytes(&scenario);
-        crate::budget::check_memory(
-            scenario.name(),
-            scenario.memory_estimate_bytes() + pairs,
-            options.max_memory_bytes,
-        )
-        .map_err(GraphError::from)?;
         let optimum = crate::optimum::solve(&scenario);
         if optimum.is_none()
             && let Some(free) = crate::optimum::solve_nodes(&scenario)

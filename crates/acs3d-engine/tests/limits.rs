@@ -1,13 +1,13 @@
 //! Vehicle limits (max_heading_deg, max_pitch_deg): exact optimum against brute force with an
 //! independent feasibility check, colony paths within the limits, and near-90° limits = unlimited.
 
-use acs3d_engine::geometry::Sphere;
-use acs3d_engine::terrain::Terrain;
+mod common;
+
 use acs3d_engine::{
-    Algorithm, ColonyParams, EnvError, Objective, Scenario, ScenarioError, ScenarioSpec,
-    SeabedSpec, SphereSpec, TableOrientation, VehicleLimits, builtin, run,
+    Algorithm, ColonyParams, EnvError, Scenario, ScenarioError, ScenarioSpec, SeabedSpec,
+    SphereSpec, TableOrientation, VehicleLimits, builtin, run,
 };
-use nalgebra::Vector3;
+use common::{paper_cell_km, tiny_seabed, tiny_spheres};
 use proptest::prelude::*;
 
 /// The rule of issue 9 from the node positions alone: |dy| ≤ dx·tan h, |dz| ≤ √(dx² + dy²)·tan p.
@@ -74,47 +74,6 @@ fn limits_strategy() -> impl Strategy<Value = VehicleLimits> {
         })
 }
 
-fn tiny_seabed(heights: Vec<f64>, limits: VehicleLimits) -> Result<Scenario, ScenarioError> {
-    let spec = SeabedSpec {
-        name: "tiny-seabed".into(),
-        terrain: Terrain::from_elevations(5, 4, heights)?,
-        lateral_range: (1, 4),
-        level_range: (1, 5),
-        start: (1, 2, 4),
-        goal: (5, 3, 4),
-        objective: Objective::Length,
-        limits,
-        ..SeabedSpec::paper(TableOrientation::RowIsTravel)
-    };
-    ScenarioSpec::Seabed(spec).build()
-}
-
-fn tiny_spheres(
-    spheres: Vec<(f64, f64, f64, f64)>,
-    limits: VehicleLimits,
-) -> Result<Scenario, ScenarioError> {
-    let spec = SphereSpec {
-        name: "tiny".into(),
-        half_width: 2.0,
-        divisions: 3,
-        length: 4.0,
-        segments: 4,
-        spheres: spheres
-            .into_iter()
-            .map(|(x, y, z, r)| Sphere {
-                centre: Vector3::new(x, y, z),
-                radius: r,
-            })
-            .collect(),
-        margin: 0.0,
-        start: (1, 1),
-        goal: (2, 1),
-        step_limit: None,
-        limits,
-    };
-    ScenarioSpec::Spheres(spec).build()
-}
-
 fn check_exact(sc: &Scenario, limits: &VehicleLimits) -> Result<(), TestCaseError> {
     let brute = brute_force(sc, limits);
     let dp = sc.optimum().map(|p| p.cost);
@@ -142,7 +101,7 @@ proptest! {
         heights in prop::collection::vec(0.0..900.0f64, 20),
         limits in limits_strategy(),
     ) {
-        match tiny_seabed(heights, limits) {
+        match tiny_seabed(heights, paper_cell_km(), limits) {
             Ok(sc) => check_exact(&sc, &limits)?,
             Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => {}
             Err(e) => panic!("{e}"),
@@ -168,7 +127,7 @@ proptest! {
         variant in prop::sample::select(vec!["basic", "improved", "improved-literal"]),
         seed in any::<u64>(),
     ) {
-        let sc = match tiny_seabed(heights, limits) {
+        let sc = match tiny_seabed(heights, paper_cell_km(), limits) {
             Ok(sc) => sc,
             Err(ScenarioError::Env(EnvError::InvalidScenario { .. })) => return Ok(()),
             Err(e) => panic!("{e}"),

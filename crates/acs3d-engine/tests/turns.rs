@@ -2,12 +2,13 @@
 //! independent turn check, colony paths within every limit, pruned ants that never die, and a
 //! limit of 180° that changes nothing.
 
-use acs3d_engine::geometry::Sphere;
-use acs3d_engine::terrain::Terrain;
+mod common;
+
 use acs3d_engine::{
-    Algorithm, ColonyParams, DeadEnds, EnvError, Objective, Scenario, ScenarioError, ScenarioSpec,
-    SeabedSpec, SphereSpec, TableOrientation, VehicleLimits, builtin, run,
+    Algorithm, ColonyParams, DeadEnds, EnvError, Scenario, ScenarioError, ScenarioSpec, SeabedSpec,
+    SphereSpec, VehicleLimits, builtin, run,
 };
+use common::{tiny_seabed, tiny_spheres};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
@@ -91,54 +92,6 @@ fn limits_strategy() -> impl Strategy<Value = VehicleLimits> {
             max_pitch_deg: p,
             max_turn_deg: t,
         })
-}
-
-/// A 5-plane seabed of 4 × 5 nodes; `cell_km` against 100 m levels makes the cells non-square.
-fn tiny_seabed(
-    heights: Vec<f64>,
-    cell_km: f64,
-    limits: VehicleLimits,
-) -> Result<Scenario, ScenarioError> {
-    let spec = SeabedSpec {
-        name: "tiny-seabed".into(),
-        terrain: Terrain::from_elevations(5, 4, heights)?,
-        lateral_range: (1, 4),
-        level_range: (1, 5),
-        start: (1, 2, 4),
-        goal: (5, 3, 4),
-        objective: Objective::Length,
-        cell_km,
-        limits,
-        ..SeabedSpec::paper(TableOrientation::RowIsTravel)
-    };
-    ScenarioSpec::Seabed(spec).build()
-}
-
-/// A 4-segment sphere cube of 4 × 4 nodes (square cells).
-fn tiny_spheres(
-    spheres: Vec<(f64, f64, f64, f64)>,
-    limits: VehicleLimits,
-) -> Result<Scenario, ScenarioError> {
-    let spec = SphereSpec {
-        name: "tiny".into(),
-        half_width: 2.0,
-        divisions: 3,
-        length: 4.0,
-        segments: 4,
-        spheres: spheres
-            .into_iter()
-            .map(|(x, y, z, r)| Sphere {
-                centre: Vector3::new(x, y, z),
-                radius: r,
-            })
-            .collect(),
-        margin: 0.0,
-        start: (1, 1),
-        goal: (2, 1),
-        step_limit: None,
-        limits,
-    };
-    ScenarioSpec::Spheres(spec).build()
 }
 
 /// The pair optimum equals brute force; a turn limit no path keeps is refused by the build, and

@@ -68,8 +68,8 @@ impl<'a> Filter<'a> {
             }
             let on_path = match self.marks {
                 None => true,
-                Some(m) if forward => m.forward(offset + position),
-                Some(m) => m.backward(offset + position),
+                Some(m) if forward => m.forward(a, from, to, offset + position),
+                Some(m) => m.backward(a, from, to, offset + position),
             };
             let turn_ok = match previous {
                 None => true,

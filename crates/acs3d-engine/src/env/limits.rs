@@ -213,8 +213,15 @@ impl TurnLimit {
     /// The turn test of the node between segments `u` and `v`.
     #[inline]
     pub fn allows(&self, u: [f64; 3], v: [f64; 3]) -> bool {
+        self.allows_normed(u, norm(u), v, norm(v))
+    }
+
+    /// [`TurnLimit::allows`] with |u| and |v| given, for a caller that tests one segment against
+    /// many: the same expression, so the same verdict bit for bit.
+    #[inline(always)]
+    pub fn allows_normed(&self, u: [f64; 3], norm_u: f64, v: [f64; 3], norm_v: f64) -> bool {
         let dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-        dot >= norm(u) * norm(v) * self.cos_min
+        dot >= norm_u * norm_v * self.cos_min
     }
 }
 

@@ -1,8 +1,68 @@
-//! Scenarios shared by the integration tests of sea-level seabeds.
+//! Scenarios shared by the integration tests: sea-level seabeds, and the tiny seabeds and sphere
+//! grids whose paths can all be enumerated. Each test file uses some of them.
+#![allow(dead_code)]
 
+use acs3d_engine::geometry::Sphere;
 use acs3d_engine::sea::{CellUnits, FrameSpec, SeaPoint};
-use acs3d_engine::terrain::{GeoGrid, GridPlacement};
-use acs3d_engine::{Scenario, SeaSpec, VehicleLimits};
+use acs3d_engine::terrain::{GeoGrid, GridPlacement, Terrain};
+use acs3d_engine::{
+    Objective, Scenario, ScenarioError, ScenarioSpec, SeaSpec, SeabedSpec, SphereSpec,
+    TableOrientation, VehicleLimits,
+};
+use nalgebra::Vector3;
+
+/// The paper's cell size (km), for a tiny seabed with square cells.
+pub fn paper_cell_km() -> f64 {
+    SeabedSpec::paper(TableOrientation::RowIsTravel).cell_km
+}
+
+/// A 5-plane seabed of 4 × 5 nodes; `cell_km` against 100 m levels makes the cells non-square.
+pub fn tiny_seabed(
+    heights: Vec<f64>,
+    cell_km: f64,
+    limits: VehicleLimits,
+) -> Result<Scenario, ScenarioError> {
+    let spec = SeabedSpec {
+        name: "tiny-seabed".into(),
+        terrain: Terrain::from_elevations(5, 4, heights)?,
+        lateral_range: (1, 4),
+        level_range: (1, 5),
+        start: (1, 2, 4),
+        goal: (5, 3, 4),
+        objective: Objective::Length,
+        cell_km,
+        limits,
+        ..SeabedSpec::paper(TableOrientation::RowIsTravel)
+    };
+    ScenarioSpec::Seabed(spec).build()
+}
+
+/// A 4-segment sphere cube of 4 × 4 nodes (square cells).
+pub fn tiny_spheres(
+    spheres: Vec<(f64, f64, f64, f64)>,
+    limits: VehicleLimits,
+) -> Result<Scenario, ScenarioError> {
+    let spec = SphereSpec {
+        name: "tiny".into(),
+        half_width: 2.0,
+        divisions: 3,
+        length: 4.0,
+        segments: 4,
+        spheres: spheres
+            .into_iter()
+            .map(|(x, y, z, r)| Sphere {
+                centre: Vector3::new(x, y, z),
+                radius: r,
+            })
+            .collect(),
+        margin: 0.0,
+        start: (1, 1),
+        goal: (2, 1),
+        step_limit: None,
+        limits,
+    };
+    ScenarioSpec::Spheres(spec).build()
+}
 
 /// An 8 × 5-cell metre grid, cells `dx` × `dy`, with a ridge 30 m below the surface at column 4
 /// and a land cell (+5 m) and a NODATA cell off the line.
