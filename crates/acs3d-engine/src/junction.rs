@@ -7,7 +7,7 @@
 //! `allows` evaluates, with the two norms passed in.
 
 use crate::env::TurnLimit;
-use crate::graph::{AllowedSets, for_each_in_window, position_in};
+use crate::graph::{AllowedSets, for_each_in_window};
 
 /// The layered graph as the passes over it see it.
 #[derive(Clone, Copy)]
@@ -74,15 +74,16 @@ impl Junction {
         let back = (plane - 1) * slots + mid;
         let (mask, offset) = (b.mask(back), b.offset(back));
         let m = g.positions[plane * slots + mid];
+        let (mi, mk) = (mid / nk, mid % nk);
         for_each_in_window(b.window(back), nk, |position, from| {
             if mask[position] == 0 {
                 return;
             }
             let source = (plane - 1) * slots + from;
-            // The backward entry exists only for an allowed forward move, which lies in its window.
-            let Some(inside) = position_in(f.window(source), nk, mid) else {
-                return;
-            };
+            // The backward entry exists only for an allowed forward move, so `mid` lies inside the
+            // source's window: its position there needs no bounds test (nor a division per move).
+            let w = f.window(source);
+            let inside = (mi - w.i0 as usize) * (w.k1 - w.k0) as usize + (mk - w.k0 as usize);
             let entry = f.offset(source) + inside;
             if keep(entry) {
                 let d = difference(m, g.positions[source]);

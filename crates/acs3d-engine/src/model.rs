@@ -12,7 +12,7 @@ use crate::env::{
 };
 use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
 use crate::junction::Layout;
-use crate::reach::{self, Marks};
+use crate::reach::{self, Bits, Marks};
 
 /// A path: one grid slot per plane, start to goal, with its cost under the scenario's objective.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +54,9 @@ pub struct Scenario {
     /// (`dead_ends = "prune"`); a function of the graph alone, so which run builds them changes
     /// no result.
     marks: OnceLock<Marks>,
+    /// Under a turn limit, the forward entries with a turn-allowed prefix from the start, from
+    /// the pair programme (the marks' first half).
+    prefixes: Option<Bits>,
 }
 
 impl Scenario {
@@ -124,6 +127,7 @@ impl Scenario {
             memory_estimate,
             cost_per_distance,
             marks: OnceLock::new(),
+            prefixes: None,
         };
         Ok(scenario)
     }
@@ -194,7 +198,8 @@ impl Scenario {
             + self.sets.forward.heap_bytes()
             + self.sets.backward.heap_bytes()
             + costs
-            + optimum) as u64
+            + optimum
+            + self.prefixes.as_ref().map_or(0, Bits::bytes)) as u64
     }
 
     /// The scenario with the estimate its build checked last.
@@ -435,7 +440,7 @@ impl Scenario {
     /// passes over the allowed sets, shared read-only by every run afterwards.
     pub fn marks(&self) -> &Marks {
         self.marks
-            .get_or_init(|| reach::mark(&self.layout(), self.meta.turn))
+            .get_or_init(|| reach::mark(&self.layout(), self.meta.turn, self.prefixes.as_ref()))
     }
 
     /// Bytes the marks hold once built, `None` before any run has asked for them.
@@ -506,6 +511,12 @@ impl Scenario {
     /// graph is built.
     pub(crate) fn with_optimum(mut self, optimum: Option<Path>) -> Self {
         self.optimum = optimum;
+        self
+    }
+
+    /// The scenario with the pair programme's entries that have a prefix, for its marks.
+    pub(crate) fn with_prefixes(mut self, prefixes: Bits) -> Self {
+        self.prefixes = Some(prefixes);
         self
     }
 }

@@ -2,8 +2,9 @@
 //! moves (pairs of nodes) instead of nodes when the scenario has a turn limit.
 
 use crate::graph::{for_each_in_window, position_in};
-use crate::junction::{Junction, junction_bytes, turn_ok};
+use crate::junction::{Junction, Move, junction_bytes, turn_ok};
 use crate::model::{Path, Scenario};
+use crate::reach::Bits;
 
 /// Shortest path from the start to the goal under the scenario's additive objective (and its
 /// turn limit, if any). `None` when no path is feasible. Ties keep the lowest slot, so the
@@ -16,13 +17,22 @@ pub fn solve(scenario: &Scenario) -> Option<Path> {
 }
 
 /// Bytes the pair programme allocates ([`solve`] under a turn limit), known before anything is
-/// allocated: a cost (f64) and a parent slot (u32) per entry of the forward windows, and one
-/// junction's moves with their order by cost.
+/// allocated: a cost (f64) and a parent slot (u32) per entry of the forward windows, the bit of
+/// the entries with a prefix that the scenario keeps, and one junction's moves with their order
+/// by cost.
 pub fn pair_memory_bytes(scenario: &Scenario) -> u64 {
-    let slots = scenario.slots();
-    scenario.forward_area() as u64 * (8 + 4)
+    let (slots, area) = (scenario.slots(), scenario.forward_area());
+    let ordered = std::mem::size_of::<(i64, u32, u32)>() + std::mem::size_of::<(Move, f64)>();
+    area as u64 * (8 + 4)
+        + area.div_ceil(64) as u64 * 8
         + junction_bytes(slots)
-        + (slots * std::mem::size_of::<u32>()) as u64
+        + (slots * ordered) as u64
+}
+
+/// An integer whose order is [`f64::total_cmp`]'s, so that sorting by it is sorting by value.
+fn order_key(value: f64) -> i64 {
+    let bits = value.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
 }
 
 /// The forward dynamic programme plane by plane over nodes (the layered graph is a DAG),
@@ -86,14 +96,21 @@ fn solve_pairs(scenario: &Scenario) -> Option<Path> {
 
 /// [`solve_pairs`] with the bytes it allocated, the capacities of its tables (for the test that
 /// [`pair_memory_bytes`] bounds them); `(None, 0)` without a turn limit.
+pub fn solve_pairs_counting(scenario: &Scenario) -> (Option<Path>, u64) {
+    let (path, _, bytes) = solve_pairs_with_prefixes(scenario);
+    (path, bytes)
+}
+
+/// [`solve_pairs`], with the forward entries that have a turn-allowed prefix from the start (those
+/// of finite value: the reachability marks reuse them) and the bytes its tables allocated.
 ///
 /// At each node the moves in are ordered by their value (then slot); a move out takes the first
 /// in that order whose turn is allowed, and among the moves whose sum with the move out's cost
 /// rounds to the same total, the lowest slot: the value and parent a scan of every move in, in
 /// slot order with a strict `<`, would keep, found mostly after a few tests instead of all.
-pub fn solve_pairs_counting(scenario: &Scenario) -> (Option<Path>, u64) {
+pub(crate) fn solve_pairs_with_prefixes(scenario: &Scenario) -> (Option<Path>, Bits, u64) {
     let Some(limit) = scenario.turn_limit() else {
-        return (None, 0);
+        return (None, Bits::new(0), 0);
     };
     let g = scenario.layout();
     let slots = scenario.slots();
@@ -112,7 +129,8 @@ pub fn solve_pairs_counting(scenario: &Scenario) -> (Option<Path>, u64) {
         }
     });
     let mut junction = Junction::default();
-    let mut order: Vec<u32> = Vec::with_capacity(slots);
+    let mut order: Vec<(i64, u32, u32)> = Vec::with_capacity(slots);
+    let mut ranked: Vec<(Move, f64)> = Vec::with_capacity(slots);
     for plane in 1..segments {
         for mid in 0..slots {
             if scenario.forward_window(plane, mid).is_empty() {
@@ -125,25 +143,30 @@ pub fn solve_pairs_counting(scenario: &Scenario) -> (Option<Path>, u64) {
             junction.gather_outgoing(&g, plane, mid, |_| true);
             let incoming = &junction.incoming;
             order.clear();
-            order.extend(0..incoming.len() as u32);
+            order.extend(
+                incoming
+                    .iter()
+                    .enumerate()
+                    .map(|(j, into)| (order_key(best[into.entry]), into.slot, j as u32)),
+            );
             // Slots are distinct, so the order is total and the unstable sort deterministic.
-            order.sort_unstable_by(|&x, &y| {
-                let (x, y) = (&incoming[x as usize], &incoming[y as usize]);
-                best[x.entry]
-                    .total_cmp(&best[y.entry])
-                    .then(x.slot.cmp(&y.slot))
-            });
+            order.sort_unstable();
+            ranked.clear();
+            ranked.extend(order.iter().map(|&(_, _, j)| {
+                let into = incoming[j as usize];
+                (into, best[into.entry])
+            }));
             for out in &junction.outgoing {
                 let cost = scenario.edge_cost(plane, mid, out.slot as usize);
-                let mut ranked = order.iter().map(|&j| &incoming[j as usize]);
-                let Some(first) = ranked.find(|into| turn_ok(&limit, into, out)) else {
+                let mut rest = ranked.iter();
+                let Some((first, value)) = rest.find(|(into, _)| turn_ok(&limit, into, out)) else {
                     continue;
                 };
-                let total = best[first.entry] + cost;
+                let total = value + cost;
                 let mut from = first.slot;
                 // A larger value may round to the same total; the lowest slot among them wins.
-                for into in ranked {
-                    if best[into.entry] + cost > total {
+                for (into, value) in rest {
+                    if value + cost > total {
                         break;
                     }
                     if into.slot < from && turn_ok(&limit, into, out) {
@@ -155,8 +178,13 @@ pub fn solve_pairs_counting(scenario: &Scenario) -> (Option<Path>, u64) {
             }
         }
     }
-    let allocation = (best.capacity() * 8 + parent.capacity() * 4 + order.capacity() * 4) as u64
+    let allocation = (best.capacity() * 8
+        + parent.capacity() * 4
+        + order.capacity() * std::mem::size_of::<(i64, u32, u32)>()
+        + ranked.capacity() * std::mem::size_of::<(Move, f64)>()) as u64
         + junction.bytes();
+    let prefixes = Bits::from_fn(area, |e| best[e].is_finite());
+    let allocation = allocation + prefixes.bytes() as u64;
     let last = segments - 1;
     let goal = scenario.goal_slot();
     let mut end: Option<(f64, usize)> = None;
@@ -170,16 +198,42 @@ pub fn solve_pairs_counting(scenario: &Scenario) -> (Option<Path>, u64) {
         }
     }
     let Some((cost, from)) = end else {
-        return (None, allocation);
+        return (None, prefixes, allocation);
     };
     let mut path = vec![0u32; segments + 1];
     path[segments] = goal as u32;
     path[last] = from as u32;
     for a in (0..last).rev() {
         let Some(e) = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize) else {
-            return (None, allocation);
+            return (None, prefixes, allocation);
         };
         path[a] = parent[e];
     }
-    (Some(Path { slots: path, cost }), allocation)
+    (Some(Path { slots: path, cost }), prefixes, allocation)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_order_key_sorts_values_as_total_cmp_does() {
+        let values = [
+            f64::NEG_INFINITY,
+            -3.5,
+            -1e-300,
+            -0.0,
+            0.0,
+            1e-300,
+            2.0,
+            2.0 + f64::EPSILON * 2.0,
+            1e300,
+            f64::INFINITY,
+        ];
+        for &x in &values {
+            for &y in &values {
+                assert_eq!(order_key(x).cmp(&order_key(y)), x.total_cmp(&y), "{x} {y}");
+            }
+        }
+    }
 }

@@ -4,21 +4,34 @@
 //! Without a turn limit a move `from → to` between planes a and a + 1 lies on a start → goal
 //! path iff `from` is reachable from the start and `to` reaches the goal, so two bits per node
 //! say it for every move (one forward and one backward pass over the windows, row by row). Under
-//! a turn limit whether a move can be continued depends on the move that led into it, so both
-//! passes run over moves instead, junction by junction ([`crate::junction`]), and the marks are
-//! one bit per window entry of each direction.
+//! a turn limit whether a move can be continued depends on the move that led into it, so the
+//! marks are one bit per window entry of each direction: the pair programme of the optimum
+//! already knows which moves have a turn-allowed prefix, and one backward pass over moves,
+//! junction by junction ([`crate::junction`]), finds which of those continue to the goal.
 
 use crate::env::TurnLimit;
-use crate::graph::{DirectionIndex, for_each_in_window, for_each_window_row};
+use crate::graph::{DirectionIndex, for_each_window_row};
 use crate::junction::{Junction, Layout, any_compatible, junction_bytes};
 
-/// A fixed-size bit vector.
+/// A fixed-size bit vector; reading past its end reads 0.
 #[derive(Debug, Clone, Default)]
-struct Bits(Vec<u64>);
+pub(crate) struct Bits(Vec<u64>);
 
 impl Bits {
-    fn new(len: usize) -> Bits {
+    pub(crate) fn new(len: usize) -> Bits {
         Bits(vec![0; len.div_ceil(64)])
+    }
+
+    /// The `len` bits `flag(0)`, `flag(1)`, ….
+    pub(crate) fn from_fn(len: usize, flag: impl Fn(usize) -> bool) -> Bits {
+        Bits(
+            (0..len.div_ceil(64))
+                .map(|w| {
+                    (0..64.min(len - 64 * w))
+                        .fold(0u64, |word, i| word | (u64::from(flag(64 * w + i)) << i))
+                })
+                .collect(),
+        )
     }
 
     /// The bits of `flags` (0 or 1 each), 64 to a word.
@@ -38,7 +51,7 @@ impl Bits {
 
     #[inline]
     fn get(&self, i: usize) -> bool {
-        self.0[i / 64] >> (i % 64) & 1 == 1
+        self.0.get(i / 64).is_some_and(|w| w >> (i % 64) & 1 == 1)
     }
 
     #[inline]
@@ -46,7 +59,7 @@ impl Bits {
         self.0[i / 64] |= 1 << (i % 64);
     }
 
-    fn bytes(&self) -> usize {
+    pub(crate) fn bytes(&self) -> usize {
         self.0.capacity() * 8
     }
 }
@@ -127,19 +140,22 @@ pub(crate) fn marks_memory_bytes(
     backward_area: usize,
 ) -> u64 {
     if turn {
-        // Ahead, behind and the marks in the forward layout, the marks in the backward one.
-        3 * bits_bytes(forward_area) + bits_bytes(backward_area) + junction_bytes(slots)
+        // The marks in each direction's layout, and one junction.
+        bits_bytes(forward_area) + bits_bytes(backward_area) + junction_bytes(slots)
     } else {
         // A byte per node for each pass, then their bits.
         2 * nodes as u64 + 2 * bits_bytes(nodes)
     }
 }
 
-/// The marks of a built graph; `turn` is the scenario's turn limit, if any.
-pub(crate) fn mark(g: &Layout<'_>, turn: Option<TurnLimit>) -> Marks {
-    match turn {
-        None => node_marks(g),
-        Some(limit) => pair_marks(g, &limit),
+/// The marks of a built graph; `turn` is the scenario's turn limit, if any, and `prefixes` the
+/// forward entries that have a turn-allowed prefix from the start (the pair programme's entries
+/// of finite value; `None` before it has run, when no move is known to have one).
+pub(crate) fn mark(g: &Layout<'_>, turn: Option<TurnLimit>, prefixes: Option<&Bits>) -> Marks {
+    match (turn, prefixes) {
+        (None, _) => node_marks(g),
+        (Some(limit), Some(prefixes)) => pair_marks(g, &limit, prefixes),
+        (Some(limit), None) => pair_marks(g, &limit, &Bits::new(0)),
     }
 }
 
@@ -212,80 +228,45 @@ fn reaches_any(f: &DirectionIndex, source: usize, nk: usize, next: &[u8]) -> boo
     any
 }
 
-/// Sets the bit of every allowed forward entry of `source`.
-fn set_allowed(f: &DirectionIndex, source: usize, nk: usize, bits: &mut Bits) {
-    let (mask, offset) = (f.mask(source), f.offset(source));
-    for_each_in_window(f.window(source), nk, |position, _| {
-        if mask[position] == 1 {
-            bits.set(offset + position);
-        }
-    });
-}
-
-/// Under a turn limit: per forward entry, whether some turn-allowed continuation reaches the goal
-/// (`ahead`, a pass from the last plane back) and whether some turn-allowed prefix reaches it
-/// from the start (`behind`, a pass from the first plane on); an entry is marked when both hold.
-/// Each pass visits every node as a junction of its moves in and out.
-fn pair_marks(g: &Layout<'_>, limit: &TurnLimit) -> Marks {
+/// Under a turn limit: a move lies on a turn-limited start → goal path iff it has a turn-allowed
+/// prefix from the start (`prefixes`, the pair programme's moves of finite value) and a
+/// turn-allowed continuation to the goal. One pass from the last plane back, junction by
+/// junction, marks a move with a prefix when some marked move out of its head continues it:
+/// a continuation of a move with a prefix has a prefix itself, so continuations among the marked
+/// moves are all there is to try, and moves without a prefix are never gathered.
+fn pair_marks(g: &Layout<'_>, limit: &TurnLimit, prefixes: &Bits) -> Marks {
     let Layout {
         sets,
         segments,
         slots,
-        nk,
-        start,
         ..
     } = *g;
     let (f, b) = (&sets.forward, &sets.backward);
-    let area = f.total_area();
-    let mut junction = Junction::default();
-    // Moves into the goal plane end a path; every allowed one continues.
-    let mut ahead = Bits::new(area);
-    for from in 0..slots {
-        set_allowed(f, (segments - 1) * slots + from, nk, &mut ahead);
-    }
-    for plane in (1..segments).rev() {
-        for mid in 0..slots {
-            if f.window(plane * slots + mid).is_empty() {
-                continue;
-            }
-            junction.gather_outgoing(g, plane, mid, |e| ahead.get(e));
-            if junction.outgoing.is_empty() {
-                continue;
-            }
-            junction.gather_incoming(g, plane, mid, |_| true);
-            let mut hint = 0;
-            for into in &junction.incoming {
-                if any_compatible(limit, into, &junction.outgoing, true, &mut hint) {
-                    ahead.set(into.entry);
-                }
-            }
-        }
-    }
-    // Plane 0 holds only the start, so every move out of it has its prefix.
-    let mut behind = Bits::new(area);
-    set_allowed(f, start, nk, &mut behind);
-    let mut forward = Bits::new(area);
+    let mut forward = Bits::new(f.total_area());
     let mut backward = Bits::new(b.total_area());
-    for plane in 1..=segments {
+    let mut junction = Junction::default();
+    for plane in (1..=segments).rev() {
         for mid in 0..slots {
             if b.window((plane - 1) * slots + mid).is_empty() {
                 continue;
             }
-            junction.gather_incoming(g, plane, mid, |e| behind.get(e));
-            for into in &junction.incoming {
-                if ahead.get(into.entry) {
-                    forward.set(into.entry);
-                    backward.set(into.back);
+            let last = plane == segments;
+            if !last {
+                if f.window(plane * slots + mid).is_empty() {
+                    continue;
+                }
+                junction.gather_outgoing(g, plane, mid, |e| forward.get(e));
+                if junction.outgoing.is_empty() {
+                    continue;
                 }
             }
-            if plane == segments || junction.incoming.is_empty() {
-                continue;
-            }
-            junction.gather_outgoing(g, plane, mid, |_| true);
+            junction.gather_incoming(g, plane, mid, |e| prefixes.get(e));
             let mut hint = 0;
-            for out in &junction.outgoing {
-                if any_compatible(limit, out, &junction.incoming, false, &mut hint) {
-                    behind.set(out.entry);
+            for into in &junction.incoming {
+                // Moves into the goal end a path: every one with a prefix is on one.
+                if last || any_compatible(limit, into, &junction.outgoing, true, &mut hint) {
+                    forward.set(into.entry);
+                    backward.set(into.back);
                 }
             }
         }
@@ -315,5 +296,10 @@ mod tests {
         let packed = Bits::pack(&flags);
         assert_eq!((0..130).filter(|&i| packed.get(i)).collect::<Vec<_>>(), set);
         assert_eq!(bits_bytes(130), 24);
+        let odd = Bits::from_fn(130, |i| i % 63 == 0);
+        assert_eq!(
+            (0..140).filter(|&i| odd.get(i)).collect::<Vec<_>>(),
+            [0, 63, 126]
+        );
     }
 }

@@ -131,7 +131,8 @@ impl ScenarioSpec {
             let optimum = crate::optimum::solve(&scenario);
             return Ok(scenario.with_optimum(optimum));
         };
-        let optimum = crate::optimum::solve(&scenario);
+        let (optimum, prefixes, _) = crate::optimum::solve_pairs_with_prefixes(&scenario);
+        let scenario = scenario.with_prefixes(prefixes);
         if optimum.is_none()
             && let Some(free) = crate::optimum::solve_nodes(&scenario)
         {

@@ -220,7 +220,7 @@ fn paper_seabed(heading: Option<f64>, pitch: Option<f64>, turn: Option<f64>) -> 
 
 #[test]
 fn the_pair_programme_keeps_the_reference_optimum_on_the_paper_seabed() {
-    for (heading, pitch, turn) in [(45.0, 10.0, 45.0), (60.0, 30.0, 50.0), (90.0, 20.0, 70.0)] {
+    for (heading, pitch, turn) in [(45.0, 10.0, 45.0), (60.0, 30.0, 50.0), (60.0, 10.0, 60.0)] {
         let sc = paper_seabed(Some(heading), Some(pitch), Some(turn));
         let reference = reference_pairs(&sc);
         assert!(reference.is_some());

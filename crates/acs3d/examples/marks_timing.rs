@@ -1,0 +1,140 @@
+//! CPU time (from /proc/self/schedstat, so other load on the machine does not count) of the
+//! reachability marks of `dead_ends = "prune"` against the build of each scenario of an
+//! experiment file, their size per allowed entry, the pair programme under a turn limit, and
+//! paired die / prune runs of basic and improved ACS at the experiment's parameters
+//! (docs/performance.md).
+//!
+//! `cargo run --release -p acs3d --example marks_timing -- experiments/suite.toml BUILDS SEEDS`
+//! (medians of BUILDS builds; SEEDS seeds per variant and mode, 0 for none).
+use std::path::Path;
+
+use acs3d::experiment::Experiment;
+use acs3d_engine::optimum::solve_pairs_counting;
+use acs3d_engine::{Algorithm, ColonyParams, DeadEnds, Planner, Scenario};
+
+fn cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
+        .unwrap_or(0)
+}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        (xs[n / 2 - 1] + xs[n / 2]) / 2.0
+    }
+}
+
+/// Allowed forward entries.
+fn allowed(sc: &Scenario) -> usize {
+    (0..sc.segments())
+        .flat_map(|a| (0..sc.slots()).map(move |from| (a, from)))
+        .map(|(a, from)| sc.forward_mask(a, from).iter().filter(|&&m| m == 1).count())
+        .sum()
+}
+
+/// CPU milliseconds of `f`.
+fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
+    let start = cpu_ns();
+    let value = f();
+    (value, (cpu_ns() - start) as f64 / 1e6)
+}
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    let file = args.get(1).map_or("experiments/suite.toml", String::as_str);
+    let builds: usize = args.get(2).map_or(Ok(5), |s| s.parse())?;
+    let seeds: u64 = args.get(3).map_or(Ok(0), |s| s.parse())?;
+    let experiment = Experiment::load(Path::new(file))?;
+    println!(
+        "| scenario | allowed entries | build (ms) | marks (ms) | marks / build | marks (bytes) | bits per allowed entry | pair programme (ms) |"
+    );
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let mut planners = Vec::new();
+    for entry in &experiment.scenarios {
+        let (mut build, mut marks, mut pairs) = (Vec::new(), Vec::new(), Vec::new());
+        let mut last = None;
+        for _ in 0..builds.max(1) {
+            let (sc, ms) = timed(|| entry.spec.build());
+            let sc = sc?;
+            build.push(ms);
+            marks.push(timed(|| std::hint::black_box(sc.marks().bytes())).1);
+            if sc.turn_limit().is_some() {
+                pairs.push(timed(|| std::hint::black_box(solve_pairs_counting(&sc))).1);
+            }
+            last = Some(sc);
+        }
+        let Some(sc) = last else { continue };
+        let (b, m) = (median(build), median(marks));
+        let bytes = sc.marks().bytes();
+        let entries = allowed(&sc);
+        let pairs = if pairs.is_empty() {
+            "–".to_string()
+        } else {
+            format!("{:.1}", median(pairs))
+        };
+        println!(
+            "| {} | {entries} | {b:.1} | {m:.2} | {:.1} % | {bytes} | {:.3} | {pairs} |",
+            sc.name(),
+            100.0 * m / b,
+            bytes as f64 * 8.0 / entries as f64
+        );
+        planners.push(Planner::new(sc));
+    }
+    if seeds == 0 {
+        return Ok(());
+    }
+    println!();
+    println!(
+        "| scenario | variant | die (ms) | prune (ms) | median prune / die | dead ants (die, median) |"
+    );
+    println!("| --- | --- | ---: | ---: | ---: | ---: |");
+    for planner in &planners {
+        for variant in ["basic", "improved"] {
+            let algorithm = Algorithm::preset(variant)?;
+            let (mut die, mut prune, mut ratio, mut dead) = (vec![], vec![], vec![], vec![]);
+            for seed in 0..seeds {
+                let mut one = |dead_ends| -> anyhow::Result<f64> {
+                    let params = ColonyParams {
+                        dead_ends,
+                        ..experiment.fixed.clone()
+                    };
+                    let (record, ms) = timed(|| planner.run(&algorithm, &params, seed));
+                    if dead_ends == DeadEnds::Die {
+                        dead.push(record?.dead_ants as f64);
+                    } else {
+                        record?;
+                    }
+                    Ok(ms)
+                };
+                // Alternate which mode goes first, so that drift in the machine's load is shared.
+                let (d, p) = if seed % 2 == 0 {
+                    let d = one(DeadEnds::Die)?;
+                    (d, one(DeadEnds::Prune)?)
+                } else {
+                    let p = one(DeadEnds::Prune)?;
+                    (one(DeadEnds::Die)?, p)
+                };
+                die.push(d);
+                prune.push(p);
+                ratio.push(p / d);
+            }
+            println!(
+                "| {} | {variant} | {:.1} | {:.1} | {:.3} | {} |",
+                planner.scenario().name(),
+                median(die),
+                median(prune),
+                median(ratio),
+                median(dead)
+            );
+        }
+    }
+    Ok(())
+}
