@@ -11,8 +11,8 @@ pub enum BudgetError {
     InvalidGrid { message: String },
     #[error(
         "scenario {scenario} needs an estimated {} to build and run, above the limit of {} (max_memory)",
-        size(*estimate_bytes),
-        size(*limit_bytes)
+        sizes(*estimate_bytes, *limit_bytes).0,
+        sizes(*estimate_bytes, *limit_bytes).1
     )]
     TooLarge {
         scenario: String,
@@ -79,6 +79,17 @@ pub(crate) fn check_nodes(
     Ok(nodes)
 }
 
+/// Two byte counts for one message: in bytes both when their rounded sizes would read the same
+/// (a limit just below the estimate), else [`size`] each.
+fn sizes(estimate: u64, limit: u64) -> (String, String) {
+    let (e, l) = (size(estimate), size(limit));
+    if e == l {
+        (format!("{estimate} bytes"), format!("{limit} bytes"))
+    } else {
+        (e, l)
+    }
+}
+
 /// Refuses a scenario estimated to need more than `limit` bytes.
 pub(crate) fn check_memory(name: &str, estimate: u64, limit: u64) -> Result<(), BudgetError> {
     if estimate > limit {
@@ -100,5 +111,11 @@ mod tests {
         assert_eq!(size(512), "512 bytes");
         assert_eq!(size(3 << 19), "1.5 MiB");
         assert_eq!(size(4 << 30), "4.0 GiB");
+        assert_eq!(
+            sizes(3 << 20, 1 << 20),
+            ("3.0 MiB".into(), "1.0 MiB".into())
+        );
+        let close = sizes((3 << 20) + 1, 3 << 20);
+        assert_eq!(close, ("3145729 bytes".into(), "3145728 bytes".into()));
     }
 }

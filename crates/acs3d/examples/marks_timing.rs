@@ -5,7 +5,8 @@
 //! (docs/performance.md).
 //!
 //! `cargo run --release -p acs3d --example marks_timing -- experiments/suite.toml BUILDS SEEDS`
-//! (medians of BUILDS builds; SEEDS seeds per variant and mode, 0 for none).
+//! (medians of BUILDS batches, each the mean over ≥ 250 ms of CPU, 0 for none; SEEDS seeds per
+//! variant and mode, 0 for none).
 use std::path::Path;
 
 use acs3d::experiment::Experiment;
@@ -40,6 +41,13 @@ fn allowed(sc: &Scenario) -> usize {
         .sum()
 }
 
+/// Wall-clock milliseconds of one call of `f`, to size a batch.
+fn wall_ms<T>(f: impl FnOnce() -> T) -> f64 {
+    let start = std::time::Instant::now();
+    std::hint::black_box(f());
+    start.elapsed().as_secs_f64() * 1e3
+}
+
 /// CPU milliseconds of `f`.
 fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
     let start = cpu_ns();
@@ -59,19 +67,43 @@ fn main() -> anyhow::Result<()> {
     println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     let mut planners = Vec::new();
     for entry in &experiment.scenarios {
-        let (mut build, mut marks, mut pairs) = (Vec::new(), Vec::new(), Vec::new());
-        let mut last = None;
-        for _ in 0..builds.max(1) {
-            let (sc, ms) = timed(|| entry.spec.build());
-            let sc = sc?;
-            build.push(ms);
-            marks.push(timed(|| std::hint::black_box(sc.marks().bytes())).1);
-            if sc.turn_limit().is_some() {
-                pairs.push(timed(|| std::hint::black_box(solve_pairs_counting(&sc))).1);
-            }
-            last = Some(sc);
+        let sc = entry.spec.build()?;
+        if builds == 0 {
+            sc.marks();
+            planners.push(Planner::new(sc));
+            continue;
         }
-        let Some(sc) = last else { continue };
+        // schedstat advances by scheduler ticks, so each figure is the mean over a batch long
+        // enough (≥ 250 ms of CPU) to make a tick negligible; the median of `builds` batches.
+        let batch = |one: f64| ((250.0 / one.max(1e-3)).ceil() as usize).max(1);
+        let once = wall_ms(|| entry.spec.build());
+        let (mut build, mut marks, mut pairs) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..builds {
+            let n = batch(once);
+            let (built, ms) = timed(|| (0..n).map(|_| entry.spec.build()).collect::<Vec<_>>());
+            build.push(ms / n as f64);
+            drop(built);
+            let fresh = sc.clone();
+            let one = wall_ms(|| fresh.marks().bytes());
+            // Copies cloned before their marks exist; at most 4 of a large scenario at once.
+            let copies = vec![sc.clone(); batch(one).min(if one > 10.0 { 4 } else { 1000 })];
+            let (_, ms) = timed(|| {
+                for copy in &copies {
+                    std::hint::black_box(copy.marks().bytes());
+                }
+            });
+            marks.push(ms / copies.len() as f64);
+            if sc.turn_limit().is_some() {
+                let one = wall_ms(|| solve_pairs_counting(&sc));
+                let n = batch(one);
+                let (_, ms) = timed(|| {
+                    for _ in 0..n {
+                        std::hint::black_box(solve_pairs_counting(&sc));
+                    }
+                });
+                pairs.push(ms / n as f64);
+            }
+        }
         let (b, m) = (median(build), median(marks));
         let bytes = sc.marks().bytes();
         let entries = allowed(&sc);
@@ -81,7 +113,7 @@ fn main() -> anyhow::Result<()> {
             format!("{:.1}", median(pairs))
         };
         println!(
-            "| {} | {entries} | {b:.1} | {m:.2} | {:.1} % | {bytes} | {:.3} | {pairs} |",
+            "| {} | {entries} | {b:.2} | {m:.3} | {:.1} % | {bytes} | {:.3} | {pairs} |",
             sc.name(),
             100.0 * m / b,
             bytes as f64 * 8.0 / entries as f64

@@ -74,3 +74,47 @@ fn a_generous_limit_runs_and_a_bad_size_is_refused() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("unknown unit"), "{}", stderr(&bad));
 }
+
+/// The estimate counts the reachability marks and, under a turn limit, the pair programme's
+/// tables: a limit one byte below it is refused in one line, the estimate itself is enough.
+#[test]
+fn a_limit_one_byte_below_the_estimate_with_marks_and_pair_tables_is_refused() {
+    use acs3d_engine::{ScenarioSpec, SeabedSpec, TableOrientation, VehicleLimits, builtin};
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let turned = "kind = \"seabed\"\nname = \"turned\"\nmax_heading_deg = 45.0\nmax_pitch_deg = 10.0\nmax_turn_deg = 45.0\n";
+    std::fs::write(d.join("turned.toml"), turned).unwrap();
+    let limits = VehicleLimits {
+        max_heading_deg: Some(45.0),
+        max_pitch_deg: Some(10.0),
+        max_turn_deg: Some(45.0),
+    };
+    let turned_spec = ScenarioSpec::Seabed(SeabedSpec {
+        limits,
+        ..SeabedSpec::paper(TableOrientation::RowIsTravel)
+    });
+    for (scenario, spec) in [
+        ("turned.toml", turned_spec),
+        ("paper-spheres", builtin("paper-spheres").unwrap()),
+    ] {
+        let sc = spec.build().unwrap();
+        let extra = sc.marks_memory_bytes()
+            + sc.turn_limit()
+                .map_or(0, |_| acs3d_engine::optimum::pair_memory_bytes(&sc));
+        assert!(extra > 0, "{scenario}");
+        let need = sc.memory_estimate_bytes();
+        let below = (need - 1).to_string();
+        let o = acs3d(
+            d,
+            &["optimum", "--scenario", scenario, "--max-memory", &below],
+        );
+        assert_bad_input(&o, &format!("above the limit of {below} bytes"));
+        assert!(stdout(&o).is_empty(), "{scenario}: nothing on stdout");
+        let enough = need.to_string();
+        let o = acs3d(
+            d,
+            &["optimum", "--scenario", scenario, "--max-memory", &enough],
+        );
+        assert!(o.status.success(), "{scenario}: {}", stderr(&o));
+    }
+}
