@@ -9,7 +9,7 @@
 //! already knows which moves have a turn-allowed prefix, and one backward pass over moves,
 //! junction by junction ([`crate::junction`]), finds which of those continue to the goal.
 
-use crate::env::TurnLimit;
+use crate::env::{TurnLimit, Window};
 use crate::graph::{DirectionIndex, for_each_window_row};
 use crate::junction::{Junction, Layout, any_compatible, junction_bytes};
 
@@ -52,6 +52,40 @@ impl Bits {
     #[inline]
     fn get(&self, i: usize) -> bool {
         self.0.get(i / 64).is_some_and(|w| w >> (i % 64) & 1 == 1)
+    }
+
+    /// The `len` (≤ 64) bits from bit `start` on, bit `start` lowest; bits past the end read 0.
+    #[inline]
+    fn word(&self, start: usize, len: usize) -> u64 {
+        let (w, b) = (start / 64, start % 64);
+        let low = self.0.get(w).map_or(0, |x| x >> b);
+        let high = if b == 0 {
+            0
+        } else {
+            self.0.get(w + 1).map_or(0, |x| x << (64 - b))
+        };
+        let word = low | high;
+        if len >= 64 {
+            word
+        } else {
+            word & ((1 << len) - 1)
+        }
+    }
+
+    /// Calls `clear(c)` for every `c < len` whose bit `start + c` is 0, 64 bits at a time.
+    #[inline]
+    fn for_each_zero(&self, start: usize, len: usize, mut clear: impl FnMut(usize)) {
+        let mut c0 = 0;
+        while c0 < len {
+            let n = (len - c0).min(64);
+            let full = if n == 64 { u64::MAX } else { (1 << n) - 1 };
+            let mut zeros = !self.word(start + c0, n) & full;
+            while zeros != 0 {
+                clear(c0 + zeros.trailing_zeros() as usize);
+                zeros &= zeros - 1;
+            }
+            c0 += 64;
+        }
     }
 
     #[inline]
@@ -115,6 +149,54 @@ impl Marks {
                 slots,
             } => reached.get(a * slots + to) && reaches.get((a + 1) * slots + from),
             Form::Pairs { backward, .. } => backward.get(index),
+        }
+    }
+
+    /// Zeroes the weight of every candidate of the move out of `from` whose move is not marked:
+    /// forward (plane `a` → `a + 1`) or backward (`a + 1` → `a`), over the move's `window`
+    /// (row-major weights) whose entries start at `offset` of that direction's layout. Row by
+    /// row, 64 targets a word, so that a row whose targets are all marked costs one test.
+    pub fn clear_unmarked<W: Copy + Default>(
+        &self,
+        forward: bool,
+        a: usize,
+        from: usize,
+        window: Window,
+        nk: usize,
+        offset: usize,
+        weights: &mut [W],
+    ) {
+        let zero = W::default();
+        let width = (window.k1 - window.k0) as usize;
+        match &self.form {
+            Form::Nodes {
+                reached,
+                reaches,
+                slots,
+            } => {
+                // The ant's node and the targets' plane, in the direction it moves.
+                let (here, there, target_plane) = if forward {
+                    (reached.get(a * slots + from), reaches, a + 1)
+                } else {
+                    (reaches.get((a + 1) * slots + from), reached, a)
+                };
+                if !here {
+                    weights[..window.area()].fill(zero);
+                    return;
+                }
+                for_each_window_row(window, nk, |position, _, first| {
+                    let row = &mut weights[position..position + width];
+                    there.for_each_zero(target_plane * slots + first, width, |c| row[c] = zero);
+                });
+            }
+            Form::Pairs {
+                forward: f,
+                backward: b,
+            } => {
+                let bits = if forward { f } else { b };
+                let area = window.area();
+                bits.for_each_zero(offset, area, |c| weights[c] = zero);
+            }
         }
     }
 
@@ -296,6 +378,12 @@ mod tests {
         let packed = Bits::pack(&flags);
         assert_eq!((0..130).filter(|&i| packed.get(i)).collect::<Vec<_>>(), set);
         assert_eq!(bits_bytes(130), 24);
+        let mut zeros = Vec::new();
+        bits.for_each_zero(60, 70, |c| zeros.push(60 + c));
+        let expected: Vec<usize> = (60..130).filter(|i| ![63, 64, 129].contains(i)).collect();
+        assert_eq!(zeros, expected);
+        assert_eq!(bits.word(63, 2), 0b11);
+        assert_eq!(bits.word(120, 64), 1 << 9);
         let odd = Bits::from_fn(130, |i| i % 63 == 0);
         assert_eq!(
             (0..140).filter(|&i| odd.get(i)).collect::<Vec<_>>(),

@@ -54,29 +54,30 @@ impl<'a> Filter<'a> {
         weights: &mut [W],
     ) {
         let sc = self.sc;
-        let zero = W::default();
-        let offset = if forward {
-            sc.forward_offset(a, from)
-        } else {
-            sc.backward_offset(a, from)
+        let nk = sc.grid().1;
+        if let Some(m) = self.marks {
+            let offset = if forward {
+                sc.forward_offset(a, from)
+            } else {
+                sc.backward_offset(a, from)
+            };
+            m.clear_unmarked(forward, a, from, window, nk, offset, weights);
+        }
+        let Some(previous) = previous.filter(|_| self.turn) else {
+            return;
         };
-        let previous = previous.filter(|_| self.turn);
-        for_each_in_window(window, sc.grid().1, |position, to| {
+        let zero = W::default();
+        for_each_in_window(window, nk, |position, to| {
             let w = &mut weights[position];
             if *w == zero {
                 return;
             }
-            let on_path = match self.marks {
-                None => true,
-                Some(m) if forward => m.forward(a, from, to, offset + position),
-                Some(m) => m.backward(a, from, to, offset + position),
+            let turn_ok = if forward {
+                sc.turn_allowed(a, previous, from, to)
+            } else {
+                sc.turn_allowed(a + 1, to, from, previous)
             };
-            let turn_ok = match previous {
-                None => true,
-                Some(prev) if forward => sc.turn_allowed(a, prev, from, to),
-                Some(next) => sc.turn_allowed(a + 1, to, from, next),
-            };
-            if !(on_path && turn_ok) {
+            if !turn_ok {
                 *w = zero;
             }
         });
