@@ -159,8 +159,7 @@ impl Marks {
     pub fn clear_unmarked<W: Copy + Default>(
         &self,
         forward: bool,
-        a: usize,
-        from: usize,
+        (a, from): (usize, usize),
         window: Window,
         nk: usize,
         offset: usize,

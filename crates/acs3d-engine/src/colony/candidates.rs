@@ -61,7 +61,7 @@ impl<'a> Filter<'a> {
             } else {
                 sc.backward_offset(a, from)
             };
-            m.clear_unmarked(forward, a, from, window, nk, offset, weights);
+            m.clear_unmarked(forward, (a, from), window, nk, offset, weights);
         }
         let Some(previous) = previous.filter(|_| self.turn) else {
             return;
