@@ -156,6 +156,12 @@ impl DirectionIndex {
         prefetch(&self.many_exceptions[source]);
     }
 
+    /// Every source's mask, one after the other (the layout of [`DirectionIndex::offset`]).
+    #[inline]
+    pub fn masks(&self) -> &[u8] {
+        &self.mask
+    }
+
     /// Bytes its tables hold (their capacities).
     pub fn heap_bytes(&self) -> usize {
         self.windows.capacity() * std::mem::size_of::<Window>()

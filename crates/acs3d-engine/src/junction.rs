@@ -18,8 +18,9 @@ pub(crate) struct Layout<'a> {
     pub nk: usize,
     pub start: usize,
     pub goal: usize,
-    /// Model position of every node, by plane · slots + slot.
+    /// Model position and activity of every node, by plane · slots + slot.
     pub positions: &'a [[f64; 3]],
+    pub active: &'a [bool],
 }
 
 /// One allowed move at a junction: the slot at its other end, its forward entry index, its

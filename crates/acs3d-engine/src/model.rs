@@ -458,6 +458,7 @@ impl Scenario {
             start: self.start,
             goal: self.goal,
             positions: &self.positions,
+            active: &self.active,
         }
     }
 

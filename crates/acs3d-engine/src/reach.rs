@@ -34,8 +34,8 @@ impl Bits {
         )
     }
 
-    /// The bits of `flags` (0 or 1 each), 64 to a word.
-    fn pack(flags: &[u8]) -> Bits {
+    /// The bits of `flags` (bit i set iff `flags[i] == on`), 64 to a word.
+    fn pack(flags: &[u8], on: u8) -> Bits {
         Bits(
             flags
                 .chunks(64)
@@ -43,7 +43,7 @@ impl Bits {
                     chunk
                         .iter()
                         .enumerate()
-                        .fold(0u64, |word, (i, &f)| word | (u64::from(f) << i))
+                        .fold(0u64, |word, (i, &f)| word | (u64::from(f == on) << i))
                 })
                 .collect(),
         )
@@ -109,6 +109,9 @@ enum Form {
     Nodes {
         reached: Bits,
         reaches: Bits,
+        /// Per source (a · slots + from) of each direction: every allowed target is marked, so
+        /// the filter has nothing to clear.
+        clean: [Bits; 2],
         slots: usize,
     },
     /// Per window entry of each direction's layout: the move lies on a turn-limited path.
@@ -116,7 +119,8 @@ enum Form {
 }
 
 /// The marks of a built graph: whether an allowed move lies on a start → goal path (a
-/// turn-limited path when the scenario has a turn limit).
+/// turn-limited path when the scenario has a turn limit). What they say of a move that is not
+/// allowed means nothing (it reads as marked).
 #[derive(Debug, Clone)]
 pub struct Marks {
     form: Form,
@@ -133,6 +137,7 @@ impl Marks {
                 reached,
                 reaches,
                 slots,
+                ..
             } => reached.get(a * slots + from) && reaches.get((a + 1) * slots + to),
             Form::Pairs { forward, .. } => forward.get(index),
         }
@@ -147,6 +152,7 @@ impl Marks {
                 reached,
                 reaches,
                 slots,
+                ..
             } => reached.get(a * slots + to) && reaches.get((a + 1) * slots + from),
             Form::Pairs { backward, .. } => backward.get(index),
         }
@@ -171,8 +177,12 @@ impl Marks {
             Form::Nodes {
                 reached,
                 reaches,
+                clean,
                 slots,
             } => {
+                if clean[usize::from(!forward)].get(a * slots + from) {
+                    return;
+                }
                 // The ant's node and the targets' plane, in the direction it moves.
                 let (here, there, target_plane) = if forward {
                     (reached.get(a * slots + from), reaches, a + 1)
@@ -204,8 +214,11 @@ impl Marks {
     pub fn bytes(&self) -> usize {
         match &self.form {
             Form::Nodes {
-                reached, reaches, ..
-            } => reached.bytes() + reaches.bytes(),
+                reached,
+                reaches,
+                clean,
+                ..
+            } => reached.bytes() + reaches.bytes() + clean[0].bytes() + clean[1].bytes(),
             Form::Pairs { forward, backward } => forward.bytes() + backward.bytes(),
         }
     }
@@ -224,8 +237,8 @@ pub(crate) fn marks_memory_bytes(
         // The marks in each direction's layout, and one junction.
         bits_bytes(forward_area) + bits_bytes(backward_area) + junction_bytes(slots)
     } else {
-        // A byte per node for each pass, then their bits.
-        2 * nodes as u64 + 2 * bits_bytes(nodes)
+        // A byte per node for each pass and for the clean sources, then their bits.
+        3 * nodes as u64 + 4 * bits_bytes(nodes)
     }
 }
 
@@ -254,6 +267,7 @@ fn node_marks(g: &Layout<'_>) -> Marks {
         ..
     } = *g;
     let f = &sets.forward;
+    let mut clean_bits = [Bits::default(), Bits::default()];
     let mut reached = vec![0u8; (segments + 1) * slots];
     reached[start] = 1;
     for a in 0..segments {
@@ -284,13 +298,57 @@ fn node_marks(g: &Layout<'_>) -> Marks {
             *out = u8::from(reaches_any(f, source, nk, next));
         }
     }
+    // A node that is not active is never the end of an allowed move, so its bits are free: set,
+    // they let the filter skip it (its weight is 0 already) and test only the real dead ends.
+    for (node, &on) in g.active.iter().enumerate() {
+        if !on {
+            reached[node] = 1;
+            reaches[node] = 1;
+        }
+    }
+    let sources = segments * slots;
+    let mut clean = vec![0u8; sources];
+    for (direction, index) in [&sets.forward, &sets.backward].into_iter().enumerate() {
+        for (source, out) in clean.iter_mut().enumerate() {
+            let (a, from) = (source / slots, source % slots);
+            let here = if direction == 0 {
+                reached[a * slots + from]
+            } else {
+                reaches[(a + 1) * slots + from]
+            };
+            let targets = if direction == 0 {
+                &reaches[(a + 1) * slots..(a + 2) * slots]
+            } else {
+                &reached[a * slots..(a + 1) * slots]
+            };
+            *out = u8::from(here == 1 && all_marked(index, source, nk, targets));
+        }
+        clean_bits[direction] = Bits::pack(&clean, 1);
+    }
     Marks {
         form: Form::Nodes {
-            reached: Bits::pack(&reached),
-            reaches: Bits::pack(&reaches),
+            reached: Bits::pack(&reached, 1),
+            reaches: Bits::pack(&reaches, 1),
+            clean: clean_bits,
             slots,
         },
     }
+}
+
+/// Whether every allowed target of `source` is set in `targets` (the target plane's flags).
+#[inline]
+fn all_marked(index: &DirectionIndex, source: usize, nk: usize, targets: &[u8]) -> bool {
+    let (window, mask) = (index.window(source), index.mask(source));
+    let width = (window.k1 - window.k0) as usize;
+    let mut all = true;
+    for_each_window_row(window, nk, |position, _, first| {
+        all = all
+            && mask[position..position + width]
+                .iter()
+                .zip(&targets[first..first + width])
+                .all(|(&m, &t)| m & !t & 1 == 0);
+    });
+    all
 }
 
 /// Whether some allowed target of `source` is set in `next` (the target plane's flags).
@@ -323,8 +381,10 @@ fn pair_marks(g: &Layout<'_>, limit: &TurnLimit, prefixes: &Bits) -> Marks {
         ..
     } = *g;
     let (f, b) = (&sets.forward, &sets.backward);
-    let mut forward = Bits::new(f.total_area());
-    let mut backward = Bits::new(b.total_area());
+    // Entries that are not allowed are never weighed, so their bits are free: set, they let the
+    // filter skip them and test only the allowed moves that lead nowhere.
+    let mut forward = Bits::pack(f.masks(), 0);
+    let mut backward = Bits::pack(b.masks(), 0);
     let mut junction = Junction::default();
     for plane in (1..=segments).rev() {
         for mid in 0..slots {
@@ -374,7 +434,7 @@ mod tests {
         for i in [0, 63, 64, 129] {
             flags[i] = 1;
         }
-        let packed = Bits::pack(&flags);
+        let packed = Bits::pack(&flags, 1);
         assert_eq!((0..130).filter(|&i| packed.get(i)).collect::<Vec<_>>(), set);
         assert_eq!(bits_bytes(130), 24);
         let mut zeros = Vec::new();
