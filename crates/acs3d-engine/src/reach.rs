@@ -309,19 +309,22 @@ fn node_marks(g: &Layout<'_>) -> Marks {
     let sources = segments * slots;
     let mut clean = vec![0u8; sources];
     for (direction, index) in [&sets.forward, &sets.backward].into_iter().enumerate() {
-        for (source, out) in clean.iter_mut().enumerate() {
-            let (a, from) = (source / slots, source % slots);
-            let here = if direction == 0 {
-                reached[a * slots + from]
+        for a in 0..segments {
+            let (here, targets) = if direction == 0 {
+                (
+                    &reached[a * slots..],
+                    &reaches[(a + 1) * slots..(a + 2) * slots],
+                )
             } else {
-                reaches[(a + 1) * slots + from]
+                (
+                    &reaches[(a + 1) * slots..],
+                    &reached[a * slots..(a + 1) * slots],
+                )
             };
-            let targets = if direction == 0 {
-                &reaches[(a + 1) * slots..(a + 2) * slots]
-            } else {
-                &reached[a * slots..(a + 1) * slots]
-            };
-            *out = u8::from(here == 1 && all_marked(index, source, nk, targets));
+            for from in 0..slots {
+                let source = a * slots + from;
+                clean[source] = u8::from(here[from] == 1 && all_marked(index, source, nk, targets));
+            }
         }
         clean_bits[direction] = Bits::pack(&clean, 1);
     }
@@ -342,11 +345,12 @@ fn all_marked(index: &DirectionIndex, source: usize, nk: usize, targets: &[u8]) 
     let width = (window.k1 - window.k0) as usize;
     let mut all = true;
     for_each_window_row(window, nk, |position, _, first| {
-        all = all
-            && mask[position..position + width]
-                .iter()
-                .zip(&targets[first..first + width])
-                .all(|(&m, &t)| m & !t & 1 == 0);
+        // A fold rather than `all`, so that the row is one vectorised pass.
+        let missed = mask[position..position + width]
+            .iter()
+            .zip(&targets[first..first + width])
+            .fold(0u8, |acc, (&m, &t)| acc | (m & !t));
+        all &= missed & 1 == 0;
     });
     all
 }
