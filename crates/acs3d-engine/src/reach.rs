@@ -321,9 +321,9 @@ fn node_marks(g: &Layout<'_>) -> Marks {
                     &reached[a * slots..(a + 1) * slots],
                 )
             };
-            for from in 0..slots {
+            for (from, &on) in here[..slots].iter().enumerate() {
                 let source = a * slots + from;
-                clean[source] = u8::from(here[from] == 1 && all_marked(index, source, nk, targets));
+                clean[source] = u8::from(on == 1 && all_marked(index, source, nk, targets));
             }
         }
         clean_bits[direction] = Bits::pack(&clean, 1);
