@@ -11,8 +11,8 @@ pub enum BudgetError {
     InvalidGrid { message: String },
     #[error(
         "scenario {scenario} needs an estimated {} to build and run, above the limit of {} (max_memory)",
-        size(*estimate_bytes),
-        size(*limit_bytes)
+        sizes(*estimate_bytes, *limit_bytes).0,
+        sizes(*estimate_bytes, *limit_bytes).1
     )]
     TooLarge {
         scenario: String,
@@ -37,12 +37,13 @@ fn size(bytes: u64) -> String {
 /// forward and backward masks, edge pheromone, two cached η^β rows and the scenario's shared
 /// goal-heuristic exponents of two directions (f32 each).
 pub(crate) const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8 + 8;
-/// Per node: activity, windows, offsets and exception starts of two directions, cached
-/// positions and labels, the optimum's parents and two costs, node pheromone, meeting records,
-/// the goal heuristic's distances to the goal and to the start (f64 each) and the cells of the
-/// scenario's shared rows of exponents in two directions ([`SHARED_EXPONENT_CELL`] each).
+/// Per node: activity, windows, offsets and exception starts of two directions, the bounding
+/// boxes the backward sets are transposed through, cached positions and labels, the optimum's
+/// parents and two costs, node pheromone, meeting records, the goal heuristic's distances to the
+/// goal and to the start (f64 each) and the cells of the scenario's shared rows of exponents in
+/// two directions ([`SHARED_EXPONENT_CELL`] each).
 pub(crate) const BYTES_PER_NODE: u64 =
-    1 + 2 * (8 + 8 + 8 + 1) + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8 + 2 * SHARED_EXPONENT_CELL;
+    1 + 2 * (8 + 8 + 8 + 1) + 8 + 48 + 4 + 16 + 4 + 2 * 16 + 2 * 8 + 2 * SHARED_EXPONENT_CELL;
 
 /// One source's cell of the shared goal-heuristic exponents (colony/eta.rs): the reference, the
 /// row's pointer and length, and the once-state.
@@ -78,6 +79,17 @@ pub(crate) fn check_nodes(
     Ok(nodes)
 }
 
+/// Two byte counts for one message: in bytes both when their rounded sizes would read the same
+/// (a limit just below the estimate), else [`size`] each.
+fn sizes(estimate: u64, limit: u64) -> (String, String) {
+    let (e, l) = (size(estimate), size(limit));
+    if e == l {
+        (format!("{estimate} bytes"), format!("{limit} bytes"))
+    } else {
+        (e, l)
+    }
+}
+
 /// Refuses a scenario estimated to need more than `limit` bytes.
 pub(crate) fn check_memory(name: &str, estimate: u64, limit: u64) -> Result<(), BudgetError> {
     if estimate > limit {
@@ -99,5 +111,11 @@ mod tests {
         assert_eq!(size(512), "512 bytes");
         assert_eq!(size(3 << 19), "1.5 MiB");
         assert_eq!(size(4 << 30), "4.0 GiB");
+        assert_eq!(
+            sizes(3 << 20, 1 << 20),
+            ("3.0 MiB".into(), "1.0 MiB".into())
+        );
+        let close = sizes((3 << 20) + 1, 3 << 20);
+        assert_eq!(close, ("3145729 bytes".into(), "3145728 bytes".into()));
     }
 }

@@ -3,6 +3,8 @@
 //! [`Scenario`] is the built graph over an [`Environment`]: what a colony reads (slots, windows,
 //! masks, costs) is here; geometry stays in the environment. The exact optimum is solved over it
 //! by `optimum.rs` and stored with it by `scenario.rs`, the layer that builds scenarios.
+//! Just over 500 lines because the scenario has one small accessor per table; the next split is
+//! its memory accounting (estimate, marks and heap bytes) into `model/memory.rs`.
 
 use std::sync::{Arc, OnceLock};
 
@@ -11,7 +13,8 @@ use crate::env::{
     AxisMap, Environment, Layer, Objective, Obstacles, ScenarioMeta, TurnLimit, Window, euclid,
 };
 use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
-use crate::reach::{self, Marks};
+use crate::junction::Layout;
+use crate::reach::{self, Bits, Marks};
 
 /// A path: one grid slot per plane, start to goal, with its cost under the scenario's objective.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,6 +56,9 @@ pub struct Scenario {
     /// (`dead_ends = "prune"`); a function of the graph alone, so which run builds them changes
     /// no result.
     marks: OnceLock<Marks>,
+    /// Under a turn limit, the forward entries with a turn-allowed prefix from the start, from
+    /// the pair programme (the marks' first half).
+    prefixes: Option<Bits>,
 }
 
 impl Scenario {
@@ -123,6 +129,7 @@ impl Scenario {
             memory_estimate,
             cost_per_distance,
             marks: OnceLock::new(),
+            prefixes: None,
         };
         Ok(scenario)
     }
@@ -163,9 +170,44 @@ impl Scenario {
         self.env.as_ref()
     }
 
-    /// The estimate of build plus one run's memory that the build checked against its limit.
+    /// The estimate of build plus one run's memory that the build checked against its limit:
+    /// the allowed sets, one run's state, the reachability marks, and under a turn limit the
+    /// pair programme's tables.
     pub fn memory_estimate_bytes(&self) -> u64 {
         self.memory_estimate
+    }
+
+    /// An upper bound on the bytes [`Scenario::marks`] allocates, from the windows' areas.
+    pub fn marks_memory_bytes(&self) -> u64 {
+        reach::marks_memory_bytes(
+            self.meta.turn.is_some(),
+            self.active.len(),
+            self.slots(),
+            self.forward_area(),
+            self.backward_area(),
+        )
+    }
+
+    /// The bytes the built scenario holds on the heap, from the capacities of its tables (the
+    /// environment's own data and the marks excepted: [`Environment::data_bytes`],
+    /// [`Scenario::marks_bytes`]).
+    pub fn heap_bytes(&self) -> u64 {
+        let optimum = self.optimum.as_ref().map_or(0, |p| p.slots.capacity() * 4);
+        let costs = self.offset_cost.as_ref().map_or(0, |c| c.capacity() * 8);
+        (self.positions.capacity() * 24
+            + self.node_labels.capacity() * 24
+            + self.active.capacity()
+            + self.sets.forward.heap_bytes()
+            + self.sets.backward.heap_bytes()
+            + costs
+            + optimum
+            + self.prefixes.as_ref().map_or(0, Bits::bytes)) as u64
+    }
+
+    /// The scenario with the estimate its build checked last.
+    pub(crate) fn with_memory_estimate(mut self, bytes: u64) -> Self {
+        self.memory_estimate = bytes;
+        self
     }
 
     /// Number of planes Π_0 … Π_N, i.e. N + 1.
@@ -399,23 +441,27 @@ impl Scenario {
     /// The reachability marks of the allowed sets ([`Marks`]), built on the first call: two
     /// passes over the allowed sets, shared read-only by every run afterwards.
     pub fn marks(&self) -> &Marks {
-        self.marks.get_or_init(|| {
-            let layout = reach::Layout {
-                sets: &self.sets,
-                segments: self.segments(),
-                slots: self.slots(),
-                nk: self.nk,
-                start: self.start,
-                goal: self.goal,
-            };
-            match self.meta.turn {
-                None => reach::mark(&layout, None),
-                Some(_) => reach::mark(
-                    &layout,
-                    Some(&|plane, prev, mid, next| self.turn_allowed(plane, prev, mid, next)),
-                ),
-            }
-        })
+        self.marks
+            .get_or_init(|| reach::mark(&self.layout(), self.meta.turn, self.prefixes.as_ref()))
+    }
+
+    /// Bytes the marks hold once built, `None` before any run has asked for them.
+    pub fn marks_bytes(&self) -> Option<usize> {
+        self.marks.get().map(Marks::bytes)
+    }
+
+    /// The graph as the passes over moves see it (the marks, the pair programme).
+    pub(crate) fn layout(&self) -> Layout<'_> {
+        Layout {
+            sets: &self.sets,
+            segments: self.segments(),
+            slots: self.slots(),
+            nk: self.nk,
+            start: self.start,
+            goal: self.goal,
+            positions: &self.positions,
+            active: &self.active,
+        }
     }
 
     /// The turning of a path given as one slot per plane ([`Turning`]), from its node positions.
@@ -468,6 +514,12 @@ impl Scenario {
     /// graph is built.
     pub(crate) fn with_optimum(mut self, optimum: Option<Path>) -> Self {
         self.optimum = optimum;
+        self
+    }
+
+    /// The scenario with the pair programme's entries that have a prefix, for its marks.
+    pub(crate) fn with_prefixes(mut self, prefixes: Bits) -> Self {
+        self.prefixes = Some(prefixes);
         self
     }
 }

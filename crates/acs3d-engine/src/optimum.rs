@@ -2,7 +2,9 @@
 //! moves (pairs of nodes) instead of nodes when the scenario has a turn limit.
 
 use crate::graph::{for_each_in_window, position_in};
+use crate::junction::{Junction, Move, junction_bytes, turn_ok};
 use crate::model::{Path, Scenario};
+use crate::reach::Bits;
 
 /// Shortest path from the start to the goal under the scenario's additive objective (and its
 /// turn limit, if any). `None` when no path is feasible. Ties keep the lowest slot, so the
@@ -14,10 +16,23 @@ pub fn solve(scenario: &Scenario) -> Option<Path> {
     }
 }
 
-/// Bytes the pair programme allocates ([`solve`] under a turn limit): a cost (f64) and a parent
-/// slot (u32) per entry of the forward windows; known before anything is allocated.
+/// Bytes the pair programme allocates ([`solve`] under a turn limit), known before anything is
+/// allocated: a cost (f64) and a parent slot (u32) per entry of the forward windows, the bit of
+/// the entries with a prefix that the scenario keeps, and one junction's moves with their order
+/// by cost.
 pub fn pair_memory_bytes(scenario: &Scenario) -> u64 {
-    scenario.forward_area() as u64 * (8 + 4)
+    let (slots, area) = (scenario.slots(), scenario.forward_area());
+    let ordered = std::mem::size_of::<(i64, u32, u32)>() + std::mem::size_of::<(Move, f64)>();
+    area as u64 * (8 + 4)
+        + area.div_ceil(64) as u64 * 8
+        + junction_bytes(slots)
+        + (slots * ordered) as u64
+}
+
+/// An integer whose order is [`f64::total_cmp`]'s, so that sorting by it is sorting by value.
+fn order_key(value: f64) -> i64 {
+    let bits = value.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
 }
 
 /// The forward dynamic programme plane by plane over nodes (the layered graph is a DAG),
@@ -76,6 +91,28 @@ fn entry(scenario: &Scenario, a: usize, from: usize, to: usize) -> Option<usize>
 /// segment a + 1 out of `to` extends it when the turn at `to` is allowed. Only allowed entries
 /// are touched, plane by plane.
 fn solve_pairs(scenario: &Scenario) -> Option<Path> {
+    solve_pairs_counting(scenario).0
+}
+
+/// [`solve_pairs`] with the bytes it allocated, the capacities of its tables (for the test that
+/// [`pair_memory_bytes`] bounds them); `(None, 0)` without a turn limit.
+pub fn solve_pairs_counting(scenario: &Scenario) -> (Option<Path>, u64) {
+    let (path, _, bytes) = solve_pairs_with_prefixes(scenario);
+    (path, bytes)
+}
+
+/// [`solve_pairs`], with the forward entries that have a turn-allowed prefix from the start (those
+/// of finite value: the reachability marks reuse them) and the bytes its tables allocated.
+///
+/// At each node the moves in are ordered by their value (then slot); a move out takes the first
+/// in that order whose turn is allowed, and among the moves whose sum with the move out's cost
+/// rounds to the same total, the lowest slot: the value and parent a scan of every move in, in
+/// slot order with a strict `<`, would keep, found mostly after a few tests instead of all.
+pub(crate) fn solve_pairs_with_prefixes(scenario: &Scenario) -> (Option<Path>, Bits, u64) {
+    let Some(limit) = scenario.turn_limit() else {
+        return (None, Bits::new(0), 0);
+    };
+    let g = scenario.layout();
     let slots = scenario.slots();
     let segments = scenario.segments();
     let nk = scenario.grid().1;
@@ -91,34 +128,63 @@ fn solve_pairs(scenario: &Scenario) -> Option<Path> {
             best[offset + position] = scenario.edge_cost(0, start, to);
         }
     });
-    for a in 0..segments.saturating_sub(1) {
-        for from in 0..slots {
-            let offset = scenario.forward_offset(a, from);
-            let mask = scenario.forward_mask(a, from);
-            for_each_in_window(scenario.forward_window(a, from), nk, |position, to| {
-                let cost = best[offset + position];
-                if mask[position] == 0 || !cost.is_finite() {
-                    return;
+    let mut junction = Junction::default();
+    let mut order: Vec<(i64, u32, u32)> = Vec::with_capacity(slots);
+    let mut ranked: Vec<(Move, f64)> = Vec::with_capacity(slots);
+    for plane in 1..segments {
+        for mid in 0..slots {
+            if scenario.forward_window(plane, mid).is_empty() {
+                continue;
+            }
+            junction.gather_incoming(&g, plane, mid, |e| best[e].is_finite());
+            if junction.incoming.is_empty() {
+                continue;
+            }
+            junction.gather_outgoing(&g, plane, mid, |_| true);
+            let incoming = &junction.incoming;
+            order.clear();
+            order.extend(
+                incoming
+                    .iter()
+                    .enumerate()
+                    .map(|(j, into)| (order_key(best[into.entry]), into.slot, j as u32)),
+            );
+            // Slots are distinct, so the order is total and the unstable sort deterministic.
+            order.sort_unstable();
+            ranked.clear();
+            ranked.extend(order.iter().map(|&(_, _, j)| {
+                let into = incoming[j as usize];
+                (into, best[into.entry])
+            }));
+            for out in &junction.outgoing {
+                let cost = scenario.edge_cost(plane, mid, out.slot as usize);
+                let mut rest = ranked.iter();
+                let Some((first, value)) = rest.find(|(into, _)| turn_ok(&limit, into, out)) else {
+                    continue;
+                };
+                let total = value + cost;
+                let mut from = first.slot;
+                // A larger value may round to the same total; the lowest slot among them wins.
+                for (into, value) in rest {
+                    if value + cost > total {
+                        break;
+                    }
+                    if into.slot < from && turn_ok(&limit, into, out) {
+                        from = into.slot;
+                    }
                 }
-                let next_offset = scenario.forward_offset(a + 1, to);
-                let next_mask = scenario.forward_mask(a + 1, to);
-                let next_window = scenario.forward_window(a + 1, to);
-                for_each_in_window(next_window, nk, |next_position, next| {
-                    if next_mask[next_position] == 0
-                        || !scenario.turn_allowed(a + 1, from, to, next)
-                    {
-                        return;
-                    }
-                    let total = cost + scenario.edge_cost(a + 1, to, next);
-                    let e = next_offset + next_position;
-                    if total < best[e] {
-                        best[e] = total;
-                        parent[e] = from as u32;
-                    }
-                });
-            });
+                best[out.entry] = total;
+                parent[out.entry] = from;
+            }
         }
     }
+    let allocation = (best.capacity() * 8
+        + parent.capacity() * 4
+        + order.capacity() * std::mem::size_of::<(i64, u32, u32)>()
+        + ranked.capacity() * std::mem::size_of::<(Move, f64)>()) as u64
+        + junction.bytes();
+    let prefixes = Bits::from_fn(area, |e| best[e].is_finite());
+    let allocation = allocation + prefixes.bytes() as u64;
     let last = segments - 1;
     let goal = scenario.goal_slot();
     let mut end: Option<(f64, usize)> = None;
@@ -131,13 +197,43 @@ fn solve_pairs(scenario: &Scenario) -> Option<Path> {
             end = Some((best[e], from));
         }
     }
-    let (cost, from) = end?;
+    let Some((cost, from)) = end else {
+        return (None, prefixes, allocation);
+    };
     let mut path = vec![0u32; segments + 1];
     path[segments] = goal as u32;
     path[last] = from as u32;
     for a in (0..last).rev() {
-        let e = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize)?;
+        let Some(e) = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize) else {
+            return (None, prefixes, allocation);
+        };
         path[a] = parent[e];
     }
-    Some(Path { slots: path, cost })
+    (Some(Path { slots: path, cost }), prefixes, allocation)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_order_key_sorts_values_as_total_cmp_does() {
+        let values = [
+            f64::NEG_INFINITY,
+            -3.5,
+            -1e-300,
+            -0.0,
+            0.0,
+            1e-300,
+            2.0,
+            2.0 + f64::EPSILON * 2.0,
+            1e300,
+            f64::INFINITY,
+        ];
+        for &x in &values {
+            for &y in &values {
+                assert_eq!(order_key(x).cmp(&order_key(y)), x.total_cmp(&y), "{x} {y}");
+            }
+        }
+    }
 }

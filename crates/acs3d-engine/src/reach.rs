@@ -1,26 +1,91 @@
-//! Reachability marks: one bit per allowed-set entry (each direction's own layout) saying whether
-//! the move lies on some start → goal path, so that a colony can keep its ants out of dead ends.
+//! Reachability marks: which allowed moves lie on some start → goal path, so that a colony can
+//! keep its ants out of dead ends.
 //!
 //! Without a turn limit a move `from → to` between planes a and a + 1 lies on a start → goal
-//! path iff `from` is reachable from the start and `to` reaches the goal: one forward and one
-//! backward pass over the nodes. Under a turn limit whether a move can be continued depends on
-//! the move that led into it, so both passes run over moves (pairs of nodes) instead: a move is
-//! continued by a next move whose turn at their shared node is allowed.
+//! path iff `from` is reachable from the start and `to` reaches the goal, so two bits per node
+//! say it for every move (one forward and one backward pass over the windows, row by row). Under
+//! a turn limit whether a move can be continued depends on the move that led into it, so the
+//! marks are one bit per window entry of each direction: the pair programme of the optimum
+//! already knows which moves have a turn-allowed prefix, and one backward pass over moves,
+//! junction by junction ([`crate::junction`]), finds which of those continue to the goal.
 
-use crate::graph::{AllowedSets, DirectionIndex, for_each_in_window, position_in};
+use crate::env::{TurnLimit, Window};
+use crate::graph::{DirectionIndex, for_each_window_row};
+use crate::junction::{Junction, Layout, any_compatible, junction_bytes};
 
-/// A fixed-size bit vector.
+/// A fixed-size bit vector; reading past its end reads 0.
 #[derive(Debug, Clone, Default)]
-struct Bits(Vec<u64>);
+pub(crate) struct Bits(Vec<u64>);
 
 impl Bits {
-    fn new(len: usize) -> Bits {
+    pub(crate) fn new(len: usize) -> Bits {
         Bits(vec![0; len.div_ceil(64)])
+    }
+
+    /// The `len` bits `flag(0)`, `flag(1)`, ….
+    pub(crate) fn from_fn(len: usize, flag: impl Fn(usize) -> bool) -> Bits {
+        Bits(
+            (0..len.div_ceil(64))
+                .map(|w| {
+                    (0..64.min(len - 64 * w))
+                        .fold(0u64, |word, i| word | (u64::from(flag(64 * w + i)) << i))
+                })
+                .collect(),
+        )
+    }
+
+    /// The bits of `flags` (bit i set iff `flags[i] == on`), 64 to a word.
+    fn pack(flags: &[u8], on: u8) -> Bits {
+        Bits(
+            flags
+                .chunks(64)
+                .map(|chunk| {
+                    chunk
+                        .iter()
+                        .enumerate()
+                        .fold(0u64, |word, (i, &f)| word | (u64::from(f == on) << i))
+                })
+                .collect(),
+        )
     }
 
     #[inline]
     fn get(&self, i: usize) -> bool {
-        self.0[i / 64] >> (i % 64) & 1 == 1
+        self.0.get(i / 64).is_some_and(|w| w >> (i % 64) & 1 == 1)
+    }
+
+    /// The `len` (≤ 64) bits from bit `start` on, bit `start` lowest; bits past the end read 0.
+    #[inline]
+    fn word(&self, start: usize, len: usize) -> u64 {
+        let (w, b) = (start / 64, start % 64);
+        let low = self.0.get(w).map_or(0, |x| x >> b);
+        let high = if b == 0 {
+            0
+        } else {
+            self.0.get(w + 1).map_or(0, |x| x << (64 - b))
+        };
+        let word = low | high;
+        if len >= 64 {
+            word
+        } else {
+            word & ((1 << len) - 1)
+        }
+    }
+
+    /// Calls `clear(c)` for every `c < len` whose bit `start + c` is 0, 64 bits at a time.
+    #[inline]
+    fn for_each_zero(&self, start: usize, len: usize, mut clear: impl FnMut(usize)) {
+        let mut c0 = 0;
+        while c0 < len {
+            let n = (len - c0).min(64);
+            let full = if n == 64 { u64::MAX } else { (1 << n) - 1 };
+            let mut zeros = !self.word(start + c0, n) & full;
+            while zeros != 0 {
+                clear(c0 + zeros.trailing_zeros() as usize);
+                zeros &= zeros - 1;
+            }
+            c0 += 64;
+        }
     }
 
     #[inline]
@@ -28,93 +93,169 @@ impl Bits {
         self.0[i / 64] |= 1 << (i % 64);
     }
 
-    fn bytes(&self) -> usize {
-        self.0.len() * 8
+    pub(crate) fn bytes(&self) -> usize {
+        self.0.capacity() * 8
     }
 }
 
-/// The marks of both directions: bit `offset(source) + position` of a direction is set iff the
-/// allowed move from `source` to the target at `position` of its window lies on a start → goal
-/// path (a turn-limited path when the scenario has a turn limit).
-#[derive(Debug, Clone, Default)]
+/// Bytes of a bit vector of `len` bits.
+fn bits_bytes(len: usize) -> u64 {
+    len.div_ceil(64) as u64 * 8
+}
+
+#[derive(Debug, Clone)]
+enum Form {
+    /// Per node (plane · slots + slot): reachable from the start, and reaching the goal.
+    Nodes {
+        reached: Bits,
+        reaches: Bits,
+        /// Per source (a · slots + from) of each direction: every allowed target is marked, so
+        /// the filter has nothing to clear.
+        clean: [Bits; 2],
+        slots: usize,
+    },
+    /// Per window entry of each direction's layout: the move lies on a turn-limited path.
+    Pairs { forward: Bits, backward: Bits },
+}
+
+/// The marks of a built graph: whether an allowed move lies on a start → goal path (a
+/// turn-limited path when the scenario has a turn limit). What they say of a move that is not
+/// allowed means nothing (it reads as marked).
+#[derive(Debug, Clone)]
 pub struct Marks {
-    forward: Bits,
-    backward: Bits,
+    form: Form,
 }
 
 impl Marks {
-    /// Whether the forward entry at `index` (forward offset of the source plus the position in its
-    /// window) lies on a start → goal path.
+    /// Whether the allowed move from `from` on plane `a` to `to` on plane `a + 1`, the forward
+    /// entry at `index` (forward offset of the source plus the position in its window), lies on a
+    /// start → goal path.
     #[inline]
-    pub fn forward(&self, index: usize) -> bool {
-        self.forward.get(index)
-    }
-
-    /// As [`Marks::forward`], for the backward sets' layout.
-    #[inline]
-    pub fn backward(&self, index: usize) -> bool {
-        self.backward.get(index)
-    }
-
-    /// Bytes held: one bit per entry of each direction's windows.
-    pub fn bytes(&self) -> usize {
-        self.forward.bytes() + self.backward.bytes()
-    }
-}
-
-/// The layered graph as the passes see it.
-pub(crate) struct Layout<'a> {
-    pub sets: &'a AllowedSets,
-    pub segments: usize,
-    pub slots: usize,
-    pub nk: usize,
-    pub start: usize,
-    pub goal: usize,
-}
-
-/// Whether the turn at the middle node (plane `plane`, slot `mid`) of prev → mid → next is allowed.
-pub(crate) type TurnTest<'a> = &'a dyn Fn(usize, usize, usize, usize) -> bool;
-
-/// The marks of a built graph; `turn` is the turn test when the scenario has a turn limit.
-pub(crate) fn mark(g: &Layout<'_>, turn: Option<TurnTest<'_>>) -> Marks {
-    match turn {
-        None => node_marks(g),
-        Some(turn) => {
-            let forward = pair_marks(g, turn);
-            let backward = transpose(g, &forward);
-            Marks { forward, backward }
+    pub fn forward(&self, a: usize, from: usize, to: usize, index: usize) -> bool {
+        match &self.form {
+            Form::Nodes {
+                reached,
+                reaches,
+                slots,
+                ..
+            } => reached.get(a * slots + from) && reaches.get((a + 1) * slots + to),
+            Form::Pairs { forward, .. } => forward.get(index),
         }
     }
-}
 
-/// Sets bit `offset(source) + position` of every allowed entry of `index` whose source and
-/// target pass `keep` (source node and target node, by plane · slots + slot).
-fn entry_bits(
-    index: &DirectionIndex,
-    g: &Layout<'_>,
-    target_shift: isize,
-    keep: impl Fn(usize, usize) -> bool,
-) -> Bits {
-    let (slots, nk) = (g.slots, g.nk);
-    let mut bits = Bits::new(index.total_area());
-    for source in 0..g.segments * slots {
-        let window = index.window(source);
-        if window.is_empty() {
-            continue;
+    /// As [`Marks::forward`], for the allowed move from `from` on plane `a + 1` back to `to` on
+    /// plane `a`, the backward entry at `index`.
+    #[inline]
+    pub fn backward(&self, a: usize, from: usize, to: usize, index: usize) -> bool {
+        match &self.form {
+            Form::Nodes {
+                reached,
+                reaches,
+                slots,
+                ..
+            } => reached.get(a * slots + to) && reaches.get((a + 1) * slots + from),
+            Form::Pairs { backward, .. } => backward.get(index),
         }
-        let target_base = ((source / slots) as isize + target_shift) as usize * slots;
-        let (mask, offset) = (index.mask(source), index.offset(source));
-        for_each_in_window(window, nk, |position, to| {
-            if mask[position] == 1 && keep(source, target_base + to) {
-                bits.set(offset + position);
+    }
+
+    /// Zeroes the weight of every candidate of the move out of `from` whose move is not marked:
+    /// forward (plane `a` → `a + 1`) or backward (`a + 1` → `a`), over the move's `window`
+    /// (row-major weights) whose entries start at `offset` of that direction's layout. Row by
+    /// row, 64 targets a word, so that a row whose targets are all marked costs one test.
+    pub fn clear_unmarked<W: Copy + Default>(
+        &self,
+        forward: bool,
+        (a, from): (usize, usize),
+        window: Window,
+        nk: usize,
+        offset: usize,
+        weights: &mut [W],
+    ) {
+        let zero = W::default();
+        let width = (window.k1 - window.k0) as usize;
+        match &self.form {
+            Form::Nodes {
+                reached,
+                reaches,
+                clean,
+                slots,
+            } => {
+                if clean[usize::from(!forward)].get(a * slots + from) {
+                    return;
+                }
+                // The ant's node and the targets' plane, in the direction it moves.
+                let (here, there, target_plane) = if forward {
+                    (reached.get(a * slots + from), reaches, a + 1)
+                } else {
+                    (reaches.get((a + 1) * slots + from), reached, a)
+                };
+                if !here {
+                    weights[..window.area()].fill(zero);
+                    return;
+                }
+                for_each_window_row(window, nk, |position, _, first| {
+                    let row = &mut weights[position..position + width];
+                    there.for_each_zero(target_plane * slots + first, width, |c| row[c] = zero);
+                });
             }
-        });
+            Form::Pairs {
+                forward: f,
+                backward: b,
+            } => {
+                let bits = if forward { f } else { b };
+                let area = window.area();
+                bits.for_each_zero(offset, area, |c| weights[c] = zero);
+            }
+        }
     }
-    bits
+
+    /// Bytes held: two bits per node, or under a turn limit one bit per window entry of each
+    /// direction.
+    pub fn bytes(&self) -> usize {
+        match &self.form {
+            Form::Nodes {
+                reached,
+                reaches,
+                clean,
+                ..
+            } => reached.bytes() + reaches.bytes() + clean[0].bytes() + clean[1].bytes(),
+            Form::Pairs { forward, backward } => forward.bytes() + backward.bytes(),
+        }
+    }
 }
 
-/// Without a turn limit: nodes reachable from the start and nodes that reach the goal, then one
-/// bit per entry of each direction.
+/// An upper bound on the bytes [`mark`] allocates while it runs (what it keeps included), for
+/// `nodes` nodes of `slots` per plane and window areas `forward_area` and `backward_area`.
+pub(crate) fn marks_memory_bytes(
+    turn: bool,
+    nodes: usize,
+    slots: usize,
+    forward_area: usize,
+    backward_area: usize,
+) -> u64 {
+    if turn {
+        // The marks in each direction's layout, and one junction.
+        bits_bytes(forward_area) + bits_bytes(backward_area) + junction_bytes(slots)
+    } else {
+        // A byte per node for each pass and for the clean sources, then their bits.
+        3 * nodes as u64 + 4 * bits_bytes(nodes)
+    }
+}
+
+/// The marks of a built graph; `turn` is the scenario's turn limit, if any, and `prefixes` the
+/// forward entries that have a turn-allowed prefix from the start (the pair programme's entries
+/// of finite value; `None` before it has run, when no move is known to have one).
+pub(crate) fn mark(g: &Layout<'_>, turn: Option<TurnLimit>, prefixes: Option<&Bits>) -> Marks {
+    match (turn, prefixes) {
+        (None, _) => node_marks(g),
+        (Some(limit), Some(prefixes)) => pair_marks(g, &limit, prefixes),
+        (Some(limit), None) => pair_marks(g, &limit, &Bits::new(0)),
+    }
+}
+
+/// Without a turn limit: nodes reachable from the start (a pass from the first plane on) and
+/// nodes that reach the goal (a pass from the last plane back), each a byte-wise pass over the
+/// rows of the windows, which the compiler vectorises.
 fn node_marks(g: &Layout<'_>) -> Marks {
     let Layout {
         sets,
@@ -123,183 +264,161 @@ fn node_marks(g: &Layout<'_>) -> Marks {
         nk,
         start,
         goal,
-    } = *g;
-    let f = &sets.forward;
-    let mut reached = vec![false; (segments + 1) * slots];
-    reached[start] = true;
-    for a in 0..segments {
-        for from in 0..slots {
-            if !reached[a * slots + from] {
-                continue;
-            }
-            let source = a * slots + from;
-            let mask = f.mask(source);
-            for_each_in_window(f.window(source), nk, |position, to| {
-                if mask[position] == 1 {
-                    reached[(a + 1) * slots + to] = true;
-                }
-            });
-        }
-    }
-    let mut reaches = vec![false; (segments + 1) * slots];
-    reaches[segments * slots + goal] = true;
-    for a in (0..segments).rev() {
-        for from in 0..slots {
-            let source = a * slots + from;
-            let mask = f.mask(source);
-            let mut any = false;
-            for_each_in_window(f.window(source), nk, |position, to| {
-                any |= mask[position] == 1 && reaches[(a + 1) * slots + to];
-            });
-            reaches[source] = any;
-        }
-    }
-    // A move lies on a start → goal path iff its tail is reached and its head reaches the goal;
-    // the backward sets' source is the head (plane a + 1), their target the tail (plane a).
-    let forward = entry_bits(f, g, 1, |tail, head| reached[tail] && reaches[head]);
-    let backward = entry_bits(&sets.backward, g, 0, |head, tail| {
-        reached[tail] && reaches[head + slots]
-    });
-    Marks { forward, backward }
-}
-
-/// Under a turn limit: per forward entry, whether some turn-allowed continuation reaches the goal
-/// (a pass from the last plane back) and whether some turn-allowed prefix reaches it from the
-/// start (a pass from the first plane on); an entry is marked when both hold.
-fn pair_marks(g: &Layout<'_>, turn: TurnTest<'_>) -> Bits {
-    let Layout {
-        sets,
-        segments,
-        slots,
-        nk,
         ..
     } = *g;
     let f = &sets.forward;
-    let b = &sets.backward;
-    let area = f.total_area();
-    // Moves into the goal plane end a path; every allowed one continues.
-    let mut ahead = Bits::new(area);
-    for a in (0..segments).rev() {
-        for from in 0..slots {
-            let source = a * slots + from;
-            let (mask, offset) = (f.mask(source), f.offset(source));
-            for_each_in_window(f.window(source), nk, |position, to| {
-                if mask[position] == 0 {
-                    return;
-                }
-                let ok = a + 1 == segments
-                    || any_next(f, nk, slots, a + 1, to, |next, index| {
-                        ahead.get(index) && turn(a + 1, from, to, next)
-                    });
-                if ok {
-                    ahead.set(offset + position);
-                }
-            });
-        }
-    }
-    let mut behind = Bits::new(area);
-    let mut marks = Bits::new(area);
+    let mut clean_bits = [Bits::default(), Bits::default()];
+    let mut reached = vec![0u8; (segments + 1) * slots];
+    reached[start] = 1;
     for a in 0..segments {
+        let (here, next) = reached.split_at_mut((a + 1) * slots);
+        let next = &mut next[..slots];
         for from in 0..slots {
-            let source = a * slots + from;
-            let (mask, offset) = (f.mask(source), f.offset(source));
-            let window = f.window(source);
-            if window.is_empty() {
+            if here[a * slots + from] == 0 {
                 continue;
             }
-            for_each_in_window(window, nk, |position, to| {
-                if mask[position] == 0 {
-                    return;
-                }
-                // Plane 0 holds only the start, so every move out of it has its prefix.
-                let ok = a == 0
-                    || any_previous(f, b, nk, slots, a, from, |prev, index| {
-                        behind.get(index) && turn(a, prev, from, to)
-                    });
-                if ok {
-                    behind.set(offset + position);
-                    if ahead.get(offset + position) {
-                        marks.set(offset + position);
-                    }
+            let source = a * slots + from;
+            let (window, mask) = (f.window(source), f.mask(source));
+            let width = (window.k1 - window.k0) as usize;
+            for_each_window_row(window, nk, |position, _, first| {
+                let row = &mut next[first..first + width];
+                for (r, &m) in row.iter_mut().zip(&mask[position..position + width]) {
+                    *r |= m;
                 }
             });
         }
     }
-    marks
+    let mut reaches = vec![0u8; (segments + 1) * slots];
+    reaches[segments * slots + goal] = 1;
+    for a in (0..segments).rev() {
+        let (here, next) = reaches.split_at_mut((a + 1) * slots);
+        let next = &next[..slots];
+        for (from, out) in here[a * slots..].iter_mut().enumerate() {
+            let source = a * slots + from;
+            *out = u8::from(reaches_any(f, source, nk, next));
+        }
+    }
+    // A node that is not active is never the end of an allowed move, so its bits are free: set,
+    // they let the filter skip it (its weight is 0 already) and test only the real dead ends.
+    for (node, &on) in g.active.iter().enumerate() {
+        if !on {
+            reached[node] = 1;
+            reaches[node] = 1;
+        }
+    }
+    let sources = segments * slots;
+    let mut clean = vec![0u8; sources];
+    for (direction, index) in [&sets.forward, &sets.backward].into_iter().enumerate() {
+        for a in 0..segments {
+            let (here, targets) = if direction == 0 {
+                (
+                    &reached[a * slots..],
+                    &reaches[(a + 1) * slots..(a + 2) * slots],
+                )
+            } else {
+                (
+                    &reaches[(a + 1) * slots..],
+                    &reached[a * slots..(a + 1) * slots],
+                )
+            };
+            for (from, &on) in here[..slots].iter().enumerate() {
+                let source = a * slots + from;
+                clean[source] = u8::from(on == 1 && all_marked(index, source, nk, targets));
+            }
+        }
+        clean_bits[direction] = Bits::pack(&clean, 1);
+    }
+    Marks {
+        form: Form::Nodes {
+            reached: Bits::pack(&reached, 1),
+            reaches: Bits::pack(&reaches, 1),
+            clean: clean_bits,
+            slots,
+        },
+    }
 }
 
-/// Whether some allowed move out of `from` on plane `a` (target, its forward entry index)
-/// satisfies `test`.
-fn any_next(
-    f: &DirectionIndex,
-    nk: usize,
-    slots: usize,
-    a: usize,
-    from: usize,
-    mut test: impl FnMut(usize, usize) -> bool,
-) -> bool {
-    let source = a * slots + from;
-    let (mask, offset) = (f.mask(source), f.offset(source));
+/// Whether every allowed target of `source` is set in `targets` (the target plane's flags).
+#[inline]
+fn all_marked(index: &DirectionIndex, source: usize, nk: usize, targets: &[u8]) -> bool {
+    let (window, mask) = (index.window(source), index.mask(source));
+    let width = (window.k1 - window.k0) as usize;
+    let mut all = true;
+    for_each_window_row(window, nk, |position, _, first| {
+        // A fold rather than `all`, so that the row is one vectorised pass.
+        let missed = mask[position..position + width]
+            .iter()
+            .zip(&targets[first..first + width])
+            .fold(0u8, |acc, (&m, &t)| acc | (m & !t));
+        all &= missed & 1 == 0;
+    });
+    all
+}
+
+/// Whether some allowed target of `source` is set in `next` (the target plane's flags).
+#[inline]
+fn reaches_any(f: &DirectionIndex, source: usize, nk: usize, next: &[u8]) -> bool {
+    let (window, mask) = (f.window(source), f.mask(source));
+    let width = (window.k1 - window.k0) as usize;
     let mut any = false;
-    for_each_in_window(f.window(source), nk, |position, to| {
-        any = any || (mask[position] == 1 && test(to, offset + position));
+    for_each_window_row(window, nk, |position, _, first| {
+        any = any
+            || mask[position..position + width]
+                .iter()
+                .zip(&next[first..first + width])
+                .any(|(&m, &r)| m & r != 0);
     });
     any
 }
 
-/// Whether some allowed move into `to` on plane `a` from plane `a − 1` (its source, the forward
-/// entry index of the move) satisfies `test`.
-fn any_previous(
-    f: &DirectionIndex,
-    b: &DirectionIndex,
-    nk: usize,
-    slots: usize,
-    a: usize,
-    to: usize,
-    mut test: impl FnMut(usize, usize) -> bool,
-) -> bool {
-    let back = (a - 1) * slots + to;
-    let mask = b.mask(back);
-    let mut any = false;
-    for_each_in_window(b.window(back), nk, |position, prev| {
-        if any || mask[position] == 0 {
-            return;
-        }
-        let source = (a - 1) * slots + prev;
-        if let Some(inside) = position_in(f.window(source), nk, to) {
-            any = test(prev, f.offset(source) + inside);
-        }
-    });
-    any
-}
-
-/// The backward layout's bits: the backward entry `to → from` (plane a + 1 to a) is marked iff
-/// the forward entry `from → to` is.
-fn transpose(g: &Layout<'_>, forward: &Bits) -> Bits {
+/// Under a turn limit: a move lies on a turn-limited start → goal path iff it has a turn-allowed
+/// prefix from the start (`prefixes`, the pair programme's moves of finite value) and a
+/// turn-allowed continuation to the goal. One pass from the last plane back, junction by
+/// junction, marks a move with a prefix when some marked move out of its head continues it:
+/// a continuation of a move with a prefix has a prefix itself, so continuations among the marked
+/// moves are all there is to try, and moves without a prefix are never gathered.
+fn pair_marks(g: &Layout<'_>, limit: &TurnLimit, prefixes: &Bits) -> Marks {
     let Layout {
         sets,
         segments,
         slots,
-        nk,
         ..
     } = *g;
     let (f, b) = (&sets.forward, &sets.backward);
-    let mut bits = Bits::new(b.total_area());
-    for a in 0..segments {
-        for from in 0..slots {
-            let source = a * slots + from;
-            let offset = f.offset(source);
-            for_each_in_window(f.window(source), nk, |position, to| {
-                if forward.get(offset + position) {
-                    let back = a * slots + to;
-                    if let Some(inside) = position_in(b.window(back), nk, from) {
-                        bits.set(b.offset(back) + inside);
-                    }
+    // Entries that are not allowed are never weighed, so their bits are free: set, they let the
+    // filter skip them and test only the allowed moves that lead nowhere.
+    let mut forward = Bits::pack(f.masks(), 0);
+    let mut backward = Bits::pack(b.masks(), 0);
+    let mut junction = Junction::default();
+    for plane in (1..=segments).rev() {
+        for mid in 0..slots {
+            if b.window((plane - 1) * slots + mid).is_empty() {
+                continue;
+            }
+            let last = plane == segments;
+            if !last {
+                if f.window(plane * slots + mid).is_empty() {
+                    continue;
                 }
-            });
+                junction.gather_outgoing(g, plane, mid, |e| forward.get(e));
+                if junction.outgoing.is_empty() {
+                    continue;
+                }
+            }
+            junction.gather_incoming(g, plane, mid, |e| prefixes.get(e));
+            let mut hint = 0;
+            for into in &junction.incoming {
+                // Moves into the goal end a path: every one with a prefix is on one.
+                if last || any_compatible(limit, into, &junction.outgoing, true, &mut hint) {
+                    forward.set(into.entry);
+                    backward.set(into.back);
+                }
+            }
         }
     }
-    bits
+    Marks {
+        form: Form::Pairs { forward, backward },
+    }
 }
 
 #[cfg(test)]
@@ -315,5 +434,23 @@ mod tests {
         let set: Vec<usize> = (0..130).filter(|&i| bits.get(i)).collect();
         assert_eq!(set, [0, 63, 64, 129]);
         assert_eq!(bits.bytes(), 24);
+        let mut flags = vec![0u8; 130];
+        for i in [0, 63, 64, 129] {
+            flags[i] = 1;
+        }
+        let packed = Bits::pack(&flags, 1);
+        assert_eq!((0..130).filter(|&i| packed.get(i)).collect::<Vec<_>>(), set);
+        assert_eq!(bits_bytes(130), 24);
+        let mut zeros = Vec::new();
+        bits.for_each_zero(60, 70, |c| zeros.push(60 + c));
+        let expected: Vec<usize> = (60..130).filter(|i| ![63, 64, 129].contains(i)).collect();
+        assert_eq!(zeros, expected);
+        assert_eq!(bits.word(63, 2), 0b11);
+        assert_eq!(bits.word(120, 64), 1 << 9);
+        let odd = Bits::from_fn(130, |i| i % 63 == 0);
+        assert_eq!(
+            (0..140).filter(|&i| odd.get(i)).collect::<Vec<_>>(),
+            [0, 63, 126]
+        );
     }
 }
