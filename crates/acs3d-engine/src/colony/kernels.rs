@@ -184,7 +184,7 @@ pub(super) fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::colony::UnitRng;
     use proptest::prelude::*;
@@ -231,11 +231,11 @@ mod tests {
         assert!((share - 0.75).abs() < 0.01, "share {share}");
     }
 
-    /// Weights as the colony makes them (τ·η^β ≥ 0 with zeros for forbidden moves), with a
+    /// Weights as the colony makes them, up to `longest - 1` of them (τ·η^β ≥ 0 with zeros for forbidden moves), with a
     /// spread of magnitudes that sometimes exceeds the exact-sum ratio.
-    fn weight_runs() -> impl Strategy<Value = (Vec<Weight>, f64)> {
+    pub(crate) fn weight_runs(longest: usize) -> impl Strategy<Value = (Vec<Weight>, f64)> {
         (
-            proptest::collection::vec((0u8..4, 0.0f64..1.0, 1.0f32..2.0), 1..700),
+            proptest::collection::vec((0u8..4, 0.0f64..1.0, 1.0f32..2.0), 1..longest),
             0u32..60,
             -60i32..20,
             0.0f64..1.0,
@@ -261,7 +261,7 @@ mod tests {
 
         /// Eq. (3.2): the blocked roulette draws the position the one-by-one wheel draws.
         #[test]
-        fn eq_3_2_blocked_roulette_is_the_roulette((weights, unit) in weight_runs()) {
+        fn eq_3_2_blocked_roulette_is_the_roulette((weights, unit) in weight_runs(700)) {
             let total = f64::from(sum(&weights));
             prop_assume!(total > 0.0 && total.is_finite());
             let target = unit * total;

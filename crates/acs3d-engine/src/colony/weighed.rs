@@ -245,33 +245,9 @@ impl WeighedRows {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::colony::kernels::tests::weight_runs;
     use crate::colony::kernels::{roulette, sum};
     use proptest::prelude::*;
-
-    /// Weight runs as the colonies make them (zeros for forbidden moves), with a spread of
-    /// magnitudes that sometimes passes the exact-sum ratio, and a draw in [0, 1).
-    fn weight_runs() -> impl Strategy<Value = (Vec<Weight>, f64)> {
-        (
-            proptest::collection::vec((0u8..4, 0.0f64..1.0, 1.0f32..2.0), 1..500),
-            0u32..60,
-            -60i32..20,
-            0.0f64..1.0,
-        )
-            .prop_map(|(parts, spread, lowest, unit)| {
-                let weights = parts
-                    .into_iter()
-                    .map(|(zero, position, mantissa)| {
-                        let exponent = lowest + (position * f64::from(spread)) as i32;
-                        if zero == 0 {
-                            0.0
-                        } else {
-                            mantissa * (exponent as Weight).exp2()
-                        }
-                    })
-                    .collect();
-                (weights, unit)
-            })
-    }
 
     fn sealed(weights: &[Weight], source: usize) -> WeighedRows {
         let mut rows = WeighedRows::with_capacity(500);
@@ -288,7 +264,7 @@ mod tests {
         /// one-by-one roulette wheel draws, wherever the target falls.
         #[test]
         fn eq_3_2_a_kept_window_draws_what_the_roulette_draws(
-            (weights, unit) in weight_runs(),
+            (weights, unit) in weight_runs(500),
             source in 0usize..100_000,
         ) {
             let rows = sealed(&weights, source);
