@@ -13,7 +13,7 @@ use acs3d_engine::{
     Path, Scenario, ScenarioError, ScenarioSpec, SeabedSpec, TableOrientation, VehicleLimits,
     builtin,
 };
-use common::{tiny_seabed, tiny_spheres};
+use common::{tiny_seabed, tiny_spheres, turn_limits_strategy};
 use proptest::prelude::*;
 
 /// Every move (segment, from, to) of some feasible path ([`Scenario::path_cost`]: allowed sets
@@ -171,19 +171,6 @@ fn check(built: Result<Scenario, ScenarioError>) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-fn limits_strategy() -> impl Strategy<Value = VehicleLimits> {
-    (
-        prop::option::of(5.0..90.0f64),
-        prop::option::of(5.0..90.0f64),
-        prop::option::of(5.0..180.0f64),
-    )
-        .prop_map(|(h, p, t)| VehicleLimits {
-            max_heading_deg: h,
-            max_pitch_deg: p,
-            max_turn_deg: t,
-        })
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
 
@@ -191,7 +178,7 @@ proptest! {
     fn marks_are_path_membership_on_tiny_seabeds(
         heights in prop::collection::vec(0.0..900.0f64, 20),
         cell_km in prop::sample::select(vec![0.1, 0.3, 1.0, 2.5]),
-        limits in limits_strategy(),
+        limits in turn_limits_strategy(),
     ) {
         check(tiny_seabed(heights, cell_km, limits))?;
     }
@@ -199,7 +186,7 @@ proptest! {
     #[test]
     fn marks_are_path_membership_on_tiny_sphere_grids(
         spheres in prop::collection::vec((-2.0..2.0f64, 0.8..3.2f64, -2.0..2.0f64, 0.2..1.2f64), 0..3),
-        limits in limits_strategy(),
+        limits in turn_limits_strategy(),
     ) {
         check(tiny_spheres(spheres, limits))?;
     }

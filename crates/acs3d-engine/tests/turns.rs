@@ -8,7 +8,7 @@ use acs3d_engine::{
     Algorithm, ColonyParams, DeadEnds, EnvError, Scenario, ScenarioError, ScenarioSpec, SeabedSpec,
     SphereSpec, VehicleLimits, builtin, run,
 };
-use common::{tiny_seabed, tiny_spheres};
+use common::{tiny_seabed, tiny_spheres, turn_limits_strategy};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
@@ -81,19 +81,6 @@ fn brute_force(sc: &Scenario, limits: &VehicleLimits) -> Option<f64> {
     best
 }
 
-fn limits_strategy() -> impl Strategy<Value = VehicleLimits> {
-    (
-        prop::option::of(5.0..90.0f64),
-        prop::option::of(5.0..90.0f64),
-        prop::option::of(5.0..180.0f64),
-    )
-        .prop_map(|(h, p, t)| VehicleLimits {
-            max_heading_deg: h,
-            max_pitch_deg: p,
-            max_turn_deg: t,
-        })
-}
-
 /// The pair optimum equals brute force; a turn limit no path keeps is refused by the build, and
 /// only when heading and pitch alone leave a path.
 fn check_exact(
@@ -149,7 +136,7 @@ proptest! {
     fn pair_optimum_equals_brute_force_on_tiny_seabeds(
         heights in prop::collection::vec(0.0..900.0f64, 20),
         cell_km in prop::sample::select(vec![0.1, 0.3, 1.0, 2.5]),
-        limits in limits_strategy(),
+        limits in turn_limits_strategy(),
     ) {
         let free = || tiny_seabed(heights.clone(), cell_km, no_turn(limits));
         check_exact(tiny_seabed(heights.clone(), cell_km, limits), &limits, free)?;
@@ -158,7 +145,7 @@ proptest! {
     #[test]
     fn pair_optimum_equals_brute_force_on_tiny_sphere_grids(
         spheres in prop::collection::vec((-2.0..2.0f64, 0.8..3.2f64, -2.0..2.0f64, 0.2..1.2f64), 0..3),
-        limits in limits_strategy(),
+        limits in turn_limits_strategy(),
     ) {
         let free = || tiny_spheres(spheres.clone(), no_turn(limits));
         check_exact(tiny_spheres(spheres.clone(), limits), &limits, free)?;
@@ -168,7 +155,7 @@ proptest! {
     fn every_colony_path_keeps_every_limit_and_pruned_ants_never_die(
         heights in prop::collection::vec(0.0..900.0f64, 20),
         cell_km in prop::sample::select(vec![0.1, 0.3, 1.0]),
-        limits in limits_strategy(),
+        limits in turn_limits_strategy(),
         variant in prop::sample::select(vec!["basic", "improved", "improved-literal", "as", "mmas"]),
         prune in any::<bool>(),
         seed in any::<u64>(),

@@ -229,6 +229,12 @@ fn mmas_restart_sets_every_trail_to_tau_max() {
     assert!(colony.effective().iter().all(|&t| t == tau_max));
 }
 
+/// paper-spheres, built once for all the property tests of this file.
+fn paper_spheres() -> &'static Scenario {
+    static SPHERES: std::sync::OnceLock<Scenario> = std::sync::OnceLock::new();
+    SPHERES.get_or_init(|| crate::builtin("paper-spheres").unwrap().build().unwrap())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
 
@@ -240,8 +246,7 @@ proptest! {
         alpha in 0.0..3.0f64,
         goal in any::<bool>(),
     ) {
-        static SPHERES: std::sync::OnceLock<Scenario> = std::sync::OnceLock::new();
-        let sc = SPHERES.get_or_init(|| crate::builtin("paper-spheres").unwrap().build().unwrap());
+        let sc = paper_spheres();
         let p = ColonyParams {
             ants: 5,
             rho,
@@ -284,8 +289,7 @@ proptest! {
         goal in any::<bool>(),
         mmas in any::<bool>(),
     ) {
-        static SPHERES: std::sync::OnceLock<Scenario> = std::sync::OnceLock::new();
-        let sc = SPHERES.get_or_init(|| crate::builtin("paper-spheres").unwrap().build().unwrap());
+        let sc = paper_spheres();
         let p = ColonyParams {
             ants: 6,
             rho,

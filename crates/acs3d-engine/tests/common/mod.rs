@@ -10,6 +10,7 @@ use acs3d_engine::{
     TableOrientation, VehicleLimits,
 };
 use nalgebra::Vector3;
+use proptest::prelude::*;
 
 /// The paper's cell size (km), for a tiny seabed with square cells.
 pub fn paper_cell_km() -> f64 {
@@ -139,4 +140,18 @@ pub fn brute_force(sc: &Scenario, plane: usize, slot: usize) -> Option<f64> {
             brute_force(sc, plane + 1, to).map(|rest| rest + cost)
         })
         .min_by(f64::total_cmp)
+}
+
+/// Random heading, pitch and turn limits (each possibly absent), for the tiny scenarios.
+pub fn turn_limits_strategy() -> impl Strategy<Value = VehicleLimits> {
+    (
+        prop::option::of(5.0..90.0f64),
+        prop::option::of(5.0..90.0f64),
+        prop::option::of(5.0..180.0f64),
+    )
+        .prop_map(|(h, p, t)| VehicleLimits {
+            max_heading_deg: h,
+            max_pitch_deg: p,
+            max_turn_deg: t,
+        })
 }
