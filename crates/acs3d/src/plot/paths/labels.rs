@@ -4,6 +4,20 @@
 /// A pixel polyline of the chart (a path, the optimum, the sea surface).
 pub(super) type Polyline = Vec<(i32, i32)>;
 
+/// Every line a scene draws (paths, the length twin, the optimum) in pixels, for placing labels
+/// clear of them; `pixel` maps a physical point through the view's projection.
+pub(super) fn scene_polylines(
+    s: &super::Scene,
+    pixel: impl Fn(&[f64; 3]) -> (i32, i32),
+) -> Vec<Polyline> {
+    s.lines
+        .iter()
+        .chain(s.twin.iter())
+        .chain(s.optimum.iter())
+        .map(|l| l.points.iter().map(&pixel).collect())
+        .collect()
+}
+
 /// Gap between a point and its label, near and far.
 const NEAR: i32 = 12;
 const FAR: i32 = 34;

@@ -136,18 +136,8 @@ pub(super) fn draw_2d<DB: DrawingBackend>(
             ))
             .map_err(draw_err)?;
     }
-    let mut drawn: Vec<Polyline> = s
-        .lines
-        .iter()
-        .chain(s.twin.iter())
-        .chain(s.optimum.iter())
-        .map(|l| {
-            l.points
-                .iter()
-                .map(|p| chart.plotting_area().map_coordinate(&project(p)))
-                .collect()
-        })
-        .collect();
+    let mut drawn =
+        labels::scene_polylines(s, |p| chart.plotting_area().map_coordinate(&project(p)));
     if sea_side {
         let surface = [(s.bounds[0].0, 0.0), (s.bounds[0].1, 0.0)];
         drawn.push(
@@ -334,18 +324,7 @@ pub(super) fn draw_3d<DB: DrawingBackend>(s: &Scene, area: &DrawingArea<DB, Shif
             .map_err(draw_err)?;
     }
     if let Some((a, b)) = s.ends() {
-        let drawn: Vec<Polyline> = s
-            .lines
-            .iter()
-            .chain(s.twin.iter())
-            .chain(s.optimum.iter())
-            .map(|l| {
-                l.points
-                    .iter()
-                    .map(|p| chart.plotting_area().map_coordinate(&to3(p)))
-                    .collect()
-            })
-            .collect();
+        let drawn = labels::scene_polylines(s, |p| chart.plotting_area().map_coordinate(&to3(p)));
         draw_end_markers(&chart, (a[0], a[2], a[1]), (b[0], b[2], b[1]), &drawn)?;
     }
     // Axis titles beside the three edges that carry tick labels.
