@@ -1,16 +1,14 @@
 //! The parameter registry: every colony parameter once, with its name, symbol, kind, range, default,
 //! unit, natural scale and the variants it applies to, plus get/set on [`ColonyParams`].
 //!
-//! Over 500 lines because the one table holds every parameter of every colony (ACS, book, AS,
-//! MMAS, dead ends); the range texts and parsing are in `params_text.rs`, the tests apart.
-//!
 //! Everything that lists parameters (the `run` flags, the experiment file's `[params]` and `[grid]`,
 //! the cell keys, the `runs.csv` columns, compare's matching, the figures' labels and
 //! [`ColonyParams::validate`]) iterates over [`PARAMS`], so adding a parameter is one entry here
 //! (plus its field in `ColonyParams`).
 //!
-//! Over 500 lines because the table itself is one entry of ~15 lines per parameter; it stays in
-//! one file so that an addition is one place.
+//! Over 500 lines because the one table holds every parameter of every colony (ACS, book, AS,
+//! MMAS, dead ends), one entry of ~15 lines each; it stays in one file so that an addition is one
+//! place. The range texts and parsing are in `params_text.rs`, the tests apart.
 
 use std::fmt;
 

@@ -1,8 +1,5 @@
 //! The experiment file (TOML): scenarios × variants × grid cells × seeds, resolved and expanded.
 //!
-//! Over 500 lines (the file's parsing, resolution, validation with file:line:column and the run
-//! expansion): the next split to make, the resolution and its messages into a child module.
-//!
 //! ```toml
 //! name = "demo"                       # results go to results/<name>/
 //! scenarios = ["paper-spheres", "scenarios/my-seabed.toml"]   # built-ins or files (relative to this file)
@@ -27,8 +24,10 @@
 //! iterations, q0, rho, mu, beta, critical_t, heuristic, …; first key outermost), values in the order written. Run r's seed is
 //! [`run_seed`]`(master_seed, seed_index)`, the same for every scenario, variant and cell.
 //!
-//! Over 500 lines (about 630 before its tests): parsing, variant resolution, the canonical text
-//! behind `spec_hash` and the expansion into runs share the private resolved types kept here.
+//! Over 500 lines (about 630 before its tests): parsing, variant resolution, validation with
+//! file:line:column, the canonical text behind `spec_hash` and the expansion into runs share the
+//! private resolved types kept here. The next split to make: the resolution and its messages into
+//! a child module.
 
 use std::collections::BTreeSet;
 use std::fmt::{self, Write as _};
