@@ -14,7 +14,9 @@
 #   make suite      the benchmark suite, comparisons, anytime view and suite table -> results/suite/
 #   make real       basic vs improved on the real Salish Sea example, comparison and figures -> results/real/
 #   make currents   basic vs improved on the NorKyst-800m currents (time objective), comparison,
-#                   figures and the time- vs length-optimal routes table -> results/currents/
+#                   figures and the time- vs length-optimal routes table -> results/currents/;
+#                   the tidal example (exact optimum by departure hour, the frozen plan's
+#                   error, figure) -> results/currents/tidal/
 #   make tuned      tune basic, improved, as and mmas with the same budget, test the elites -> results/tune/
 #   make anytime    ERT and runtime ECDFs of results/paper again (needs its convergence.csv: make paper)
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
@@ -102,6 +104,8 @@ currents: build
 	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-currents.toml --routes results/currents/routes.md > /dev/null
 	mkdir -p results/currents/energy
 	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-energy.toml --routes results/currents/energy/routes.md > /dev/null
+	@mkdir -p results/currents/tidal
+	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-tidal.toml --departures 2015-11-16T00:00Z..2015-11-17T00:00Z/1h --frozen --figure results/currents/tidal > results/currents/tidal/departures.csv
 
 # Fair comparison (docs/tuning.md): each variant tuned by iterated racing with the same budget on
 # training seeds, then its elite run on test seeds fixed in experiments/tune.toml. A finished

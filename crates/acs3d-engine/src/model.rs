@@ -19,6 +19,11 @@ use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
 use crate::junction::Layout;
 use crate::reach::{self, Bits, Marks};
 
+pub use clock::FifoReport;
+
+#[path = "model_clock.rs"]
+mod clock;
+
 /// A path: one grid slot per plane, start to goal, with its cost under the scenario's objective.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Path {
@@ -68,6 +73,10 @@ pub struct Scenario {
     /// Under a turn limit, the forward entries with a turn-allowed prefix from the start, from
     /// the pair programme (the marks' first half).
     prefixes: Option<Bits>,
+    /// [`Environment::time_varying`], read once (`model_clock.rs`).
+    time_varying: bool,
+    /// What the earliest-arrival optimum found about FIFO (time-varying costs only).
+    fifo: Option<clock::FifoReport>,
 }
 
 impl Scenario {
@@ -121,6 +130,7 @@ impl Scenario {
         })?;
         let offset_cost = env.offset_costs();
         let cost_per_distance = env.cost_per_distance();
+        let time_varying = env.time_varying();
         let scenario = Scenario {
             meta: Arc::new(meta),
             env,
@@ -141,6 +151,8 @@ impl Scenario {
             cost_per_distance,
             marks: OnceLock::new(),
             prefixes: None,
+            time_varying,
+            fifo: None,
         };
         Ok(scenario)
     }
@@ -484,7 +496,9 @@ impl Scenario {
 
     /// Cost of a whole path given as one slot per plane, or `None` if it is not feasible
     /// (wrong length, wrong ends, a move outside an allowed set, a turn over the turn limit, or
-    /// an energy above the battery, [`crate::battery::within_battery`]).
+    /// an energy above the battery, [`crate::battery::within_battery`]). When costs depend on
+    /// time, the path's time flown forward from the departure (`None` where a move is impassable
+    /// when the path reaches it).
     pub fn path_cost(&self, slots: &[u32]) -> Option<f64> {
         if slots.len() != self.planes()
             || slots[0] as usize != self.start
@@ -498,7 +512,10 @@ impl Scenario {
             if from >= self.slots() || to >= self.slots() || !self.allowed(a, from, to) {
                 return None;
             }
-            cost += self.edge_cost(a, from, to);
+            cost += match self.time_varying {
+                false => self.edge_cost(a, from, to),
+                true => self.edge_cost_at(a, from, to, cost)?,
+            };
         }
         if self.meta.turn.is_some()
             && !(1..self.segments()).all(|plane| {

@@ -8,13 +8,31 @@ use crate::junction::{Junction, Move, junction_bytes, turn_ok};
 use crate::model::{Path, Scenario};
 use crate::reach::Bits;
 
+pub use clock::{solve_nodes_earliest, solve_pairs_earliest};
+
+#[path = "optimum_clock.rs"]
+mod clock;
+
 /// Shortest path from the start to the goal under the scenario's additive objective (and its
 /// turn limit, if any). `None` when no path is feasible. Ties keep the lowest slot, so the
-/// result is deterministic.
+/// result is deterministic. When costs depend on time: the earliest arrival
+/// ([`solve_earliest`]).
 pub fn solve(scenario: &Scenario) -> Option<Path> {
+    if scenario.is_time_varying() {
+        return solve_earliest(scenario).0;
+    }
     match scenario.turn_limit() {
         None => solve_nodes(scenario),
         Some(_) => solve_pairs(scenario),
+    }
+}
+
+/// The earliest-arrival optimum (`optimum_clock.rs`) with what it found about FIFO: over
+/// nodes, or over moves under a turn limit.
+pub fn solve_earliest(scenario: &Scenario) -> (Option<Path>, crate::model::FifoReport) {
+    match scenario.turn_limit() {
+        None => solve_nodes_earliest(scenario),
+        Some(_) => solve_pairs_earliest(scenario),
     }
 }
 

@@ -168,6 +168,20 @@ impl ScenarioSpec {
         crate::budget::check_memory(scenario.name(), estimate, options.max_memory_bytes)
             .map_err(GraphError::from)?;
         let scenario = scenario.with_memory_estimate(estimate).with_edge_table();
+        if scenario.is_time_varying() {
+            // Under a turn limit the marks' prefixes come from the pair programme on the
+            // time-independent estimate: which moves have a turn-allowed prefix is a property
+            // of the graph, not of the hour.
+            let scenario = match scenario.turn_limit() {
+                Some(_) => {
+                    let (_, prefixes, _) = crate::optimum::solve_pairs_with_prefixes(&scenario);
+                    scenario.with_prefixes(prefixes)
+                }
+                None => scenario,
+            };
+            let (optimum, fifo) = crate::optimum::solve_earliest(&scenario);
+            return Ok(scenario.with_optimum(optimum).with_fifo(Some(fifo)));
+        }
         let Some(turn) = scenario.turn_limit() else {
             let optimum = crate::optimum::solve(&scenario);
             return with_battery(scenario.with_optimum(optimum));

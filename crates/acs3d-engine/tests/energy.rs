@@ -52,6 +52,7 @@ fn spec(field: CurrentField, vehicle: Option<Vehicle>, limits: VehicleLimits) ->
             field,
             cost: TimeCost::new(speed, 4).expect("valid cost"),
             vehicle,
+            clock: None,
         }),
         ..ridge_spec(1000.0, 1000.0, limits)
     })

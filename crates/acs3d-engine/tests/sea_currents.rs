@@ -25,6 +25,7 @@ fn uniform(u: f64, v: f64, speed: f64) -> TimeObjective {
         field,
         cost: TimeCost::new(speed, 4).expect("valid cost"),
         vehicle: None,
+        clock: None,
     }
 }
 

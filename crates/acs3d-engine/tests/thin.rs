@@ -160,6 +160,7 @@ fn eq_c2_a_thinned_leg_under_a_uniform_current_costs_its_length_over_the_ground_
             field,
             cost: TimeCost::new(speed, 4).expect("cost"),
             vehicle: None,
+            clock: None,
         }),
         ..ridge_spec(1000.0, 1000.0, VehicleLimits::NONE)
     };

@@ -207,6 +207,21 @@ pub struct OptimumArgs {
     pub routes: Option<PathBuf>,
     #[command(flatten)]
     pub waypoints: WaypointArgs,
+    /// Currents that change with time: the exact optimum for each departure of
+    /// START..END/STEP (ISO 8601 instants, STEP in s, min or h, e.g.
+    /// 2015-11-16T00:00Z..2015-11-17T00:00Z/1h), as CSV on stdout (departure, arrival,
+    /// travel_s, fifo); the best departure is named on stderr.
+    #[arg(long, value_name = "START..END/STEP")]
+    pub departures: Option<String>,
+    /// With --departures: also the plan made on the field frozen at each departure, its own
+    /// time and its route's time in the changing field (columns frozen_plan_s,
+    /// frozen_route_s, frozen_plan_error).
+    #[arg(long, requires = "departures")]
+    pub frozen: bool,
+    /// With --departures: write DIR/departures.svg and .png (travel time by departure, and the
+    /// routes at the best and the worst departure on the map).
+    #[arg(long, value_name = "DIR", requires = "departures")]
+    pub figure: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

@@ -31,6 +31,21 @@ fn pruned_ants_never_die_on_the_suite_and_every_run_finds_a_path() {
                 };
                 let algorithm = Algorithm::preset(variant).unwrap();
                 let record = run(&sc, &algorithm, &params, seed).unwrap();
+                if sc.is_time_varying() {
+                    // Currents that change with time: the marks are structural, and an ant
+                    // whose path does not pass when it gets there dies (docs/currents.md);
+                    // every finished path is timed forward.
+                    let finished: u64 = record
+                        .iterations
+                        .iter()
+                        .map(|it| u64::from(it.ants_finished))
+                        .sum();
+                    assert_eq!(finished + record.dead_ants, 18, "{} {variant}", sc.name());
+                    if let Some(best) = &record.best {
+                        assert_eq!(sc.path_cost(&best.slots), Some(best.cost));
+                    }
+                    continue;
+                }
                 assert_eq!(record.dead_ants, 0, "{} {variant} seed {seed}", sc.name());
                 let best = record.best.as_ref().expect("a path");
                 assert_eq!(sc.path_cost(&best.slots), Some(best.cost));
@@ -39,7 +54,7 @@ fn pruned_ants_never_die_on_the_suite_and_every_run_finds_a_path() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 10, "the suite scenarios but the synthetic seabeds");
+    assert_eq!(checked, 11, "the suite scenarios but the synthetic seabeds");
 }
 
 /// Under `die` ants do die on the tight suite scenarios: the property above is not vacuous.

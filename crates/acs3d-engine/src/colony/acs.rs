@@ -82,6 +82,9 @@ pub(super) struct Acs<'a> {
     candidates: u64,
     /// Dead-end pruning and the turn limit (`candidates.rs`); inactive by default.
     filter: Filter<'a>,
+    /// Currents that change with time and no meetings: every path is timed forward after it is
+    /// built ([`retime`]), so its moves' estimates are not summed on the way.
+    timed_after: bool,
 }
 
 impl<'a> Acs<'a> {
@@ -122,6 +125,7 @@ impl<'a> Acs<'a> {
             meetings: (sw.ends == Ends::TwoEnded).then(|| Meetings::new(sc.planes(), sc.slots())),
             candidates: 0,
             filter: Filter::new(sc, p.dead_ends),
+            timed_after: sc.is_time_varying() && sw.ends != Ends::TwoEnded,
         }
     }
 
@@ -142,6 +146,10 @@ impl<'a> Acs<'a> {
             let beta = self.p.beta_at(self.sw.beta, it);
             self.eta.refresh(self.sc, beta, self.beta_is_steady(it));
             dead_ants += self.construct(&mut rng, it as u32, beta);
+            let timed = self.sc.is_time_varying();
+            if timed {
+                dead_ants += retime(self.sc, &mut self.ants);
+            }
             evaluations += self.ants.len() as u64;
 
             let mut finished = 0u32;
@@ -152,7 +160,7 @@ impl<'a> Acs<'a> {
                 if !ant.alive {
                     continue;
                 }
-                if !ant.forward {
+                if !ant.forward && !timed {
                     // Sum in start-to-goal order so that the cost recomputes exactly.
                     ant.cost = path_cost_unchecked(self.sc, &ant.trail);
                 }
@@ -293,7 +301,9 @@ impl<'a> Acs<'a> {
                 // Eq. (3.9), applied each time an ant selects a node: τ ← (1 − μ)·τ + μ·τ0.
                 let tau = self.tau.of_move(sc, forward, a, from, to);
                 *tau = local_rule(f64::from(*tau), self.p.mu, self.tau0) as Weight;
-                let cost = if forward {
+                let cost = if self.timed_after {
+                    0.0
+                } else if forward {
                     sc.edge_cost(a, from, to)
                 } else {
                     sc.edge_cost(a, to, from)
@@ -328,6 +338,10 @@ impl<'a> Acs<'a> {
         let forward = &self.ants[join.forward_ant as usize].trail;
         let backward = &self.ants[join.backward_ant as usize].trail;
         splice(self.sc, join.plane, forward, backward, out);
+        // Timed forward from the departure, a join may not pass when it gets there.
+        if !out.cost.is_finite() {
+            return false;
+        }
         // Under a turn limit the join must turn within it at the meeting node; the meeting rule
         // keeps one best pair per node, so a pair that turns too sharply there is dropped.
         let (sc, p) = (self.sc, join.plane);
@@ -418,3 +432,21 @@ mod transition;
 #[cfg(test)]
 #[path = "acs_tests.rs"]
 mod tests;
+
+/// Currents that change with time: every finished ant's path is timed forward from the
+/// departure (its moves were weighed and summed by the time-independent estimate; backward
+/// ants had no clock at all), and an ant whose path does not pass when it gets there, or runs
+/// past the last time step, dies. Returns the ants that died.
+fn retime(sc: &Scenario, ants: &mut [Ant]) -> u64 {
+    let mut dead = 0;
+    for ant in ants.iter_mut().filter(|ant| ant.alive) {
+        match sc.path_time(&ant.trail) {
+            Some(time) => ant.cost = time,
+            None => {
+                ant.alive = false;
+                dead += 1;
+            }
+        }
+    }
+    dead
+}

@@ -305,8 +305,12 @@ pub(super) fn pow(x: f64, beta: f64) -> f64 {
     }
 }
 
-/// Cost of a trail a colony built through allowed moves, summed start to goal.
+/// Cost of a trail a colony built through allowed moves, summed start to goal; when costs
+/// depend on time, its time flown forward from the departure (infinite where it does not pass).
 pub(super) fn path_cost_unchecked(sc: &Scenario, trail: &[u32]) -> f64 {
+    if sc.is_time_varying() {
+        return sc.path_time(trail).unwrap_or(f64::INFINITY);
+    }
     let mut cost = 0.0;
     for a in 0..trail.len() - 1 {
         cost += sc.edge_cost(a, trail[a] as usize, trail[a + 1] as usize);

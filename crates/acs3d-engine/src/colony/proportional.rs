@@ -146,6 +146,7 @@ impl<'a> Proportional<'a> {
             sum: 0.0,
             best: None,
         };
+        let timed = sc.is_time_varying();
         for k in 0..self.ants.len() {
             let mut slot = sc.start_slot();
             let mut cost = 0.0;
@@ -157,9 +158,20 @@ impl<'a> Proportional<'a> {
                     alive = false;
                     break;
                 };
-                cost += sc.edge_cost(a, slot, to);
+                // Timed forward once the path is built when costs depend on time (below).
+                if !timed {
+                    cost += sc.edge_cost(a, slot, to);
+                }
                 slot = to;
                 self.ants[k].slots[a + 1] = to as u32;
+            }
+            // Currents that change with time: the path's time flown forward from the departure;
+            // an ant whose path does not pass when it gets there dies.
+            if alive && timed {
+                match sc.path_time(&self.ants[k].slots) {
+                    Some(time) => cost = time,
+                    None => alive = false,
+                }
             }
             // A path above the battery is infeasible: its ant dies (eq. E5).
             let alive = alive && sc.battery_wh().is_none_or(|b| within_battery(cost, b));

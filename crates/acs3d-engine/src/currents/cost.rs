@@ -2,7 +2,8 @@
 //! current field: the segment is cut into equal pieces, each crossed at the ground speed that
 //! the current at its midpoint allows.
 
-use super::{CurrentError, Currents};
+use super::series::Missing;
+use super::{CurrentError, CurrentField, CurrentSeries, Currents};
 use crate::magnitude;
 
 /// Pieces a segment is cut into when the scenario does not say (`current_samples`).
@@ -23,6 +24,21 @@ pub enum Impassable {
     TooStrong { piece: usize },
     /// The vehicle can stay on the line but is carried backwards or stands still (s ≤ 0).
     NoHeadway { piece: usize },
+    /// Currents that change with time: the piece is entered, or its corrector step falls,
+    /// before the first or after the last time step (eq. C4).
+    OutsideTime { piece: usize },
+}
+
+impl Impassable {
+    /// The same reason for another piece.
+    fn at_piece(self, piece: usize) -> Impassable {
+        match self {
+            Impassable::NoCurrentData { .. } => Impassable::NoCurrentData { piece },
+            Impassable::TooStrong { .. } => Impassable::TooStrong { piece },
+            Impassable::NoHeadway { .. } => Impassable::NoHeadway { piece },
+            Impassable::OutsideTime { .. } => Impassable::OutsideTime { piece },
+        }
+    }
 }
 
 /// Ground speed along the unit direction `e` (3-D, |e| = 1) of a vehicle moving at `speed` m/s
@@ -135,5 +151,118 @@ impl TimeCost {
             total += piece / s;
         }
         Ok(total)
+    }
+    /// Seconds to travel the straight segment `a` → `b` through currents that change with time,
+    /// entered at each of `clocks` (seconds on the run's clock, 0 = the departure). With
+    /// length L, n = `samples` pieces of length l = L/n and the piece midpoints as in (C2), a
+    /// piece entered at time t is crossed by one predictor–corrector step:
+    ///
+    /// s₁ = (C1) with c(midpoint, t),        τ₁ = l / s₁                       (eq. C4)
+    /// s₂ = (C1) with c(midpoint, t + τ₁/2), τ = l / s₂                        (eq. C5)
+    ///
+    /// and the next piece is entered at t + τ; the segment takes T(t₀) = Σ_j τ_j (eq. C6). A
+    /// piece is refused as in (C2), and when t or t + τ₁/2 lies outside the series' times. A
+    /// series constant in time gives (C2)'s time bit for bit (s₂ = s₁, the same sums). The
+    /// clocks share the pieces' stencils and the steps read there: a FIFO probe at later
+    /// clocks costs little more than one time.
+    pub fn segment_times_varying<const N: usize>(
+        &self,
+        series: &CurrentSeries,
+        a: [f64; 3],
+        b: [f64; 3],
+        clocks: [f64; N],
+    ) -> [Result<f64, Impassable>; N] {
+        let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if length == 0.0 {
+            return [Ok(0.0); N];
+        }
+        let e = [d[0] / length, d[1] / length, d[2] / length];
+        let n = self.samples;
+        let piece = length / n as f64;
+        let mut elapsed = [0.0; N];
+        let mut failed: [Option<Impassable>; N] = [None; N];
+        for j in 0..n {
+            let t = (j as f64 + 0.5) / n as f64;
+            let mid = [a[0] + t * d[0], a[1] + t * d[1], a[2] + t * d[2]];
+            let Some(stencil) = series.stencil(mid) else {
+                for f in failed.iter_mut().filter(|f| f.is_none()) {
+                    *f = Some(Impassable::NoCurrentData { piece: j });
+                }
+                break;
+            };
+            // The steps read at this midpoint: clocks and corrector times mostly share them.
+            let mut read: [(usize, Option<[f64; 2]>); 4] = [(usize::MAX, None); 4];
+            let mut count = 0usize;
+            let mut step = |k: usize| {
+                if let Some(&(_, value)) = read[..count.min(4)].iter().find(|(s, _)| *s == k) {
+                    return value;
+                }
+                let value = series.step_value(k, &stencil);
+                read[count % 4] = (k, value);
+                count += 1;
+                value
+            };
+            for c in 0..N {
+                if failed[c].is_some() {
+                    continue;
+                }
+                match self.piece_time(series, &mut step, e, piece, clocks[c] + elapsed[c]) {
+                    Ok(tau) => elapsed[c] += tau,
+                    Err(why) => failed[c] = Some(why.at_piece(j)),
+                }
+            }
+        }
+        std::array::from_fn(|c| match failed[c] {
+            Some(why) => Err(why),
+            None => Ok(elapsed[c]),
+        })
+    }
+
+    /// One piece of length `l` entered at `t`: eqs. (C4), (C5).
+    fn piece_time(
+        &self,
+        series: &CurrentSeries,
+        step: &mut impl FnMut(usize) -> Option<[f64; 2]>,
+        e: [f64; 3],
+        l: f64,
+        t: f64,
+    ) -> Result<f64, Impassable> {
+        let missing = |m: Missing| match m {
+            Missing::NoData => Impassable::NoCurrentData { piece: 0 },
+            Missing::OutsideTime => Impassable::OutsideTime { piece: 0 },
+        };
+        let c1 = series.value_with(t, &mut *step).map_err(missing)?;
+        let tau1 = l / ground_speed(c1, e, self.speed_mps)?;
+        let c2 = series
+            .value_with(t + tau1 / 2.0, &mut *step)
+            .map_err(missing)?;
+        Ok(l / ground_speed(c2, e, self.speed_mps)?)
+    }
+
+    /// The time-independent estimate of a segment's time under currents that change with time
+    /// (the colonies' heuristic, the goal-end ants' weights): (C2) in the series' mean field,
+    /// a piece where the mean current gives no ground speed (or there is none) counted at the
+    /// still-water speed V. Never the cost of a path: that is always timed forward.
+    pub fn estimate_time(&self, mean: &CurrentField, a: [f64; 3], b: [f64; 3]) -> f64 {
+        let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if length == 0.0 {
+            return 0.0;
+        }
+        let e = [d[0] / length, d[1] / length, d[2] / length];
+        let n = self.samples;
+        let piece = length / n as f64;
+        let mut total = 0.0;
+        for j in 0..n {
+            let t = (j as f64 + 0.5) / n as f64;
+            let mid = [a[0] + t * d[0], a[1] + t * d[1], a[2] + t * d[2]];
+            let s = mean
+                .current(mid)
+                .and_then(|c| ground_speed(c, e, self.speed_mps).ok())
+                .unwrap_or(self.speed_mps);
+            total += piece / s;
+        }
+        total
     }
 }

@@ -68,9 +68,50 @@ fn locate(axis: &[f64], p: f64) -> Option<(usize, f64)> {
     if axis.len() == 1 {
         return Some((0, 0.0));
     }
-    // The last index whose value is ≤ p, kept below the end so that i + 1 exists.
-    let i = (axis.partition_point(|&a| a <= p).max(1) - 1).min(axis.len() - 2);
+    let i = cell_of(axis, p);
     Some((i, (p - axis[i]) / (axis[i + 1] - axis[i])))
+}
+
+/// The last index whose value is ≤ `p`, kept below the end so that i + 1 exists, for `p` in
+/// `[first, last]` of an increasing axis of at least 2 values: what
+/// `partition_point(|a| a <= p) − 1` (capped at len − 2) gives, found from the axis's mean
+/// spacing and checked against its neighbours (a binary search only when that guess is more
+/// than two cells off), since on the evenly spaced grids of ocean models the search was most
+/// of a segment's time.
+#[inline]
+pub(crate) fn cell_of(axis: &[f64], p: f64) -> usize {
+    let n = axis.len();
+    let span = axis[n - 1] - axis[0];
+    let guess = ((p - axis[0]) / span * (n - 1) as f64) as usize;
+    let mut i = guess.min(n - 2);
+    for _ in 0..3 {
+        if i + 2 < n && axis[i + 1] <= p {
+            i += 1;
+        } else if i > 0 && axis[i] > p {
+            i -= 1;
+        } else {
+            return i;
+        }
+    }
+    (axis.partition_point(|&a| a <= p).max(1) - 1).min(n - 2)
+}
+
+/// Where a point falls in a field's grid, found once and evaluated on any field of the same
+/// axes (the steps of a [`super::CurrentSeries`]): the same corners, weights and arithmetic as
+/// [`CurrentField::at`], so that a series constant in time gives that function's values bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Stencil {
+    cx: (usize, f64),
+    cy: (usize, f64),
+    levels: Levels,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Levels {
+    /// One level holds (a one-level field, or a weight of 0 on the level below).
+    One(usize),
+    /// Linear between level k and k + 1 with weight fz on k + 1.
+    Two(usize, f64),
 }
 
 impl CurrentField {
@@ -219,5 +260,80 @@ impl CurrentField {
             upper[0] + fz * (lower[0] - upper[0]),
             upper[1] + fz * (lower[1] - upper[1]),
         ])
+    }
+    /// The stencil of ([`CurrentField::at`]'s) point, or `None` where that function finds the
+    /// point outside the axes (a missing value is found only when the stencil is evaluated).
+    pub(crate) fn stencil(&self, east: f64, north: f64, depth: f64) -> Option<Stencil> {
+        if depth.is_nan() || depth < 0.0 {
+            return None;
+        }
+        let cx = locate(&self.x, east)?;
+        let cy = locate(&self.y, north)?;
+        let levels = if self.depth.len() == 1 {
+            Levels::One(0)
+        } else {
+            let (k, fz) = locate(&self.depth, depth.max(self.depth[0]))?;
+            if fz == 0.0 {
+                Levels::One(k)
+            } else if fz == 1.0 {
+                Levels::One(k + 1)
+            } else {
+                Levels::Two(k, fz)
+            }
+        };
+        Some(Stencil { cx, cy, levels })
+    }
+
+    /// The current at a stencil of a field with the same axes; `None` where a value it needs
+    /// is missing.
+    pub(crate) fn eval(&self, s: &Stencil) -> Option<[f64; 2]> {
+        match s.levels {
+            Levels::One(k) => self.on_level(s.cx, s.cy, k),
+            Levels::Two(k, fz) => {
+                let lower = self.on_level(s.cx, s.cy, k + 1)?;
+                let upper = self.on_level(s.cx, s.cy, k)?;
+                Some([
+                    upper[0] + fz * (lower[0] - upper[0]),
+                    upper[1] + fz * (lower[1] - upper[1]),
+                ])
+            }
+        }
+    }
+
+    /// The same axes: steps of one series must share them.
+    pub(crate) fn same_axes(&self, other: &CurrentField) -> bool {
+        self.x == other.x && self.y == other.y && self.depth == other.depth
+    }
+
+    /// a + f·(b − a) value by value, for two fields with the same axes (eq. C3).
+    pub(crate) fn lerp(a: &CurrentField, b: &CurrentField, f: f64) -> CurrentField {
+        let mix = |x: &[f64], y: &[f64]| -> Vec<f64> {
+            x.iter().zip(y).map(|(x, y)| x + f * (y - x)).collect()
+        };
+        CurrentField {
+            x: a.x.clone(),
+            y: a.y.clone(),
+            depth: a.depth.clone(),
+            u: mix(&a.u, &b.u),
+            v: mix(&a.v, &b.v),
+        }
+    }
+
+    /// The mean of fields with the same axes, value by value; missing where any is missing.
+    pub(crate) fn mean_of(fields: &[CurrentField]) -> CurrentField {
+        let first = &fields[0];
+        let n = fields.len() as f64;
+        let mean = |pick: fn(&CurrentField) -> &[f64]| -> Vec<f64> {
+            (0..pick(first).len())
+                .map(|index| fields.iter().map(|f| pick(f)[index]).sum::<f64>() / n)
+                .collect()
+        };
+        CurrentField {
+            x: first.x.clone(),
+            y: first.y.clone(),
+            depth: first.depth.clone(),
+            u: mean(|f| &f.u),
+            v: mean(|f| &f.v),
+        }
     }
 }

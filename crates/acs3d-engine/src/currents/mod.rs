@@ -10,6 +10,7 @@
 
 mod cost;
 mod field;
+mod series;
 #[cfg(test)]
 mod tests;
 mod vehicle;
@@ -18,6 +19,7 @@ mod vehicle_tests;
 
 pub use cost::{DEFAULT_CURRENT_SAMPLES, Impassable, MAX_CURRENT_SAMPLES, TimeCost, ground_speed};
 pub use field::CurrentField;
+pub use series::{CurrentSeries, Missing};
 pub use vehicle::{PowerModel, SegmentChoice, SpeedCost, Vehicle};
 
 use thiserror::Error;
@@ -64,12 +66,39 @@ pub enum CurrentError {
 /// `cost` gives only the pieces per segment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeObjective {
+    /// The field a segment's time is taken in; with a `clock`, the clock's mean field (the
+    /// time-independent estimate, [`TimeCost::estimate_time`]).
     pub field: CurrentField,
     pub cost: TimeCost,
     pub vehicle: Option<Vehicle>,
+    /// Currents that change with time (`departure`), `None`: the field is frozen. Only with one
+    /// speed and the time objective: a speed choice per segment is not exact on a clock
+    /// (docs/currents.md).
+    pub clock: Option<std::sync::Arc<CurrentSeries>>,
 }
 
 impl TimeObjective {
+    /// A frozen field flown at one speed: today's time objective.
+    pub fn frozen(field: CurrentField, cost: TimeCost) -> Self {
+        Self {
+            field,
+            cost,
+            vehicle: None,
+            clock: None,
+        }
+    }
+
+    /// Currents that change with time, flown at one speed: the series on the run's clock, its
+    /// mean field the time-independent estimate.
+    pub fn varying(series: CurrentSeries, cost: TimeCost) -> Self {
+        Self {
+            field: series.mean_field(),
+            cost,
+            vehicle: None,
+            clock: Some(std::sync::Arc::new(series)),
+        }
+    }
+
     /// The segment `a` → `b` as the vehicle flies it: its speed, time and (with a power model)
     /// energy.
     pub fn choose(&self, a: [f64; 3], b: [f64; 3]) -> Result<SegmentChoice, Impassable> {
@@ -114,7 +143,11 @@ impl TimeObjective {
     /// A lower bound of the cost per km of straight-line distance (the goal heuristic's rest):
     /// seconds at V + max |c|, or the least watt-hours over the speeds (eq. C1, E2).
     pub fn cost_per_km_bound(&self) -> f64 {
-        let c = self.field.max_speed();
+        // With a clock, the largest |c| of any time step.
+        let c = match &self.clock {
+            Some(series) => series.max_speed().max(self.field.max_speed()),
+            None => self.field.max_speed(),
+        };
         match &self.vehicle {
             None => 1000.0 / (self.cost.speed_mps() + c),
             Some(v) => 1000.0 * v.cost_per_metre_bound(c),

@@ -432,3 +432,45 @@ proptest! {
         prop_assert!((v + u).abs() <= 1e-12);
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+    /// The guessed cell is the binary search's, on even and uneven axes, on and between values.
+    #[test]
+    fn the_cell_of_a_point_is_the_binary_searchs(
+        steps in proptest::collection::vec(0.1..5.0f64, 1..40),
+        at in 0.0..1.0f64,
+        on in proptest::bool::ANY,
+        pick in 0usize..40,
+    ) {
+        let mut axis = vec![-3.0];
+        for s in &steps {
+            axis.push(axis[axis.len() - 1] + s);
+        }
+        let n = axis.len();
+        let p = if on { axis[pick % n] } else { axis[0] + at * (axis[n - 1] - axis[0]) };
+        let expected = (axis.partition_point(|&a| a <= p).max(1) - 1).min(n - 2);
+        proptest::prop_assert_eq!(super::field::cell_of(&axis, p), expected);
+    }
+}
+
+#[test]
+fn the_cell_of_every_value_of_an_even_axis_is_the_binary_searchs() {
+    for (first, step, n) in [
+        (-2_792_800.0, 800.0, 90),
+        (0.0, 0.1, 1000),
+        (1.447e9, 3600.0, 67),
+    ] {
+        let axis: Vec<f64> = (0..n).map(|i| first + step * i as f64).collect();
+        for i in 0..n {
+            for p in [axis[i], axis[i] + 0.25 * step, axis[i] - 1e-9 * step.abs()] {
+                if !(axis[0]..=axis[n - 1]).contains(&p) {
+                    continue;
+                }
+                let expected = (axis.partition_point(|&a| a <= p).max(1) - 1).min(n - 2);
+                assert_eq!(super::field::cell_of(&axis, p), expected, "{p}");
+            }
+        }
+    }
+}

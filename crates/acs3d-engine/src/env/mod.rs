@@ -187,6 +187,44 @@ pub trait Environment: fmt::Debug + Send + Sync {
     /// start-to-goal direction, so direction-dependent costs (currents) fit.
     fn edge_cost(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> f64;
 
+    /// Whether a move's cost depends on the time it starts (currents that change with time):
+    /// then [`Environment::edge_cost`] is a time-independent estimate and
+    /// [`Environment::edge_costs_at`] the cost.
+    fn time_varying(&self) -> bool {
+        false
+    }
+
+    /// The cost of the move from (plane a, from) to (plane a + 1, to) started at each of
+    /// `clocks` (seconds after the departure), `None` where it is impassable then. The
+    /// default, for costs that do not depend on time: [`Environment::edge_cost`] at each.
+    fn edge_costs_at(
+        &self,
+        a: usize,
+        from: (usize, usize),
+        to: (usize, usize),
+        clocks: [f64; 3],
+    ) -> [Option<f64>; 3] {
+        let cost = Some(self.edge_cost(a, from, to));
+        clocks.map(|_| cost)
+    }
+
+    /// [`Environment::edge_costs_at`] at one start only (a colony's path timed forward).
+    fn edge_cost_at(
+        &self,
+        a: usize,
+        from: (usize, usize),
+        to: (usize, usize),
+        _clock: f64,
+    ) -> Option<f64> {
+        Some(self.edge_cost(a, from, to))
+    }
+
+    /// The interval between the time steps around `clock` (0 without time steps): the scale of
+    /// the exact optimum's FIFO probes.
+    fn clock_step(&self, _clock: f64) -> f64 {
+        0.0
+    }
+
     /// When every edge cost depends on the grid offset (Δi, Δk) only: the costs indexed by
     /// `(Δi + ni − 1) · (2nk − 1) + (Δk + nk − 1)`, so colonies can use one small table.
     fn offset_costs(&self) -> Option<Vec<f64>> {

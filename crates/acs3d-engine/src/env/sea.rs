@@ -229,7 +229,8 @@ impl Environment for SeaEnv {
     }
 
     fn edge_cost(&self, a: usize, (fi, fk): (usize, usize), (ti, tk): (usize, usize)) -> f64 {
-        match self.currents {
+        match &self.currents {
+            Some(t) if t.clock.is_some() => self.estimate_time(a, (fi, fk), (ti, tk), t),
             // Only allowed segments are costed, and those are passable.
             Some(_) => self
                 .travel_cost(a, (fi, fk), (ti, tk))
@@ -284,7 +285,49 @@ impl Environment for SeaEnv {
     }
 
     fn data_bytes(&self) -> u64 {
-        self.currents.as_ref().map_or(0, |t| t.field.memory_bytes())
+        self.currents.as_ref().map_or(0, |t| {
+            t.field.memory_bytes() + t.clock.as_ref().map_or(0, |s| s.memory_bytes())
+        })
+    }
+
+    fn time_varying(&self) -> bool {
+        self.currents.as_ref().is_some_and(|t| t.clock.is_some())
+    }
+
+    fn edge_costs_at(
+        &self,
+        a: usize,
+        from: (usize, usize),
+        to: (usize, usize),
+        clocks: [f64; 3],
+    ) -> [Option<f64>; 3] {
+        match self.currents.as_ref().and_then(|t| t.clock.as_ref()) {
+            Some(_) => self.travel_times_at(a, from, to, clocks),
+            None => {
+                let cost = Some(self.edge_cost(a, from, to));
+                clocks.map(|_| cost)
+            }
+        }
+    }
+
+    fn edge_cost_at(
+        &self,
+        a: usize,
+        from: (usize, usize),
+        to: (usize, usize),
+        clock: f64,
+    ) -> Option<f64> {
+        match self.currents.as_ref().and_then(|t| t.clock.as_ref()) {
+            Some(_) => self.travel_time_at(a, from, to, clock),
+            None => Some(self.edge_cost(a, from, to)),
+        }
+    }
+
+    fn clock_step(&self, clock: f64) -> f64 {
+        self.currents
+            .as_ref()
+            .and_then(|t| t.clock.as_ref())
+            .map_or(0.0, |s| s.interval_at(clock))
     }
 
     fn span(&self, from: (usize, usize, usize), to: (usize, usize, usize)) -> Span {

@@ -84,18 +84,80 @@ impl SeaEnv {
         })
     }
 
-    /// Without currents every segment is passable; with them, one whose time exists at some
-    /// speed of the vehicle.
-    pub(super) fn passable(
+    /// Without currents every segment is passable; with a frozen field, one whose time exists at
+    /// some speed of the vehicle; with currents that change with time, one with a current at
+    /// every piece's midpoint (in every step: the mean field): whether the vehicle makes headway
+    /// depends on the hour, so that is the cost's business ([`SeaEnv::travel_times_at`]), not the allowed sets'.
+    pub(super) fn passable(&self, a: usize, from: (usize, usize), to: (usize, usize)) -> bool {
+        match &self.currents {
+            None => true,
+            Some(t) if t.clock.is_some() => {
+                let (p, q) = (
+                    self.field_point(a, from.0, from.1),
+                    self.field_point(a + 1, to.0, to.1),
+                );
+                let n = t.cost.samples();
+                (0..n).all(|j| {
+                    let f = (j as f64 + 0.5) / n as f64;
+                    let mid = [0, 1, 2].map(|c| p[c] + f * (q[c] - p[c]));
+                    t.field.current(mid).is_some()
+                })
+            }
+            Some(t) => t.passable(
+                self.field_point(a, from.0, from.1),
+                self.field_point(a + 1, to.0, to.1),
+            ),
+        }
+    }
+
+    /// The time-independent estimate of a move's time under currents that change with time
+    /// ([`crate::currents::TimeCost::estimate_time`] in the mean field).
+    pub(super) fn estimate_time(
         &self,
         a: usize,
         (fi, fk): (usize, usize),
         (ti, tk): (usize, usize),
-    ) -> bool {
-        let Some(t) = self.currents.as_ref() else {
-            return true;
+        t: &TimeObjective,
+    ) -> f64 {
+        let (p, q) = (self.field_point(a, fi, fk), self.field_point(a + 1, ti, tk));
+        t.cost.estimate_time(&t.field, p, q)
+    }
+
+    /// [`SeaEnv::travel_times_at`] at one start.
+    pub(super) fn travel_time_at(
+        &self,
+        a: usize,
+        (fi, fk): (usize, usize),
+        (ti, tk): (usize, usize),
+        clock: f64,
+    ) -> Option<f64> {
+        let t = self.currents.as_ref()?;
+        let series = t.clock.as_ref()?;
+        let (p, q) = (self.field_point(a, fi, fk), self.field_point(a + 1, ti, tk));
+        let [time] = t.cost.segment_times_varying(series, p, q, [clock]);
+        time.ok()
+    }
+
+    /// Seconds from (plane a, from) to (plane a + 1, to) entered at each of `clocks` (seconds
+    /// after the departure), eqs. (C4)–(C6); `None` where impassable at that time.
+    pub(super) fn travel_times_at(
+        &self,
+        a: usize,
+        (fi, fk): (usize, usize),
+        (ti, tk): (usize, usize),
+        clocks: [f64; 3],
+    ) -> [Option<f64>; 3] {
+        let Some((t, series)) = self
+            .currents
+            .as_ref()
+            .and_then(|t| t.clock.as_ref().map(|s| (t, s)))
+        else {
+            return [None; 3];
         };
-        t.passable(self.field_point(a, fi, fk), self.field_point(a + 1, ti, tk))
+        let (p, q) = (self.field_point(a, fi, fk), self.field_point(a + 1, ti, tk));
+        t.cost
+            .segment_times_varying(series, p, q, clocks)
+            .map(Result::ok)
     }
 }
 

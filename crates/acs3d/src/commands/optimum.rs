@@ -1,5 +1,9 @@
 //! `acs3d optimum`: the exact optimum of a scenario and its path (text or JSON, GeoJSON, the
-//! routes table, a route file).
+//! routes table, a route file); with currents that change with time its departure, arrival and
+//! FIFO check, and `--departures` (`optimum_clock.rs`).
+
+#[path = "optimum_clock.rs"]
+mod clock;
 
 use std::process::ExitCode;
 
@@ -17,12 +21,18 @@ pub fn exec(args: OptimumArgs) -> Result<ExitCode> {
     crate::support::signals::stop_at_once();
     check_output_file("--geojson", args.geojson.as_deref())?;
     check_output_file("--routes", args.routes.as_deref())?;
+    if let Some(range) = &args.departures {
+        return clock::departures(&args, range);
+    }
     let loaded = load_scenario(&args.scenario)?;
     let waypoints = super::waypoints::prepare(&args.waypoints, &args.scenario.scenario, &loaded)?;
     let scenario = build(&loaded, &args.scenario)?;
-    let best = scenario
-        .optimum()
-        .ok_or_else(|| input(routes::no_path_message(&loaded.spec, &scenario)))?;
+    let best = scenario.optimum().ok_or_else(|| {
+        input(match &loaded.clock {
+            Some(c) => clock::no_arrival_message(&loaded, c),
+            None => routes::no_path_message(&loaded.spec, &scenario),
+        })
+    })?;
     crate::support::signals::begin_outputs();
     if let Some(file) = &args.routes {
         routes::write(file, &loaded.spec, &scenario, &args.scenario.scenario)?;
@@ -33,6 +43,10 @@ pub fn exec(args: OptimumArgs) -> Result<ExitCode> {
         optimum: best.cost,
         measures: MeasuresReport::of(&scenario, &best.slots),
         path: nodes(&scenario, &best.slots),
+        clock: loaded
+            .clock
+            .as_ref()
+            .and_then(|c| clock::clock_report(c, &scenario, best.cost)),
     };
     if let Some(file) = &args.geojson {
         let properties = PathProperties {

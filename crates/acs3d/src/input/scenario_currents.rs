@@ -1,7 +1,9 @@
 //! The inputs of a sea-level scenario file besides its frame: the terrain (an ESRI ASCII grid,
-//! or a NetCDF sea floor), the currents keys `currents = { file, time, u, v }`, `objective`,
-//! `speed_mps`, `current_samples`, and the vehicle's `speeds_mps`, `hotel_w`, `drag_w` and
-//! `battery_wh` (docs/currents.md, "Energy").
+//! or a NetCDF sea floor), the currents keys `currents = { file, time | departure, u, v }`,
+//! `objective`, `speed_mps`, `current_samples`, and the vehicle's `speeds_mps`, `hotel_w`,
+//! `drag_w` and `battery_wh` (docs/currents.md, "Energy"). With `departure` the currents change
+//! with time (docs/currents.md): only the corridor's window and the steps the route can reach
+//! are read.
 //!
 //! `objective` defaults to `"time"` when `currents` is given and to `"length"` otherwise;
 //! `"time"` and `"energy"` need `currents` and a speed (`speed_mps` or `speeds_mps`),
@@ -18,15 +20,20 @@ use anyhow::Result;
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
-use crate::input::currents_file::{CurrentsRequest, TimeSelector, read_currents, read_sea_floor};
+use crate::input::currents_file::{
+    CurrentsRequest, MapWindow, SeriesRequest, TimeSelector, parse_iso8601, read_currents,
+    read_sea_floor, read_series,
+};
 use crate::support::error::{input, line_column, toml_key_offset};
 
-/// `currents = { file = "PATH.nc", time = 0 | "ISO 8601", u = "NAME", v = "NAME" }`.
+/// `currents = { file = "PATH.nc", time = 0 | "ISO 8601" | departure = "ISO 8601", u = "NAME",
+/// v = "NAME" }`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct CurrentsKey {
     file: String,
     time: Option<TimeKey>,
+    departure: Option<String>,
     u: Option<String>,
     v: Option<String>,
 }
@@ -57,7 +64,7 @@ impl ObjectiveKey {
 }
 
 /// The keys of a sea-level scenario file that concern currents.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub(crate) struct CurrentsKeys {
     pub currents: Option<CurrentsKey>,
     pub objective: Option<ObjectiveKey>,
@@ -67,6 +74,13 @@ pub(crate) struct CurrentsKeys {
     pub hotel_w: Option<f64>,
     pub drag_w: Option<f64>,
     pub battery_wh: Option<f64>,
+    /// What bounds the read of currents that change with time: the corridor's window on the
+    /// map and the longest path its lattice can hold (metres; infinite when unknown).
+    pub window: Option<MapWindow>,
+    pub longest_path_m: f64,
+    pub max_memory_bytes: u64,
+    /// `--departures`: a departure that replaces the file's (epoch seconds).
+    pub departure_override: Option<f64>,
 }
 
 impl CurrentsKeys {
@@ -86,6 +100,37 @@ impl CurrentsKeys {
     }
 }
 
+
+/// Where the clock of currents that change with time comes from: the file, the departure (the
+/// clock's 0), the last step read and the file's first and last times (epoch seconds).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clock {
+    pub file: std::path::PathBuf,
+    pub departure_s: f64,
+    pub last_read_s: f64,
+    pub file_first_s: f64,
+    pub file_last_s: f64,
+}
+
+impl Default for CurrentsKeys {
+    fn default() -> Self {
+        Self {
+            currents: None,
+            objective: None,
+            speed_mps: None,
+            current_samples: None,
+            speeds_mps: None,
+            hotel_w: None,
+            drag_w: None,
+            battery_wh: None,
+            window: None,
+            longest_path_m: f64::INFINITY,
+            max_memory_bytes: u64::MAX,
+            departure_override: None,
+        }
+    }
+}
+
 /// The terrain grid and the time objective (`None`: length) of the sea-level file `scenario`,
 /// with the bytes of their files added to `hasher`.
 pub(crate) fn sea_inputs(
@@ -94,8 +139,11 @@ pub(crate) fn sea_inputs(
     terrain: &Path,
     keys: CurrentsKeys,
     hasher: &mut Sha256,
-) -> Result<(GeoGrid, Option<TimeObjective>)> {
-    let time = time_objective(scenario, text, keys)?;
+) -> Result<(GeoGrid, Option<TimeObjective>, Option<Clock>)> {
+    let (time, clock) = match time_objective(scenario, text, keys)? {
+        Some((objective, bytes, clock)) => (Some((objective, bytes)), clock),
+        None => (None, None),
+    };
     let land = time.as_ref().map(|(t, _)| &t.field);
     let (grid, bytes) = if is_netcdf(terrain) {
         read_netcdf_terrain(terrain, land)?
@@ -109,7 +157,7 @@ pub(crate) fn sea_inputs(
         hasher.update(&bytes);
         objective
     });
-    Ok((grid, currents))
+    Ok((grid, currents, clock))
 }
 
 /// Reads a georeferenced ESRI ASCII grid (NODATA kept) for a sea-level seabed, with its bytes.
@@ -135,14 +183,15 @@ fn key_place(scenario: &Path, text: &str, name: &str) -> String {
     }
 }
 
-/// The time or energy objective of a scenario file (`None`: length), and the bytes of the
-/// currents file for the scenario's digest. `scenario` names the file in messages (with the line
+/// The time or energy objective of a scenario file (`None`: length), the bytes of the currents
+/// file for the scenario's digest, and the clock when the currents change with time. `scenario` names the file in messages (with the line
 /// and column of a refused value); paths are relative to it.
+#[allow(clippy::type_complexity)]
 fn time_objective(
     scenario: &Path,
     text: &str,
     keys: CurrentsKeys,
-) -> Result<Option<(TimeObjective, Vec<u8>)>> {
+) -> Result<Option<(TimeObjective, Vec<u8>, Option<Clock>)>> {
     let shown = scenario.display();
     let at = |e: CurrentError| match &e {
         CurrentError::InvalidParameter { name, .. } => {
@@ -231,6 +280,65 @@ fn time_objective(
         .parent()
         .unwrap_or(Path::new("."))
         .join(&currents.file);
+    let departure = match (&currents.time, &currents.departure, keys.departure_override) {
+        (Some(_), Some(_), _) => {
+            return Err(input(format!(
+                "{shown}: currents: time and departure together (time freezes one step of {}, departure makes the currents change with time from that instant): give one",
+                path.display()
+            )));
+        }
+        (Some(_), None, Some(_)) => {
+            return Err(input(format!(
+                "{shown}: --departures needs currents = {{ file, departure = \"ISO 8601\" }}; this file freezes one step (time)"
+            )));
+        }
+        (None, _, Some(epoch)) => Some(epoch),
+        (_, Some(text), None) => {
+            Some(parse_iso8601(text).map_err(|reason| {
+                input(format!("{shown}: currents departure '{text}': {reason}"))
+            })?)
+        }
+        (_, None, None) => None,
+    };
+    if let Some(departure_s) = departure {
+        if vehicle.is_some() {
+            // A speed chosen per segment on a clock is not exact: the least-energy (or
+            // fastest-at-a-slower-speed) move into a node is not the best start for the next
+            // one when arriving later costs less later (docs/currents.md, "Energy").
+            let model = vehicle_model_keys(&given, objective);
+            return Err(input(format!(
+                "{shown}: currents that change with time (departure) take one speed and the time objective; {} {} not exact there (docs/currents.md, \"Energy\"): use speed_mps with objective = \"time\", or time = N to freeze the field",
+                model.join(", "),
+                if model.len() == 1 { "is" } else { "are" },
+            )));
+        }
+        let flag = crate::support::signals::interrupt_flag();
+        let interrupted = move || flag.load(std::sync::atomic::Ordering::SeqCst);
+        let request = SeriesRequest {
+            departure_s,
+            window: keys.window,
+            speed_mps: fastest,
+            longest_path_m: keys.longest_path_m,
+            u_name: currents.u,
+            v_name: currents.v,
+            max_memory_bytes: keys.max_memory_bytes,
+            interrupted: &interrupted,
+        };
+        let series = read_series(&path, &request).map_err(|e| input(e.to_string()))?;
+        let digest = file_digest(&path)?;
+        let clock = Clock {
+            file: path.clone(),
+            departure_s,
+            last_read_s: series.times_s.last().copied().unwrap_or(departure_s),
+            file_first_s: series.file_first_s,
+            file_last_s: series.file_last_s,
+        };
+        return Ok(Some((
+            TimeObjective::varying(series.series, cost),
+            digest,
+            Some(clock),
+        )));
+    }
     let request = CurrentsRequest {
         time: match currents.time {
             None => TimeSelector::Index(0),
@@ -251,9 +359,43 @@ fn time_objective(
             field,
             cost,
             vehicle,
+            clock: None,
         },
         bytes,
+        None,
     )))
+}
+
+/// The vehicle-model keys that a clock refuses, by name (`objective = "energy"` among them).
+fn vehicle_model_keys(given: &[&'static str], objective: ObjectiveKey) -> Vec<&'static str> {
+    let energy = (objective == ObjectiveKey::Energy).then_some("objective = \"energy\"");
+    energy
+        .into_iter()
+        .chain(
+            given
+                .iter()
+                .copied()
+                .filter(|k| !matches!(*k, "speed_mps" | "current_samples")),
+        )
+        .collect()
+}
+
+/// The SHA-256 of a file read in blocks (a forecast may be gigabytes: never held whole), as
+/// the bytes the scenario's digest takes for it.
+fn file_digest(path: &Path) -> Result<Vec<u8>> {
+    let mut file =
+        std::fs::File::open(path).map_err(|e| input(format!("{}: {e}", path.display())))?;
+    let mut hasher = Sha256::new();
+    let mut block = vec![0u8; 1 << 20];
+    loop {
+        let n = std::io::Read::read(&mut file, &mut block)
+            .map_err(|e| input(format!("{}: {e}", path.display())))?;
+        if n == 0 {
+            break;
+        }
+        hasher.update(&block[..n]);
+    }
+    Ok(hasher.finalize().to_vec())
 }
 
 /// Whether a terrain path names a NetCDF file (read as a sea floor, not as an ESRI grid).

@@ -22,6 +22,7 @@ use anyhow::Result;
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
+use crate::input::currents_file::MapWindow;
 use crate::input::file_values::{Exact, SyntheticKey, check_synthetic};
 pub use crate::input::file_values::{MAX_NAME_LEN, check_name};
 use crate::input::scenario_currents;
@@ -33,13 +34,21 @@ pub struct LoadedScenario {
     pub spec: ScenarioSpec,
     /// Hex SHA-256 of the scenario file and its terrain file; `None` for a built-in.
     pub digest: Option<String>,
+    /// Currents that change with time: where the clock comes from (`departure`).
+    pub clock: Option<Clock>,
 }
+
+pub use scenario_currents::Clock;
 
 /// A built-in name, or else a scenario file (relative paths from `base`); what the file makes
 /// the loader allocate (a synthetic terrain) is checked against `max_memory_bytes` first.
 pub fn load_within(arg: &str, base: &Path, max_memory_bytes: u64) -> Result<LoadedScenario> {
     if let Ok(spec) = builtin(arg) {
-        return Ok(LoadedScenario { spec, digest: None });
+        return Ok(LoadedScenario {
+            spec,
+            digest: None,
+            clock: None,
+        });
     }
     let path = base.join(arg);
     // A FIFO or a folder exists: said as what it is, not as "no such file".
@@ -58,6 +67,32 @@ pub fn load_file(path: &Path) -> Result<LoadedScenario> {
 
 /// Reads a scenario file; see [`load_within`].
 pub fn load_file_within(path: &Path, max_memory_bytes: u64) -> Result<LoadedScenario> {
+    load_file_leaving(path, max_memory_bytes, None)
+}
+
+/// A scenario file whose currents change with time, with its `departure` replaced by
+/// `departure_s` (epoch seconds): `acs3d optimum --departures`.
+pub fn load_departure(
+    arg: &str,
+    base: &Path,
+    max_memory_bytes: u64,
+    departure_s: f64,
+) -> Result<LoadedScenario> {
+    let path = base.join(arg);
+    if builtin(arg).is_ok() || !path.is_file() {
+        return Err(input(format!(
+            "--departures needs a scenario file whose currents have a departure; '{arg}' is not one"
+        )));
+    }
+    load_file_leaving(&path, max_memory_bytes, Some(departure_s))
+}
+
+/// [`load_file_within`], with a departure that replaces the file's.
+fn load_file_leaving(
+    path: &Path,
+    max_memory_bytes: u64,
+    departure_override: Option<f64>,
+) -> Result<LoadedScenario> {
     crate::support::fsutil::check_input_file(path)?;
     let text = std::fs::read_to_string(path).map_err(bad_input_in(format!(
         "cannot read scenario file {}",
@@ -86,6 +121,7 @@ pub fn load_file_within(path: &Path, max_memory_bytes: u64) -> Result<LoadedScen
         .unwrap_or_else(|| "scenario".into());
     let mut hasher = Sha256::new();
     hasher.update(text.as_bytes());
+    let mut clock = None;
     let spec = match kind.as_str() {
         "spheres" => {
             let file: SpheresFile =
@@ -102,9 +138,14 @@ pub fn load_file_within(path: &Path, max_memory_bytes: u64) -> Result<LoadedScen
                 ))
             })?;
             let terrain_path = path.parent().unwrap_or(Path::new(".")).join(rel);
-            let keys = file.currents_keys();
-            let (grid, currents) =
+            let keys = file.currents_keys(max_memory_bytes, departure_override);
+            if let Some(departure) = departure_override {
+                // A replaced departure is part of what the scenario is.
+                hasher.update(format!("\0departure\0{departure}").as_bytes());
+            }
+            let (grid, currents, found) =
                 scenario_currents::sea_inputs(path, &text, &terrain_path, keys, &mut hasher)?;
+            clock = found;
             ScenarioSpec::Sea(file.into_spec(path, stem, grid, currents)?)
         }
         "seabed" => {
@@ -143,6 +184,7 @@ pub fn load_file_within(path: &Path, max_memory_bytes: u64) -> Result<LoadedScen
     Ok(LoadedScenario {
         spec,
         digest: Some(hex(&hasher.finalize())),
+        clock,
     })
 }
 
@@ -420,7 +462,12 @@ struct SeaFile {
 }
 
 impl SeaFile {
-    fn currents_keys(&mut self) -> scenario_currents::CurrentsKeys {
+    fn currents_keys(
+        &mut self,
+        max_memory_bytes: u64,
+        departure_override: Option<f64>,
+    ) -> scenario_currents::CurrentsKeys {
+        let (window, longest_path_m) = self.reach();
         scenario_currents::CurrentsKeys {
             currents: self.currents.take(),
             objective: self.objective,
@@ -430,7 +477,55 @@ impl SeaFile {
             hotel_w: self.hotel_w,
             drag_w: self.drag_w,
             battery_wh: self.battery_wh,
+            window,
+            longest_path_m,
+            max_memory_bytes,
+            departure_override,
         }
+    }
+
+    /// What bounds the read of currents that change with time, from the frame's keys alone
+    /// (before the terrain is read): the box of the corridor around the start → goal line on
+    /// the map, and the longest path its lattice can hold, each segment as long as the plane
+    /// spacing, the corridor's width (or the heading limit) and the depth range (or the pitch
+    /// limit) allow; infinite when a key it needs is missing (then every step to the end of
+    /// the file is read).
+    fn reach(&self) -> (Option<MapWindow>, f64) {
+        let (Some(start), Some(goal), Some(corridor)) = (&self.start, &self.goal, self.corridor_m)
+        else {
+            return (None, f64::INFINITY);
+        };
+        if matches!(self.cell_units, Some(CellUnitsKey::Degrees)) {
+            return (None, f64::INFINITY);
+        }
+        let corridor = corridor.max(0.0);
+        let window = MapWindow {
+            west: start.east.min(goal.east) - corridor,
+            east: start.east.max(goal.east) + corridor,
+            south: start.north.min(goal.north) - corridor,
+            north: start.north.max(goal.north) + corridor,
+        };
+        let length = (goal.east - start.east).hypot(goal.north - start.north);
+        let longest = match self.plane_spacing_m {
+            Some(requested) if requested > 0.0 && length > 0.0 => {
+                let n = ((length / requested) * (1.0 - 1e-12)).ceil().max(1.0);
+                let s = length / n;
+                let mut dy = 2.0 * corridor;
+                if let Some(h) = self.max_heading_deg.filter(|h| *h < 90.0) {
+                    dy = dy.min(s * h.to_radians().tan());
+                }
+                let mut dz = self
+                    .depth_m
+                    .as_ref()
+                    .map_or(f64::INFINITY, |d| (d.0[1] - d.0[0]).abs());
+                if let Some(p) = self.max_pitch_deg.filter(|p| *p < 90.0) {
+                    dz = dz.min(s.hypot(dy) * p.to_radians().tan());
+                }
+                n * (s * s + dy * dy + dz * dz).sqrt()
+            }
+            _ => f64::INFINITY,
+        };
+        (Some(window), longest)
     }
 
     fn into_spec(

@@ -15,6 +15,24 @@ pub struct OptimumReport {
     #[serde(flatten)]
     pub measures: MeasuresReport,
     pub path: Vec<Node>,
+    /// Currents that change with time: the departure, arrival and FIFO check.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub clock: Option<ClockReport>,
+}
+
+/// The clock of an optimum through currents that change with time (docs/currents.md).
+#[derive(Debug, Clone, Serialize)]
+pub struct ClockReport {
+    /// ISO 8601 UTC instants.
+    pub departure: String,
+    pub arrival: String,
+    pub travel_s: f64,
+    /// Whether no FIFO probe contradicted the earliest-arrival labels.
+    pub fifo_guaranteed: bool,
+    pub fifo_moves_checked: u64,
+    pub fifo_earlier_arrivals: u64,
+    pub fifo_worst_gain_s: f64,
+    pub fifo_passable_later: u64,
 }
 
 /// What a path measures besides its cost ([`acs3d_engine::path_measures`]): its length in km
@@ -148,6 +166,32 @@ impl Reporter for Text {
         )?;
         if let Some(line) = r.measures.text() {
             writeln!(out, "path      {line}")?;
+        }
+        if let Some(c) = &r.clock {
+            writeln!(out, "departure {}", c.departure)?;
+            writeln!(out, "arrival   {}", c.arrival)?;
+            writeln!(
+                out,
+                "travel    {:.3} s ({:.3} h)",
+                c.travel_s,
+                c.travel_s / 3600.0
+            )?;
+            if c.fifo_guaranteed {
+                writeln!(
+                    out,
+                    "FIFO      held on all {} moves probed: the earliest arrival is exact",
+                    c.fifo_moves_checked
+                )?;
+            } else {
+                writeln!(
+                    out,
+                    "FIFO      NOT guaranteed: {} probes of {} moves arrived earlier by starting later (by up to {:.3} s), {} moves passable only later; the optimum is the best under earliest-arrival labels, not proven optimal",
+                    c.fifo_earlier_arrivals,
+                    c.fifo_moves_checked,
+                    c.fifo_worst_gain_s,
+                    c.fifo_passable_later
+                )?;
+            }
         }
         path_table(&r.path, out)
     }

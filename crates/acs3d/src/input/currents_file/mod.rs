@@ -1,6 +1,7 @@
 //! CF-NetCDF current files: u and v found by `standard_name`, projection axes in metres, a
-//! depth axis, packed values decoded, one time step chosen; the result is an engine
-//! [`CurrentField`].
+//! depth axis, packed values decoded, one time step chosen (the result is an engine
+//! [`CurrentField`]) or, for currents that change with time, the steps a departure needs
+//! (`series.rs`).
 //!
 //! NetCDF-3 classic and NetCDF-4 (HDF5) are both read by the pure-Rust `netcdf-reader` crate,
 //! so the default build needs no system library (docs/currents.md says why this reader). The
@@ -11,6 +12,7 @@ mod attributes;
 mod axes;
 mod grid_mapping;
 mod sea_floor;
+mod series;
 #[cfg(test)]
 mod tests;
 mod time;
@@ -24,6 +26,7 @@ use thiserror::Error;
 use axes::{Axis, AxisKind};
 pub use grid_mapping::{MappingAttribute, sea_floor_grid_mapping};
 pub use sea_floor::{SEA_FLOOR_STANDARD_NAME, decode_sea_floor, read_sea_floor};
+pub use series::{MapWindow, Series, SeriesRequest, read_series};
 pub use time::{format_iso8601, parse_iso8601};
 
 /// CF standard names of the horizontal current components along the grid's x and y axes.
@@ -126,6 +129,9 @@ pub enum CfError {
     },
     #[error("NetCDF file {path}: {source}")]
     Field { path: String, source: CurrentError },
+    /// Currents that change with time (`departure`): what the file's times or grid refuse.
+    #[error("NetCDF file {path}: {message}")]
+    Series { path: String, message: String },
 }
 
 /// Reads a currents file from disk (see [`decode_currents`]).

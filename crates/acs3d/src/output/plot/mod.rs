@@ -32,6 +32,7 @@
 
 mod cells;
 mod convergence;
+pub mod departures;
 mod grid;
 mod heatmap;
 mod index;
