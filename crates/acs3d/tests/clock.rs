@@ -332,3 +332,44 @@ fn bad_departures_are_refused_in_one_line_naming_the_file_and_the_times() {
     );
     assert_bad_input(&o, "END is before START");
 }
+
+/// A vehicle model (the energy objective, several speeds, power or battery keys) with a
+/// departure is not exact in a field that changes with time (docs/currents.md, "Energy"):
+/// refused in one line naming the keys, before anything is read.
+#[test]
+fn a_vehicle_model_with_a_departure_is_refused_in_one_line() {
+    let t = tempfile::tempdir().expect("tempdir");
+    let d = t.path();
+    let departure = "{ file = \"NC\", departure = \"2015-11-16T06:00:00Z\" }";
+    let cases = [
+        (
+            "energy.toml",
+            "objective = \"energy\"\nhotel_w = 24.0\ndrag_w = 6.0",
+            "objective = \"energy\"",
+        ),
+        (
+            "speeds.toml",
+            "speeds_mps = [0.5, 1.0]",
+            "speeds_mps is not exact",
+        ),
+        (
+            "battery.toml",
+            "objective = \"energy\"\nhotel_w = 24.0\ndrag_w = 6.0\nbattery_wh = 500.0",
+            "battery_wh",
+        ),
+    ];
+    for (name, keys, needle) in cases {
+        let text = tidal(departure)
+            .lines()
+            .filter(|l| {
+                !l.starts_with("objective")
+                    && !(keys.contains("speeds") && l.starts_with("speed_mps"))
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        write(d, name, &format!("{text}\n{keys}\n"));
+        let o = acs3d(d, &["optimum", "--scenario", name]);
+        assert_bad_input(&o, needle);
+        assert_bad_input(&o, "currents that change with time");
+    }
+}
