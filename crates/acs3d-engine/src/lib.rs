@@ -71,7 +71,7 @@ pub use env::{EnvError, Environment, Layer, Objective, Span, TableOrientation, V
 pub use error::EngineError;
 pub use graph::{BuildOptions, BuildProgress, DEFAULT_MAX_MEMORY_BYTES, GraphError};
 pub use measures::{PathMeasures, path_measures};
-pub use model::{FifoReport, Path, Scenario, Turning};
+pub use model::{FifoReport, Path, PathTimer, Scenario, Turning};
 pub use relief::Relief;
 pub use run::{Planner, run};
 pub use scenario::{BUILTIN, ScenarioError, ScenarioSpec, builtin};

@@ -19,7 +19,7 @@ use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
 use crate::junction::Layout;
 use crate::reach::{self, Bits, Marks};
 
-pub use clock::FifoReport;
+pub use clock::{FifoReport, PathTimer};
 
 #[path = "model_clock.rs"]
 mod clock;

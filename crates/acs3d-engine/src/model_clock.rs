@@ -98,6 +98,12 @@ impl Scenario {
         Some(clock)
     }
 
+    /// [`Scenario::path_time`] of many trails in a row with a [`PathTimer`] that keeps the
+    /// clocks of the last one: the same values, fewer moves timed.
+    pub fn path_time_with(&self, timer: &mut PathTimer, trail: &[u32]) -> Option<f64> {
+        timer.time(self, trail)
+    }
+
     /// What the exact optimum found about FIFO; `None` when costs do not depend on time.
     pub fn fifo(&self) -> Option<&FifoReport> {
         self.fifo.as_ref()
@@ -106,5 +112,47 @@ impl Scenario {
     pub(crate) fn with_fifo(mut self, fifo: Option<FifoReport>) -> Self {
         self.fifo = fifo;
         self
+    }
+}
+
+/// Times trails forward from the departure as [`Scenario::path_time`] does, starting each from
+/// where it parts from the last trail timed: a colony's ants share long prefixes once it
+/// converges, and a shared prefix's clocks are the same floating-point sums (the same moves
+/// timed at the same clocks, added in the same order) whichever trail first summed them, so the
+/// times are bit for bit those of [`Scenario::path_time`].
+#[derive(Debug, Clone, Default)]
+pub struct PathTimer {
+    /// The last trail's slots on the planes whose clocks are known.
+    trail: Vec<u32>,
+    /// `clocks[a]`: when the last trail reached plane `a` (seconds after the departure).
+    clocks: Vec<f64>,
+}
+
+impl PathTimer {
+    fn time(&mut self, sc: &Scenario, trail: &[u32]) -> Option<f64> {
+        let Some(&first) = trail.first() else {
+            return Some(0.0);
+        };
+        let shared = self
+            .trail
+            .iter()
+            .zip(trail)
+            .take_while(|(kept, new)| kept == new)
+            .count();
+        self.trail.truncate(shared);
+        self.clocks.truncate(shared);
+        if shared == 0 {
+            self.trail.push(first);
+            self.clocks.push(0.0);
+        }
+        let known = self.trail.len();
+        let mut clock = self.clocks[known - 1];
+        for a in known - 1..trail.len() - 1 {
+            // On an impassable move the kept planes stay consistent: those up to `a`.
+            clock += sc.edge_cost_at(a, trail[a] as usize, trail[a + 1] as usize, clock)?;
+            self.trail.push(trail[a + 1]);
+            self.clocks.push(clock);
+        }
+        Some(clock)
     }
 }

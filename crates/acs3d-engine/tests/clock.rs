@@ -8,8 +8,8 @@ use acs3d_engine::currents::{
     CurrentField, CurrentSeries, Impassable, Missing, TimeCost, TimeObjective,
 };
 use acs3d_engine::{
-    Algorithm, ColonyParams, DeadEnds, Heuristic, Scenario, ScenarioSpec, SeaSpec, VehicleLimits,
-    run,
+    Algorithm, ColonyParams, DeadEnds, Heuristic, PathTimer, Scenario, ScenarioSpec, SeaSpec,
+    VehicleLimits, run,
 };
 use common::ridge_spec;
 use proptest::prelude::*;
@@ -445,4 +445,60 @@ fn a_current_that_turns_within_minutes_is_reported_as_not_fifo() {
     // A frozen field has no report.
     let (frozen, _) = frozen_and_constant(VehicleLimits::NONE);
     assert!(frozen.fifo().is_none());
+}
+
+/// A [`PathTimer`] starts each trail where it parts from the last one timed: over every path of
+/// a small scenario (neighbours share prefixes of every length, some run out of steps and are
+/// impassable) its times are [`Scenario::path_time`]'s bit for bit.
+#[test]
+fn a_path_timer_reusing_shared_prefixes_times_as_path_time_does() {
+    fn walk(sc: &Scenario, slots: &mut Vec<u32>, all: &mut Vec<Vec<u32>>) {
+        let a = slots.len() - 1;
+        if a == sc.segments() {
+            all.push(slots.clone());
+            return;
+        }
+        let from = slots[a] as usize;
+        for to in 0..sc.slots() {
+            if sc.allowed(a, from, to) {
+                slots.push(to as u32);
+                walk(sc, slots, all);
+                slots.pop();
+            }
+        }
+    }
+    // Steps end early enough that the slowest paths run past the last one (None).
+    let series = tide(0.3, 0.5, 7200.0, 900.0, 6_600.0);
+    let sc = build(ridge(
+        TimeObjective::varying(series, cost(1.0)),
+        VehicleLimits::NONE,
+    ));
+    let mut all = Vec::new();
+    walk(&sc, &mut vec![sc.start_slot() as u32], &mut all);
+    assert!(all.len() > 100, "{} paths", all.len());
+    let mut timer = PathTimer::default();
+    let (mut timed, mut impassable) = (0, 0);
+    // Forward, then in reverse and interleaved, so that prefixes part at every plane.
+    let order: Vec<usize> = (0..all.len())
+        .chain((0..all.len()).rev())
+        .chain((0..all.len()).step_by(7))
+        .collect();
+    for k in order {
+        let expected = sc.path_time(&all[k]);
+        let got = sc.path_time_with(&mut timer, &all[k]);
+        assert_eq!(
+            expected.map(f64::to_bits),
+            got.map(f64::to_bits),
+            "{:?}",
+            all[k]
+        );
+        match expected {
+            Some(_) => timed += 1,
+            None => impassable += 1,
+        }
+    }
+    assert!(
+        timed > 0 && impassable > 0,
+        "{timed} timed, {impassable} impassable"
+    );
 }

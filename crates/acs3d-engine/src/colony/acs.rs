@@ -17,7 +17,7 @@ use super::{
 };
 use crate::battery::within_battery;
 use crate::graph::for_each_in_window;
-use crate::model::{Path, Scenario};
+use crate::model::{Path, PathTimer, Scenario};
 
 /// Every ACS runs on every scenario and reads the ACS parameters; t and the backward share only
 /// when its switches use them.
@@ -85,6 +85,8 @@ pub(super) struct Acs<'a> {
     /// Currents that change with time and no meetings: every path is timed forward after it is
     /// built ([`retime`]), so its moves' estimates are not summed on the way.
     timed_after: bool,
+    /// The clocks of the last path timed, for the next one's shared prefix.
+    timer: PathTimer,
 }
 
 impl<'a> Acs<'a> {
@@ -126,6 +128,7 @@ impl<'a> Acs<'a> {
             candidates: 0,
             filter: Filter::new(sc, p.dead_ends),
             timed_after: sc.is_time_varying() && sw.ends != Ends::TwoEnded,
+            timer: PathTimer::default(),
         }
     }
 
@@ -148,7 +151,7 @@ impl<'a> Acs<'a> {
             dead_ants += self.construct(&mut rng, it as u32, beta);
             let timed = self.sc.is_time_varying();
             if timed {
-                dead_ants += retime(self.sc, &mut self.ants);
+                dead_ants += retime(self.sc, &mut self.timer, &mut self.ants);
             }
             evaluations += self.ants.len() as u64;
 
@@ -437,10 +440,10 @@ mod tests;
 /// departure (its moves were weighed and summed by the time-independent estimate; backward
 /// ants had no clock at all), and an ant whose path does not pass when it gets there, or runs
 /// past the last time step, dies. Returns the ants that died.
-fn retime(sc: &Scenario, ants: &mut [Ant]) -> u64 {
+fn retime(sc: &Scenario, timer: &mut PathTimer, ants: &mut [Ant]) -> u64 {
     let mut dead = 0;
     for ant in ants.iter_mut().filter(|ant| ant.alive) {
-        match sc.path_time(&ant.trail) {
+        match sc.path_time_with(timer, &ant.trail) {
             Some(time) => ant.cost = time,
             None => {
                 ant.alive = false;

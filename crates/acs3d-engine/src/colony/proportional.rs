@@ -13,7 +13,7 @@ use super::trail_powers::TrailPowers;
 use super::weighed::WeighedRows;
 use super::{ColonyCaches, ColonyParams, IterationRecord, PheromoneStore};
 use crate::battery::within_battery;
-use crate::model::{Path, Scenario};
+use crate::model::{Path, PathTimer, Scenario};
 
 /// One ant's path of the iteration, start to goal, and whether it reached the goal.
 pub(super) struct Trail {
@@ -61,6 +61,8 @@ pub(super) struct Proportional<'a> {
     uniform: Weight,
     uniform_reads: bool,
     pub ants: Vec<Trail>,
+    /// The clocks of the last path timed, for the next one's shared prefix.
+    timer: PathTimer,
     pub candidates: u64,
     pub dead_ants: u64,
     pub evaluations: u64,
@@ -107,6 +109,7 @@ impl<'a> Proportional<'a> {
                     alive: false,
                 })
                 .collect(),
+            timer: PathTimer::default(),
             candidates: 0,
             dead_ants: 0,
             evaluations: 0,
@@ -168,7 +171,7 @@ impl<'a> Proportional<'a> {
             // Currents that change with time: the path's time flown forward from the departure;
             // an ant whose path does not pass when it gets there dies.
             if alive && timed {
-                match sc.path_time(&self.ants[k].slots) {
+                match sc.path_time_with(&mut self.timer, &self.ants[k].slots) {
                     Some(time) => cost = time,
                     None => alive = false,
                 }

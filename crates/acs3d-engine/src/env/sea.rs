@@ -274,10 +274,14 @@ impl Environment for SeaEnv {
     }
 
     /// A vehicle speed model (several speeds tried per segment, energies) makes each cost
-    /// dearer: worth a table. Without one the time cost is computed as before, so results of
-    /// single-speed time scenarios stay as they were.
+    /// dearer: worth a table. So does a field that changes with time, whose edge cost is the
+    /// estimate in the mean field that every candidate of every ant weighs (the clocked time of
+    /// the move taken is computed apart). Without either the time cost is computed as before, so
+    /// results of steady single-speed time scenarios stay as they were.
     fn tabulate_costs(&self) -> bool {
-        self.currents.as_ref().is_some_and(|t| t.vehicle.is_some())
+        self.currents
+            .as_ref()
+            .is_some_and(|t| t.vehicle.is_some() || t.clock.is_some())
     }
 
     fn battery_wh(&self) -> Option<f64> {
