@@ -4,10 +4,12 @@
 //! the currents example needs the runner's NetCDF reader (docs/performance.md).
 //!
 //! `cargo run --release -p acs3d --example currents_cpu_time -- experiments/currents.toml 10`
+//! (a third argument `prune` runs the colonies with `dead_ends = "prune"`: a field frozen at
+//! one hour can leave `die` ants no way through, and such runs end early).
 use std::path::Path;
 
 use acs3d::input::experiment::Experiment;
-use acs3d_engine::{Algorithm, ColonyParams, Planner};
+use acs3d_engine::{Algorithm, ColonyParams, DeadEnds, Planner};
 
 fn cpu_ns() -> u64 {
     std::fs::read_to_string("/proc/self/schedstat")
@@ -23,9 +25,14 @@ fn main() -> anyhow::Result<()> {
         .map_or("experiments/currents.toml", String::as_str);
     let runs: u64 = args.get(2).map_or(Ok(10), |s| s.parse())?;
     let experiment = Experiment::load(Path::new(file))?;
+    let dead_ends = match args.get(3).map(String::as_str) {
+        Some("prune") => DeadEnds::Prune,
+        _ => DeadEnds::Die,
+    };
     let params = ColonyParams {
         ants: 20,
         iterations: 400,
+        dead_ends,
         ..ColonyParams::default()
     };
     for entry in &experiment.scenarios {
