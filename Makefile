@@ -104,6 +104,9 @@ currents: build
 	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-currents.toml --routes results/currents/routes.md > /dev/null
 	mkdir -p results/currents/energy
 	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-energy.toml --routes results/currents/energy/routes.md > /dev/null
+	$(ACS3D) sweep experiments/currents-energy.toml --out results/currents/energy-sweep --force
+	$(ACS3D) compare results/currents/energy-sweep
+	$(ACS3D) plot results/currents/energy-sweep
 	@mkdir -p results/currents/tidal
 	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-tidal.toml --departures 2015-11-16T00:00Z..2015-11-17T00:00Z/1h --frozen --figure results/currents/tidal > results/currents/tidal/departures.csv
 
