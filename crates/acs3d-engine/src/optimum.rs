@@ -161,21 +161,7 @@ pub(crate) fn solve_pairs_with_prefixes(scenario: &Scenario) -> (Option<Path>, B
                 continue;
             }
             junction.gather_outgoing(&g, plane, mid, |_| true);
-            let incoming = &junction.incoming;
-            order.clear();
-            order.extend(
-                incoming
-                    .iter()
-                    .enumerate()
-                    .map(|(j, into)| (order_key(best[into.entry]), into.slot, j as u32)),
-            );
-            // Slots are distinct, so the order is total and the unstable sort deterministic.
-            order.sort_unstable();
-            ranked.clear();
-            ranked.extend(order.iter().map(|&(_, _, j)| {
-                let into = incoming[j as usize];
-                (into, best[into.entry])
-            }));
+            rank_incoming(&junction.incoming, &best, &mut order, &mut ranked);
             for out in &junction.outgoing {
                 let cost = scenario.edge_cost(plane, mid, out.slot as usize);
                 let mut rest = ranked.iter();
@@ -205,10 +191,40 @@ pub(crate) fn solve_pairs_with_prefixes(scenario: &Scenario) -> (Option<Path>, B
         + junction.bytes();
     let prefixes = Bits::from_fn(area, |e| best[e].is_finite());
     let allocation = allocation + prefixes.bytes() as u64;
+    (trace_pairs(scenario, &best, &parent), prefixes, allocation)
+}
+
+/// The moves into a node ordered by their value (then slot, distinct, so the order is total
+/// and the unstable sort deterministic), with their values, into `ranked`.
+pub(super) fn rank_incoming(
+    incoming: &[Move],
+    best: &[f64],
+    order: &mut Vec<(i64, u32, u32)>,
+    ranked: &mut Vec<(Move, f64)>,
+) {
+    order.clear();
+    order.extend(
+        incoming
+            .iter()
+            .enumerate()
+            .map(|(j, into)| (order_key(best[into.entry]), into.slot, j as u32)),
+    );
+    order.sort_unstable();
+    ranked.clear();
+    ranked.extend(order.iter().map(|&(_, _, j)| {
+        let into = incoming[j as usize];
+        (into, best[into.entry])
+    }));
+}
+
+/// The path of a pair programme's tables: the cheapest finite move into the goal (lowest slot
+/// among equals), then each move's parent back to the start.
+pub(super) fn trace_pairs(scenario: &Scenario, best: &[f64], parent: &[u32]) -> Option<Path> {
+    let segments = scenario.segments();
     let last = segments - 1;
     let goal = scenario.goal_slot();
     let mut end: Option<(f64, usize)> = None;
-    for from in 0..slots {
+    for from in 0..scenario.slots() {
         if let Some(e) = entry(scenario, last, from, goal)
             && scenario.allowed(last, from, goal)
             && best[e].is_finite()
@@ -217,19 +233,15 @@ pub(crate) fn solve_pairs_with_prefixes(scenario: &Scenario) -> (Option<Path>, B
             end = Some((best[e], from));
         }
     }
-    let Some((cost, from)) = end else {
-        return (None, prefixes, allocation);
-    };
+    let (cost, from) = end?;
     let mut path = vec![0u32; segments + 1];
     path[segments] = goal as u32;
     path[last] = from as u32;
     for a in (0..last).rev() {
-        let Some(e) = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize) else {
-            return (None, prefixes, allocation);
-        };
+        let e = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize)?;
         path[a] = parent[e];
     }
-    (Some(Path { slots: path, cost }), prefixes, allocation)
+    Some(Path { slots: path, cost })
 }
 
 /// Bytes [`battery_bounds`] allocates: two f64 per node without a turn limit; under one, an f64

@@ -4,7 +4,7 @@
 //! source's label; over moves (pairs) under a turn limit. Exact when a later start never
 //! arrives earlier (FIFO), which every relaxed move is probed for ([`FifoReport`]).
 
-use super::{entry, order_key};
+use super::{rank_incoming, trace_pairs};
 use crate::graph::for_each_in_window;
 use crate::junction::{Junction, Move, turn_ok};
 use crate::model::{FifoReport, Path, Scenario};
@@ -115,20 +115,7 @@ pub fn solve_pairs_earliest(scenario: &Scenario) -> (Option<Path>, FifoReport) {
                 continue;
             }
             junction.gather_outgoing(&g, plane, mid, |_| true);
-            let incoming = &junction.incoming;
-            order.clear();
-            order.extend(
-                incoming
-                    .iter()
-                    .enumerate()
-                    .map(|(j, into)| (order_key(best[into.entry]), into.slot, j as u32)),
-            );
-            order.sort_unstable();
-            ranked.clear();
-            ranked.extend(order.iter().map(|&(_, _, j)| {
-                let into = incoming[j as usize];
-                (into, best[into.entry])
-            }));
+            rank_incoming(&junction.incoming, &best, &mut order, &mut ranked);
             for out in &junction.outgoing {
                 let to = out.slot as usize;
                 let mut rest = ranked.iter();
@@ -159,29 +146,5 @@ pub fn solve_pairs_earliest(scenario: &Scenario) -> (Option<Path>, FifoReport) {
             }
         }
     }
-    let last = segments - 1;
-    let goal = scenario.goal_slot();
-    let mut end: Option<(f64, usize)> = None;
-    for from in 0..slots {
-        if let Some(e) = entry(scenario, last, from, goal)
-            && scenario.allowed(last, from, goal)
-            && best[e].is_finite()
-            && end.is_none_or(|(c, _)| best[e] < c)
-        {
-            end = Some((best[e], from));
-        }
-    }
-    let Some((cost, from)) = end else {
-        return (None, fifo);
-    };
-    let mut path = vec![0u32; segments + 1];
-    path[segments] = goal as u32;
-    path[last] = from as u32;
-    for a in (0..last).rev() {
-        let Some(e) = entry(scenario, a + 1, path[a + 1] as usize, path[a + 2] as usize) else {
-            return (None, fifo);
-        };
-        path[a] = parent[e];
-    }
-    (Some(Path { slots: path, cost }), fifo)
+    (trace_pairs(scenario, &best, &parent), fifo)
 }
