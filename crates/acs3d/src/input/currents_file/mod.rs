@@ -155,28 +155,7 @@ pub fn decode_currents(
         message: e.to_string(),
     })?;
     let reader = Reader { path, file: &file };
-    let u = reader.find(
-        request.u_name.as_deref(),
-        &[U_STANDARD_NAME, U_EASTWARD],
-        "u",
-    )?;
-    let v = reader.find(
-        request.v_name.as_deref(),
-        &[V_STANDARD_NAME, V_NORTHWARD],
-        "v",
-    )?;
-    let dims = reader.dimensions(u)?;
-    let v_dims: Vec<&str> = v.dimensions().iter().map(|d| d.name.as_str()).collect();
-    let u_dims: Vec<&str> = u.dimensions().iter().map(|d| d.name.as_str()).collect();
-    if u_dims != v_dims {
-        return Err(reader.variable_error(
-            v,
-            format!(
-                "dimensions {v_dims:?} differ from {}'s {u_dims:?}",
-                u.name()
-            ),
-        ));
-    }
+    let (u, v, dims) = reader.velocities(request.u_name.as_deref(), request.v_name.as_deref())?;
     let (time_index, time_s) = reader.time_step(dims.time.as_ref(), &request.time)?;
     let [x, y] = [&dims.x, &dims.y];
     let depth = dims.depth.as_ref();
@@ -287,6 +266,30 @@ impl Reader<'_> {
             path: self.path.to_string(),
             message: e.to_string(),
         })
+    }
+
+    /// The eastward and northward velocities (named, else found by standard name) and their
+    /// dimensions, which the two must share.
+    fn velocities(
+        &self,
+        u_name: Option<&str>,
+        v_name: Option<&str>,
+    ) -> Result<(&NcVariable, &NcVariable, Dimensions), CfError> {
+        let u = self.find(u_name, &[U_STANDARD_NAME, U_EASTWARD], "u")?;
+        let v = self.find(v_name, &[V_STANDARD_NAME, V_NORTHWARD], "v")?;
+        let dims = self.dimensions(u)?;
+        let u_dims: Vec<&str> = u.dimensions().iter().map(|d| d.name.as_str()).collect();
+        let v_dims: Vec<&str> = v.dimensions().iter().map(|d| d.name.as_str()).collect();
+        if u_dims != v_dims {
+            return Err(self.variable_error(
+                v,
+                format!(
+                    "dimensions {v_dims:?} differ from {}'s {u_dims:?}",
+                    u.name()
+                ),
+            ));
+        }
+        Ok((u, v, dims))
     }
 
     /// The variable named `name`, else the first with one of `standard_names` (in order).

@@ -8,7 +8,7 @@ use std::path::Path;
 use acs3d_engine::currents::{CurrentField, CurrentSeries};
 use netcdf_reader::{NcFile, NcSliceInfo, NcSliceInfoElem};
 
-use super::{CfError, Reader, U_EASTWARD, U_STANDARD_NAME, V_NORTHWARD, V_STANDARD_NAME};
+use super::{CfError, Reader};
 use super::{axes::Axis, format_iso8601, metres_per_second};
 
 /// A box in the file's x and y (metres): the corridor's, with the cells around it.
@@ -77,28 +77,7 @@ pub fn read_series(path: &Path, request: &SeriesRequest<'_>) -> Result<Series, C
         path: &shown,
         file: &file,
     };
-    let u = reader.find(
-        request.u_name.as_deref(),
-        &[U_STANDARD_NAME, U_EASTWARD],
-        "u",
-    )?;
-    let v = reader.find(
-        request.v_name.as_deref(),
-        &[V_STANDARD_NAME, V_NORTHWARD],
-        "v",
-    )?;
-    let dims = reader.dimensions(u)?;
-    let u_dims: Vec<&str> = u.dimensions().iter().map(|d| d.name.as_str()).collect();
-    let v_dims: Vec<&str> = v.dimensions().iter().map(|d| d.name.as_str()).collect();
-    if u_dims != v_dims {
-        return Err(reader.variable_error(
-            v,
-            format!(
-                "dimensions {v_dims:?} differ from {}'s {u_dims:?}",
-                u.name()
-            ),
-        ));
-    }
+    let (u, v, dims) = reader.velocities(request.u_name.as_deref(), request.v_name.as_deref())?;
     let departure = format_iso8601(request.departure_s);
     let times = dims
         .time
