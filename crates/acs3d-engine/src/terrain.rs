@@ -54,6 +54,8 @@ pub struct Terrain {
     rows: usize,
     cols: usize,
     heights: Vec<f64>,
+    /// The largest height (at least 0), kept because every segment test reads it.
+    max_height: f64,
 }
 
 impl Terrain {
@@ -81,11 +83,13 @@ impl Terrain {
             });
         }
         let min = elevations.iter().copied().fold(f64::INFINITY, f64::min);
-        let heights = elevations.into_iter().map(|e| e - min).collect();
+        let heights: Vec<f64> = elevations.into_iter().map(|e| e - min).collect();
+        let max_height = heights.iter().copied().fold(0.0, f64::max);
         Ok(Self {
             rows,
             cols,
             heights,
+            max_height,
         })
     }
 
@@ -136,11 +140,13 @@ impl Terrain {
             rows: self.cols,
             cols: self.rows,
             heights,
+            max_height: self.max_height,
         }
     }
 
+    /// The largest height of the table (0 for a flat one), computed once when it is built.
     pub fn max_height(&self) -> f64 {
-        self.heights.iter().copied().fold(0.0, f64::max)
+        self.max_height
     }
 }
 

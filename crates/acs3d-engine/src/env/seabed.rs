@@ -4,10 +4,12 @@
 //! clears the surface still clears it when its far end is raised (the segment rises at every
 //! interior point), so the lowest clear level of a column, found by bisection, decides the rest.
 
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
+mod plane_limits;
 mod spec;
 
+use plane_limits::{Lattice, PlaneLimits};
 pub use spec::SeabedSpec;
 
 use super::{
@@ -37,6 +39,9 @@ pub struct SeabedEnv {
     segment_test: bool,
     final_jump_unchecked: bool,
     profiles: Mutex<ProfileCache>,
+    /// The windows and limit verdicts of the first limited segment's forward step, for every
+    /// segment with the same step (`None` inside: not kept, see [`PlaneLimits::new`]).
+    plane_limits: OnceLock<Option<PlaneLimits>>,
 }
 
 /// The segment profiles of the last source column, by target column.
@@ -96,6 +101,39 @@ impl SeabedEnv {
                 self.lateral[ti] - self.lateral[fi],
                 self.vertical[tk] - self.vertical[fk],
             )
+    }
+
+    /// Whether segment `a` has a step limit or vehicle limits to test.
+    fn limited(&self, a: usize) -> bool {
+        !self.limit_test.is_unlimited() || (self.step_limit.is_some() && !self.unchecked(a))
+    }
+
+    /// The shared windows and limit verdicts, if they serve segment `a` (a limited segment whose
+    /// forward step has the bits of the one the table was made for).
+    fn plane_limits(&self, a: usize) -> Option<&PlaneLimits> {
+        if !self.limited(a) {
+            return None;
+        }
+        let dx = self.travel[a + 1] - self.travel[a];
+        let step_limit = if self.unchecked(a) {
+            None
+        } else {
+            self.step_limit
+        };
+        let table = self
+            .plane_limits
+            .get_or_init(|| {
+                let lattice = Lattice {
+                    lateral: &self.lateral,
+                    vertical: &self.vertical,
+                    dx,
+                    step_limit,
+                    limits: &self.limit_test,
+                };
+                PlaneLimits::new(&lattice, |from, to| self.within_limits(a, from, to))
+            })
+            .as_ref()?;
+        table.serves(dx, step_limit).then_some(table)
     }
 
     /// The lowest level in `k0 .. k1` of column `ti` whose segment from `from` clears the
@@ -179,6 +217,9 @@ impl Environment for SeabedEnv {
     }
 
     fn candidate_window(&self, a: usize, from: (usize, usize)) -> Window {
+        if let Some(table) = self.plane_limits(a) {
+            return table.window(from.0 * self.vertical.len() + from.1);
+        }
         let step_limit = if self.unchecked(a) {
             None
         } else {
@@ -223,8 +264,12 @@ impl Environment for SeabedEnv {
                 .resize_with(self.lateral.len(), SegmentProfile::default);
         }
         // Without limits every target passes `within_limits`: the test is left out of the loop.
-        let limited =
-            !self.limit_test.is_unlimited() || (self.step_limit.is_some() && !self.unchecked(a));
+        // With them, the shared table gives each row's allowed levels as one interval.
+        let limited = self.limited(a);
+        let rows = self
+            .plane_limits(a)
+            .filter(|table| table.window(from.0 * nk + from.1) == window)
+            .map(|table| table.rows(from.0 * nk + from.1));
         for ti in window.i0 as usize..window.i1 as usize {
             // The lowest level of the column whose segment clears; every level above clears too.
             // Free targets are an upward-closed set of levels as well (level > ground + clearance).
@@ -234,7 +279,15 @@ impl Environment for SeabedEnv {
                 self.threshold(&mut cache, a, from, ti, k0, k1)
             };
             let free = &target_free[ti * nk + k0..ti * nk + k1];
-            if limited {
+            if let Some(rows) = rows {
+                let (lo, hi) = rows[ti - window.i0 as usize];
+                let (lo, hi) = (threshold.max(lo as usize), hi as usize);
+                out.extend(
+                    (k0..k1)
+                        .zip(free)
+                        .map(|(tk, &free)| u8::from(tk >= lo && tk < hi && free)),
+                );
+            } else if limited {
                 out.extend((k0..k1).zip(free).map(|(tk, &free)| {
                     u8::from(tk >= threshold && free && self.within_limits(a, from, (ti, tk)))
                 }));
@@ -413,6 +466,7 @@ pub(crate) fn build(spec: &SeabedSpec) -> Result<(Arc<dyn Environment>, Scenario
         segment_test: spec.segment_test,
         final_jump_unchecked: spec.final_jump_unchecked,
         profiles: Mutex::new(ProfileCache::default()),
+        plane_limits: OnceLock::new(),
     };
     for (field, (x, y, h)) in [("start", spec.start), ("goal", spec.goal)] {
         let ground = env.height_at(x, y);
