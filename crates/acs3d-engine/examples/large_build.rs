@@ -18,6 +18,18 @@ fn cpu_seconds() -> f64 {
         .map_or(f64::NAN, |ns| ns as f64 / 1e9)
 }
 
+/// Peak resident memory of the process so far, in MiB (`VmHWM`).
+fn peak_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        })
+        .map_or(f64::NAN, |kb| kb / 1024.0)
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<f64> = std::env::args()
         .skip(1)
@@ -42,9 +54,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let build = t.elapsed();
     let build_cpu = cpu_seconds() - cpu;
     println!(
-        "{}: build + optimum {:.3} s ({build_cpu:.3} s CPU), estimate {} MiB, forward entries {}, optimum {:?}",
+        "{}: build + optimum {:.3} s ({build_cpu:.3} s CPU), peak {:.1} MiB, estimate {} MiB, forward entries {}, optimum {:?}",
         sc.name(),
         build.as_secs_f64(),
+        peak_mib(),
         sc.memory_estimate_bytes() >> 20,
         sc.forward_area(),
         sc.optimum().map(|p| p.cost)
@@ -57,10 +70,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         1,
     )?;
     println!(
-        "improved 20 × 400: {:.3} s, gap {:?}, {:.2} ns per candidate",
+        "improved 20 × 400: {:.3} s, gap {:?}, {:.2} ns per candidate, peak {:.1} MiB",
         t.elapsed().as_secs_f64(),
         record.gap(),
-        t.elapsed().as_secs_f64() * 1e9 / record.candidates_weighed.max(1) as f64
+        t.elapsed().as_secs_f64() * 1e9 / record.candidates_weighed.max(1) as f64,
+        peak_mib()
     );
     Ok(())
 }

@@ -38,7 +38,8 @@ fn size(bytes: u64) -> String {
 /// goal-heuristic exponents of two directions (f32 each).
 pub(crate) const BYTES_PER_ENTRY: u64 = 1 + 1 + 4 + 8 + 8;
 /// Per node: activity, windows, offsets and exception starts of two directions, the bounding
-/// boxes the backward sets are transposed through, cached positions and labels, the optimum's
+/// boxes the backward sets are transposed through, cached positions and 24 bytes once held by
+/// cached grid labels (asked of the environment since; kept so that no estimate moves), the optimum's
 /// parents and two costs, node pheromone, meeting records, the goal heuristic's distances to the
 /// goal and to the start (f64 each), the cells of the scenario's shared rows of exponents in
 /// two directions ([`SHARED_EXPONENT_CELL`] each) and the deposited-edge lists of AS and MMAS

@@ -3,6 +3,8 @@
 //! Just over 500 lines since the memory estimate extrapolates a scenario refused early (#30);
 //! the estimate is the piece to move out (`graph/estimate.rs`) when it grows again.
 
+use std::sync::OnceLock;
+
 use thiserror::Error;
 
 use crate::budget::{BYTES_PER_ENTRY, BYTES_PER_NODE, BudgetError, RECENT_ETA_ROWS};
@@ -232,11 +234,41 @@ impl DirectionIndex {
     }
 }
 
-/// Both directions' allowed sets of a scenario.
-#[derive(Debug, Clone, Default)]
+/// Both directions' allowed sets of a scenario. The backward sets are the forward ones
+/// transposed, made when something first asks for them (a two-ended colony, the marks of a
+/// pruned run, the pair programme): a build with its exact optimum reads only the forward ones,
+/// and the backward masks and exceptions are half of a large seabed's memory.
+#[derive(Debug, Clone)]
 pub(crate) struct AllowedSets {
     pub forward: DirectionIndex,
-    pub backward: DirectionIndex,
+    backward: OnceLock<DirectionIndex>,
+    /// Total area of the backward windows, known at build (the memory estimate counts it).
+    backward_area: usize,
+    /// Segments, lateral and vertical grid sizes: what the transpose needs besides the masks.
+    shape: (usize, usize, usize),
+}
+
+impl AllowedSets {
+    /// The backward sets, transposed from the forward ones on the first call. `active` is the
+    /// scenario's node activity, the one the sets were built with.
+    #[inline]
+    pub fn backward(&self, active: &[bool]) -> &DirectionIndex {
+        self.backward.get_or_init(|| {
+            let (segments, ni, nk) = self.shape;
+            let mut backward = transpose(&self.forward, segments, ni, nk);
+            backward.index_exceptions(active, ni * nk, nk, 0);
+            backward
+        })
+    }
+
+    /// The backward sets if something has asked for them already.
+    pub fn backward_if_built(&self) -> Option<&DirectionIndex> {
+        self.backward.get()
+    }
+
+    pub fn backward_area(&self) -> usize {
+        self.backward_area
+    }
 }
 
 /// An upper bound on the memory a build plus one run needs, from the candidate windows alone
@@ -385,20 +417,31 @@ pub(crate) fn build(
         }
     }
     forward.start.push(forward.mask.len());
-    let backward = transpose(&forward, segments, ni, nk);
-    let mut sets = AllowedSets { forward, backward };
-    sets.forward.index_exceptions(active, slots, nk, 1);
-    sets.backward.index_exceptions(active, slots, nk, 0);
-    Ok(sets)
+    let backward_area = backward_windows(&forward, segments, ni, nk)
+        .iter()
+        .map(Window::area)
+        .sum();
+    forward.index_exceptions(active, slots, nk, 1);
+    Ok(AllowedSets {
+        forward,
+        backward: OnceLock::new(),
+        backward_area,
+        shape: (segments, ni, nk),
+    })
 }
 
 /// The observer of [`build`] asked it to stop.
 #[derive(Debug)]
 pub(crate) struct Cancelled;
 
-/// The backward sets: `to` on plane a + 1 may move to `from` on plane a iff the forward move
-/// `from` → `to` is allowed.
-fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) -> DirectionIndex {
+/// The backward windows: per target of a forward move, the bounding box of the sources that
+/// may move to it, widened as [`widen_to_rows`] says (empty where none may).
+fn backward_windows(
+    forward: &DirectionIndex,
+    segments: usize,
+    ni: usize,
+    nk: usize,
+) -> Vec<Window> {
     let slots = ni * nk;
     let sources = segments * slots;
     let mut boxes = vec![
@@ -430,19 +473,29 @@ fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) ->
             });
         }
     }
+    for b in &mut boxes {
+        *b = if b.i1 == 0 {
+            Window::default()
+        } else {
+            widen_to_rows(*b, nk)
+        };
+    }
+    boxes
+}
+
+/// The backward sets: `to` on plane a + 1 may move to `from` on plane a iff the forward move
+/// `from` → `to` is allowed.
+fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) -> DirectionIndex {
+    let slots = ni * nk;
+    let sources = segments * slots;
     let mut backward = DirectionIndex {
-        windows: vec![Window::default(); sources],
+        windows: backward_windows(forward, segments, ni, nk),
         start: Vec::with_capacity(sources + 1),
         ..DirectionIndex::default()
     };
     let mut total = 0;
-    for (source, b) in boxes.iter().enumerate() {
+    for w in &backward.windows {
         backward.start.push(total);
-        if b.i1 == 0 {
-            continue;
-        }
-        let w = widen_to_rows(*b, nk);
-        backward.windows[source] = w;
         total += w.area();
     }
     backward.start.push(total);

@@ -7,12 +7,14 @@
 //! `allows` evaluates, with the two norms passed in.
 
 use crate::env::TurnLimit;
-use crate::graph::{AllowedSets, for_each_in_window};
+use crate::graph::{DirectionIndex, for_each_in_window};
 
 /// The layered graph as the passes over it see it.
 #[derive(Clone, Copy)]
 pub(crate) struct Layout<'a> {
-    pub sets: &'a AllowedSets,
+    /// The allowed sets of both directions.
+    pub forward: &'a DirectionIndex,
+    pub backward: &'a DirectionIndex,
     pub segments: usize,
     pub slots: usize,
     pub nk: usize,
@@ -71,7 +73,7 @@ impl Junction {
         keep: impl Fn(usize) -> bool,
     ) {
         self.incoming.clear();
-        let (f, b, slots, nk) = (&g.sets.forward, &g.sets.backward, g.slots, g.nk);
+        let (f, b, slots, nk) = (g.forward, g.backward, g.slots, g.nk);
         let back = (plane - 1) * slots + mid;
         let (mask, offset) = (b.mask(back), b.offset(back));
         let m = g.positions[plane * slots + mid];
@@ -109,7 +111,7 @@ impl Junction {
         keep: impl Fn(usize) -> bool,
     ) {
         self.outgoing.clear();
-        let (f, slots, nk) = (&g.sets.forward, g.slots, g.nk);
+        let (f, slots, nk) = (g.forward, g.slots, g.nk);
         let source = plane * slots + mid;
         let (mask, offset) = (f.mask(source), f.offset(source));
         let m = g.positions[source];

@@ -15,7 +15,7 @@ use crate::budget::{self, BudgetError};
 use crate::env::{
     AxisMap, Environment, Layer, Objective, Obstacles, ScenarioMeta, TurnLimit, Window, euclid,
 };
-use crate::graph::{self, AllowedSets, BuildOptions, GraphError};
+use crate::graph::{self, AllowedSets, BuildOptions, DirectionIndex, GraphError};
 use crate::junction::Layout;
 use crate::reach::{self, Bits, Marks};
 
@@ -50,9 +50,9 @@ pub struct Scenario {
     nk: usize,
     start: usize,
     goal: usize,
-    /// Model position and grid labels of every node, by plane · slots + slot.
+    /// Model position of every node, by plane · slots + slot (grid labels are the
+    /// environment's, asked when needed: only outputs and the book colony's η read them).
     positions: Vec<[f64; 3]>,
-    node_labels: Vec<[f64; 3]>,
     active: Vec<bool>,
     sets: AllowedSets,
     offset_cost: Option<Vec<f64>>,
@@ -114,12 +114,10 @@ impl Scenario {
             graph::estimate_memory(env.as_ref(), &active, options.max_memory_bytes);
         budget::check_memory(&meta.name, memory_estimate, options.max_memory_bytes)?;
         let mut positions = Vec::with_capacity(nodes);
-        let mut node_labels = Vec::with_capacity(nodes);
         for plane in 0..planes {
             for i in 0..ni {
                 for k in 0..nk {
                     positions.push(env.position(plane, i, k));
-                    node_labels.push(env.labels(plane, i, k));
                 }
             }
         }
@@ -140,7 +138,6 @@ impl Scenario {
             start,
             goal,
             positions,
-            node_labels,
             active,
             sets,
             offset_cost,
@@ -218,10 +215,12 @@ impl Scenario {
         let optimum = self.optimum.as_ref().map_or(0, |p| p.slots.capacity() * 4);
         let costs = self.offset_cost.as_ref().map_or(0, |c| c.capacity() * 8);
         (self.positions.capacity() * 24
-            + self.node_labels.capacity() * 24
             + self.active.capacity()
             + self.sets.forward.heap_bytes()
-            + self.sets.backward.heap_bytes()
+            + self
+                .sets
+                .backward_if_built()
+                .map_or(0, DirectionIndex::heap_bytes)
             + costs
             + self.edge_table.as_ref().map_or(0, |t| t.capacity() * 8)
             + self.battery.as_ref().map_or(0, |b| b.bytes())
@@ -312,8 +311,14 @@ impl Scenario {
         if forward {
             self.sets.forward.prefetch(source);
         } else {
-            self.sets.backward.prefetch(source);
+            self.backward_sets().prefetch(source);
         }
+    }
+
+    /// The backward allowed sets, transposed from the forward ones when first asked for.
+    #[inline]
+    fn backward_sets(&self) -> &DirectionIndex {
+        self.sets.backward(&self.active)
     }
 
     /// The allowed mask of `from` on plane `a` over its forward window (row-major, 1 = allowed).
@@ -336,7 +341,7 @@ impl Scenario {
 
     /// Total area of all backward windows.
     pub fn backward_area(&self) -> usize {
-        self.sets.backward.total_area()
+        self.sets.backward_area()
     }
 
     /// Active targets inside the forward window of `from` that are nevertheless not allowed
@@ -350,24 +355,24 @@ impl Scenario {
     /// As [`Scenario::forward_exceptions`], for moves from plane `a + 1` towards plane `a`.
     #[inline]
     pub fn backward_exceptions(&self, a: usize, from: usize) -> Option<&[u32]> {
-        self.sets.backward.exceptions(a * self.slots() + from)
+        self.backward_sets().exceptions(a * self.slots() + from)
     }
 
     /// The allowed mask of `from` on plane `a + 1` over its backward window on plane `a`.
     #[inline]
     pub fn backward_mask(&self, a: usize, from: usize) -> &[u8] {
-        self.sets.backward.mask(a * self.slots() + from)
+        self.backward_sets().mask(a * self.slots() + from)
     }
 
     #[inline]
     pub fn backward_window(&self, a: usize, from: usize) -> Window {
-        self.sets.backward.window(a * self.slots() + from)
+        self.backward_sets().window(a * self.slots() + from)
     }
 
     /// Where `from`'s backward window starts in the concatenation of all backward windows.
     #[inline]
     pub fn backward_offset(&self, a: usize, from: usize) -> usize {
-        self.sets.backward.offset(a * self.slots() + from)
+        self.backward_sets().offset(a * self.slots() + from)
     }
 
     /// Edge costs indexed by grid offset when they depend on (Δi, Δk) only: see
@@ -413,7 +418,8 @@ impl Scenario {
     /// Grid numbers of a node as the scenario's source counts them: (plane, lateral, vertical).
     #[inline]
     pub fn labels(&self, plane: usize, slot: usize) -> [f64; 3] {
-        self.node_labels[plane * self.slots() + slot]
+        let (i, k) = self.grid_index(slot);
+        self.env.labels(plane, i, k)
     }
 
     /// Distance between two nodes of any planes, in cost units (eq. (2.2)).
@@ -548,7 +554,8 @@ impl Scenario {
     /// The graph as the passes over moves see it (the marks, the pair programme).
     pub(crate) fn layout(&self) -> Layout<'_> {
         Layout {
-            sets: &self.sets,
+            forward: &self.sets.forward,
+            backward: self.backward_sets(),
             segments: self.segments(),
             slots: self.slots(),
             nk: self.nk,

@@ -269,7 +269,8 @@ pub(crate) fn mark(g: &Layout<'_>, turn: Option<TurnLimit>, prefixes: Option<&Bi
 /// rows of the windows, which the compiler vectorises.
 fn node_marks(g: &Layout<'_>) -> Marks {
     let Layout {
-        sets,
+        forward: f,
+        backward,
         segments,
         slots,
         nk,
@@ -277,7 +278,6 @@ fn node_marks(g: &Layout<'_>) -> Marks {
         goal,
         ..
     } = *g;
-    let f = &sets.forward;
     let mut clean_bits = [Bits::default(), Bits::default()];
     let mut reached = vec![0u8; (segments + 1) * slots];
     reached[start] = 1;
@@ -319,7 +319,7 @@ fn node_marks(g: &Layout<'_>) -> Marks {
     }
     let sources = segments * slots;
     let mut clean = vec![0u8; sources];
-    for (direction, index) in [&sets.forward, &sets.backward].into_iter().enumerate() {
+    for (direction, index) in [f, backward].into_iter().enumerate() {
         for a in 0..segments {
             let (here, targets) = if direction == 0 {
                 (
@@ -390,12 +390,12 @@ fn reaches_any(f: &DirectionIndex, source: usize, nk: usize, next: &[u8]) -> boo
 /// moves are all there is to try, and moves without a prefix are never gathered.
 fn pair_marks(g: &Layout<'_>, limit: &TurnLimit, prefixes: &Bits) -> Marks {
     let Layout {
-        sets,
+        forward: f,
+        backward: b,
         segments,
         slots,
         ..
     } = *g;
-    let (f, b) = (&sets.forward, &sets.backward);
     // Entries that are not allowed are never weighed, so their bits are free: set, they let the
     // filter skip them and test only the allowed moves that lead nowhere.
     let mut forward = Bits::pack(f.masks(), 0);

@@ -1,7 +1,7 @@
 //! Tests of the environments through a built scenario: the fast allowed-set paths give the
 //! verdicts of the direct segment test.
 
-use acs3d_engine::{ScenarioSpec, SeabedSpec, TableOrientation};
+use acs3d_engine::{ScenarioSpec, SeabedSpec, TableOrientation, VehicleLimits};
 
 /// The threshold search gives the same verdicts as testing every target of every window.
 #[test]
@@ -12,6 +12,27 @@ fn threshold_levels_match_the_test_of_every_target() {
             clearance_m: 150.0,
             start: (1, 10, 12),
             goal: (21, 4, 12),
+            ..SeabedSpec::paper(TableOrientation::RowIsLateral)
+        },
+        // Vehicle limits: the rows' allowed intervals come from the table shared by the planes.
+        SeabedSpec {
+            limits: VehicleLimits {
+                max_heading_deg: Some(45.0),
+                max_pitch_deg: Some(10.0),
+                max_turn_deg: None,
+            },
+            ..SeabedSpec::paper(TableOrientation::RowIsTravel)
+        },
+        SeabedSpec {
+            step_limit: Some(3),
+            final_jump_unchecked: true,
+            start: (1, 10, 12),
+            goal: (21, 4, 12),
+            limits: VehicleLimits {
+                max_heading_deg: Some(60.0),
+                max_pitch_deg: Some(20.0),
+                max_turn_deg: None,
+            },
             ..SeabedSpec::paper(TableOrientation::RowIsLateral)
         },
     ] {
