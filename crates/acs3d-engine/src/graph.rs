@@ -242,7 +242,9 @@ impl DirectionIndex {
 pub(crate) struct AllowedSets {
     pub forward: DirectionIndex,
     backward: OnceLock<DirectionIndex>,
-    /// Total area of the backward windows, known at build (the memory estimate counts it).
+    /// The backward windows, found at build (one pass over the forward masks; the memory
+    /// estimate counts their area), and their total area.
+    backward_windows: Vec<Window>,
     backward_area: usize,
     /// Segments, lateral and vertical grid sizes: what the transpose needs besides the masks.
     shape: (usize, usize, usize),
@@ -255,15 +257,22 @@ impl AllowedSets {
     pub fn backward(&self, active: &[bool]) -> &DirectionIndex {
         self.backward.get_or_init(|| {
             let (segments, ni, nk) = self.shape;
-            let mut backward = transpose(&self.forward, segments, ni, nk);
+            let mut backward = transpose(
+                &self.forward,
+                self.backward_windows.clone(),
+                segments,
+                ni,
+                nk,
+            );
             backward.index_exceptions(active, ni * nk, nk, 0);
             backward
         })
     }
 
-    /// The backward sets if something has asked for them already.
-    pub fn backward_if_built(&self) -> Option<&DirectionIndex> {
-        self.backward.get()
+    /// Bytes the backward side holds: its windows, and its tables once transposed.
+    pub fn backward_heap_bytes(&self) -> usize {
+        self.backward_windows.capacity() * std::mem::size_of::<Window>()
+            + self.backward.get().map_or(0, DirectionIndex::heap_bytes)
     }
 
     pub fn backward_area(&self) -> usize {
@@ -417,14 +426,13 @@ pub(crate) fn build(
         }
     }
     forward.start.push(forward.mask.len());
-    let backward_area = backward_windows(&forward, segments, ni, nk)
-        .iter()
-        .map(Window::area)
-        .sum();
+    let backward_windows = backward_windows(&forward, segments, ni, nk);
+    let backward_area = backward_windows.iter().map(Window::area).sum();
     forward.index_exceptions(active, slots, nk, 1);
     Ok(AllowedSets {
         forward,
         backward: OnceLock::new(),
+        backward_windows,
         backward_area,
         shape: (segments, ni, nk),
     })
@@ -462,13 +470,17 @@ fn backward_windows(
             }
             let mask = forward.mask(source);
             let (fi, fk) = ((from / nk) as u16, (from % nk) as u16);
-            for_each_in_window(w, nk, |position, to| {
-                if mask[position] == 1 {
-                    let b = &mut boxes[a * slots + to];
-                    b.i0 = b.i0.min(fi);
-                    b.i1 = b.i1.max(fi + 1);
-                    b.k0 = b.k0.min(fk);
-                    b.k1 = b.k1.max(fk + 1);
+            let width = (w.k1 - w.k0) as usize;
+            // Row by row over slices, so that the inner loop has no index to check.
+            for_each_window_row(w, nk, |position, _, row_start| {
+                let targets = &mut boxes[a * slots + row_start..][..width];
+                for (b, &allowed) in targets.iter_mut().zip(&mask[position..position + width]) {
+                    if allowed == 1 {
+                        b.i0 = b.i0.min(fi);
+                        b.i1 = b.i1.max(fi + 1);
+                        b.k0 = b.k0.min(fk);
+                        b.k1 = b.k1.max(fk + 1);
+                    }
                 }
             });
         }
@@ -484,12 +496,18 @@ fn backward_windows(
 }
 
 /// The backward sets: `to` on plane a + 1 may move to `from` on plane a iff the forward move
-/// `from` → `to` is allowed.
-fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) -> DirectionIndex {
+/// `from` → `to` is allowed; `windows` are [`backward_windows`].
+fn transpose(
+    forward: &DirectionIndex,
+    windows: Vec<Window>,
+    segments: usize,
+    ni: usize,
+    nk: usize,
+) -> DirectionIndex {
     let slots = ni * nk;
     let sources = segments * slots;
     let mut backward = DirectionIndex {
-        windows: backward_windows(forward, segments, ni, nk),
+        windows,
         start: Vec::with_capacity(sources + 1),
         ..DirectionIndex::default()
     };
@@ -508,14 +526,20 @@ fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) ->
                 continue;
             }
             let (fi, fk) = (from / nk, from % nk);
-            let mask_start = forward.start[source];
-            for_each_in_window(w, nk, |position, to| {
-                if forward.mask[mask_start + position] == 1 {
-                    let back = a * slots + to;
-                    let bw = backward.windows[back];
-                    let width = (bw.k1 - bw.k0) as usize;
-                    let inside = (fi - bw.i0 as usize) * width + (fk - bw.k0 as usize);
-                    backward.mask[backward.start[back] + inside] = 1;
+            let mask = forward.mask(source);
+            let width = (w.k1 - w.k0) as usize;
+            // Row by row over slices of the targets' windows and offsets (no index to check).
+            for_each_window_row(w, nk, |position, _, row_start| {
+                let back = a * slots + row_start;
+                let windows = &backward.windows[back..][..width];
+                let starts = &backward.start[back..][..width];
+                let row = &mask[position..position + width];
+                for ((bw, &start), &allowed) in windows.iter().zip(starts).zip(row) {
+                    if allowed == 1 {
+                        let back_width = (bw.k1 - bw.k0) as usize;
+                        let inside = (fi - bw.i0 as usize) * back_width + (fk - bw.k0 as usize);
+                        backward.mask[start + inside] = 1;
+                    }
                 }
             });
         }

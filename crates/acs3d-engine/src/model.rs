@@ -217,10 +217,7 @@ impl Scenario {
         (self.positions.capacity() * 24
             + self.active.capacity()
             + self.sets.forward.heap_bytes()
-            + self
-                .sets
-                .backward_if_built()
-                .map_or(0, DirectionIndex::heap_bytes)
+            + self.sets.backward_heap_bytes()
             + costs
             + self.edge_table.as_ref().map_or(0, |t| t.capacity() * 8)
             + self.battery.as_ref().map_or(0, |b| b.bytes())
@@ -387,6 +384,17 @@ impl Scenario {
         let (fi, fk) = self.grid_index(from);
         let (ti, tk) = self.grid_index(to);
         (ti + self.ni - 1 - fi) * (2 * self.nk - 1) + (tk + self.nk - 1 - fk)
+    }
+
+    /// The costs of the moves from slot `from` to row `ti` of the next plane, by target level
+    /// (entry `tk` is [`Scenario::edge_cost`] to (ti, tk)), when costs depend on the offset only
+    /// ([`Scenario::offset_lengths`]): the optimum reads a window row as one slice.
+    #[inline]
+    pub(crate) fn offset_cost_row(&self, from: usize, ti: usize) -> Option<&[f64]> {
+        let table = self.offset_cost.as_ref()?;
+        let (fi, fk) = self.grid_index(from);
+        let first = (ti + self.ni - 1 - fi) * (2 * self.nk - 1) + (self.nk - 1 - fk);
+        Some(&table[first..first + self.nk])
     }
 
     /// Physical coordinate of a node in cost units, as (travel, lateral, vertical).

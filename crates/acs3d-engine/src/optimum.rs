@@ -3,7 +3,7 @@
 //! costs from the start and to the goal of every node (or move) that a battery's pruning needs.
 
 use crate::battery::{BatteryBounds, BoundsForm};
-use crate::graph::{for_each_in_window, position_in};
+use crate::graph::{for_each_in_window, for_each_window_row, position_in};
 use crate::junction::{Junction, Move, junction_bytes, turn_ok};
 use crate::model::{Path, Scenario};
 use crate::reach::Bits;
@@ -73,6 +73,30 @@ pub fn solve_nodes(scenario: &Scenario) -> Option<Path> {
             }
             let mask = scenario.forward_mask(a, from);
             let window = scenario.forward_window(a, from);
+            if scenario.offset_lengths().is_some() {
+                // Costs by offset: each window row is one slice of the table (no division per
+                // move); the same costs, added and compared in the same order.
+                let (k0, width) = (window.k0 as usize, (window.k1 - window.k0) as usize);
+                let parents = &mut parent[a * slots..(a + 1) * slots];
+                for_each_window_row(window, nk, |position, ti, row_start| {
+                    let Some(costs) = scenario.offset_cost_row(from, ti) else {
+                        return;
+                    };
+                    let row = mask[position..position + width]
+                        .iter()
+                        .zip(&costs[k0..k0 + width])
+                        .zip(&mut next[row_start..row_start + width])
+                        .zip(&mut parents[row_start..row_start + width]);
+                    for (((&allowed, &edge), best_to), parent_to) in row {
+                        let cost = cost_from + edge;
+                        if allowed != 0 && cost < *best_to {
+                            *best_to = cost;
+                            *parent_to = from as u32;
+                        }
+                    }
+                });
+                continue;
+            }
             for_each_in_window(window, nk, |position, to| {
                 if mask[position] == 0 {
                     return;

@@ -279,25 +279,27 @@ impl Environment for SeabedEnv {
                 self.threshold(&mut cache, a, from, ti, k0, k1)
             };
             let free = &target_free[ti * nk + k0..ti * nk + k1];
-            if let Some(rows) = rows {
-                let (lo, hi) = rows[ti - window.i0 as usize];
-                let (lo, hi) = (threshold.max(lo as usize), hi as usize);
-                out.extend(
-                    (k0..k1)
-                        .zip(free)
-                        .map(|(tk, &free)| u8::from(tk >= lo && tk < hi && free)),
-                );
-            } else if limited {
+            if limited && rows.is_none() {
                 out.extend((k0..k1).zip(free).map(|(tk, &free)| {
                     u8::from(tk >= threshold && free && self.within_limits(a, from, (ti, tk)))
                 }));
-            } else {
-                out.extend(
-                    (k0..k1)
-                        .zip(free)
-                        .map(|(tk, &free)| u8::from(tk >= threshold && free)),
-                );
+                continue;
             }
+            // The allowed levels of the row are one run [lo, hi): the free verdicts copied (a
+            // vectorised pass), the levels outside the run cleared.
+            let (lo, hi) = match rows {
+                Some(rows) => {
+                    let (lo, hi) = rows[ti - window.i0 as usize];
+                    (threshold.max(lo as usize), hi as usize)
+                }
+                None => (threshold, k1),
+            };
+            let row_start = out.len();
+            out.extend(free.iter().map(|&free| u8::from(free)));
+            let row = &mut out[row_start..];
+            let (lo, hi) = (lo.clamp(k0, k1) - k0, hi.clamp(k0, k1) - k0);
+            row[..lo].fill(0);
+            row[hi.max(lo)..].fill(0);
         }
     }
 
