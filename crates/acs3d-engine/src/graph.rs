@@ -234,13 +234,20 @@ impl DirectionIndex {
     }
 }
 
+/// Forward areas up to this many entries have their backward sets transposed at build; larger
+/// ones when first asked for.
+const EAGER_TRANSPOSE_ENTRIES: usize = 1 << 24;
+
 /// Both directions' allowed sets of a scenario. The backward sets are the forward ones
-/// transposed, made when something first asks for them (a two-ended colony, the marks of a
-/// pruned run, the pair programme): a build with its exact optimum reads only the forward ones,
-/// and the backward masks and exceptions are half of a large seabed's memory.
+/// transposed. A large graph makes them when something first asks for them (a two-ended
+/// colony, the marks of a pruned run, the pair programme): a build with its exact optimum reads
+/// only the forward ones, and the backward masks and exceptions are half of a large seabed's
+/// memory. A small one makes them at build, so that the colonies' reads of them are plain loads
+/// (a `OnceLock` read is an acquire load, which cost a two-ended colony 3 % more instructions).
 #[derive(Debug, Clone)]
 pub(crate) struct AllowedSets {
     pub forward: DirectionIndex,
+    eager_backward: Option<DirectionIndex>,
     backward: OnceLock<DirectionIndex>,
     /// The backward windows, found at build (one pass over the forward masks; the memory
     /// estimate counts their area), and their total area.
@@ -251,10 +258,19 @@ pub(crate) struct AllowedSets {
 }
 
 impl AllowedSets {
-    /// The backward sets, transposed from the forward ones on the first call. `active` is the
-    /// scenario's node activity, the one the sets were built with.
+    /// The backward sets, transposed from the forward ones at build or on the first call.
+    /// `active` is the scenario's node activity, the one the sets were built with.
     #[inline]
     pub fn backward(&self, active: &[bool]) -> &DirectionIndex {
+        match &self.eager_backward {
+            Some(backward) => backward,
+            None => self.lazy_backward(active),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn lazy_backward(&self, active: &[bool]) -> &DirectionIndex {
         self.backward.get_or_init(|| {
             let (segments, ni, nk) = self.shape;
             let mut backward = transpose(
@@ -272,6 +288,10 @@ impl AllowedSets {
     /// Bytes the backward side holds: its windows, and its tables once transposed.
     pub fn backward_heap_bytes(&self) -> usize {
         self.backward_windows.capacity() * std::mem::size_of::<Window>()
+            + self
+                .eager_backward
+                .as_ref()
+                .map_or(0, DirectionIndex::heap_bytes)
             + self.backward.get().map_or(0, DirectionIndex::heap_bytes)
     }
 
@@ -429,13 +449,21 @@ pub(crate) fn build(
     let backward_windows = backward_windows(&forward, segments, ni, nk);
     let backward_area = backward_windows.iter().map(Window::area).sum();
     forward.index_exceptions(active, slots, nk, 1);
-    Ok(AllowedSets {
+    let mut sets = AllowedSets {
         forward,
+        eager_backward: None,
         backward: OnceLock::new(),
         backward_windows,
         backward_area,
         shape: (segments, ni, nk),
-    })
+    };
+    if sets.forward.total_area() <= EAGER_TRANSPOSE_ENTRIES {
+        let windows = std::mem::take(&mut sets.backward_windows);
+        let mut backward = transpose(&sets.forward, windows, segments, ni, nk);
+        backward.index_exceptions(active, slots, nk, 0);
+        sets.eager_backward = Some(backward);
+    }
+    Ok(sets)
 }
 
 /// The observer of [`build`] asked it to stop.
