@@ -209,19 +209,40 @@ impl DirectionIndex {
             let mask = &self.mask[mask_start..mask_start + area];
             let width = (w.k1 - w.k0) as usize;
             let target_active = &active[target_plane * slots..(target_plane + 1) * slots];
-            // Row by row, so that the count is one vectorisable pass over mask and activity.
-            let mut exceptions = 0;
-            for_each_window_row(w, nk, |position, _, row_start| {
-                let blocked = mask[position..position + width]
-                    .iter()
-                    .zip(&target_active[row_start..row_start + width]);
-                exceptions += blocked.filter(|&(&m, &on)| m == 0 && on).count();
-            });
+            let count = |mask: &[u8], active: &[bool]| -> usize {
+                mask.iter()
+                    .zip(active)
+                    .map(|(&m, &on)| usize::from(m == 0 && on))
+                    .sum()
+            };
+            // A whole-row window is one run of slots: one vectorisable pass over mask and
+            // activity; other windows row by row.
+            let whole_rows = width == nk;
+            let run_start = w.i0 as usize * nk;
+            let exceptions = if whole_rows {
+                count(mask, &target_active[run_start..run_start + area])
+            } else {
+                let mut exceptions = 0;
+                for_each_window_row(w, nk, |position, _, row_start| {
+                    exceptions += count(
+                        &mask[position..position + width],
+                        &target_active[row_start..row_start + width],
+                    );
+                });
+                exceptions
+            };
             if exceptions * EXCEPTIONS_PER_MASK > area {
                 self.many_exceptions[source] = true;
                 continue;
             }
-            if exceptions > 0 {
+            if exceptions > 0 && whole_rows {
+                let run = mask.iter().zip(&target_active[run_start..run_start + area]);
+                for (position, (&m, &on)) in run.enumerate() {
+                    if m == 0 && on {
+                        self.exception_slots.push((run_start + position) as u32);
+                    }
+                }
+            } else if exceptions > 0 {
                 for_each_in_window(w, nk, |position, to| {
                     if mask[position] == 0 && target_active[to] {
                         self.exception_slots.push(to as u32);
@@ -429,12 +450,17 @@ pub(crate) fn build(
                 }
                 let row = &verdicts[position..position + candidate_width];
                 let inside = base + (ti - w.i0 as usize) * width;
-                for (c, &verdict) in row.iter().enumerate() {
-                    if verdict == 1 {
-                        // Allowed levels lie inside the box, which starts at or before them.
-                        let tk = candidates.k0 as usize + c;
-                        forward.mask[inside + tk - w.k0 as usize] = 1;
-                    }
+                // Allowed levels lie inside the box and inside the candidates: the row's part in
+                // both is copied as one run (the rest of the box stays 0).
+                let (lo, hi) = (w.k0.max(candidates.k0), w.k1.min(candidates.k1));
+                if lo >= hi {
+                    return;
+                }
+                let (lo, hi) = (lo as usize, hi as usize);
+                let from_row = &row[lo - candidates.k0 as usize..hi - candidates.k0 as usize];
+                let into = &mut forward.mask[inside + lo - w.k0 as usize..][..hi - lo];
+                for (m, &verdict) in into.iter_mut().zip(from_row) {
+                    *m = u8::from(verdict == 1);
                 }
             });
         }
