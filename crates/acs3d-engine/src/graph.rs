@@ -3,6 +3,8 @@
 //! Just over 500 lines since the memory estimate extrapolates a scenario refused early (#30);
 //! the estimate is the piece to move out (`graph/estimate.rs`) when it grows again.
 
+use std::sync::OnceLock;
+
 use thiserror::Error;
 
 use crate::budget::{BYTES_PER_ENTRY, BYTES_PER_NODE, BudgetError, RECENT_ETA_ROWS};
@@ -207,19 +209,40 @@ impl DirectionIndex {
             let mask = &self.mask[mask_start..mask_start + area];
             let width = (w.k1 - w.k0) as usize;
             let target_active = &active[target_plane * slots..(target_plane + 1) * slots];
-            // Row by row, so that the count is one vectorisable pass over mask and activity.
-            let mut exceptions = 0;
-            for_each_window_row(w, nk, |position, _, row_start| {
-                let blocked = mask[position..position + width]
-                    .iter()
-                    .zip(&target_active[row_start..row_start + width]);
-                exceptions += blocked.filter(|&(&m, &on)| m == 0 && on).count();
-            });
+            let count = |mask: &[u8], active: &[bool]| -> usize {
+                mask.iter()
+                    .zip(active)
+                    .map(|(&m, &on)| usize::from(m == 0 && on))
+                    .sum()
+            };
+            // A whole-row window is one run of slots: one vectorisable pass over mask and
+            // activity; other windows row by row.
+            let whole_rows = width == nk;
+            let run_start = w.i0 as usize * nk;
+            let exceptions = if whole_rows {
+                count(mask, &target_active[run_start..run_start + area])
+            } else {
+                let mut exceptions = 0;
+                for_each_window_row(w, nk, |position, _, row_start| {
+                    exceptions += count(
+                        &mask[position..position + width],
+                        &target_active[row_start..row_start + width],
+                    );
+                });
+                exceptions
+            };
             if exceptions * EXCEPTIONS_PER_MASK > area {
                 self.many_exceptions[source] = true;
                 continue;
             }
-            if exceptions > 0 {
+            if exceptions > 0 && whole_rows {
+                let run = mask.iter().zip(&target_active[run_start..run_start + area]);
+                for (position, (&m, &on)) in run.enumerate() {
+                    if m == 0 && on {
+                        self.exception_slots.push((run_start + position) as u32);
+                    }
+                }
+            } else if exceptions > 0 {
                 for_each_in_window(w, nk, |position, to| {
                     if mask[position] == 0 && target_active[to] {
                         self.exception_slots.push(to as u32);
@@ -232,11 +255,70 @@ impl DirectionIndex {
     }
 }
 
-/// Both directions' allowed sets of a scenario.
-#[derive(Debug, Clone, Default)]
+/// Forward areas up to this many entries have their backward sets transposed at build; larger
+/// ones when first asked for.
+const EAGER_TRANSPOSE_ENTRIES: usize = 1 << 24;
+
+/// Both directions' allowed sets of a scenario. The backward sets are the forward ones
+/// transposed. A large graph makes them when something first asks for them (a two-ended
+/// colony, the marks of a pruned run, the pair programme): a build with its exact optimum reads
+/// only the forward ones, and the backward masks and exceptions are half of a large seabed's
+/// memory. A small one makes them at build, so that the colonies' reads of them are plain loads
+/// (a `OnceLock` read is an acquire load, which cost a two-ended colony 3 % more instructions).
+#[derive(Debug, Clone)]
 pub(crate) struct AllowedSets {
     pub forward: DirectionIndex,
-    pub backward: DirectionIndex,
+    eager_backward: Option<DirectionIndex>,
+    backward: OnceLock<DirectionIndex>,
+    /// The backward windows, found at build (one pass over the forward masks; the memory
+    /// estimate counts their area), and their total area.
+    backward_windows: Vec<Window>,
+    backward_area: usize,
+    /// Segments, lateral and vertical grid sizes: what the transpose needs besides the masks.
+    shape: (usize, usize, usize),
+}
+
+impl AllowedSets {
+    /// The backward sets, transposed from the forward ones at build or on the first call.
+    /// `active` is the scenario's node activity, the one the sets were built with.
+    #[inline]
+    pub fn backward(&self, active: &[bool]) -> &DirectionIndex {
+        match &self.eager_backward {
+            Some(backward) => backward,
+            None => self.lazy_backward(active),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn lazy_backward(&self, active: &[bool]) -> &DirectionIndex {
+        self.backward.get_or_init(|| {
+            let (segments, ni, nk) = self.shape;
+            let mut backward = transpose(
+                &self.forward,
+                self.backward_windows.clone(),
+                segments,
+                ni,
+                nk,
+            );
+            backward.index_exceptions(active, ni * nk, nk, 0);
+            backward
+        })
+    }
+
+    /// Bytes the backward side holds: its windows, and its tables once transposed.
+    pub fn backward_heap_bytes(&self) -> usize {
+        self.backward_windows.capacity() * std::mem::size_of::<Window>()
+            + self
+                .eager_backward
+                .as_ref()
+                .map_or(0, DirectionIndex::heap_bytes)
+            + self.backward.get().map_or(0, DirectionIndex::heap_bytes)
+    }
+
+    pub fn backward_area(&self) -> usize {
+        self.backward_area
+    }
 }
 
 /// An upper bound on the memory a build plus one run needs, from the candidate windows alone
@@ -368,12 +450,17 @@ pub(crate) fn build(
                 }
                 let row = &verdicts[position..position + candidate_width];
                 let inside = base + (ti - w.i0 as usize) * width;
-                for (c, &verdict) in row.iter().enumerate() {
-                    if verdict == 1 {
-                        // Allowed levels lie inside the box, which starts at or before them.
-                        let tk = candidates.k0 as usize + c;
-                        forward.mask[inside + tk - w.k0 as usize] = 1;
-                    }
+                // Allowed levels lie inside the box and inside the candidates: the row's part in
+                // both is copied as one run (the rest of the box stays 0).
+                let (lo, hi) = (w.k0.max(candidates.k0), w.k1.min(candidates.k1));
+                if lo >= hi {
+                    return;
+                }
+                let (lo, hi) = (lo as usize, hi as usize);
+                let from_row = &row[lo - candidates.k0 as usize..hi - candidates.k0 as usize];
+                let into = &mut forward.mask[inside + lo - w.k0 as usize..][..hi - lo];
+                for (m, &verdict) in into.iter_mut().zip(from_row) {
+                    *m = u8::from(verdict == 1);
                 }
             });
         }
@@ -385,10 +472,23 @@ pub(crate) fn build(
         }
     }
     forward.start.push(forward.mask.len());
-    let backward = transpose(&forward, segments, ni, nk);
-    let mut sets = AllowedSets { forward, backward };
-    sets.forward.index_exceptions(active, slots, nk, 1);
-    sets.backward.index_exceptions(active, slots, nk, 0);
+    let backward_windows = backward_windows(&forward, segments, ni, nk);
+    let backward_area = backward_windows.iter().map(Window::area).sum();
+    forward.index_exceptions(active, slots, nk, 1);
+    let mut sets = AllowedSets {
+        forward,
+        eager_backward: None,
+        backward: OnceLock::new(),
+        backward_windows,
+        backward_area,
+        shape: (segments, ni, nk),
+    };
+    if sets.forward.total_area() <= EAGER_TRANSPOSE_ENTRIES {
+        let windows = std::mem::take(&mut sets.backward_windows);
+        let mut backward = transpose(&sets.forward, windows, segments, ni, nk);
+        backward.index_exceptions(active, slots, nk, 0);
+        sets.eager_backward = Some(backward);
+    }
     Ok(sets)
 }
 
@@ -396,9 +496,14 @@ pub(crate) fn build(
 #[derive(Debug)]
 pub(crate) struct Cancelled;
 
-/// The backward sets: `to` on plane a + 1 may move to `from` on plane a iff the forward move
-/// `from` → `to` is allowed.
-fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) -> DirectionIndex {
+/// The backward windows: per target of a forward move, the bounding box of the sources that
+/// may move to it, widened as [`widen_to_rows`] says (empty where none may).
+fn backward_windows(
+    forward: &DirectionIndex,
+    segments: usize,
+    ni: usize,
+    nk: usize,
+) -> Vec<Window> {
     let slots = ni * nk;
     let sources = segments * slots;
     let mut boxes = vec![
@@ -419,30 +524,50 @@ fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) ->
             }
             let mask = forward.mask(source);
             let (fi, fk) = ((from / nk) as u16, (from % nk) as u16);
-            for_each_in_window(w, nk, |position, to| {
-                if mask[position] == 1 {
-                    let b = &mut boxes[a * slots + to];
-                    b.i0 = b.i0.min(fi);
-                    b.i1 = b.i1.max(fi + 1);
-                    b.k0 = b.k0.min(fk);
-                    b.k1 = b.k1.max(fk + 1);
+            let width = (w.k1 - w.k0) as usize;
+            // Row by row over slices, so that the inner loop has no index to check.
+            for_each_window_row(w, nk, |position, _, row_start| {
+                let targets = &mut boxes[a * slots + row_start..][..width];
+                for (b, &allowed) in targets.iter_mut().zip(&mask[position..position + width]) {
+                    if allowed == 1 {
+                        b.i0 = b.i0.min(fi);
+                        b.i1 = b.i1.max(fi + 1);
+                        b.k0 = b.k0.min(fk);
+                        b.k1 = b.k1.max(fk + 1);
+                    }
                 }
             });
         }
     }
+    for b in &mut boxes {
+        *b = if b.i1 == 0 {
+            Window::default()
+        } else {
+            widen_to_rows(*b, nk)
+        };
+    }
+    boxes
+}
+
+/// The backward sets: `to` on plane a + 1 may move to `from` on plane a iff the forward move
+/// `from` → `to` is allowed; `windows` are [`backward_windows`].
+fn transpose(
+    forward: &DirectionIndex,
+    windows: Vec<Window>,
+    segments: usize,
+    ni: usize,
+    nk: usize,
+) -> DirectionIndex {
+    let slots = ni * nk;
+    let sources = segments * slots;
     let mut backward = DirectionIndex {
-        windows: vec![Window::default(); sources],
+        windows,
         start: Vec::with_capacity(sources + 1),
         ..DirectionIndex::default()
     };
     let mut total = 0;
-    for (source, b) in boxes.iter().enumerate() {
+    for w in &backward.windows {
         backward.start.push(total);
-        if b.i1 == 0 {
-            continue;
-        }
-        let w = widen_to_rows(*b, nk);
-        backward.windows[source] = w;
         total += w.area();
     }
     backward.start.push(total);
@@ -455,14 +580,20 @@ fn transpose(forward: &DirectionIndex, segments: usize, ni: usize, nk: usize) ->
                 continue;
             }
             let (fi, fk) = (from / nk, from % nk);
-            let mask_start = forward.start[source];
-            for_each_in_window(w, nk, |position, to| {
-                if forward.mask[mask_start + position] == 1 {
-                    let back = a * slots + to;
-                    let bw = backward.windows[back];
-                    let width = (bw.k1 - bw.k0) as usize;
-                    let inside = (fi - bw.i0 as usize) * width + (fk - bw.k0 as usize);
-                    backward.mask[backward.start[back] + inside] = 1;
+            let mask = forward.mask(source);
+            let width = (w.k1 - w.k0) as usize;
+            // Row by row over slices of the targets' windows and offsets (no index to check).
+            for_each_window_row(w, nk, |position, _, row_start| {
+                let back = a * slots + row_start;
+                let windows = &backward.windows[back..][..width];
+                let starts = &backward.start[back..][..width];
+                let row = &mask[position..position + width];
+                for ((bw, &start), &allowed) in windows.iter().zip(starts).zip(row) {
+                    if allowed == 1 {
+                        let back_width = (bw.k1 - bw.k0) as usize;
+                        let inside = (fi - bw.i0 as usize) * back_width + (fk - bw.k0 as usize);
+                        backward.mask[start + inside] = 1;
+                    }
                 }
             });
         }
