@@ -18,7 +18,9 @@ pub struct PathMeasures {
 
 /// The measures of the path `slots` (one slot per plane, start to goal), summed start to goal.
 /// Time and energy are `None` when the environment has no speed model for some segment (no
-/// currents, or a segment no speed can fly).
+/// currents, or a segment no speed can fly). With currents that change with time the time is
+/// the path's flown forward from the departure ([`Scenario::path_time`], the cost every table
+/// reports), not the sum of the time-independent estimates.
 pub fn path_measures(sc: &Scenario, slots: &[u32]) -> PathMeasures {
     let env = sc.environment();
     let mut length = 0.0;
@@ -40,7 +42,10 @@ pub fn path_measures(sc: &Scenario, slots: &[u32]) -> PathMeasures {
             }
         }
     }
-    if travel_s.is_none() {
+    if sc.is_time_varying() && slots.len() > 1 {
+        travel_s = sc.path_time(slots);
+    }
+    if travel_s.is_none() || speeds_mps.len() + 1 != slots.len() {
         speeds_mps.clear();
     }
     PathMeasures {

@@ -251,6 +251,9 @@ pub fn merge(out: &Path, shard_dirs: &[PathBuf], force: bool) -> Result<usize> {
     }
     let dirs: Vec<&PathBuf> = by_shard.into_values().collect();
     let owner = |id: usize| dirs[id % n];
+    for dir in &dirs {
+        journal::check_format(dir)?;
+    }
     // Every entry is checked before anything is written.
     for id in 0..spec.runs {
         let dir = owner(id);

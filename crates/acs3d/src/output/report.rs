@@ -52,14 +52,12 @@ pub struct MeasuresReport {
 }
 
 impl MeasuresReport {
-    /// The measures of the path `slots` of `scenario`.
+    /// The measures of the path `slots` of `scenario` ([`crate::tables::one_run::measures`], as
+    /// the tables give them).
     pub fn of(scenario: &acs3d_engine::Scenario, slots: &[u32]) -> MeasuresReport {
-        use acs3d_engine::Objective;
-        let m = acs3d_engine::path_measures(scenario, slots);
-        let in_km = scenario.unit() == "km"
-            || matches!(scenario.objective(), Objective::Time | Objective::Energy);
+        let m = crate::tables::one_run::measures(scenario, slots);
         MeasuresReport {
-            length_km: in_km.then_some(m.length),
+            length_km: m.length_km,
             travel_s: m.travel_s,
             energy_wh: m.energy_wh,
             speeds_mps: m.speeds_mps,

@@ -3,7 +3,9 @@
 //! of them refuses, in the same line (`FILE:LINE: what is wrong`), exit status 2.
 //!
 //! runs.csv: UTF-8, no column twice, at least one run, no run id twice, a known status, an ok
-//! run with a best no lower than its optimum, finite gaps and turning that are not negative.
+//! run with a best no lower than its optimum, finite gaps and turning that are not negative,
+//! measures (`length_km`, `travel_s`, `energy_wh`) finite and not negative or empty, and a
+//! `fifo` that is empty or one of its two words.
 //! convergence.csv (when the folder has it): rows of listed runs only, each run's iterations
 //! 0, 1, … in order and all of them, a best-so-far that never rises, never lies below the
 //! optimum and ends at the run's best.
@@ -14,7 +16,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use crate::support::error::input;
-use crate::tables::rows::{RunRow, TURNING_COLUMNS};
+use crate::tables::rows::{FIFO_VALUES, MEASURE_NUMBERS, RunRow, TURNING_COLUMNS};
 
 /// The statuses a run of `runs.csv` may have (docs/tables.md).
 pub const STATUSES: [&str; 2] = ["ok", "no_path"];
@@ -146,6 +148,31 @@ fn check_run(at: &str, row: &RunRow) -> Result<()> {
                 )));
             }
         }
+    }
+    check_measures(at, row)
+}
+
+/// The measure columns of one row of runs.csv, at `at`.
+fn check_measures(at: &str, row: &RunRow) -> Result<()> {
+    let id = row.run_id;
+    for (column, value) in MEASURE_NUMBERS
+        .iter()
+        .zip([row.length_km, row.travel_s, row.energy_wh])
+    {
+        if let Some(value) = value
+            && !(value.is_finite() && value >= 0.0)
+        {
+            return Err(input(format!(
+                "{at}: column `{column}`: `{value}` of run {id}, a finite number ≥ 0 or an empty field is needed"
+            )));
+        }
+    }
+    if !row.fifo.is_empty() && !FIFO_VALUES.contains(&row.fifo.as_str()) {
+        return Err(input(format!(
+            "{at}: column `fifo`: `{}` of run {id}, expected {} or an empty field",
+            row.fifo,
+            FIFO_VALUES.join(" or ")
+        )));
     }
     Ok(())
 }

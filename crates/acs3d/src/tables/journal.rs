@@ -6,7 +6,7 @@
 //! copied from another experiment or renamed to another run is detected and redone:
 //!
 //! ```text
-//! acs3d-journal 5 run 17 spec <spec_hash>
+//! acs3d-journal 6 run 17 spec <spec_hash>
 //! runs 1
 //! <runs.csv row>
 //! convergence 400
@@ -127,8 +127,43 @@ pub fn write_meta(dir: &Path, meta: &Meta) -> Result<()> {
 
 /// The format version written in the first line of every entry; entries of another version are
 /// redone. 3: paths rows carry `east,north,elevation_m`; 4: convergence rows carry `evaluations`;
-/// 5: runs rows carry the turning columns.
-pub const FORMAT: u32 = 5;
+/// 5: runs rows carry the turning columns; 6: runs rows carry the measure columns (`unit`,
+/// `length_km`, `travel_s`, `energy_wh`, `fifo`) and paths rows `speed_mps`.
+pub const FORMAT: u32 = 6;
+
+/// What changed in the tables at [`FORMAT`], for the message that refuses an older journal.
+const FORMAT_CHANGE: &str = "runs.csv gained the columns unit, length_km, travel_s, energy_wh and fifo, paths.csv the column speed_mps";
+
+/// Refuses, in one line, a folder whose journal was written in another [`FORMAT`] (an
+/// unfinished sweep of another acs3d version): its entries would be run again or misread, so
+/// `sweep --resume` and `merge` stop instead. Only the first line of one entry is read.
+pub fn check_format(dir: &Path) -> Result<()> {
+    use std::io::BufRead as _;
+    let Ok(entries) = std::fs::read_dir(journal_dir(dir)) else {
+        return Ok(());
+    };
+    let entry = entries.flatten().find(|e| {
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        name.starts_with("run-") && name.ends_with(".csv")
+    });
+    let Some(file) = entry.and_then(|e| std::fs::File::open(e.path()).ok()) else {
+        return Ok(());
+    };
+    let mut head = String::new();
+    let _ = std::io::BufReader::new(file).read_line(&mut head);
+    let mut words = head.split(' ');
+    match (words.next(), words.next()) {
+        (Some("acs3d-journal"), Some(version)) if version != FORMAT.to_string() => {
+            Err(crate::support::error::input(format!(
+                "{}: journal of format {version}, written by another acs3d version (this one reads format {FORMAT}: {FORMAT_CHANGE}): its runs cannot be resumed or merged; start the sweep again with --force, or finish it with the acs3d that started it",
+                dir.display()
+            )))
+        }
+        // This format, or damaged: each entry's own check redoes a damaged one.
+        _ => Ok(()),
+    }
+}
 
 /// The bytes of run `id`'s journal entry, for the experiment with this spec hash.
 pub fn encode(id: usize, spec_hash: &str, rows: &RunRows) -> String {
@@ -299,6 +334,11 @@ mod tests {
                     max_deg: 45.25,
                     turns_over_1deg: 2,
                 }),
+                unit: "Wh".into(),
+                length_km: Some(26.5),
+                travel_s: None,
+                energy_wh: Some(0.125),
+                fifo: "not-guaranteed".into(),
             },
             convergence: iterations
                 .iter()

@@ -60,6 +60,7 @@ pub fn run_rows(
     let optimum = record
         .map(|r| r.optimum)
         .or_else(|| scenario.optimum().map(|o| o.cost));
+    let measured = best.map(|b| measures(scenario, &b.slots));
     // A parameter that does not apply to the variant is an empty field.
     let params = crate::input::registry::columns()
         .map(|param| {
@@ -90,6 +91,11 @@ pub fn run_rows(
         status: status.to_string(),
         // Always computed (the journal keeps it); runs.csv shows it only when the experiment asks.
         turning: best.map(|b| scenario.turning(&b.slots)),
+        unit: scenario.unit().to_string(),
+        length_km: measured.as_ref().and_then(|m| m.length_km),
+        travel_s: measured.as_ref().and_then(|m| m.travel_s),
+        energy_wh: measured.as_ref().and_then(|m| m.energy_wh),
+        fifo: fifo_text(scenario).to_string(),
     };
     let convergence = record
         .map(|r| {
@@ -111,7 +117,10 @@ pub fn run_rows(
         })
         .unwrap_or_default();
     let paths = best
-        .map(|b| path_rows(label.run_id, scenario, &b.slots))
+        .map(|b| {
+            let speeds = measured.as_ref().map_or(&[][..], |m| &m.speeds_mps[..]);
+            path_rows(label.run_id, scenario, &b.slots, speeds)
+        })
         .unwrap_or_default();
     RunRows {
         runs,
@@ -121,6 +130,45 @@ pub fn run_rows(
             run_id: label.run_id as u64,
             wall_seconds: Num(wall_seconds),
         },
+    }
+}
+
+/// What a path measures besides its cost, as the tables and the reports of `run` and `optimum`
+/// give it ([`acs3d_engine::path_measures`]): the length in km where the scenario is in km (a
+/// length objective in km, or the time and energy objectives, whose model is in km), the time
+/// (s) and the speed of each segment (m/s) with a vehicle speed model, and the energy (Wh) with
+/// a power model; each `None` (the speeds empty) where the scenario does not define it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Measures {
+    pub length_km: Option<f64>,
+    pub travel_s: Option<f64>,
+    pub energy_wh: Option<f64>,
+    pub speeds_mps: Vec<f64>,
+}
+
+/// The [`Measures`] of the path `slots` of `scenario`.
+pub fn measures(scenario: &Scenario, slots: &[u32]) -> Measures {
+    use acs3d_engine::Objective;
+    let m = acs3d_engine::path_measures(scenario, slots);
+    let in_km = scenario.unit() == "km"
+        || matches!(scenario.objective(), Objective::Time | Objective::Energy);
+    Measures {
+        length_km: in_km.then_some(m.length),
+        travel_s: m.travel_s,
+        energy_wh: m.energy_wh,
+        speeds_mps: m.speeds_mps,
+    }
+}
+
+/// The `fifo` field of `runs.csv`: whether the exact earliest-arrival optimum of currents that
+/// change with time held FIFO on every move it probed ([`acs3d_engine::FifoReport`]); empty when
+/// costs do not depend on the time (or the optimum was not computed).
+pub fn fifo_text(scenario: &Scenario) -> &'static str {
+    use crate::tables::rows::FIFO_VALUES;
+    match scenario.fifo() {
+        Some(f) if f.guaranteed() => FIFO_VALUES[0],
+        Some(_) => FIFO_VALUES[1],
+        None => "",
     }
 }
 
@@ -164,8 +212,14 @@ pub fn nodes(scenario: &Scenario, slots: &[u32]) -> Vec<Node> {
         .collect()
 }
 
-/// `paths.csv` rows of a path.
-pub fn path_rows(run_id: usize, scenario: &Scenario, slots: &[u32]) -> Vec<PathRow> {
+/// `paths.csv` rows of a path; `speeds_mps` holds one speed per segment (empty without a speed
+/// model), written on the segment's first node.
+pub fn path_rows(
+    run_id: usize,
+    scenario: &Scenario,
+    slots: &[u32],
+    speeds_mps: &[f64],
+) -> Vec<PathRow> {
     nodes(scenario, slots)
         .iter()
         .enumerate()
@@ -181,6 +235,7 @@ pub fn path_rows(run_id: usize, scenario: &Scenario, slots: &[u32]) -> Vec<PathR
             east: Num(n.east),
             north: Num(n.north),
             elevation_m: Num(n.elevation_m),
+            speed_mps: num(speeds_mps.get(position).copied()),
         })
         .collect()
 }

@@ -188,6 +188,7 @@ fn check_folder(dir: &Path, meta: &Meta, opts: &SweepOptions) -> Result<FolderPl
     match journal::read_meta(dir) {
         Ok(Some(old)) if old == *meta => {
             if opts.resume {
+                journal::check_format(dir)?;
                 return Ok(FolderPlan::Use);
             }
             if opts.force {

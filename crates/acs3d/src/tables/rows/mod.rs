@@ -35,6 +35,15 @@ const RUNS_TAIL: [&str; 9] = [
 /// The turning columns of `runs.csv` (the best path's [`acs3d_engine::Turning`]), after
 /// [`RUNS_TAIL`]; a table has them only when its experiment asks for them ([`table_columns`]).
 pub const TURNING_COLUMNS: [&str; 3] = ["turning_deg", "largest_turn_deg", "turns_over_1deg"];
+/// The measure columns of `runs.csv`, last in every table: the unit of `best` and `optimum`, the
+/// best path's [`acs3d_engine::path_measures`] (as `run --json` reports them), and whether the
+/// earliest-arrival optimum of currents that change with time was exact (FIFO, docs/currents.md).
+pub const MEASURE_COLUMNS: [&str; 5] = ["unit", "length_km", "travel_s", "energy_wh", "fifo"];
+/// The numeric [`MEASURE_COLUMNS`].
+pub const MEASURE_NUMBERS: [&str; 3] = ["length_km", "travel_s", "energy_wh"];
+/// The values of `fifo` (the words of `optimum --departures`'s column of that name); empty for a
+/// scenario whose costs do not depend on the time.
+pub const FIFO_VALUES: [&str; 2] = ["guaranteed", "not-guaranteed"];
 
 /// Every column of `runs.csv`, in order.
 pub fn runs_columns() -> Vec<&'static str> {
@@ -42,6 +51,7 @@ pub fn runs_columns() -> Vec<&'static str> {
     columns.extend(crate::input::registry::axis_names());
     columns.extend(RUNS_TAIL);
     columns.extend(TURNING_COLUMNS);
+    columns.extend(MEASURE_COLUMNS);
     columns
 }
 
@@ -51,7 +61,7 @@ pub fn runs_columns() -> Vec<&'static str> {
 ///
 /// The [`TURNING_COLUMNS`] come last, with `turning` (the experiment's `turning_columns`,
 /// docs/tables.md): a rule of the experiment, not of the rows, so that they are there even when
-/// no run found a path.
+/// no run found a path. The [`MEASURE_COLUMNS`] follow them in every table.
 ///
 /// [`Column::WhenUsed`]: acs3d_engine::params::Column::WhenUsed
 pub fn table_columns(rows: &[RunRow], turning: bool) -> Vec<&'static str> {
@@ -71,6 +81,7 @@ pub fn table_columns(rows: &[RunRow], turning: bool) -> Vec<&'static str> {
     if turning {
         columns.extend(TURNING_COLUMNS);
     }
+    columns.extend(MEASURE_COLUMNS);
     columns
 }
 
@@ -85,7 +96,8 @@ pub fn runs_column(name: &str) -> Option<usize> {
 }
 pub const CONVERGENCE_HEADER: &str = "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best,evaluations";
 pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
-pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z,east,north,elevation_m";
+pub const PATHS_HEADER: &str =
+    "run_id,position,plane,i,k,x,y,z,east,north,elevation_m,speed_mps";
 pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
 
 /// A float as the tables write it: Rust's shortest round-trip `{}` ("1", not "1.0").
@@ -134,6 +146,7 @@ impl Pinned for ConvergenceRow {
 
 impl Pinned for PathRow {
     const HEADER: &'static str = PATHS_HEADER;
+    const ADDED: &'static [&'static str] = &["speed_mps"];
 }
 
 impl Pinned for TimingRow {
@@ -176,6 +189,10 @@ pub struct PathRow {
     pub east: Num,
     pub north: Num,
     pub elevation_m: Num,
+    /// The through-water speed (m/s) held from this node to the next; empty on the goal, without
+    /// a vehicle speed model, or read from a table written before the column existed.
+    #[serde(default)]
+    pub speed_mps: Option<Num>,
 }
 
 /// One row of `timings.csv`.
@@ -277,6 +294,16 @@ pub struct RunRow {
     /// The best path's turning (`turning_deg`, `largest_turn_deg`, `turns_over_1deg`); `None`
     /// without a path, or read from a table without those columns.
     pub turning: Option<acs3d_engine::Turning>,
+    /// The unit of `best` and `optimum` ([`acs3d_engine::Scenario::unit`]: km, s, Wh, …); empty
+    /// when read from a table without the column.
+    pub unit: String,
+    /// The best path's length (km), time (s) and energy (Wh), each `None` where the scenario
+    /// does not define it (docs/tables.md) or without a path.
+    pub length_km: Option<f64>,
+    pub travel_s: Option<f64>,
+    pub energy_wh: Option<f64>,
+    /// One of [`FIFO_VALUES`] for currents that change with time, else empty.
+    pub fifo: String,
 }
 
 fn opt_text<T: fmt::Display>(x: Option<T>) -> String {
@@ -315,6 +342,11 @@ impl RunRow {
             opt_text(self.turning.map(|t| t.total_deg)),
             opt_text(self.turning.map(|t| t.max_deg)),
             opt_text(self.turning.map(|t| t.turns_over_1deg)),
+            self.unit.clone(),
+            opt_text(self.length_km),
+            opt_text(self.travel_s),
+            opt_text(self.energy_wh),
+            self.fifo.clone(),
         ]);
         fields.join(",")
     }
@@ -371,6 +403,11 @@ impl RunRow {
                 }
                 _ => None,
             },
+            unit: header.text(rec, "unit").unwrap_or_default().to_string(),
+            length_km: header.added(rec, "length_km")?,
+            travel_s: header.added(rec, "travel_s")?,
+            energy_wh: header.added(rec, "energy_wh")?,
+            fifo: header.text(rec, "fifo").unwrap_or_default().to_string(),
         })
     }
 
