@@ -1,12 +1,14 @@
 //! `acs3d summary`: the suite table of a sweep folder (docs/suite.md), from its runs.csv alone:
-//! per scenario × variant × cell, the runs with a path, the median gap, the median turning of the
-//! best paths and the median number of dead ants, as Markdown.
+//! per scenario × variant × cell, the runs with a path, the median best cost in the scenario's
+//! unit, the median gap, the median turning of the best paths and the median number of dead ants,
+//! as Markdown.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::Result;
 
+use crate::support::digits::{BASE_DIGITS, significant};
 use crate::support::error::input;
 use crate::tables::rows::{RunRow, TURNING_COLUMNS};
 
@@ -18,6 +20,10 @@ pub struct SummaryLine {
     pub cell: String,
     pub runs: usize,
     pub with_path: usize,
+    /// Median best cost over the runs with a path, `None` without one.
+    pub median_best: Option<f64>,
+    /// The unit of the costs (runs.csv's `unit`: km, s, Wh, …), empty in a table without it.
+    pub unit: String,
     /// Median of the relative gaps (a run without a path counts as +∞), `None` when that median
     /// is +∞ (more than half the runs found no path, or half with an even count).
     pub median_gap: Option<f64>,
@@ -75,7 +81,14 @@ pub fn lines(rows: &[RunRow]) -> Vec<SummaryLine> {
                 .iter()
                 .filter_map(|r| r.dead_ants.map(|d| d as f64))
                 .collect();
+            let best = runs
+                .iter()
+                .filter(|r| ok(r))
+                .filter_map(|r| r.best)
+                .collect();
             SummaryLine {
+                median_best: median(best),
+                unit: runs.first().map(|r| r.unit.clone()).unwrap_or_default(),
                 with_path: runs.iter().filter(|r| ok(r)).count(),
                 runs: runs.len(),
                 median_gap: median(gaps).filter(|g| g.is_finite()),
@@ -99,11 +112,25 @@ pub fn markdown(lines: &[SummaryLine], turning: bool) -> String {
     };
     let _ = writeln!(
         s,
-        "| scenario | variant | cell | runs with a path | median gap |{turning_head} median dead ants |"
+        "| scenario | variant | cell | runs with a path | median best | median gap |{turning_head} median dead ants |"
     );
     let turning_rule = if turning { " ---: |" } else { "" };
-    let _ = writeln!(s, "| --- | --- | --- | ---: | ---: |{turning_rule} ---: |");
+    let _ = writeln!(
+        s,
+        "| --- | --- | --- | ---: | ---: | ---: |{turning_rule} ---: |"
+    );
     for l in lines {
+        let best = l.median_best.map_or_else(
+            || "–".to_string(),
+            |b| {
+                let value = significant(b, BASE_DIGITS);
+                if l.unit.is_empty() {
+                    value
+                } else {
+                    format!("{value} {}", l.unit)
+                }
+            },
+        );
         let gap = l
             .median_gap
             .map_or_else(|| "none".to_string(), |g| format!("{:.4} %", 100.0 * g));
@@ -120,7 +147,7 @@ pub fn markdown(lines: &[SummaryLine], turning: bool) -> String {
             .map_or_else(|| "–".to_string(), |d| format!("{d}"));
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {}/{} | {gap} |{turning_cell} {dead} |",
+            "| {} | {} | {} | {}/{} | {best} | {gap} |{turning_cell} {dead} |",
             l.scenario, l.variant, l.cell, l.with_path, l.runs
         );
     }

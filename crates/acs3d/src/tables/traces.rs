@@ -31,6 +31,8 @@ pub struct Group {
     pub variant: String,
     pub cell: CellKey,
     pub optimum: f64,
+    /// The unit of the costs (runs.csv's `unit`), empty in a table without it.
+    pub unit: String,
     /// The parameter columns of runs.csv that apply (name, value), for export attributes.
     pub params: Vec<(String, String)>,
     /// Indices into [`Traces::runs`], in run-id order.
@@ -232,6 +234,7 @@ fn read(runs_csv: &Path, convergence: &Path) -> Result<Traces> {
                 variant: row.variant.clone(),
                 cell: row.cell.clone(),
                 optimum,
+                unit: row.unit.clone(),
                 params,
                 runs: Vec::new(),
             });

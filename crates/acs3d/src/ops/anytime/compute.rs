@@ -54,10 +54,13 @@ pub struct ErtRow {
     pub ert: Option<Num>,
     pub ert_low: Option<Num>,
     pub ert_high: Option<Num>,
+    /// The unit of `target` (a cost: runs.csv's `unit`, km, s, Wh, …); empty when read from a
+    /// runs.csv without it.
+    pub unit: String,
 }
 
 pub const ERT_HEADER: &str =
-    "scenario,variant,cell,epsilon,target,runs,successes,ert,ert_low,ert_high";
+    "scenario,variant,cell,epsilon,target,runs,successes,ert,ert_low,ert_high,unit";
 
 /// One row of `anytime_ecdf.csv`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -105,7 +108,7 @@ pub fn precision_bounds(epsilons: &[f64]) -> Option<(f64, f64)> {
 /// ERT rows of one group of runs, one per target.
 fn ert_rows(
     (scenario, variant, cell): (&str, &str, &str),
-    optimum: f64,
+    (optimum, unit): (f64, &str),
     runs: &[&Trace],
     settings: &Settings,
 ) -> Result<Vec<ErtRow>> {
@@ -136,6 +139,7 @@ fn ert_rows(
             ert: num(e.is_finite().then_some(e)),
             ert_low: num(range.map(|r| r.0)),
             ert_high: num(range.map(|r| r.1)),
+            unit: unit.to_string(),
         });
     }
     Ok(rows)
@@ -221,7 +225,7 @@ pub fn tables(traces: &Traces, settings: &Settings) -> Result<(Vec<ErtRow>, Vec<
             let cell = g.cell.to_string();
             let label = (g.scenario.as_str(), g.variant.as_str(), cell.as_str());
             Ok((
-                ert_rows(label, g.optimum, &runs, settings)?,
+                ert_rows(label, (g.optimum, &g.unit), &runs, settings)?,
                 ecdf_rows(label, &runs, &settings.epsilons)?,
             ))
         })
@@ -283,8 +287,9 @@ mod tests {
             draws: 50,
             seed: 1,
         };
-        let rows = ert_rows(("s", "v", "default"), 4.0, &[&a, &b], &settings).unwrap();
-        // target = optimum · (1 + ε)
+        let rows = ert_rows(("s", "v", "default"), (4.0, "km"), &[&a, &b], &settings).unwrap();
+        // target = optimum · (1 + ε), in the optimum's unit
+        assert!(rows.iter().all(|r| r.unit == "km"));
         assert_eq!(
             rows.iter().map(|r| r.target.0).collect::<Vec<_>>(),
             vec![8.0, 4.8, 4.0]
@@ -299,7 +304,7 @@ mod tests {
             epsilons: vec![0.0],
             ..settings
         };
-        let rows = ert_rows(("s", "v", "default"), 4.0, &[&b], &none).unwrap();
+        let rows = ert_rows(("s", "v", "default"), (4.0, "km"), &[&b], &none).unwrap();
         assert_eq!(
             (rows[0].ert, rows[0].ert_low, rows[0].ert_high),
             (None, None, None)

@@ -29,6 +29,8 @@ pub(super) struct Run {
     pub(super) missing: u64,
     /// The best path's turning (runs.csv's turning columns), `None` without a path.
     pub(super) turning: Option<acs3d_engine::Turning>,
+    /// The unit of `best` and `optimum` (runs.csv's `unit`; empty in a table without it).
+    pub(super) unit: String,
 }
 
 /// The runs of `runs.csv`; with `need_status` (the metric `success`), a `status` other than `ok`
@@ -90,6 +92,7 @@ pub(super) fn read_runs(path: &Path, need_status: bool) -> Result<Vec<Run>> {
             } else {
                 None
             },
+            unit: row.unit,
             iterations,
             optimum,
             hit1: None,

@@ -220,6 +220,9 @@ pub struct ComparisonRow {
     pub ci_high: f64,
     /// The verdict.
     pub verdict: Verdict,
+    /// The unit of the medians of `final` (a cost: runs.csv's `unit`, km, s, Wh, …), shown in
+    /// comparison.md's metric column; empty for the other metrics and for a table without it.
+    pub unit: String,
 }
 
 /// A variant cell without a matching baseline cell.

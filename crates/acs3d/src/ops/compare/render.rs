@@ -47,7 +47,13 @@ pub const COLUMNS: [Column; 17] = [
     col(
         "metric",
         |r| r.metric.name().to_owned(),
-        Some(Shown("metric", false, |r| r.metric.name().to_owned())),
+        Some(Shown("metric", false, |r| {
+            if r.unit.is_empty() {
+                r.metric.name().to_owned()
+            } else {
+                format!("{} ({})", r.metric.name(), r.unit)
+            }
+        })),
     ),
     col(
         "variant",
@@ -262,7 +268,7 @@ pub(super) fn markdown(
         out.push_str(&fmt_row(row));
     }
     out.push_str(
-        "\n`final`: final best cost (no path = inf). `hit1`: first iteration within 1 % of the \
+        "\n`final`: final best cost, in the scenario's unit (no path = inf). `hit1`: first iteration within 1 % of the \
          optimum; runs that never get there count as the iteration budget. `auc`: sum over \
          iterations of the relative gap.\n",
     );
@@ -346,7 +352,20 @@ mod tests {
             ci_low: 3.674e-4,
             ci_high: 0.3956,
             verdict: Verdict::Worse,
+            unit: "km".into(),
         }
+    }
+
+    #[test]
+    fn the_metric_column_names_the_unit_of_a_cost() {
+        let md = markdown(&[row(150.0, 149.0)], &[], &CompareOptions::default());
+        assert!(md.contains("| final (km) |"), "{md}");
+        let none = ComparisonRow {
+            unit: String::new(),
+            ..row(150.0, 149.0)
+        };
+        let md = markdown(&[none], &[], &CompareOptions::default());
+        assert!(md.contains("| final |"), "{md}");
     }
 
     /// The median cells of one row of `comparison.md`.

@@ -164,6 +164,10 @@ pub(super) fn compare_groups(
         ci_low: t.ci.low,
         ci_high: t.ci.high,
         verdict: Verdict::NoSignificantDifference,
+        unit: match (metric, g.runs.first()) {
+            (Metric::Final, Some(&i)) => runs[i].unit.clone(),
+            _ => String::new(),
+        },
     }))
 }
 

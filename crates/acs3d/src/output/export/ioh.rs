@@ -195,6 +195,10 @@ pub fn files(dir: &Path, traces: &Traces) -> Result<Vec<(PathBuf, String)>> {
                 json!({"optimum": format!("{}", g.optimum)}),
                 json!({"objective": "gap = (cost - optimum) / optimum"}),
             ];
+            // The optimum's unit (a cost), where runs.csv names it.
+            if !g.unit.is_empty() {
+                attributes.insert(3, json!({"unit": g.unit}));
+            }
             for (name, value) in &g.params {
                 attributes.push(json!({ name.clone(): value }));
             }
