@@ -3,7 +3,7 @@
 //! of them refuses, in the same line (`FILE:LINE: what is wrong`), exit status 2.
 //!
 //! runs.csv: UTF-8, no column twice, at least one run, no run id twice, a known status, an ok
-//! run with a best no lower than its optimum, finite gaps and turning that are not negative,
+//! run with a best no lower than its optimum (when that is proven: FIFO held), finite gaps and turning that are not negative,
 //! measures (`length_km`, `travel_s`, `energy_wh`) finite and not negative or empty, and a
 //! `fifo` that is empty or one of its two words.
 //! convergence.csv (when the folder has it): rows of listed runs only, each run's iterations
@@ -123,6 +123,7 @@ fn check_run(at: &str, row: &RunRow) -> Result<()> {
         _ => {}
     }
     if let (Some(best), Some(optimum)) = (row.best, row.optimum)
+        && proven(row)
         && best < optimum * (1.0 - BELOW_OPTIMUM_SLACK)
     {
         return Err(input(format!(
@@ -130,10 +131,10 @@ fn check_run(at: &str, row: &RunRow) -> Result<()> {
         )));
     }
     if let Some(gap) = row.gap
-        && !(gap.is_finite() && gap >= -BELOW_OPTIMUM_SLACK)
+        && !(gap.is_finite() && (gap >= -BELOW_OPTIMUM_SLACK || !proven(row)))
     {
         return Err(input(format!(
-            "{at}: column `gap`: `{gap}` of run {id}, a finite number ≥ 0 is needed"
+            "{at}: column `gap`: `{gap}` of run {id}, a finite number ≥ 0 is needed (negative only where fifo is not-guaranteed)"
         )));
     }
     if let Some(t) = &row.turning {
@@ -150,6 +151,13 @@ fn check_run(at: &str, row: &RunRow) -> Result<()> {
         }
     }
     check_measures(at, row)
+}
+
+/// Whether the row's optimum is a proven lower bound: not when the earliest-arrival optimum of
+/// currents that change with time could not guarantee FIFO (`fifo = not-guaranteed`), where a
+/// colony's path may be faster than it (docs/tables.md).
+fn proven(row: &RunRow) -> bool {
+    row.fifo != FIFO_VALUES[1]
 }
 
 /// The measure columns of one row of runs.csv, at `at`.
@@ -237,6 +245,7 @@ fn check_convergence(path: &Path, rows: &[RunRow], line_of: &HashMap<u64, usize>
             }
             (Some(b), _) => {
                 if let Some(optimum) = row.optimum
+                    && proven(row)
                     && b < optimum * (1.0 - BELOW_OPTIMUM_SLACK)
                 {
                     return Err(input(format!(
