@@ -163,7 +163,7 @@ fn run_json_and_out_tables() {
     let path = std::fs::read_to_string(t.path().join("r/paths.csv")).unwrap();
     assert_eq!(
         path.lines().next().unwrap(),
-        "run_id,position,plane,i,k,x,y,z,east,north,elevation_m"
+        "run_id,position,plane,i,k,x,y,z,east,north,elevation_m,speed_mps"
     );
     assert_eq!(path.lines().count(), 23);
     // the text summary

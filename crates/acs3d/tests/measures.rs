@@ -79,7 +79,7 @@ fn an_energy_sweep_records_length_time_energy_and_speeds_and_names_wh_everywhere
     assert_eq!(
         tail,
         ["unit", "length_km", "travel_s", "energy_wh", "fifo"],
-        "the measure columns come last"
+        "the measure columns follow status (no turning columns here)"
     );
     let at = |name| column(&header, name);
     let mut energy_runs = 0;
@@ -173,6 +173,15 @@ fn an_energy_sweep_records_length_time_energy_and_speeds_and_names_wh_everywhere
         let expected = if r[scenario_at] == "norkyst-energy" { "Wh" } else { "km" };
         assert_eq!(r[unit_at], expected);
     }
+    // The figures' cost axis.
+    let o = acs3d(d, &["plot", "energy"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(
+        dir.join("figures")
+            .join("convergence_norkyst-energy_default.svg"),
+    )
+    .expect("convergence figure");
+    assert!(svg.contains("best-so-far cost (Wh)"));
 }
 
 #[test]

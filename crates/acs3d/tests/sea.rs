@@ -173,7 +173,7 @@ fn paths_carry_map_coordinates_and_geojson_is_written_for_gis_tools() {
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(d.join("out/paths.csv")).unwrap();
     assert!(
-        csv.starts_with("run_id,position,plane,i,k,x,y,z,east,north,elevation_m\n"),
+        csv.starts_with("run_id,position,plane,i,k,x,y,z,east,north,elevation_m,speed_mps\n"),
         "{csv}"
     );
     let run: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();

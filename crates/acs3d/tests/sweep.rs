@@ -184,7 +184,7 @@ fn csv_headers_are_pinned() {
     };
     assert_eq!(
         header("runs.csv"),
-        "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,tau0,backward_share,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status"
+        "run_id,scenario,variant,cell,ants,iterations,q0,rho,mu,beta,critical_t,heuristic,tau0,backward_share,global_rule,seed_index,seed,best,best_iteration,optimum,gap,dead_ants,status,unit,length_km,travel_s,energy_wh,fifo"
     );
     assert_eq!(
         header("convergence.csv"),
@@ -196,7 +196,7 @@ fn csv_headers_are_pinned() {
     );
     assert_eq!(
         header("paths.csv"),
-        "run_id,position,plane,i,k,x,y,z,east,north,elevation_m"
+        "run_id,position,plane,i,k,x,y,z,east,north,elevation_m,speed_mps"
     );
     assert_eq!(header("timings.csv"), "run_id,wall_seconds");
     let exp = std::fs::read_to_string(t.path().join("out/experiment.toml")).unwrap();
@@ -481,13 +481,26 @@ fn a_scenario_without_a_path_gives_no_path_rows_not_an_abort() {
     );
     sweep(t.path(), "e.toml", "o", &[]);
     let runs = std::fs::read_to_string(t.path().join("o/runs.csv")).unwrap();
+    let at = runs
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "status")
+        .unwrap();
     let status: Vec<&str> = runs
         .lines()
         .skip(1)
-        .map(|l| l.rsplit(',').next().unwrap())
+        .map(|l| l.split(',').nth(at).unwrap())
         .collect();
     assert_eq!(status, ["no_path", "no_path", "ok", "ok"]);
-    assert!(runs.lines().nth(1).unwrap().ends_with(",,,,,,no_path"));
+    // No best, iteration or gap, and no measures of a path (the unit of the spheres remains).
+    assert!(
+        runs.lines()
+            .nth(1)
+            .unwrap()
+            .ends_with(",,,,,,no_path,units,,,,")
+    );
 }
 
 #[test]

@@ -365,7 +365,7 @@ mod tests {
             ..row(150.0, 149.0)
         };
         let md = markdown(&[none], &[], &CompareOptions::default());
-        assert!(md.contains("| final |"), "{md}");
+        assert!(md.contains("| final  |") && !md.contains("final ("), "{md}");
     }
 
     /// The median cells of one row of `comparison.md`.

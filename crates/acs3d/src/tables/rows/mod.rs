@@ -32,10 +32,10 @@ const RUNS_TAIL: [&str; 9] = [
     "dead_ants",
     "status",
 ];
-/// The turning columns of `runs.csv` (the best path's [`acs3d_engine::Turning`]), after
-/// [`RUNS_TAIL`]; a table has them only when its experiment asks for them ([`table_columns`]).
+/// The turning columns of `runs.csv` (the best path's [`acs3d_engine::Turning`]), last, after
+/// [`MEASURE_COLUMNS`]; a table has them only when its experiment asks for them ([`table_columns`]).
 pub const TURNING_COLUMNS: [&str; 3] = ["turning_deg", "largest_turn_deg", "turns_over_1deg"];
-/// The measure columns of `runs.csv`, last in every table: the unit of `best` and `optimum`, the
+/// The measure columns of `runs.csv`, in every table after [`RUNS_TAIL`]: the unit of `best` and `optimum`, the
 /// best path's [`acs3d_engine::path_measures`] (as `run --json` reports them), and whether the
 /// earliest-arrival optimum of currents that change with time was exact (FIFO, docs/currents.md).
 pub const MEASURE_COLUMNS: [&str; 5] = ["unit", "length_km", "travel_s", "energy_wh", "fifo"];
@@ -50,8 +50,8 @@ pub fn runs_columns() -> Vec<&'static str> {
     let mut columns = RUNS_LEAD.to_vec();
     columns.extend(crate::input::registry::axis_names());
     columns.extend(RUNS_TAIL);
-    columns.extend(TURNING_COLUMNS);
     columns.extend(MEASURE_COLUMNS);
+    columns.extend(TURNING_COLUMNS);
     columns
 }
 
@@ -61,7 +61,7 @@ pub fn runs_columns() -> Vec<&'static str> {
 ///
 /// The [`TURNING_COLUMNS`] come last, with `turning` (the experiment's `turning_columns`,
 /// docs/tables.md): a rule of the experiment, not of the rows, so that they are there even when
-/// no run found a path. The [`MEASURE_COLUMNS`] follow them in every table.
+/// no run found a path. The [`MEASURE_COLUMNS`] come before them, in every table.
 ///
 /// [`Column::WhenUsed`]: acs3d_engine::params::Column::WhenUsed
 pub fn table_columns(rows: &[RunRow], turning: bool) -> Vec<&'static str> {
@@ -78,10 +78,10 @@ pub fn table_columns(rows: &[RunRow], turning: bool) -> Vec<&'static str> {
         }
     }
     columns.extend(RUNS_TAIL);
+    columns.extend(MEASURE_COLUMNS);
     if turning {
         columns.extend(TURNING_COLUMNS);
     }
-    columns.extend(MEASURE_COLUMNS);
     columns
 }
 
@@ -339,14 +339,14 @@ impl RunRow {
             opt_text(self.gap),
             opt_text(self.dead_ants),
             self.status.clone(),
-            opt_text(self.turning.map(|t| t.total_deg)),
-            opt_text(self.turning.map(|t| t.max_deg)),
-            opt_text(self.turning.map(|t| t.turns_over_1deg)),
             self.unit.clone(),
             opt_text(self.length_km),
             opt_text(self.travel_s),
             opt_text(self.energy_wh),
             self.fifo.clone(),
+            opt_text(self.turning.map(|t| t.total_deg)),
+            opt_text(self.turning.map(|t| t.max_deg)),
+            opt_text(self.turning.map(|t| t.turns_over_1deg)),
         ]);
         fields.join(",")
     }
