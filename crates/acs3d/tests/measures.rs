@@ -90,7 +90,11 @@ fn an_energy_sweep_records_length_time_energy_and_speeds_and_names_wh_everywhere
             number(&row[at("travel_s")]),
             number(&row[at("energy_wh")]),
         );
-        assert_eq!(row[at("fifo")], "", "steady and still scenarios have no FIFO verdict");
+        assert_eq!(
+            row[at("fifo")],
+            "",
+            "steady and still scenarios have no FIFO verdict"
+        );
         match row[at("scenario")].as_str() {
             "norkyst-energy" => {
                 assert_eq!(row[at("unit")], "Wh");
@@ -102,7 +106,10 @@ fn an_energy_sweep_records_length_time_energy_and_speeds_and_names_wh_everywhere
                 // Flown at 0.5 … 1.5 m/s: between 26 km / 1.5 m/s and 30 km / 0.5 m/s (currents
                 // aside, within a factor of 2).
                 let time = time.expect("travel_s");
-                assert!(time > 26_000.0 / 1.5 / 2.0 && time < 30_000.0 / 0.5 * 2.0, "{time}");
+                assert!(
+                    time > 26_000.0 / 1.5 / 2.0 && time < 30_000.0 / 0.5 * 2.0,
+                    "{time}"
+                );
                 energy_runs += 1;
             }
             "paper-seabed" => {
@@ -165,12 +172,13 @@ fn an_energy_sweep_records_length_time_energy_and_speeds_and_names_wh_everywhere
     let o = acs3d(d, &["anytime", "energy"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let (ert_header, erts) = csv(&dir.join("anytime.csv"));
-    let (scenario_at, unit_at) = (
-        column(&ert_header, "scenario"),
-        column(&ert_header, "unit"),
-    );
+    let (scenario_at, unit_at) = (column(&ert_header, "scenario"), column(&ert_header, "unit"));
     for r in &erts {
-        let expected = if r[scenario_at] == "norkyst-energy" { "Wh" } else { "km" };
+        let expected = if r[scenario_at] == "norkyst-energy" {
+            "Wh"
+        } else {
+            "km"
+        };
         assert_eq!(r[unit_at], expected);
     }
     // The figures' cost axis.
@@ -303,7 +311,10 @@ fn a_journal_of_the_former_format_is_refused_on_resume_and_merge_in_one_line() {
     let o = acs3d(d, &["sweep", "e.toml", "--out", "old", "--resume"]);
     assert_bad_input(&o, "journal of format 5");
     assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
-    assert!(!d.join("old").join("runs.csv").exists(), "no partial tables");
+    assert!(
+        !d.join("old").join("runs.csv").exists(),
+        "no partial tables"
+    );
     let o = acs3d(d, &["merge", "old", "--out", "merged"]);
     assert_bad_input(&o, "journal of format 5");
     assert!(!d.join("merged").exists());
@@ -330,7 +341,11 @@ fn the_table_check_refuses_negative_or_unknown_measures_in_one_line() {
         ("travel_s", "inf", "column `travel_s`: `inf`"),
         ("energy_wh", "-0.5", "column `energy_wh`: `-0.5`"),
         ("fifo", "maybe", "column `fifo`: `maybe`"),
-        ("energy_wh", "lots", "column `energy_wh`: `lots` is not a valid value"),
+        (
+            "energy_wh",
+            "lots",
+            "column `energy_wh`: `lots` is not a valid value",
+        ),
     ] {
         std::fs::write(&runs, set(name, value)).expect("write");
         for command in ["summary", "compare"] {

@@ -390,7 +390,10 @@ fn summary_gives_runs_with_a_path_median_gap_turning_and_dead_ants() {
         "| s | basic | default | 5/5 | 102 | 2.0000 % | 20.0 | 1 |"
     );
     // lost: ids 5..10, dead ants 2 0 1 2 0 → median 1; turning median of 40 and 20 = 30.
-    assert_eq!(lines[3], "| s | lost | default | 2/5 | 102 | none | 30.0 | 1 |");
+    assert_eq!(
+        lines[3],
+        "| s | lost | default | 2/5 | 102 | none | 30.0 | 1 |"
+    );
     let out = acs3d(dir.path(), &["summary", ".", "--out", "t.md"]);
     assert!(out.status.success());
     assert_eq!(

@@ -96,8 +96,7 @@ pub fn runs_column(name: &str) -> Option<usize> {
 }
 pub const CONVERGENCE_HEADER: &str = "run_id,iteration,best_so_far,iteration_best,iteration_mean,ants_finished,beta,join_best,evaluations";
 pub const SUMMARY_HEADER: &str = "scenario,variant,cell,iteration,n,best_mean,best_sd,best_median,best_q1,best_q3,best_min,best_max,gap_mean,gap_sd,gap_median,gap_q1,gap_q3,gap_min,gap_max";
-pub const PATHS_HEADER: &str =
-    "run_id,position,plane,i,k,x,y,z,east,north,elevation_m,speed_mps";
+pub const PATHS_HEADER: &str = "run_id,position,plane,i,k,x,y,z,east,north,elevation_m,speed_mps";
 pub const TIMINGS_HEADER: &str = "run_id,wall_seconds";
 
 /// A float as the tables write it: Rust's shortest round-trip `{}` ("1", not "1.0").
