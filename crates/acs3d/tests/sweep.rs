@@ -204,7 +204,7 @@ fn csv_headers_are_pinned() {
     // cells: critical_t only for the schedule variants; runs rows have the documented shape
     let runs = std::fs::read_to_string(t.path().join("out/runs.csv")).unwrap();
     let row1: Vec<&str> = runs.lines().nth(1).unwrap().split(',').collect();
-    assert_eq!(row1.len(), 23);
+    assert_eq!(row1.len(), 28);
     assert_eq!(&row1[..4], ["0", "paper-spheres", "basic", "q0=0.5"]);
     assert_eq!(row1[10], "", "critical_t is empty for basic");
     assert!(runs.contains(",improved,q0=0.9;critical_t=8,"));
