@@ -66,15 +66,57 @@ fn bounded(cwd: &Path, args: &[&str]) -> Output {
 }
 
 /// Reads everything written into the FIFO at `path` (on another thread), once a writer opens it.
-fn reader(path: &Path) -> std::thread::JoinHandle<Vec<u8>> {
-    let path = path.to_path_buf();
-    std::thread::spawn(move || {
-        let mut bytes = Vec::new();
-        if let Ok(mut f) = std::fs::File::open(&path) {
-            let _ = f.read_to_end(&mut bytes);
+/// A reader of a FIFO, open before the command starts so that the command's check for a reader
+/// cannot race a thread's open (it did under load); it reads until [`FifoReader::finish`], called
+/// once the command has exited, and what is left in the pipe then.
+struct FifoReader {
+    done: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    thread: std::thread::JoinHandle<Vec<u8>>,
+}
+
+impl FifoReader {
+    fn finish(self) -> Vec<u8> {
+        self.done.store(true, std::sync::atomic::Ordering::SeqCst);
+        self.thread.join().expect("the reader thread")
+    }
+}
+
+fn reader(path: &Path) -> FifoReader {
+    use std::os::unix::fs::OpenOptionsExt;
+    use std::sync::atomic::Ordering;
+    // Non-blocking, so that the open does not wait for a writer, nor a read for data.
+    let mut f = std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)
+        .expect("the FIFO opens for reading");
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let finished = done.clone();
+    let thread = std::thread::spawn(move || {
+        let (mut bytes, mut block) = (Vec::new(), [0u8; 4096]);
+        loop {
+            // Read after looking at the flag: once the command has exited, one more pass drains it.
+            let last = finished.load(Ordering::SeqCst);
+            match f.read(&mut block) {
+                Ok(n) if n > 0 => bytes.extend_from_slice(&block[..n]),
+                Ok(_) => {
+                    if last {
+                        break;
+                    }
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                    if last {
+                        break;
+                    }
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                Err(_) => break,
+            }
         }
         bytes
-    })
+    });
+    FifoReader { done, thread }
 }
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
@@ -164,7 +206,7 @@ fn a_fifo_given_as_an_output_file_is_written_into_or_refused_when_nobody_reads()
         let o = bounded(d, &args);
         assert!(o.status.success(), "{args:?}: {}", stderr(&o));
         assert!(is_fifo(&fifo), "{args:?} replaced the FIFO");
-        let got = String::from_utf8_lossy(&read.join().unwrap()).into_owned();
+        let got = String::from_utf8_lossy(&read.finish()).into_owned();
         assert!(got.contains(needle), "{args:?}: the reader got {got:?}");
     }
     // Nobody reading: refused at once, the FIFO left as it is.
