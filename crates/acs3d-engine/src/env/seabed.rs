@@ -3,6 +3,8 @@
 //! Allowed targets are found per source and target column by one threshold level: a segment that
 //! clears the surface still clears it when its far end is raised (the segment rises at every
 //! interior point), so the lowest clear level of a column, found by bisection, decides the rest.
+//! Windows and limit verdicts shared by the planes are in `seabed/plane_limits.rs`. Just over 500
+//! lines; the validation in `build` is the piece to move next (beside the spec, `seabed/spec.rs`).
 
 use std::sync::{Arc, Mutex, OnceLock};
 
