@@ -99,11 +99,12 @@ fn terminated(cwd: &Path, args: &[&str], after: Duration) -> (Option<i32>, Strin
 fn sigterm_stops_optimum_and_run_with_130_and_a_line() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    // Dense (no vehicle limits): seconds of building.
+    // Dense (no vehicle limits): seconds of building (2.2 s of CPU for the optimum alone since
+    // the backward sets are made on demand; 60 planes took 1.5 s, no longer past the signal).
     write(
         d,
         "big.toml",
-        "kind = \"seabed\"\nsynthetic = [60, 60, 30]\n",
+        "kind = \"seabed\"\nsynthetic = [90, 60, 30]\n",
     );
     let cases: [&[&str]; 3] = [
         &["optimum", "--scenario", "big.toml"],
