@@ -362,8 +362,8 @@ fn a_vehicle_model_with_a_departure_is_refused_in_one_line() {
         let text = tidal(departure)
             .lines()
             .filter(|l| {
-                !l.starts_with("objective")
-                    && !(keys.contains("speeds") && l.starts_with("speed_mps"))
+                !(l.starts_with("objective")
+                    || keys.contains("speeds") && l.starts_with("speed_mps"))
             })
             .collect::<Vec<_>>()
             .join("\n");
