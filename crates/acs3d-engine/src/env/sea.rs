@@ -273,15 +273,14 @@ impl Environment for SeaEnv {
         self.choice(a, from, to)
     }
 
-    /// A vehicle speed model (several speeds tried per segment, energies) makes each cost
-    /// dearer: worth a table. So does a field that changes with time, whose edge cost is the
-    /// estimate in the mean field that every candidate of every ant weighs (the clocked time of
-    /// the move taken is computed apart). Without either the time cost is computed as before, so
-    /// results of steady single-speed time scenarios stay as they were.
+    /// Under currents every cost is dear: (C2) takes four field interpolations and a square
+    /// root per piece, a vehicle speed model tries several speeds, and a field that changes with
+    /// time gives the estimate in the mean field that every candidate of every ant weighs (the
+    /// clocked time of the move taken is computed apart). The table holds the same values the
+    /// environment computes, so results do not change, only the memory estimate (8 bytes per
+    /// allowed move).
     fn tabulate_costs(&self) -> bool {
-        self.currents
-            .as_ref()
-            .is_some_and(|t| t.vehicle.is_some() || t.clock.is_some())
+        self.currents.is_some()
     }
 
     fn battery_wh(&self) -> Option<f64> {
