@@ -16,7 +16,8 @@
 #   make currents   basic vs improved on the NorKyst-800m currents (time objective), comparison,
 #                   figures and the time- vs length-optimal routes table -> results/currents/;
 #                   the tidal example (exact optimum by departure hour, the frozen plan's
-#                   error, figure) -> results/currents/tidal/
+#                   error, figure) -> results/currents/tidal/; basic vs improved with the
+#                   departure as a grid axis -> results/currents/departures/
 #   make tuned      tune basic, improved, as and mmas with the same budget, test the elites -> results/tune/
 #   make anytime    ERT and runtime ECDFs of results/paper again (needs its convergence.csv: make paper)
 #   make slurm-sweep, make test-slurm: see scripts/slurm/slurm.mk and docs/cluster.md
@@ -106,6 +107,9 @@ currents: build
 	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-energy.toml --routes results/currents/energy/routes.md > /dev/null
 	@mkdir -p results/currents/tidal
 	$(ACS3D) optimum --scenario experiments/scenarios/norkyst-tidal.toml --departures 2015-11-16T00:00Z..2015-11-17T00:00Z/1h --frozen --figure results/currents/tidal > results/currents/tidal/departures.csv
+	$(ACS3D) sweep experiments/currents-departures.toml --out results/currents/departures --force
+	$(ACS3D) compare results/currents/departures
+	$(ACS3D) summary results/currents/departures --out results/currents/departures/summary.md
 
 # Fair comparison (docs/tuning.md): each variant tuned by iterated racing with the same budget on
 # training seeds, then its elite run on test seeds fixed in experiments/tune.toml. A finished

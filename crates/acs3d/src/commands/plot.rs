@@ -8,9 +8,8 @@ use acs3d_engine::Scenario;
 use anyhow::Result;
 
 use crate::cli::PlotArgs;
-use crate::input::scenario_file;
-use crate::input::sweep_source::sweep_scenario_file;
-use crate::output::plot::{PlotOptions, plot};
+use crate::input::sweep_source::sweep_scenario_spec;
+use crate::output::plot::{PlotOptions, plot_cells};
 use crate::support::error::bad_input_in;
 
 pub fn exec(a: PlotArgs) -> Result<ExitCode> {
@@ -18,22 +17,19 @@ pub fn exec(a: PlotArgs) -> Result<ExitCode> {
     let options = PlotOptions {
         per_cell: a.per_cell,
     };
-    let report = plot(
+    let report = plot_cells(
         &a.dir,
-        &|name: &str| resolve_for_plot(&a.dir, name),
+        &|name: &str, cell: &str| resolve_for_plot(&a.dir, name, cell),
         &options,
     )?;
     writeln!(std::io::stdout().lock(), "{}", report.summary())?;
     Ok(ExitCode::SUCCESS)
 }
 
-/// A scenario named in a sweep's tables: a built-in, or a `[[scenario]]` of its experiment.toml;
-/// with its length twin when it minimises time.
-fn resolve_for_plot(dir: &Path, name: &str) -> Result<(Scenario, Option<Scenario>)> {
-    let spec = match sweep_scenario_file(dir, name)? {
-        None => acs3d_engine::builtin(name).map_err(bad_input_in(format!("scenario {name}")))?,
-        Some(path) => scenario_file::load_file(&path)?.spec,
-    };
+/// A scenario named in a sweep's tables: a built-in, or a `[[scenario]]` of its experiment.toml,
+/// leaving at the cell's departure when it has one; with its length twin when it minimises time.
+fn resolve_for_plot(dir: &Path, name: &str, cell: &str) -> Result<(Scenario, Option<Scenario>)> {
+    let (spec, _) = sweep_scenario_spec(dir, name, cell)?;
     let built = spec
         .build()
         .map_err(bad_input_in(format!("scenario {name}")))?;

@@ -72,6 +72,7 @@ pub fn exec(args: RunArgs) -> Result<ExitCode> {
     let cell = Cell {
         key: CellKey::default_cell(),
         params,
+        departure: None,
     };
     note(format_args!(
         "acs3d: {} on {} ({} ants × {} iterations, seed {})",

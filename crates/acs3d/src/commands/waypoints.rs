@@ -77,7 +77,10 @@ pub(super) fn prepare(
     let source = acs3d_engine::builtin(scenario_arg)
         .is_err()
         .then(|| Path::new(scenario_arg));
-    let frame = RouteFrame::of(source, &loaded.spec)?;
+    let mut frame = RouteFrame::of(source, &loaded.spec)?;
+    if let Some(clock) = &loaded.clock {
+        frame.departure_s = Some(clock.departure_s);
+    }
     if format.geographic() {
         frame.require_wgs84(&format!("--waypoints {}", file.display()))?;
     }

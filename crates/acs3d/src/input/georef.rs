@@ -12,7 +12,7 @@ use anyhow::Result;
 
 use crate::input::crs::{CfValue, Crs};
 use crate::input::currents_file::{
-    CurrentsRequest, TimeSelector, read_currents, sea_floor_grid_mapping,
+    CurrentsRequest, TimeSelector, parse_iso8601, read_currents, sea_floor_grid_mapping,
 };
 use crate::support::error::input;
 
@@ -132,6 +132,14 @@ impl RouteFrame {
             && let Some(currents) = table.get("currents").and_then(|v| v.as_table())
         {
             let path = dir.join(currents.get("file").and_then(|v| v.as_str()).unwrap_or(""));
+            // Currents that change with time start their clock at the departure (not at a time
+            // step of the file, which reading step 0 once gave).
+            if let Some(text) = currents.get("departure").and_then(|v| v.as_str()) {
+                frame.departure_s = Some(parse_iso8601(text).map_err(|reason| {
+                    input(format!("{shown}: currents departure '{text}': {reason}"))
+                })?);
+                return Ok(frame);
+            }
             let time = match currents.get("time") {
                 Some(toml::Value::String(s)) => TimeSelector::Iso(s.clone()),
                 Some(v) => TimeSelector::Index(number(v).unwrap_or(0.0) as usize),

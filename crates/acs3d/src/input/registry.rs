@@ -189,26 +189,6 @@ impl GridAxes {
 
 impl<'de> Deserialize<'de> for GridAxes {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct Values(&'static Param);
-        impl<'de> DeserializeSeed<'de> for Values {
-            type Value = Vec<Value>;
-            fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Vec<Value>, D::Error> {
-                d.deserialize_seq(self)
-            }
-        }
-        impl<'de> Visitor<'de> for Values {
-            type Value = Vec<Value>;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                write!(f, "a list of values for {}", self.0.name)
-            }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<Value>, A::Error> {
-                let mut out = Vec::new();
-                while let Some(v) = seq.next_element_seed(ValueSeed(self.0))? {
-                    out.push(v);
-                }
-                Ok(out)
-            }
-        }
         struct V;
         impl<'de> Visitor<'de> for V {
             type Value = GridAxes;
@@ -218,13 +198,107 @@ impl<'de> Deserialize<'de> for GridAxes {
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<GridAxes, A::Error> {
                 let mut axes = Vec::new();
                 while let Some(param) = map.next_key_seed(KeySeed { grid: true })? {
-                    let values = map.next_value_seed(Values(param))?;
+                    let values = map.next_value_seed(AxisValues(param))?;
                     axes.push(Axis { param, values });
                 }
                 Ok(GridAxes::sorted(axes))
             }
         }
         deserializer.deserialize_map(V)
+    }
+}
+
+/// The key of `[grid]` that is not a colony parameter: the departures of currents that change
+/// with time (docs/currents.md, "When to leave"), one cell per departure.
+pub const DEPARTURE_AXIS: &str = "departure";
+
+/// The experiment file's `[grid]`: the parameter axes and, when given, the departures as written
+/// (ISO 8601 instants, parsed and checked with the scenarios they apply to).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GridTable {
+    pub axes: GridAxes,
+    pub departures: Option<Vec<String>>,
+}
+
+/// A key of `[grid]`: a parameter axis, or `None` for [`DEPARTURE_AXIS`].
+struct GridKeySeed;
+
+impl<'de> DeserializeSeed<'de> for GridKeySeed {
+    type Value = Option<&'static Param>;
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Self::Value, D::Error> {
+        deserializer.deserialize_str(self)
+    }
+}
+
+impl<'de> Visitor<'de> for GridKeySeed {
+    type Value = Option<&'static Param>;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "a parameter name or {DEPARTURE_AXIS}")
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+        if v == DEPARTURE_AXIS {
+            return Ok(None);
+        }
+        axis(v).map(Some).ok_or_else(|| {
+            E::custom(format!(
+                "unknown parameter `{v}`, expected one of {}, `{DEPARTURE_AXIS}`",
+                names_text()
+            ))
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for GridTable {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = GridTable;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a table of grid axes (lists of values)")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<GridTable, A::Error> {
+                let mut axes = Vec::new();
+                let mut departures = None;
+                while let Some(key) = map.next_key_seed(GridKeySeed)? {
+                    match key {
+                        Some(param) => {
+                            let values = map.next_value_seed(AxisValues(param))?;
+                            axes.push(Axis { param, values });
+                        }
+                        None => departures = Some(map.next_value::<Vec<String>>()?),
+                    }
+                }
+                Ok(GridTable {
+                    axes: GridAxes::sorted(axes),
+                    departures,
+                })
+            }
+        }
+        deserializer.deserialize_map(V)
+    }
+}
+
+/// The values of one grid axis, each read as its registry kind reads it.
+struct AxisValues(&'static Param);
+
+impl<'de> DeserializeSeed<'de> for AxisValues {
+    type Value = Vec<Value>;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Vec<Value>, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for AxisValues {
+    type Value = Vec<Value>;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "a list of values for {}", self.0.name)
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<Value>, A::Error> {
+        let mut out = Vec::new();
+        while let Some(v) = seq.next_element_seed(ValueSeed(self.0))? {
+            out.push(v);
+        }
+        Ok(out)
     }
 }
 

@@ -87,6 +87,16 @@ pub fn load_departure(
     load_file_leaving(&path, max_memory_bytes, Some(departure_s))
 }
 
+/// A scenario file read as [`load_file`] does, leaving at `departure_s` (epoch seconds) in
+/// place of its own `departure`: a cell of a sweep's departure axis, rebuilt by plot and export.
+pub fn load_file_departure(path: &Path, departure_s: f64) -> Result<LoadedScenario> {
+    load_file_leaving(
+        path,
+        acs3d_engine::DEFAULT_MAX_MEMORY_BYTES,
+        Some(departure_s),
+    )
+}
+
 /// [`load_file_within`], with a departure that replaces the file's.
 fn load_file_leaving(
     path: &Path,

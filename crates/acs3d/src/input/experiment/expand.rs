@@ -2,9 +2,9 @@
 
 use acs3d_engine::{Algorithm, ColonyParams};
 
-use super::{Cell, Experiment, RunSpec, run_seed};
+use super::{Cell, Departure, Experiment, RunSpec, run_seed};
 use crate::input::cell_key::CellKey;
-use crate::input::registry::GridAxes;
+use crate::input::registry::{DEPARTURE_AXIS, GridAxes};
 
 impl Experiment {
     /// Whether variant `v` runs on scenario `s` (a variant may name the scenarios it runs on).
@@ -86,6 +86,7 @@ pub fn expand_cells(algorithm: &Algorithm, fixed: &ColonyParams, g: &GridAxes) -
         return vec![Cell {
             key: CellKey::default_cell(),
             params: fixed.clone(),
+            departure: None,
         }];
     }
     let mut cells: Vec<(CellKey, ColonyParams)> = vec![(CellKey::default_cell(), fixed.clone())];
@@ -102,8 +103,38 @@ pub fn expand_cells(algorithm: &Algorithm, fixed: &ColonyParams, g: &GridAxes) -
     }
     cells
         .into_iter()
-        .map(|(key, params)| Cell { key, params })
+        .map(|(key, params)| Cell {
+            key,
+            params,
+            departure: None,
+        })
         .collect()
+}
+
+/// `cells` once per departure (the departure outermost, first in the cell key:
+/// `departure=2015-11-16T06:00:00Z;q0=0.9`); `cells` as they are without departures.
+pub fn with_departures(cells: Vec<Cell>, departures: &[Departure]) -> Vec<Cell> {
+    if departures.is_empty() {
+        return cells;
+    }
+    let mut out = Vec::with_capacity(cells.len() * departures.len());
+    for (d, departure) in departures.iter().enumerate() {
+        for cell in &cells {
+            let key = cell
+                .key
+                .pairs()
+                .iter()
+                .fold(CellKey::default().with(DEPARTURE_AXIS, &departure.label), |k, (n, v)| {
+                    k.with(n, v)
+                });
+            out.push(Cell {
+                key,
+                params: cell.params.clone(),
+                departure: Some(d),
+            });
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -158,5 +189,42 @@ mod tests {
         assert_eq!(improved[3].key.to_string(), "tau0=0.01;backward_share=0.5");
         assert_eq!(improved[3].params.tau0, Some(0.01));
         assert_eq!(improved[3].params.backward_share, 0.5);
+    }
+
+    #[test]
+    fn departures_are_the_outermost_axis_and_first_in_the_cell_key() {
+        use acs3d_engine::params::Value;
+        let g = GridAxes::from_pairs(&[("q0", &[Value::Real(0.5), Value::Real(0.9)])]).unwrap();
+        let departures = [
+            Departure {
+                label: "2015-11-16T00:00:00Z".into(),
+                epoch_s: 1_447_632_000.0,
+            },
+            Departure {
+                label: "2015-11-16T06:00:00Z".into(),
+                epoch_s: 1_447_653_600.0,
+            },
+        ];
+        let cells = with_departures(preset_cells("basic", &g), &departures);
+        let keys: Vec<_> = cells.iter().map(|c| c.key.to_string()).collect();
+        assert_eq!(
+            keys,
+            [
+                "departure=2015-11-16T00:00:00Z;q0=0.5",
+                "departure=2015-11-16T00:00:00Z;q0=0.9",
+                "departure=2015-11-16T06:00:00Z;q0=0.5",
+                "departure=2015-11-16T06:00:00Z;q0=0.9",
+            ]
+        );
+        assert_eq!(
+            cells.iter().map(|c| c.departure).collect::<Vec<_>>(),
+            [Some(0), Some(0), Some(1), Some(1)]
+        );
+        assert_eq!(cells[3].params.q0, 0.9);
+        let plain = with_departures(preset_cells("book", &g), &departures[..1]);
+        assert_eq!(plain.len(), 1);
+        assert_eq!(plain[0].key.to_string(), "departure=2015-11-16T00:00:00Z");
+        let parsed: CellKey = keys[1].parse().unwrap();
+        assert_eq!(parsed.to_string(), keys[1]);
     }
 }

@@ -17,11 +17,13 @@
 //! [grid]                              # axes: every value a list; the runs are the product
 //! q0 = [0.5, 0.9]
 //! critical_t = [50, 100]              # multiplies only the variants with a β schedule
+//! departure = ["2015-11-16T00:00:00Z", "2015-11-16T06:00:00Z"]  # currents that change with time
 //! ```
 //!
 //! Canonical run order: scenario, variant, cell, seed (seeds innermost). Cells enumerate the axes
 //! that apply to the variant in the registry's order (`acs3d_engine::params::PARAMS`: ants,
-//! iterations, q0, rho, mu, beta, critical_t, heuristic, …; first key outermost), values in the order written. Run r's seed is
+//! iterations, q0, rho, mu, beta, critical_t, heuristic, …; first key outermost), values in the order written;
+//! `departure`, a scenario axis that applies to every variant, is outermost of all. Run r's seed is
 //! [`run_seed`]`(master_seed, seed_index)`, the same for every scenario, variant and cell.
 //!
 //! Here: the resolved types, loading with `FILE:LINE:COLUMN` messages, the seeds and the
@@ -93,6 +95,31 @@ pub struct ScenarioEntry {
     pub source: String,
     pub spec: ScenarioSpec,
     pub digest: Option<String>,
+    /// The spec leaving at each of [`Experiment::departures`], in that order (the file's own
+    /// `departure` replaced); empty when the grid has no departure axis.
+    pub by_departure: Vec<ScenarioSpec>,
+}
+
+impl ScenarioEntry {
+    /// The specs the runs of this scenario use: one per departure, or the spec as listed.
+    /// [`Cell::departure`] indexes them.
+    pub fn specs(&self) -> Vec<&ScenarioSpec> {
+        if self.by_departure.is_empty() {
+            vec![&self.spec]
+        } else {
+            self.by_departure.iter().collect()
+        }
+    }
+}
+
+/// One value of the grid's `departure` axis: when the clock of currents that change with time
+/// starts (docs/currents.md, "When to leave").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Departure {
+    /// `YYYY-MM-DDThh:mm:ssZ`: the value in the cell key and in the resolved experiment.toml.
+    pub label: String,
+    /// Seconds since 1970-01-01T00:00:00Z.
+    pub epoch_s: f64,
 }
 
 /// One grid cell of one variant.
@@ -101,6 +128,16 @@ pub struct Cell {
     /// `key=value;…` of the axes that apply, or `default`.
     pub key: CellKey,
     pub params: ColonyParams,
+    /// The departure of the cell (an index into [`Experiment::departures`] and
+    /// [`ScenarioEntry::by_departure`]); `None` without a departure axis.
+    pub departure: Option<usize>,
+}
+
+impl Cell {
+    /// Which of [`ScenarioEntry::specs`] the cell's runs use.
+    pub fn spec_index(&self) -> usize {
+        self.departure.unwrap_or(0)
+    }
 }
 
 /// One run in canonical order.
@@ -124,6 +161,9 @@ pub struct Experiment {
     pub variants: Vec<Variant>,
     pub fixed: ColonyParams,
     pub grid: GridAxes,
+    /// The grid's `departure` axis (empty without one): every variant's cells are multiplied by
+    /// it, and each scenario is loaded once per departure.
+    pub departures: Vec<Departure>,
     /// `cells[v]`: the cells of variant v.
     pub cells: Vec<Vec<Cell>>,
     /// Whether runs.csv has the turning columns: asked for (`turning = true`) or a scenario with
@@ -250,6 +290,16 @@ impl Experiment {
             }
         }
         let _ = writeln!(s, "\n[grid]");
+        // Written only when given, so that older experiments keep their hashes.
+        if !self.departures.is_empty() {
+            let labels = self.departures.iter().map(|d| quote(&d.label));
+            let _ = writeln!(
+                s,
+                "{} = [{}]",
+                crate::input::registry::DEPARTURE_AXIS,
+                labels.collect::<Vec<_>>().join(", ")
+            );
+        }
         for axis in &self.grid.0 {
             let values: Vec<String> = axis.values.iter().map(|&v| toml_text(v)).collect();
             let _ = writeln!(s, "{} = [{}]", axis.param.name, values.join(", "));

@@ -7,7 +7,7 @@ use anyhow::Result;
 use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 
-use crate::input::registry::{FixedValues, GridAxes};
+use crate::input::registry::{FixedValues, GridTable};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -19,8 +19,9 @@ pub(super) struct ExperimentFile {
     pub(super) master_seed: Option<u64>,
     #[serde(default)]
     pub(super) params: FixedValues,
+    /// The parameter axes and the departures (a scenario axis, docs/currents.md).
     #[serde(default)]
-    pub(super) grid: GridAxes,
+    pub(super) grid: GridTable,
     /// The turning columns in runs.csv (docs/tables.md); on anyway with a turn-limited scenario.
     pub(super) turning: Option<bool>,
 }

@@ -8,12 +8,14 @@ use acs3d_engine::colony::{MeetRule, Switches};
 use acs3d_engine::{Algorithm, ColonyParams};
 use anyhow::Result;
 
-use super::expand::expand_cells;
+use super::expand::{expand_cells, with_departures};
 use super::parse::{ExperimentFile, Seeds, VariantEntry};
 use super::{
-    Cell, DEFAULT_MASTER_SEED, Experiment, MAX_CELLS, MAX_RUNS, MAX_SEEDS, ScenarioEntry, Variant,
+    Cell, DEFAULT_MASTER_SEED, Departure, Experiment, MAX_CELLS, MAX_RUNS, MAX_SEEDS,
+    ScenarioEntry, Variant,
 };
-use crate::input::registry::{FixedValues, GridAxes};
+use crate::input::currents_file::{format_iso8601, parse_iso8601};
+use crate::input::registry::{DEPARTURE_AXIS, FixedValues, GridAxes};
 use crate::input::scenario_file::{self, check_name};
 use crate::support::error::{bad_input, bad_input_in, input};
 
@@ -67,6 +69,8 @@ impl Experiment {
             )));
         }
         let mut scenarios = Vec::new();
+        // Whether each scenario's currents change with time (a departure axis needs it).
+        let mut clocked = Vec::new();
         let mut names = BTreeSet::new();
         for source in &file.scenarios {
             let loaded =
@@ -84,10 +88,12 @@ impl Experiment {
                     loaded.spec.name()
                 ))));
             }
+            clocked.push(loaded.clock.is_some());
             scenarios.push(ScenarioEntry {
                 source: source.clone(),
                 spec: loaded.spec,
                 digest: loaded.digest,
+                by_departure: Vec::new(),
             });
         }
         if file.variants.is_empty() {
@@ -145,7 +151,8 @@ impl Experiment {
         for (param, value) in &file.params.0 {
             (param.set)(&mut fixed, *value);
         }
-        let g = &file.grid;
+        let departures = resolve_departures(file.grid.departures.as_deref())?;
+        let g = &file.grid.axes;
         for axis in &g.0 {
             if file.params.contains(axis.param.name) {
                 return Err(at(Place::Key(Some("grid"), axis.param.name.into()))(input(
@@ -163,15 +170,17 @@ impl Experiment {
                 "[params]".to_string(),
             )(e)));
         }
-        check_size(&variants, &scenarios, g, seed_count)?;
+        check_size(&variants, &scenarios, g, departures.len().max(1), seed_count)?;
+        load_departures(&mut scenarios, &clocked, &departures, base, max_memory_bytes)?;
         let cells: Vec<Vec<Cell>> = variants
             .iter()
             .map(|v| {
-                expand_cells(
+                let cells = expand_cells(
                     &v.algorithm,
                     &crate::input::variant_params::apply(&fixed, &v.params),
                     &crate::input::variant_params::axes(g, &v.params),
-                )
+                );
+                with_departures(cells, &departures)
             })
             .collect();
         for (v, list) in variants.iter().zip(&cells) {
@@ -196,7 +205,8 @@ impl Experiment {
             scenarios,
             variants,
             fixed,
-            grid: file.grid,
+            grid: file.grid.axes,
+            departures,
             cells,
             turning_columns,
         })
@@ -339,12 +349,91 @@ fn check_axes(g: &GridAxes) -> Result<()> {
     Ok(())
 }
 
+/// The grid's `departure` axis as written: each an ISO 8601 instant (the forms the scenario key
+/// `currents = { departure = … }` takes), none twice; refused at the value, else at the key.
+fn resolve_departures(written: Option<&[String]>) -> Result<Vec<Departure>> {
+    let Some(written) = written else {
+        return Ok(Vec::new());
+    };
+    let key = || Place::Key(Some("grid"), DEPARTURE_AXIS.to_string());
+    if written.is_empty() {
+        return Err(at(key())(input(format!(
+            "[grid] {DEPARTURE_AXIS} = []: a grid axis needs at least one value"
+        ))));
+    }
+    let mut departures: Vec<Departure> = Vec::with_capacity(written.len());
+    for text in written {
+        let epoch_s = parse_iso8601(text).map_err(|reason| {
+            at(Place::Quoted(text.clone()))(input(format!(
+                "[grid] {DEPARTURE_AXIS} '{text}': {reason}"
+            )))
+        })?;
+        let label = format_iso8601(epoch_s);
+        // The label is the cell key: two departures within a second of each other would
+        // share one.
+        if departures.iter().any(|d| d.label == label) {
+            return Err(at(Place::Quoted(text.clone()))(input(format!(
+                "[grid] {DEPARTURE_AXIS} '{text}': {label} is listed twice (to the second)"
+            ))));
+        }
+        departures.push(Departure { label, epoch_s });
+    }
+    Ok(departures)
+}
+
+/// Each scenario loaded again at every departure (its own `departure` replaced); a scenario
+/// whose currents do not change with time cannot take a departure axis.
+fn load_departures(
+    scenarios: &mut [ScenarioEntry],
+    clocked: &[bool],
+    departures: &[Departure],
+    base: &Path,
+    max_memory_bytes: u64,
+) -> Result<()> {
+    if departures.is_empty() {
+        return Ok(());
+    }
+    let key = || Place::Key(Some("grid"), DEPARTURE_AXIS.to_string());
+    for (entry, &clocked) in scenarios.iter_mut().zip(clocked) {
+        if !clocked {
+            let name = entry.spec.name();
+            let shown = if entry.source == name {
+                name.to_string()
+            } else {
+                format!("{name} ({})", entry.source)
+            };
+            return Err(at(key())(input(format!(
+                "[grid] {DEPARTURE_AXIS}: scenario {shown} has no currents that change with time; a departure axis needs currents = {{ file = \"…\", departure = \"ISO 8601\" }} in every scenario of the experiment"
+            ))));
+        }
+        for departure in departures {
+            let loaded = scenario_file::load_departure(
+                &entry.source,
+                base,
+                max_memory_bytes,
+                departure.epoch_s,
+            )
+            .map_err(|e| {
+                at(key())(input(format!(
+                    "[grid] {DEPARTURE_AXIS} {}: scenario {}: {}",
+                    departure.label,
+                    entry.source,
+                    crate::support::error::one_line(&format!("{e:#}"))
+                )))
+            })?;
+            entry.by_departure.push(loaded.spec);
+        }
+    }
+    Ok(())
+}
+
 /// Refuses an experiment with more cells or runs than [`MAX_CELLS`] / [`MAX_RUNS`], from the axis
-/// lengths alone.
+/// lengths alone (`departures`: the departure axis's length, 1 without one).
 fn check_size(
     variants: &[Variant],
     scenarios: &[ScenarioEntry],
     g: &GridAxes,
+    departures: usize,
     seeds: u64,
 ) -> Result<()> {
     let mut cells: u64 = 0;
@@ -352,7 +441,7 @@ fn check_size(
         let per_scenario =
             g.0.iter()
                 .filter(|a| a.param.applies.to(&v.algorithm))
-                .try_fold(1u64, |n, a| n.checked_mul(a.values.len() as u64));
+                .try_fold(departures as u64, |n, a| n.checked_mul(a.values.len() as u64));
         let on = v.only.as_ref().map_or(scenarios.len(), Vec::len) as u64;
         cells = per_scenario
             .and_then(|n| n.checked_mul(on))

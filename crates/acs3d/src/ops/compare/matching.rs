@@ -66,7 +66,8 @@ fn cell_value(cell: &str, key: &str) -> Option<String> {
 /// Whether a variant group (parameters `vp`, cell `variant_cell`) matches a baseline group
 /// (parameters `bp`, cell `baseline_cell`), see the module docs. A parameter without a runs.csv
 /// column (`dead_ends`) is known only from the cell keys: where both cells have it, it must agree,
-/// so that a `dead_ends=prune` cell is not compared with a `dead_ends=die` one.
+/// so that a `dead_ends=prune` cell is not compared with a `dead_ends=die` one. So with the
+/// scenario axis `departure`: a run leaving at 06:00 is compared with the baseline leaving then.
 pub(super) fn parameters_match_with(
     vp: &[String],
     variant_cell: &str,
@@ -75,10 +76,12 @@ pub(super) fn parameters_match_with(
 ) -> bool {
     let keyed_only = crate::input::registry::axes()
         .filter(|p| p.column == acs3d_engine::params::Column::Never)
-        .all(|p| {
+        .map(|p| p.name)
+        .chain([crate::input::registry::DEPARTURE_AXIS])
+        .all(|name| {
             match (
-                cell_value(variant_cell, p.name),
-                cell_value(baseline_cell, p.name),
+                cell_value(variant_cell, name),
+                cell_value(baseline_cell, name),
             ) {
                 (Some(a), Some(b)) => a == b,
                 _ => true,
@@ -171,5 +174,20 @@ mod tests {
         ));
         // A baseline cell without the key (dead_ends not a grid axis there) matches either.
         assert!(parameters_match_with(&p, "dead_ends=die", &p, "default"));
+    }
+
+    #[test]
+    fn departures_known_only_from_the_cell_keys_must_agree() {
+        let p = columns_with(&[("ants", "20"), ("q0", "0.9")]);
+        let early = "departure=2015-11-16T00:00:00Z";
+        let late = "departure=2015-11-16T06:00:00Z";
+        assert!(parameters_match_with(&p, early, &p, early));
+        assert!(!parameters_match_with(&p, early, &p, late));
+        assert!(parameters_match_with(
+            &p,
+            "departure=2015-11-16T06:00:00Z;critical_t=100",
+            &p,
+            late
+        ));
     }
 }

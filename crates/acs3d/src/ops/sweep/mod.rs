@@ -96,32 +96,52 @@ pub fn default_out(name: &str, shard: Option<Shard>) -> PathBuf {
     }
 }
 
-/// Builds each scenario once (in parallel), checks every variant can run on it, and keeps it with
-/// the caches its runs share; a signal stops the builds (exit 130, with the command that starts the sweep again).
+/// Builds each scenario once (in parallel; once per departure with a departure axis), checks
+/// every variant can run on it, and keeps it with the caches its runs share: `planners[s][d]`,
+/// `d` a cell's [`Cell::spec_index`](crate::input::experiment::Cell::spec_index). A signal
+/// stops the builds (exit 130, with the command that starts the sweep again).
 fn build_scenarios(
     exp: &Experiment,
     opts: &SweepOptions,
     interrupt: &AtomicBool,
     again: &str,
-) -> Result<Vec<Planner>> {
-    let built: Vec<Result<Scenario>> = exp
+) -> Result<Vec<Vec<Planner>>> {
+    let jobs: Vec<(usize, usize, &acs3d_engine::ScenarioSpec)> = exp
         .scenarios
+        .iter()
+        .enumerate()
+        .flat_map(|(s, entry)| {
+            entry
+                .specs()
+                .into_iter()
+                .enumerate()
+                .map(move |(d, spec)| (s, d, spec))
+        })
+        .collect();
+    let built: Vec<Result<Scenario>> = jobs
         .par_iter()
-        .map(|s| {
+        .map(|&(s_index, d, spec)| {
+            let s = &exp.scenarios[s_index];
+            // A departure of the grid is named with its scenario.
+            let at = exp
+                .departures
+                .get(d)
+                .filter(|_| !s.by_departure.is_empty())
+                .map_or_else(String::new, |dep| format!(" leaving at {}", dep.label));
             crate::support::build_progress::build(
-                &s.spec,
+                spec,
                 opts.quiet,
                 opts.max_memory_bytes,
                 Some(interrupt),
             )
             .map_err(|e| match e {
                 ScenarioError::Graph(GraphError::Cancelled { .. }) => Interrupted(format!(
-                    "interrupted while building scenario {}: no run had started; start again with: {again}",
+                    "interrupted while building scenario {}{at}: no run had started; start again with: {again}",
                     s.source
                 ))
                 .into(),
                 e => {
-                    let err = bad_input_in(format!("scenario {}", s.source))(e);
+                    let err = bad_input_in(format!("scenario {}{at}", s.source))(e);
                     // A scenario file's field out of range: with its file, line and column.
                     let base = opts.experiment.parent().unwrap_or(Path::new(""));
                     let file = base.join(&s.source);
@@ -135,7 +155,7 @@ fn build_scenarios(
         })
         .collect();
     let scenarios = built.into_iter().collect::<Result<Vec<_>>>()?;
-    for (s, scenario) in scenarios.iter().enumerate() {
+    for (&(s, _, _), scenario) in jobs.iter().zip(&scenarios) {
         for (v, variant) in exp.variants.iter().enumerate() {
             if exp.applies(s, v) {
                 acs3d_engine::colony::check_supported(scenario, &variant.algorithm)
@@ -143,7 +163,11 @@ fn build_scenarios(
             }
         }
     }
-    Ok(scenarios.into_iter().map(Planner::new).collect())
+    let mut planners: Vec<Vec<Planner>> = exp.scenarios.iter().map(|_| Vec::new()).collect();
+    for (&(s, _, _), scenario) in jobs.iter().zip(scenarios) {
+        planners[s].push(Planner::new(scenario));
+    }
+    Ok(planners)
 }
 
 /// Longest experiment name: it becomes a folder name (see [`crate::input::scenario_file::MAX_NAME_LEN`]).
@@ -353,6 +377,7 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
     let scenarios = pool.install(|| build_scenarios(&exp, opts, interrupt, &again))?;
     let largest = scenarios
         .iter()
+        .flatten()
         .map(|p| p.scenario().memory_estimate_bytes())
         .max()
         .unwrap_or(0);
@@ -425,7 +450,7 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
             }
             let variant = &exp.variants[spec.variant];
             let cell = &exp.cells[spec.variant][spec.cell];
-            let planner = &scenarios[spec.scenario];
+            let planner = &scenarios[spec.scenario][cell.spec_index()];
             let t = Instant::now();
             let record = execute(planner, &variant.algorithm, cell, spec.seed)
                 .map_err(|e| anyhow!("run {}: {e}", spec.id))?;

@@ -397,6 +397,7 @@ impl EvalContext<'_> {
         let cell = Cell {
             key: output::configuration_key(self.variant, configuration.id),
             params,
+            departure: None,
         };
         let label = RunLabel {
             run_id: id,

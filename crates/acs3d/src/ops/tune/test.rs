@@ -59,6 +59,7 @@ pub fn test_elites(
         let cell = Cell {
             key: crate::tables::rows::CellKey::label("elite"),
             params,
+            departure: None,
         };
         let jobs: Vec<(usize, u64)> = (0..scenarios.len())
             .flat_map(|s| spec.test_seeds.iter().map(move |&i| (s, i)))

@@ -38,8 +38,18 @@ pub fn route_of(
             (thinned.planes, thinned.leg_costs)
         }
         None => {
+            // Each leg timed when the path reaches it (currents that change with time; the
+            // edge cost otherwise), so that the times add up to the path's cost.
+            let mut clock = 0.0;
             let costs = (0..slots.len() - 1)
-                .map(|a| scenario.edge_cost(a, slots[a] as usize, slots[a + 1] as usize))
+                .map(|a| {
+                    let (from, to) = (slots[a] as usize, slots[a + 1] as usize);
+                    let cost = scenario
+                        .edge_cost_at(a, from, to, clock)
+                        .unwrap_or_else(|| scenario.edge_cost(a, from, to));
+                    clock += cost;
+                    cost
+                })
                 .collect();
             ((0..slots.len()).collect(), costs)
         }

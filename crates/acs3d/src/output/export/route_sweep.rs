@@ -19,8 +19,7 @@ use super::Exporter;
 use super::route::RouteFormat;
 use super::route_build::{RouteRequest, route_of};
 use crate::input::georef::RouteFrame;
-use crate::input::scenario_file;
-use crate::input::sweep_source::sweep_scenario_file;
+use crate::input::sweep_source::{cell_departure, sweep_scenario_spec};
 use crate::support::error::{bad_input_in, input};
 use crate::tables::rows::{PathRow, RunRow, read_each, read_runs};
 
@@ -64,13 +63,14 @@ struct Built {
     frame: RouteFrame,
 }
 
-fn build(dir: &Path, name: &str) -> Result<Built> {
-    let file = sweep_scenario_file(dir, name)?;
-    let spec = match &file {
-        None => acs3d_engine::builtin(name).map_err(bad_input_in(format!("scenario {name}")))?,
-        Some(path) => scenario_file::load_file(path)?.spec,
-    };
-    let frame = RouteFrame::of(file.as_deref(), &spec)?;
+/// The scenario as the runs of `cell` saw it (leaving at its departure when it has one).
+fn build(dir: &Path, name: &str, cell: &str) -> Result<Built> {
+    let (spec, file) = sweep_scenario_spec(dir, name, cell)?;
+    let mut frame = RouteFrame::of(file.as_deref(), &spec)?;
+    if let Some(text) = cell_departure(cell) {
+        // A departure cell's clock starts at its own departure, not the file's.
+        frame.departure_s = crate::input::currents_file::parse_iso8601(&text).ok();
+    }
     let scenario = spec
         .build()
         .map_err(bad_input_in(format!("scenario {name}")))?;
@@ -127,7 +127,8 @@ pub fn files(
         }
         Ok(())
     })?;
-    let mut built: BTreeMap<String, Built> = BTreeMap::new();
+    // One build per scenario and departure (a sweep's departure axis: `departure=…` cells).
+    let mut built: BTreeMap<(String, Option<String>), Built> = BTreeMap::new();
     let mut files = Vec::new();
     let mut index = String::from(
         "file,format,scenario,variant,cell,run_id,seed,cost,path_points,waypoints,route_cost\n",
@@ -144,10 +145,12 @@ pub fn files(
                 run.cell
             )));
         }
-        if !built.contains_key(&run.scenario) {
-            built.insert(run.scenario.clone(), build(dir, &run.scenario)?);
+        let cell = run.cell.to_string();
+        let at = (run.scenario.clone(), cell_departure(&cell));
+        if !built.contains_key(&at) {
+            built.insert(at.clone(), build(dir, &run.scenario, &cell)?);
         }
-        let b = &built[&run.scenario];
+        let b = &built[&at];
         let slots = slots_of(b, run, &rows)?;
         let title = format!(
             "{} · {} · {} · run {} (seed {})",

@@ -126,6 +126,25 @@ impl Figure for Heatmap<'_> {
     }
 }
 
+/// A cell's value as an axis tick: a departure (`2015-11-16T06:00:00Z`, 20 characters that
+/// overlapped their neighbours) as `11-16 06:00` (UTC, said in the axis title), every other
+/// value as written.
+fn tick(key: &str, value: &str) -> String {
+    let short = (key == crate::input::registry::DEPARTURE_AXIS && value.len() >= 16)
+        .then(|| value.get(5..16))
+        .flatten();
+    short.map_or_else(|| value.to_string(), |s| s.replacen('T', " ", 1))
+}
+
+/// The axis title of a key: its symbol (a departure's ticks are in UTC).
+fn axis_title(key: &str) -> String {
+    if key == crate::input::registry::DEPARTURE_AXIS {
+        format!("{key} (UTC)")
+    } else {
+        symbol(key).to_string()
+    }
+}
+
 impl Heatmap<'_> {
     fn draw_panel<DB: DrawingBackend>(
         &self,
@@ -145,8 +164,11 @@ impl Heatmap<'_> {
         let mut chart = builder
             .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)
             .map_err(draw_err)?;
-        let x_values = &l.x.values;
-        let y_values: Vec<String> = l.y.as_ref().map_or_else(Vec::new, |y| y.values.clone());
+        let x_values: Vec<String> = l.x.values.iter().map(|v| tick(&l.x.key, v)).collect();
+        let y_values: Vec<String> = l
+            .y
+            .as_ref()
+            .map_or_else(Vec::new, |y| y.values.iter().map(|v| tick(&y.key, v)).collect());
         // Ticks at the centres of the cells: the label of the cell a tick falls in, only there.
         let centre_label = |values: &[String], v: f64| {
             let i = v.floor();
@@ -156,7 +178,7 @@ impl Heatmap<'_> {
                 String::new()
             }
         };
-        let x_fmt = |v: &f64| centre_label(x_values, *v);
+        let x_fmt = |v: &f64| centre_label(&x_values, *v);
         let y_fmt = |v: &f64| centre_label(&y_values, *v);
         let mut mesh = chart.configure_mesh();
         mesh.disable_mesh()
@@ -164,11 +186,11 @@ impl Heatmap<'_> {
             .y_labels(ny * 2 + 1)
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
-            .x_desc(symbol(&l.x.key))
+            .x_desc(axis_title(&l.x.key))
             .label_style((FONT, 19))
             .axis_desc_style((FONT, 21));
         if let Some(y) = &l.y {
-            mesh.y_desc(symbol(&y.key));
+            mesh.y_desc(axis_title(&y.key));
         }
         mesh.draw().map_err(draw_err)?;
         let centre = Pos::new(HPos::Center, VPos::Center);

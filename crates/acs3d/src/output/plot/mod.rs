@@ -268,6 +268,17 @@ pub fn plot(
     scenarios: &dyn Fn(&str) -> Result<Resolved>,
     options: &PlotOptions,
 ) -> Result<PlotReport> {
+    plot_cells(dir, &|name: &str, _cell: &str| scenarios(name), options)
+}
+
+/// As [`plot`], with the scenario resolved for each cell (`scenarios(name, cell)`): a sweep with
+/// a departure axis has one scenario per departure (`departure=…` in the cell key), each with
+/// its own exact optimum and currents. Resolved once per scenario and departure.
+pub fn plot_cells(
+    dir: &Path,
+    scenarios: &dyn Fn(&str, &str) -> Result<Resolved>,
+    options: &PlotOptions,
+) -> Result<PlotReport> {
     ensure_font()?;
     let summary_path = dir.join("convergence_summary.csv");
     let paths_path = dir.join("paths.csv");
@@ -362,7 +373,7 @@ pub fn plot(
     }
 
     let styles = variant_styles(&variant_order);
-    let mut cache: HashMap<String, Resolved> = HashMap::new();
+    let mut cache: HashMap<(String, Option<String>), Resolved> = HashMap::new();
     let mut used_stems: Vec<String> = Vec::new();
     let mut written = Vec::new();
     let mut sections = Vec::new();
@@ -397,12 +408,17 @@ pub fn plot(
             sections.push(section);
             continue;
         }
-        if !cache.contains_key(name) {
-            let built = scenarios(name).with_context(|| format!("resolving scenario '{name}'"))?;
-            cache.insert(name.clone(), built);
-        }
-        let (scenario, twin) = &cache[name];
         for cell in &cells.maximal {
+            let at = (
+                name.clone(),
+                crate::input::sweep_source::cell_departure(cell),
+            );
+            if !cache.contains_key(&at) {
+                let built = scenarios(name, cell)
+                    .with_context(|| format!("resolving scenario '{name}'"))?;
+                cache.insert(at.clone(), built);
+            }
+            let (scenario, twin) = &cache[&at];
             let mut variants: Vec<(String, String, usize)> = cells
                 .pairs
                 .iter()
