@@ -21,8 +21,8 @@ use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
 use crate::input::currents_file::{
-    CurrentsRequest, MapWindow, SeriesRequest, TimeSelector, parse_iso8601, read_currents,
-    read_sea_floor, read_series,
+    CurrentsRequest, MapWindow, SeriesRequest, TimeSelector, parse_iso8601, read_currents_within,
+    read_sea_floor_within, read_series,
 };
 use crate::support::error::{input, line_column, toml_key_offset};
 
@@ -131,6 +131,24 @@ impl Default for CurrentsKeys {
     }
 }
 
+/// What a file adds to a scenario's digest: bytes already held (a small text file, a digest),
+/// or a file streamed through the hasher in blocks (a NetCDF file may be gigabytes: never held
+/// whole; the digest is the same as of its bytes).
+pub(crate) enum DigestPart {
+    Bytes(Vec<u8>),
+    File(std::path::PathBuf),
+}
+
+impl DigestPart {
+    fn feed(&self, hasher: &mut Sha256) -> Result<()> {
+        match self {
+            DigestPart::Bytes(bytes) => hasher.update(bytes),
+            DigestPart::File(path) => stream(path, |block| hasher.update(block))?,
+        }
+        Ok(())
+    }
+}
+
 /// The terrain grid and the time objective (`None`: length) of the sea-level file `scenario`,
 /// with the bytes of their files added to `hasher`.
 pub(crate) fn sea_inputs(
@@ -140,23 +158,28 @@ pub(crate) fn sea_inputs(
     keys: CurrentsKeys,
     hasher: &mut Sha256,
 ) -> Result<(GeoGrid, Option<TimeObjective>, Option<Clock>)> {
+    let max_memory_bytes = keys.max_memory_bytes;
     let (time, clock) = match time_objective(scenario, text, keys)? {
         Some((objective, bytes, clock)) => (Some((objective, bytes)), clock),
         None => (None, None),
     };
     let land = time.as_ref().map(|(t, _)| &t.field);
     let (grid, bytes) = if is_netcdf(terrain) {
-        read_netcdf_terrain(terrain, land)?
+        read_netcdf_terrain(terrain, land, max_memory_bytes)?
     } else {
-        read_geo_grid(terrain)?
+        let (grid, bytes) = read_geo_grid(terrain)?;
+        (grid, DigestPart::Bytes(bytes))
     };
     hasher.update(b"\0terrain\0");
-    hasher.update(&bytes);
-    let currents = time.map(|(objective, bytes)| {
-        hasher.update(b"\0currents\0");
-        hasher.update(&bytes);
-        objective
-    });
+    bytes.feed(hasher)?;
+    let currents = match time {
+        Some((objective, bytes)) => {
+            hasher.update(b"\0currents\0");
+            bytes.feed(hasher)?;
+            Some(objective)
+        }
+        None => None,
+    };
     Ok((grid, currents, clock))
 }
 
@@ -191,7 +214,7 @@ fn time_objective(
     scenario: &Path,
     text: &str,
     keys: CurrentsKeys,
-) -> Result<Option<(TimeObjective, Vec<u8>, Option<Clock>)>> {
+) -> Result<Option<(TimeObjective, DigestPart, Option<Clock>)>> {
     let shown = scenario.display();
     let at = |e: CurrentError| match &e {
         CurrentError::InvalidParameter { name, .. } => {
@@ -312,8 +335,7 @@ fn time_objective(
                 if model.len() == 1 { "is" } else { "are" },
             )));
         }
-        let flag = crate::support::signals::interrupt_flag();
-        let interrupted = move || flag.load(std::sync::atomic::Ordering::SeqCst);
+        let interrupted = crate::support::signals::interrupted;
         let request = SeriesRequest {
             departure_s,
             window: keys.window,
@@ -324,7 +346,7 @@ fn time_objective(
             max_memory_bytes: keys.max_memory_bytes,
             interrupted: &interrupted,
         };
-        let series = read_series(&path, &request).map_err(|e| input(e.to_string()))?;
+        let series = read_series(&path, &request).map_err(cf_error)?;
         let digest = file_digest(&path)?;
         let clock = Clock {
             file: path.clone(),
@@ -335,7 +357,7 @@ fn time_objective(
         };
         return Ok(Some((
             TimeObjective::varying(series.series, cost),
-            digest,
+            DigestPart::Bytes(digest),
             Some(clock),
         )));
     }
@@ -349,11 +371,11 @@ fn time_objective(
         v_name: currents.v,
     };
     crate::support::fsutil::check_input_file(&path)?;
-    let field = read_currents(&path, &request)
+    let field = read_currents_within(&path, &request, keys.max_memory_bytes)
         .map_err(|e| input(e.to_string()))?
         .field;
-    // Read twice (decode, then hash): the files are small and this keeps the reader pure.
-    let bytes = std::fs::read(&path).map_err(|e| input(format!("{}: {e}", path.display())))?;
+    // Hashed as it is streamed after the decode (which reads only what it needs).
+    let bytes = DigestPart::File(path.clone());
     Ok(Some((
         TimeObjective {
             field,
@@ -383,19 +405,42 @@ fn vehicle_model_keys(given: &[&'static str], objective: ObjectiveKey) -> Vec<&'
 /// The SHA-256 of a file read in blocks (a forecast may be gigabytes: never held whole), as
 /// the bytes the scenario's digest takes for it.
 fn file_digest(path: &Path) -> Result<Vec<u8>> {
+    let mut hasher = Sha256::new();
+    stream(path, |block| hasher.update(block))?;
+    Ok(hasher.finalize().to_vec())
+}
+
+/// A refusal of the NetCDF reader as bad input, or a read stopped by a signal as such.
+fn cf_error(e: crate::input::currents_file::CfError) -> anyhow::Error {
+    match e {
+        crate::input::currents_file::CfError::Interrupted { .. } => {
+            crate::support::error::Interrupted(e.to_string()).into()
+        }
+        e => input(e.to_string()),
+    }
+}
+
+/// A file's bytes in blocks of 1 MiB, to `take` in order; a signal between blocks stops it (a
+/// forecast of gigabytes takes seconds to hash).
+fn stream(path: &Path, mut take: impl FnMut(&[u8])) -> Result<()> {
     let mut file =
         std::fs::File::open(path).map_err(|e| input(format!("{}: {e}", path.display())))?;
-    let mut hasher = Sha256::new();
     let mut block = vec![0u8; 1 << 20];
     loop {
+        if crate::support::signals::interrupted() {
+            return Err(crate::support::error::Interrupted(format!(
+                "{}: reading stopped by a signal; nothing was written",
+                path.display()
+            ))
+            .into());
+        }
         let n = std::io::Read::read(&mut file, &mut block)
             .map_err(|e| input(format!("{}: {e}", path.display())))?;
         if n == 0 {
-            break;
+            return Ok(());
         }
-        hasher.update(&block[..n]);
+        take(&block[..n]);
     }
-    Ok(hasher.finalize().to_vec())
 }
 
 /// Whether a terrain path names a NetCDF file (read as a sea floor, not as an ESRI grid).
@@ -407,7 +452,11 @@ fn is_netcdf(path: &Path) -> bool {
 /// A NetCDF terrain: its sea floor, land where the currents have no surface current; with its
 /// bytes. Ocean models give land a shallow depth rather than a fill value, so without currents
 /// land could not be told from water, and such a terrain is refused.
-fn read_netcdf_terrain(path: &Path, land: Option<&CurrentField>) -> Result<(GeoGrid, Vec<u8>)> {
+fn read_netcdf_terrain(
+    path: &Path,
+    land: Option<&CurrentField>,
+    max_memory_bytes: u64,
+) -> Result<(GeoGrid, DigestPart)> {
     let Some(field) = land else {
         return Err(input(format!(
             "terrain file {}: a NetCDF sea floor needs currents (land is where they are missing)",
@@ -415,7 +464,7 @@ fn read_netcdf_terrain(path: &Path, land: Option<&CurrentField>) -> Result<(GeoG
         )));
     };
     crate::support::fsutil::check_input_file(path)?;
-    let grid = read_sea_floor(path, Some(field)).map_err(|e| input(e.to_string()))?;
-    let bytes = std::fs::read(path).map_err(|e| input(format!("{}: {e}", path.display())))?;
-    Ok((grid, bytes))
+    let grid = read_sea_floor_within(path, Some(field), max_memory_bytes)
+        .map_err(|e| input(e.to_string()))?;
+    Ok((grid, DigestPart::File(path.to_path_buf())))
 }

@@ -151,9 +151,17 @@ pub fn enter_finishing() -> bool {
     }
 }
 
+/// The flag of [`interrupt_flag`], once installed.
+static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+
+/// Whether a first signal has come, for long reads to poll (a multi-GB file is read and hashed
+/// in blocks). Installs nothing: without a handler a signal ends the process by itself.
+pub fn interrupted() -> bool {
+    FLAG.get().is_some_and(|f| f.load(Ordering::SeqCst))
+}
+
 /// The flag set by the first signal; installs the handler on first use.
 pub fn interrupt_flag() -> Arc<AtomicBool> {
-    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
     FLAG.get_or_init(|| {
         let flag = Arc::new(AtomicBool::new(false));
         let f = Arc::clone(&flag);

@@ -54,6 +54,14 @@ fn text(var: &NcVariable, name: &str) -> String {
         .unwrap_or_default()
 }
 
+/// Whether a coordinate variable is a time axis, from its attributes alone (the header): the
+/// rule [`Axis::classify`] applies, so that a read can be estimated before any value is read.
+pub(super) fn says_time(coord: &NcVariable) -> bool {
+    text(coord, "standard_name") == "time"
+        || text(coord, "axis").eq_ignore_ascii_case("T")
+        || text(coord, "units").to_ascii_lowercase().contains(" since ")
+}
+
 /// Metres per unit of a length unit, `None` if it is not one we take.
 pub(super) fn metres_per(units: &str) -> Option<f64> {
     match units {
@@ -125,7 +133,7 @@ impl Axis {
                 units: if units.is_empty() { standard } else { units },
             });
         }
-        if standard == "time" || axis == "T" || lower.contains(" since ") {
+        if says_time(coord) {
             let calendar = text(coord, "calendar").to_ascii_lowercase();
             if !matches!(
                 calendar.as_str(),

@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use netcdf_reader::NcFile;
 
 use super::{CfError, Reader, SEA_FLOOR_STANDARD_NAME, attribute_text};
 
@@ -22,14 +21,8 @@ pub fn sea_floor_grid_mapping(
     path: &Path,
 ) -> Result<Option<(String, Vec<MappingAttribute>)>, CfError> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| CfError::Read {
-        path: shown.clone(),
-        message: e.to_string(),
-    })?;
-    let file = NcFile::from_bytes(&bytes).map_err(|e| CfError::NotNetcdf {
-        path: shown.clone(),
-        message: e.to_string(),
-    })?;
+    // Only the header is needed: the file is opened, never read whole.
+    let file = super::open(path)?;
     let reader = Reader {
         path: &shown,
         file: &file,

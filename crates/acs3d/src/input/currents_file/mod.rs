@@ -7,6 +7,11 @@
 //! so the default build needs no system library (docs/currents.md says why this reader). The
 //! CF decoding (which variable, which axis, masking and unpacking) is done here, on the raw
 //! stored numbers, so that its rules are ours and tested against an independent reader.
+//!
+//! Files on disk are opened, never read whole (classic: memory-mapped; NetCDF-4: by byte
+//! ranges), and what a read will hold is estimated from the header (the dimensions of what is
+//! read) and refused above `--max-memory` before any value is decoded (issue 30: a small file
+//! declaring huge variables was once decoded whole first).
 
 mod attributes;
 mod axes;
@@ -25,7 +30,9 @@ use thiserror::Error;
 
 use axes::{Axis, AxisKind};
 pub use grid_mapping::{MappingAttribute, sea_floor_grid_mapping};
-pub use sea_floor::{SEA_FLOOR_STANDARD_NAME, decode_sea_floor, read_sea_floor};
+pub use sea_floor::{
+    SEA_FLOOR_STANDARD_NAME, decode_sea_floor, read_sea_floor, read_sea_floor_within,
+};
 pub use series::{MapWindow, Series, SeriesRequest, read_series};
 pub use time::{format_iso8601, parse_iso8601};
 
@@ -132,16 +139,57 @@ pub enum CfError {
     /// Currents that change with time (`departure`): what the file's times or grid refuse.
     #[error("NetCDF file {path}: {message}")]
     Series { path: String, message: String },
+    /// A signal (Ctrl-C, SIGTERM) stopped the read: not bad input (exit 130).
+    #[error("NetCDF file {path}: {message}")]
+    Interrupted { path: String, message: String },
+    /// What a read would hold, estimated from the header, is above the memory limit.
+    #[error(
+        "NetCDF file {path}: reading {what} needs an estimated {} ({detail}), above --max-memory {}",
+        mib(*bytes),
+        mib(*limit)
+    )]
+    Memory {
+        path: String,
+        what: String,
+        bytes: u64,
+        detail: String,
+        limit: u64,
+    },
 }
 
-/// Reads a currents file from disk (see [`decode_currents`]).
-pub fn read_currents(path: &Path, request: &CurrentsRequest) -> Result<Currents, CfError> {
-    let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| CfError::Read {
-        path: shown.clone(),
+/// A byte count in MiB with one decimal, for the memory refusals.
+fn mib(bytes: u64) -> String {
+    format!("{:.1} MiB", bytes as f64 / (1u64 << 20) as f64)
+}
+
+/// Bytes each value read holds at once: the reader's array (f64), our copy and the reordered
+/// value (one current component; the other's finished values are held beside it).
+const BYTES_PER_VALUE_READ: u64 = 3 * 8;
+
+/// Opens a NetCDF file on disk without reading it whole.
+fn open(path: &Path) -> Result<NcFile, CfError> {
+    NcFile::open(path).map_err(|e| CfError::NotNetcdf {
+        path: path.display().to_string(),
         message: e.to_string(),
-    })?;
-    decode_currents(&shown, &bytes, request)
+    })
+}
+
+/// Reads a currents file from disk (see [`decode_currents`]), without a memory limit.
+pub fn read_currents(path: &Path, request: &CurrentsRequest) -> Result<Currents, CfError> {
+    read_currents_within(path, request, u64::MAX)
+}
+
+/// Reads one time step of a currents file on disk, refused from the header when what it holds
+/// while decoded (u and v of the whole grid at that step, and the axes) is estimated above
+/// `max_memory_bytes`.
+pub fn read_currents_within(
+    path: &Path,
+    request: &CurrentsRequest,
+    max_memory_bytes: u64,
+) -> Result<Currents, CfError> {
+    let shown = path.display().to_string();
+    let file = open(path)?;
+    currents_of(&shown, &file, request, max_memory_bytes)
 }
 
 /// Decodes the bytes of a CF-NetCDF file (`path` only names it in messages).
@@ -154,7 +202,17 @@ pub fn decode_currents(
         path: path.to_string(),
         message: e.to_string(),
     })?;
-    let reader = Reader { path, file: &file };
+    currents_of(path, &file, request, u64::MAX)
+}
+
+/// One time step of the currents of an open file.
+fn currents_of(
+    path: &str,
+    file: &NcFile,
+    request: &CurrentsRequest,
+    max_memory_bytes: u64,
+) -> Result<Currents, CfError> {
+    let reader = Reader { path, file };
     let u = reader.find(
         request.u_name.as_deref(),
         &[U_STANDARD_NAME, U_EASTWARD],
@@ -164,6 +222,15 @@ pub fn decode_currents(
         request.v_name.as_deref(),
         &[V_STANDARD_NAME, V_NORTHWARD],
         "v",
+    )?;
+    let step = reader.values_per_step(u)?;
+    reader.check_memory(
+        "one time step of its currents",
+        reader
+            .axes_bytes(u)
+            .saturating_add((2 * step).saturating_mul(BYTES_PER_VALUE_READ)),
+        format!("u and v: {step} values each, {}", reader.shape(u)),
+        max_memory_bytes,
     )?;
     let dims = reader.dimensions(u)?;
     let v_dims: Vec<&str> = v.dimensions().iter().map(|d| d.name.as_str()).collect();
@@ -274,6 +341,62 @@ fn attribute_number(var: &NcVariable, name: &str) -> Option<f64> {
 }
 
 impl Reader<'_> {
+    /// The coordinate variable of a dimension of `var` (1-D, on that dimension), if any.
+    fn coordinate(&self, dim: &str) -> Result<Option<&NcVariable>, CfError> {
+        Ok(self.variables()?.iter().find(|c| {
+            c.name() == dim && c.dimensions().len() == 1 && c.dimensions()[0].name == dim
+        }))
+    }
+
+    /// Bytes the axes of `var` hold once read, from the header: each coordinate variable read
+    /// whole, with its values and their sorted copy.
+    fn axes_bytes(&self, var: &NcVariable) -> u64 {
+        var.dimensions()
+            .iter()
+            .map(|d| d.size)
+            .fold(0u64, |sum, n| sum.saturating_add(n.saturating_mul(3 * 8)))
+    }
+
+    /// How many values of `var` one time step holds, from the header: the product of its
+    /// dimensions but a leading time axis (a coordinate that says it is time, as
+    /// [`Axis::classify`] reads it; all of them without one).
+    fn values_per_step(&self, var: &NcVariable) -> Result<u64, CfError> {
+        let dims = var.dimensions();
+        let timed = match dims.first() {
+            Some(first) if dims.len() > 2 => self
+                .coordinate(&first.name)?
+                .is_some_and(axes::says_time),
+            _ => false,
+        };
+        Ok(dims
+            .iter()
+            .skip(usize::from(timed))
+            .fold(1u64, |n, d| n.saturating_mul(d.size)))
+    }
+
+    /// `var`'s dimensions as the header gives them (`time 2 × y 4 × x 100000000`).
+    fn shape(&self, var: &NcVariable) -> String {
+        var.dimensions()
+            .iter()
+            .map(|d| format!("{} {}", d.name, d.size))
+            .collect::<Vec<_>>()
+            .join(" × ")
+    }
+
+    /// Refuses a read estimated (from the header) to hold more than `limit` bytes.
+    fn check_memory(&self, what: &str, bytes: u64, detail: String, limit: u64) -> Result<(), CfError> {
+        if bytes <= limit {
+            return Ok(());
+        }
+        Err(CfError::Memory {
+            path: self.path.to_string(),
+            what: what.to_string(),
+            bytes,
+            detail,
+            limit,
+        })
+    }
+
     fn variable_error(&self, var: &NcVariable, message: String) -> CfError {
         CfError::Variable {
             path: self.path.to_string(),

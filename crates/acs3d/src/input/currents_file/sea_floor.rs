@@ -8,19 +8,30 @@ use acs3d_engine::currents::CurrentField;
 use acs3d_engine::terrain::{GeoGrid, GridPlacement};
 use netcdf_reader::NcFile;
 
-use super::{CfError, Reader, axes};
+use super::{BYTES_PER_VALUE_READ, CfError, Reader, axes};
 
 /// The CF standard name of the sea floor's depth below sea level, positive down.
 pub const SEA_FLOOR_STANDARD_NAME: &str = "sea_floor_depth_below_sea_level";
 
-/// Reads a sea floor from disk (see [`decode_sea_floor`]).
+/// Bytes each cell of the sea floor holds while read: the values read, and the terrain's
+/// elevation (an `Option<f64>`).
+const BYTES_PER_CELL: u64 = BYTES_PER_VALUE_READ + 16;
+
+/// Reads a sea floor from disk (see [`decode_sea_floor`]), without a memory limit.
 pub fn read_sea_floor(path: &Path, land: Option<&CurrentField>) -> Result<GeoGrid, CfError> {
+    read_sea_floor_within(path, land, u64::MAX)
+}
+
+/// Reads a sea floor from disk, refused from the header when its grid (read whole: it is the
+/// terrain) is estimated to hold more than `max_memory_bytes` while decoded.
+pub fn read_sea_floor_within(
+    path: &Path,
+    land: Option<&CurrentField>,
+    max_memory_bytes: u64,
+) -> Result<GeoGrid, CfError> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| CfError::Read {
-        path: shown.clone(),
-        message: e.to_string(),
-    })?;
-    decode_sea_floor(&shown, &bytes, land)
+    let file = super::open(path)?;
+    sea_floor_of(&shown, &file, land, max_memory_bytes)
 }
 
 /// The 2-D variable with standard name [`SEA_FLOOR_STANDARD_NAME`] on evenly spaced projection
@@ -36,8 +47,27 @@ pub fn decode_sea_floor(
         path: path.to_string(),
         message: e.to_string(),
     })?;
-    let reader = Reader { path, file: &file };
+    sea_floor_of(path, &file, land, u64::MAX)
+}
+
+/// The sea floor of an open file (see [`decode_sea_floor`]).
+fn sea_floor_of(
+    path: &str,
+    file: &NcFile,
+    land: Option<&CurrentField>,
+    max_memory_bytes: u64,
+) -> Result<GeoGrid, CfError> {
+    let reader = Reader { path, file };
     let var = reader.find(None, &[SEA_FLOOR_STANDARD_NAME], "terrain")?;
+    let cells = reader.values_per_step(var)?;
+    reader.check_memory(
+        &format!("its sea floor {}", var.name()),
+        reader
+            .axes_bytes(var)
+            .saturating_add(cells.saturating_mul(BYTES_PER_CELL)),
+        format!("{cells} cells, {}", reader.shape(var)),
+        max_memory_bytes,
+    )?;
     let dims = reader.dimensions(var)?;
     if dims.time.is_some() || dims.depth.is_some() {
         return Err(reader.variable_error(var, "must have the dimensions y, x only".into()));

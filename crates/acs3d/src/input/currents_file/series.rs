@@ -87,6 +87,13 @@ pub fn read_series(path: &Path, request: &SeriesRequest<'_>) -> Result<Series, C
         &[V_STANDARD_NAME, V_NORTHWARD],
         "v",
     )?;
+    // The axes are read whole to find the window: estimated from the header first.
+    reader.check_memory(
+        "the axes of its currents",
+        reader.axes_bytes(u),
+        reader.shape(u),
+        request.max_memory_bytes,
+    )?;
     let dims = reader.dimensions(u)?;
     let u_dims: Vec<&str> = u.dimensions().iter().map(|d| d.name.as_str()).collect();
     let v_dims: Vec<&str> = v.dimensions().iter().map(|d| d.name.as_str()).collect();
@@ -182,10 +189,13 @@ pub fn read_series(path: &Path, request: &SeriesRequest<'_>) -> Result<Series, C
     let mut fastest: f64 = 0.0;
     for (index, &time) in times.iter().enumerate().skip(start) {
         if (request.interrupted)() {
-            return Err(series_error(format!(
-                "reading stopped by a signal at step {index} ({})",
-                format_iso8601(time)
-            )));
+            return Err(CfError::Interrupted {
+                path: shown.clone(),
+                message: format!(
+                    "reading stopped by a signal at step {index} ({}); nothing was written",
+                    format_iso8601(time)
+                ),
+            });
         }
         let mut components = Vec::with_capacity(2);
         for (var, decode) in [u, v].into_iter().zip(&decoders) {

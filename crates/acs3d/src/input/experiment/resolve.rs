@@ -414,6 +414,10 @@ fn load_departures(
                 departure.epoch_s,
             )
             .map_err(|e| {
+                // A read stopped by a signal is not bad input (exit 130).
+                if e.chain().any(|c| c.is::<crate::support::error::Interrupted>()) {
+                    return e;
+                }
                 at(key())(input(format!(
                     "[grid] {DEPARTURE_AXIS} {}: scenario {}: {}",
                     departure.label,
