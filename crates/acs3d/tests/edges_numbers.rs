@@ -264,3 +264,98 @@ fn a_sweep_whose_traces_exceed_the_limit_is_refused_before_it_runs() {
         assert!(!d.join("o").exists(), "nothing written");
     }
 }
+
+/// The figure after "needs an estimated " in a refusal.
+fn needs(o: &Output) -> String {
+    let err = stderr(o);
+    err.split("needs an estimated ")
+        .nth(1)
+        .and_then(|rest| rest.split(':').next())
+        .unwrap_or_else(|| panic!("no estimate: {err}"))
+        .to_string()
+}
+
+#[test]
+fn a_tuning_whose_traces_exceed_the_limit_is_refused_before_it_runs() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    write(
+        d,
+        "long.toml",
+        "name = \"long\"\nvariants = [\"basic\"]\nscenarios = [\"paper-spheres\"]\nbudget = 40\n\
+         test_seeds = [9]\n[fixed]\nants = 1\niterations = 2000000\n\
+         [parameters]\nq0 = { min = 0.0, max = 1.0 }\n",
+    );
+    let mut figures = Vec::new();
+    for limit in ["64MiB", "512MiB"] {
+        let o = within(
+            d,
+            &["tune", "long.toml", "--out", "o", "--max-memory", limit, "--quiet"],
+            Duration::from_secs(60),
+        );
+        assert_bad_input(&o, "tuning long needs an estimated");
+        assert!(stderr(&o).contains("traces"), "{}", stderr(&o));
+        assert!(!d.join("o").exists(), "nothing written");
+        figures.push(needs(&o));
+    }
+    assert_eq!(figures[0], figures[1], "the estimate is the tuning's");
+    // The sweep's figure does not grow with the limit either.
+    write(
+        d,
+        "long-sweep.toml",
+        "name = \"long\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = 1\n\
+         [params]\nants = 1\niterations = 2000000\n",
+    );
+    let sweep_figures: Vec<String> = ["64MiB", "300MiB", "600MiB"]
+        .iter()
+        .map(|limit| {
+            needs(&acs3d(
+                d,
+                &["sweep", "long-sweep.toml", "--dry-run", "--max-memory", limit],
+            ))
+        })
+        .collect();
+    assert!(
+        sweep_figures.iter().all(|f| *f == sweep_figures[0]),
+        "{sweep_figures:?}"
+    );
+}
+
+#[test]
+fn a_sweep_says_the_disk_it_will_write_and_refuses_more_than_is_free() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let experiment = |seeds: u64, iterations: u64| {
+        format!(
+            "name = \"disk\"\nscenarios = [\"paper-spheres\"]\nvariants = [\"basic\"]\nseeds = {seeds}\n\
+             [params]\nants = 1\niterations = {iterations}\n"
+        )
+    };
+    write(d, "small.toml", &experiment(2, 20000));
+    let o = acs3d(d, &["sweep", "small.toml", "--dry-run", "--out", "o"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let plan = stdout(&o);
+    assert!(plan.contains("writes an estimated"), "{plan}");
+    // 2 runs × 20 000 iterations × 160 bytes and one cell × 20 000 × 400 bytes: 13.7 MiB, a
+    // little above what such a sweep writes (about 11.7 MiB: 1.5 MB of journal and 1.5 MB of
+    // convergence.csv a run, 6.25 MB of convergence_summary.csv for the cell).
+    assert!(plan.contains("writes an estimated 13.7 MiB"), "{plan}");
+    // 100 000 seeds × 10 million iterations: about 145 TiB, more than any disk here.
+    write(d, "huge.toml", &experiment(100_000, 10_000_000));
+    for extra in [&["--dry-run"][..], &[][..]] {
+        let mut args = vec![
+            "sweep",
+            "huge.toml",
+            "--out",
+            "o",
+            "--max-memory",
+            "1TiB",
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        let o = within(d, &args, Duration::from_secs(60));
+        assert_bad_input(&o, "experiment disk will write an estimated");
+        assert!(stderr(&o).contains("free on the file system"), "{}", stderr(&o));
+        assert!(!d.join("o").exists(), "nothing written");
+    }
+}

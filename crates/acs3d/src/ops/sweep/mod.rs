@@ -25,7 +25,7 @@ use crate::tables::assemble::assemble;
 use crate::tables::journal::{self, Meta};
 use crate::tables::one_run::{RunLabel, execute, run_rows};
 
-mod budget;
+pub(crate) mod budget;
 mod folder;
 
 use folder::published_tables_of;
@@ -297,7 +297,13 @@ fn resume_command(opts: &SweepOptions, out: &Path) -> String {
 }
 
 /// Prints what `--dry-run` found (every check of a real run has passed by then).
-fn print_plan(exp: &Experiment, meta: &Meta, shard: Option<Shard>, out: &Path) -> Result<()> {
+fn print_plan(
+    exp: &Experiment,
+    meta: &Meta,
+    shard: Option<Shard>,
+    out: &Path,
+    disk: u64,
+) -> Result<()> {
     // Absolute: relative to this shell's folder, the path misled a dry run made from elsewhere.
     let out = std::path::absolute(out).unwrap_or_else(|_| out.to_path_buf());
     let out = out.as_path();
@@ -331,6 +337,11 @@ fn print_plan(exp: &Experiment, meta: &Meta, shard: Option<Shard>, out: &Path) -
         )?,
         None => writeln!(w, "  -> {}", out.display())?,
     }
+    writeln!(
+        w,
+        "  writes an estimated {} (journal, convergence.csv, convergence_summary.csv)",
+        budget::size(disk)
+    )?;
     Ok(())
 }
 
@@ -383,8 +394,11 @@ pub fn sweep(opts: &SweepOptions, interrupt: &AtomicBool) -> Result<SweepOutcome
         .unwrap_or(0);
     budget::check(&exp, threads, largest, opts.max_memory_bytes)?;
     check_folder(&out, &meta, opts)?;
+    // Every run of this shard counted, done or not (a resumed sweep rewrites the tables).
+    let disk = budget::disk_estimate(&exp, |id| meta.owns(id));
+    budget::check_disk(&exp.name, disk, &out)?;
     if opts.dry_run {
-        print_plan(&exp, &meta, opts.shard, &out)?;
+        print_plan(&exp, &meta, opts.shard, &out, disk)?;
         return Ok(SweepOutcome {
             out,
             runs: meta.run_ids().count(),

@@ -70,6 +70,15 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
     };
     crate::support::signals::start_working();
     let spec = spec::load(&opts.file)?;
+    // Before any scenario is built: the traces alone may be over the limit.
+    crate::ops::sweep::budget::check_tune(
+        &spec.name,
+        spec.fixed.iterations as u64,
+        threads,
+        spec.budget,
+        0,
+        opts.max_memory_bytes,
+    )?;
     crate::support::fsutil::check_input_file(&opts.file)?;
     let text = std::fs::read(&opts.file).context("cannot read tuning file")?;
     let spec_hash = hex(&Sha256::digest(&text));
@@ -126,6 +135,21 @@ pub fn tune(opts: &TuneOptions, interrupt: &AtomicBool) -> Result<TuneReport> {
         }
         scenarios.push(Planner::new(scenario));
     }
+    // The evaluations' per-iteration traces beside the largest scenario, counted before any run
+    // (as a sweep counts them).
+    let largest = scenarios
+        .iter()
+        .map(|p| p.scenario().memory_estimate_bytes())
+        .max()
+        .unwrap_or(0);
+    crate::ops::sweep::budget::check_tune(
+        &spec.name,
+        spec.fixed.iterations as u64,
+        threads,
+        spec.budget.max(spec.test_seeds.len() * scenarios.len()),
+        largest,
+        opts.max_memory_bytes,
+    )?;
     for name in &opts.required_scenarios {
         if !scenarios.iter().any(|s| s.scenario().name() == name) {
             let known: Vec<&str> = scenarios.iter().map(|s| s.scenario().name()).collect();
