@@ -255,3 +255,133 @@ fn copy_dir(from: &Path, to: &Path) {
         }
     }
 }
+
+/// The line (1-based, header = 1) of the node of run `id` at `position` in paths.csv.
+fn path_line(dir: &Path, id: usize, position: usize) -> usize {
+    let text = std::fs::read_to_string(dir.join("paths.csv")).unwrap();
+    let prefix = format!("{id},{position},");
+    text.lines()
+        .position(|l| l.starts_with(&prefix))
+        .expect("node")
+        + 1
+}
+
+/// Damage to paths.csv and what the refusal must say (after the file name and line).
+fn path_damages() -> Vec<Damage> {
+    vec![
+        (
+            "a run's nodes again after other runs'",
+            Box::new(|o: &Path| {
+                edit_lines(o, "paths.csv", |l| {
+                    let copy = l[1].clone();
+                    l.push(copy);
+                })
+            }),
+            "run_id 0 appears again after other runs' nodes (its path starts on line 2)",
+        ),
+        (
+            "a node twice",
+            Box::new(|o: &Path| {
+                edit_lines(o, "paths.csv", |l| {
+                    let copy = l[3].clone();
+                    l.insert(4, copy);
+                })
+            }),
+            "paths.csv:5: position 2 of run 0 where position 3 was due",
+        ),
+        (
+            "a bad number",
+            Box::new(|o: &Path| set_field(o, "paths.csv", 3, "x", "1.5e")),
+            "paths.csv: line 4:",
+        ),
+        (
+            "a coordinate that is not finite",
+            Box::new(|o: &Path| set_field(o, "paths.csv", 2, "east", "NaN")),
+            "paths.csv:3: column `east`: `NaN` of run 0 is not a finite number",
+        ),
+        (
+            "a node of a run runs.csv does not list",
+            Box::new(|o: &Path| {
+                edit_lines(o, "paths.csv", |l| {
+                    let extra = l[1].replacen("0,", "999,", 1);
+                    l.push(extra);
+                })
+            }),
+            "a node of run 999, which runs.csv does not list",
+        ),
+        (
+            "a path cut short at a line's end",
+            Box::new(|o: &Path| {
+                let end = path_line(o, 1, 0) - 1;
+                edit_lines(o, "paths.csv", |l| {
+                    l.drain(end - 3..end);
+                })
+            }),
+            "truncated or damaged",
+        ),
+        (
+            "a file cut in the middle of a line",
+            Box::new(|o: &Path| {
+                let p = o.join("paths.csv");
+                let bytes = std::fs::read(&p).unwrap();
+                let cut = bytes.len() / 2;
+                // Not at a line's end: inside a number.
+                let cut = (cut..bytes.len()).find(|&i| bytes[i].is_ascii_digit()).unwrap();
+                std::fs::write(&p, &bytes[..cut]).unwrap();
+            }),
+            "paths.csv",
+        ),
+        (
+            "a header-only paths.csv",
+            Box::new(|o: &Path| edit_lines(o, "paths.csv", |l| l.truncate(1))),
+            "paths.csv: no nodes for run 0, which found a path",
+        ),
+    ]
+}
+
+#[test]
+fn a_corrupt_paths_csv_is_refused_by_plot_and_every_analysis_command_in_one_line() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    swept(d);
+    let pristine = d.join("pristine");
+    std::fs::rename(d.join("o"), &pristine).unwrap();
+    let mut failures = Vec::new();
+    for (what, damage, needle) in path_damages() {
+        let o = d.join("o");
+        let _ = std::fs::remove_dir_all(&o);
+        copy_dir(&pristine, &o);
+        damage(&o);
+        let before = file_count(&o);
+        let mut refusals = Vec::new();
+        for args in [
+            &["plot", "o"][..],
+            &["summary", "o"][..],
+            &["compare", "o"][..],
+            &["export", "o", "--format", "gpx", "--out", "routes"][..],
+        ] {
+            let out = acs3d(d, args);
+            let err = stderr(&out);
+            let one_line = err.lines().count() == 1;
+            if out.status.code() != Some(2) || !one_line || !err.contains(needle) {
+                failures.push(format!(
+                    "{what}: {} exited {:?}: {}",
+                    args[0],
+                    out.status.code(),
+                    err.trim()
+                ));
+            }
+            refusals.push(err.trim().to_string());
+        }
+        if refusals.iter().any(|r| *r != refusals[0]) {
+            failures.push(format!("{what}: the commands disagree: {refusals:?}"));
+        }
+        if file_count(&o) != before || d.join("routes").exists() {
+            failures.push(format!("{what}: a refused command wrote files"));
+        }
+    }
+    // The pristine folder is drawn.
+    let out = acs3d(d, &["plot", "pristine"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -13,7 +13,9 @@ use crate::output::plot::{PlotOptions, plot_cells};
 use crate::support::error::bad_input_in;
 
 pub fn exec(a: PlotArgs) -> Result<ExitCode> {
-    super::require_folder(&a.dir)?;
+    // The tables it draws (runs.csv, convergence.csv, paths.csv) pass the check every analysis
+    // command shares.
+    super::require_sweep_tables(&a.dir)?;
     let options = PlotOptions {
         per_cell: a.per_cell,
     };

@@ -7,6 +7,9 @@
 //! convergence.csv (when the folder has it): rows of listed runs only, each run's iterations
 //! 0, 1, … in order and all of them, a best-so-far that never rises, never lies below the
 //! optimum and ends at the run's best.
+//! paths.csv (when the folder has it, [`check_paths`]): rows of listed runs only, each run's
+//! nodes together, at positions 0, 1, … (its plane), finite coordinates, a path for every ok
+//! run and none for a run without one, and as many nodes as the other paths of its scenario.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -54,6 +57,7 @@ pub fn sweep_tables(dir: &Path) -> Result<()> {
         text_checks(&convergence)?;
         check_convergence(&convergence, &rows, &line_of)?;
     }
+    check_paths(dir, &rows, &line_of)?;
     Ok(())
 }
 
@@ -253,6 +257,120 @@ fn check_convergence(path: &Path, rows: &[RunRow], line_of: &HashMap<u64, usize>
             return Err(input(format!(
                 "{}:{line}: the last best_so_far {last} of run {id} is not its best {best} (runs.csv line {runs_line})",
                 path.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// What paths.csv has shown of one run: its nodes so far and the line of its first.
+struct PathSeen {
+    nodes: u64,
+    first_line: u64,
+}
+
+/// Checks `DIR/paths.csv` when the folder has it (plot and export read it; see the module
+/// comment for what is refused), through the same typed reader as the other tables.
+pub fn check_paths(dir: &Path, rows: &[RunRow], line_of: &HashMap<u64, usize>) -> Result<()> {
+    let path = dir.join("paths.csv");
+    if std::fs::symlink_metadata(&path).is_err() {
+        return Ok(());
+    }
+    crate::support::fsutil::check_input_file(&path)?;
+    text_checks(&path)?;
+    let index: HashMap<u64, usize> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (r.run_id, i))
+        .collect();
+    let mut seen: Vec<Option<PathSeen>> = (0..rows.len()).map(|_| None).collect();
+    // The run whose nodes the last row was (a run's nodes come together).
+    let mut current: Option<usize> = None;
+    crate::tables::rows::read_each(&path, |line, p: crate::tables::rows::PathRow| {
+        let at = format!("{}:{line}", path.display());
+        let &i = index.get(&p.run_id).ok_or_else(|| {
+            input(format!(
+                "{at}: a node of run {}, which runs.csv does not list",
+                p.run_id
+            ))
+        })?;
+        let row = &rows[i];
+        if row.status != "ok" {
+            return Err(input(format!(
+                "{at}: a node of run {}, which found no path ({})",
+                p.run_id, row.status
+            )));
+        }
+        if current != Some(i) {
+            if let Some(earlier) = &seen[i] {
+                return Err(input(format!(
+                    "{at}: run_id {} appears again after other runs' nodes (its path starts on line {})",
+                    p.run_id, earlier.first_line
+                )));
+            }
+            current = Some(i);
+        }
+        let state = seen[i].get_or_insert(PathSeen {
+            nodes: 0,
+            first_line: line,
+        });
+        if p.position != state.nodes {
+            return Err(input(format!(
+                "{at}: position {} of run {} where position {} was due",
+                p.position, p.run_id, state.nodes
+            )));
+        }
+        if p.plane != p.position {
+            return Err(input(format!(
+                "{at}: node {} of run {} on plane {}: a path has one node per plane, in order",
+                p.position, p.run_id, p.plane
+            )));
+        }
+        let coordinates = [
+            ("x", p.x.0),
+            ("y", p.y.0),
+            ("z", p.z.0),
+            ("east", p.east.0),
+            ("north", p.north.0),
+            ("elevation_m", p.elevation_m.0),
+        ];
+        if let Some((column, value)) = coordinates.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(input(format!(
+                "{at}: column `{column}`: `{value}` of run {} is not a finite number",
+                p.run_id
+            )));
+        }
+        state.nodes += 1;
+        Ok(())
+    })
+    .map_err(|e| match e.downcast_ref::<crate::support::error::InputError>() {
+        Some(_) => e,
+        None => as_input(e),
+    })?;
+    // Every path of a scenario has one node per plane: as many as the first one's.
+    let mut nodes_of: HashMap<&str, (u64, u64)> = HashMap::new();
+    for (row, state) in rows.iter().zip(&seen) {
+        let id = row.run_id;
+        let runs_line = line_of.get(&id).copied().unwrap_or(0);
+        let Some(state) = state else {
+            if row.status == "ok" {
+                return Err(input(format!(
+                    "{}: no nodes for run {id}, which found a path (runs.csv line {runs_line})",
+                    path.display()
+                )));
+            }
+            continue;
+        };
+        let &mut (nodes, first) = nodes_of
+            .entry(row.scenario.as_str())
+            .or_insert((state.nodes, id));
+        if state.nodes != nodes {
+            return Err(input(format!(
+                "{}:{}: run {id} has {} nodes where run {first} of scenario {} has {nodes}: truncated or damaged",
+                path.display(),
+                state.first_line,
+                state.nodes,
+                row.scenario
             )));
         }
     }
