@@ -154,9 +154,7 @@ fn each_departure_of_the_grid_is_a_cell_whose_optimum_is_the_optimum_leaving_the
     assert_same_tables(&out, &one);
     let resolved = std::fs::read_to_string(out.join("experiment.toml")).expect("resolved");
     assert!(
-        resolved.contains(
-            "departure = [\"2015-11-16T00:00:00Z\", \"2015-11-16T12:00:00Z\"]"
-        ),
+        resolved.contains("departure = [\"2015-11-16T00:00:00Z\", \"2015-11-16T12:00:00Z\"]"),
         "{resolved}"
     );
 
@@ -164,7 +162,10 @@ fn each_departure_of_the_grid_is_a_cell_whose_optimum_is_the_optimum_leaving_the
     let o = acs3d(d, &["compare", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let comparison = rows(&out.join("comparison.csv"));
-    let final_rows: Vec<_> = comparison.iter().filter(|r| r["metric"] == "final").collect();
+    let final_rows: Vec<_> = comparison
+        .iter()
+        .filter(|r| r["metric"] == "final")
+        .collect();
     assert_eq!(final_rows.len(), 2, "{comparison:?}");
     for (row, cell) in final_rows.iter().zip(&cells) {
         assert_eq!(&row["cell"], cell);
@@ -249,7 +250,12 @@ fn a_departure_axis_on_a_scenario_whose_currents_do_not_change_with_time_is_refu
         let out = d.join("refused");
         let o = acs3d(
             d,
-            &["sweep", exp.to_str().unwrap(), "--out", out.to_str().unwrap()],
+            &[
+                "sweep",
+                exp.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
         );
         assert_bad_input(&o, "leave.toml:");
         let err = stderr(&o);

@@ -290,7 +290,15 @@ fn a_tuning_whose_traces_exceed_the_limit_is_refused_before_it_runs() {
     for limit in ["64MiB", "512MiB"] {
         let o = within(
             d,
-            &["tune", "long.toml", "--out", "o", "--max-memory", limit, "--quiet"],
+            &[
+                "tune",
+                "long.toml",
+                "--out",
+                "o",
+                "--max-memory",
+                limit,
+                "--quiet",
+            ],
             Duration::from_secs(60),
         );
         assert_bad_input(&o, "tuning long needs an estimated");
@@ -311,7 +319,13 @@ fn a_tuning_whose_traces_exceed_the_limit_is_refused_before_it_runs() {
         .map(|limit| {
             needs(&acs3d(
                 d,
-                &["sweep", "long-sweep.toml", "--dry-run", "--max-memory", limit],
+                &[
+                    "sweep",
+                    "long-sweep.toml",
+                    "--dry-run",
+                    "--max-memory",
+                    limit,
+                ],
             ))
         })
         .collect();
@@ -355,7 +369,11 @@ fn a_sweep_says_the_disk_it_will_write_and_refuses_more_than_is_free() {
         args.extend_from_slice(extra);
         let o = within(d, &args, Duration::from_secs(60));
         assert_bad_input(&o, "experiment disk will write an estimated");
-        assert!(stderr(&o).contains("free on the file system"), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("free on the file system"),
+            "{}",
+            stderr(&o)
+        );
         assert!(!d.join("o").exists(), "nothing written");
     }
 }

@@ -326,7 +326,9 @@ fn path_damages() -> Vec<Damage> {
                 let bytes = std::fs::read(&p).unwrap();
                 let cut = bytes.len() / 2;
                 // Not at a line's end: inside a number.
-                let cut = (cut..bytes.len()).find(|&i| bytes[i].is_ascii_digit()).unwrap();
+                let cut = (cut..bytes.len())
+                    .find(|&i| bytes[i].is_ascii_digit())
+                    .unwrap();
                 std::fs::write(&p, &bytes[..cut]).unwrap();
             }),
             "paths.csv",

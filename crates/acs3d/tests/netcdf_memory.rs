@@ -182,6 +182,8 @@ struct Measured {
 }
 
 /// Runs acs3d in `cwd`, its peak RSS from wait4 (that child's own, not the test's others').
+// Reaped by wait4 below (std's `wait` cannot give the child's rusage).
+#[allow(clippy::zombie_processes)]
 fn measured(cwd: &Path, args: &[&str]) -> Measured {
     let start = Instant::now();
     let mut child = Command::new(env!("CARGO_BIN_EXE_acs3d"))
@@ -295,26 +297,19 @@ fn a_small_file_declaring_huge_variables_is_refused_from_its_header() {
     for (file, text, nc) in &cases {
         write(d, file, text);
         for limit in ["64MiB", "1GiB"] {
-            let m = measured(
-                d,
-                &["optimum", "--scenario", file, "--max-memory", limit],
-            );
+            let m = measured(d, &["optimum", "--scenario", file, "--max-memory", limit]);
             assert_refused_small(&m, &[nc, "--max-memory", "estimated"]);
         }
         // The figure is the file's, whatever the limit.
         let figure = |limit: &str| {
-            let m = measured(
-                d,
-                &["optimum", "--scenario", file, "--max-memory", limit],
-            );
+            let m = measured(d, &["optimum", "--scenario", file, "--max-memory", limit]);
             let e = m.stderr;
             let at = e.find("estimated").expect("an estimate");
             e[at..].split(',').next().unwrap_or("").to_string()
         };
         assert_eq!(figure("64MiB"), figure("2GiB"), "{file}");
-        let exp = format!(
-            "name = \"e\"\nscenarios = [\"{file}\"]\nvariants = [\"basic\"]\nseeds = 1\n"
-        );
+        let exp =
+            format!("name = \"e\"\nscenarios = [\"{file}\"]\nvariants = [\"basic\"]\nseeds = 1\n");
         write(d, "e.toml", &exp);
         let m = measured(
             d,
@@ -341,7 +336,13 @@ fn currents_that_change_with_time_read_only_the_corridors_window_of_a_large_file
     );
     let m = measured(
         d,
-        &["optimum", "--scenario", "clock.toml", "--max-memory", "64MiB"],
+        &[
+            "optimum",
+            "--scenario",
+            "clock.toml",
+            "--max-memory",
+            "64MiB",
+        ],
     );
     assert_eq!(m.code, Some(0), "{}", m.stderr);
     eprintln!(
@@ -349,11 +350,7 @@ fn currents_that_change_with_time_read_only_the_corridors_window_of_a_large_file
         m.elapsed, m.max_rss_kib
     );
     // Its window is a few cells; the whole grid would be 256 MB of f64 a component.
-    assert!(
-        m.max_rss_kib < 120 * 1024,
-        "peak RSS {} KiB",
-        m.max_rss_kib
-    );
+    assert!(m.max_rss_kib < 120 * 1024, "peak RSS {} KiB", m.max_rss_kib);
     // Frozen, the whole grid is read: refused from the header under the same limit.
     write(
         d,
@@ -362,7 +359,13 @@ fn currents_that_change_with_time_read_only_the_corridors_window_of_a_large_file
     );
     let m = measured(
         d,
-        &["optimum", "--scenario", "frozen.toml", "--max-memory", "64MiB"],
+        &[
+            "optimum",
+            "--scenario",
+            "frozen.toml",
+            "--max-memory",
+            "64MiB",
+        ],
     );
     assert_refused_small(&m, &["big.nc", "--max-memory"]);
 }
@@ -388,7 +391,7 @@ fn a_signal_while_a_large_file_is_read_stops_the_read_at_once() {
         "e.toml",
         "name = \"e\"\nscenarios = [\"clock.toml\"]\nvariants = [\"basic\"]\nseeds = 1\n",
     );
-    let mut child = Command::new(env!("CARGO_BIN_EXE_acs3d"))
+    let child = Command::new(env!("CARGO_BIN_EXE_acs3d"))
         .current_dir(d)
         .args(["sweep", "e.toml", "--out", "o", "--quiet"])
         .stdout(Stdio::null())

@@ -100,7 +100,6 @@ impl CurrentsKeys {
     }
 }
 
-
 /// Where the clock of currents that change with time comes from: the file, the departure (the
 /// clock's 0), the last step read and the file's first and last times (epoch seconds).
 #[derive(Debug, Clone, PartialEq)]

@@ -42,7 +42,9 @@ pub fn sweep_scenario_spec(
         (Some(path), None) => scenario_file::load_file(path)?.spec,
         (Some(path), Some(text)) => {
             let epoch = parse_iso8601(text).map_err(|reason| {
-                input(format!("scenario {name}: cell {cell}: departure '{text}': {reason}"))
+                input(format!(
+                    "scenario {name}: cell {cell}: departure '{text}': {reason}"
+                ))
             })?;
             scenario_file::load_file_departure(path, epoch)?.spec
         }

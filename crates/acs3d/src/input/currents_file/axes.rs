@@ -59,7 +59,9 @@ fn text(var: &NcVariable, name: &str) -> String {
 pub(super) fn says_time(coord: &NcVariable) -> bool {
     text(coord, "standard_name") == "time"
         || text(coord, "axis").eq_ignore_ascii_case("T")
-        || text(coord, "units").to_ascii_lowercase().contains(" since ")
+        || text(coord, "units")
+            .to_ascii_lowercase()
+            .contains(" since ")
 }
 
 /// Metres per unit of a length unit, `None` if it is not one we take.

@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-
 use super::{CfError, Reader, SEA_FLOOR_STANDARD_NAME, attribute_text};
 
 /// One attribute of a grid-mapping variable: its name, and its value as text or as numbers.

@@ -363,9 +363,9 @@ impl Reader<'_> {
     fn values_per_step(&self, var: &NcVariable) -> Result<u64, CfError> {
         let dims = var.dimensions();
         let timed = match dims.first() {
-            Some(first) if dims.len() > 2 => self
-                .coordinate(&first.name)?
-                .is_some_and(axes::says_time),
+            Some(first) if dims.len() > 2 => {
+                self.coordinate(&first.name)?.is_some_and(axes::says_time)
+            }
             _ => false,
         };
         Ok(dims
@@ -384,7 +384,13 @@ impl Reader<'_> {
     }
 
     /// Refuses a read estimated (from the header) to hold more than `limit` bytes.
-    fn check_memory(&self, what: &str, bytes: u64, detail: String, limit: u64) -> Result<(), CfError> {
+    fn check_memory(
+        &self,
+        what: &str,
+        bytes: u64,
+        detail: String,
+        limit: u64,
+    ) -> Result<(), CfError> {
         if bytes <= limit {
             return Ok(());
         }

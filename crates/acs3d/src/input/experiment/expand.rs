@@ -120,13 +120,10 @@ pub fn with_departures(cells: Vec<Cell>, departures: &[Departure]) -> Vec<Cell> 
     let mut out = Vec::with_capacity(cells.len() * departures.len());
     for (d, departure) in departures.iter().enumerate() {
         for cell in &cells {
-            let key = cell
-                .key
-                .pairs()
-                .iter()
-                .fold(CellKey::default().with(DEPARTURE_AXIS, &departure.label), |k, (n, v)| {
-                    k.with(n, v)
-                });
+            let key = cell.key.pairs().iter().fold(
+                CellKey::default().with(DEPARTURE_AXIS, &departure.label),
+                |k, (n, v)| k.with(n, v),
+            );
             out.push(Cell {
                 key,
                 params: cell.params.clone(),

@@ -170,8 +170,20 @@ impl Experiment {
                 "[params]".to_string(),
             )(e)));
         }
-        check_size(&variants, &scenarios, g, departures.len().max(1), seed_count)?;
-        load_departures(&mut scenarios, &clocked, &departures, base, max_memory_bytes)?;
+        check_size(
+            &variants,
+            &scenarios,
+            g,
+            departures.len().max(1),
+            seed_count,
+        )?;
+        load_departures(
+            &mut scenarios,
+            &clocked,
+            &departures,
+            base,
+            max_memory_bytes,
+        )?;
         let cells: Vec<Vec<Cell>> = variants
             .iter()
             .map(|v| {
@@ -415,7 +427,9 @@ fn load_departures(
             )
             .map_err(|e| {
                 // A read stopped by a signal is not bad input (exit 130).
-                if e.chain().any(|c| c.is::<crate::support::error::Interrupted>()) {
+                if e.chain()
+                    .any(|c| c.is::<crate::support::error::Interrupted>())
+                {
                     return e;
                 }
                 at(key())(input(format!(
@@ -445,7 +459,9 @@ fn check_size(
         let per_scenario =
             g.0.iter()
                 .filter(|a| a.param.applies.to(&v.algorithm))
-                .try_fold(departures as u64, |n, a| n.checked_mul(a.values.len() as u64));
+                .try_fold(departures as u64, |n, a| {
+                    n.checked_mul(a.values.len() as u64)
+                });
         let on = v.only.as_ref().map_or(scenarios.len(), Vec::len) as u64;
         cells = per_scenario
             .and_then(|n| n.checked_mul(on))

@@ -123,8 +123,7 @@ pub fn disk_estimate(exp: &Experiment, owns: impl Fn(usize) -> bool) -> u64 {
         let cell = Some((run.scenario, run.variant, run.cell));
         if cell != last {
             last = cell;
-            bytes =
-                bytes.saturating_add(iterations.saturating_mul(DISK_BYTES_PER_CELL_ITERATION));
+            bytes = bytes.saturating_add(iterations.saturating_mul(DISK_BYTES_PER_CELL_ITERATION));
         }
     }
     bytes

@@ -165,10 +165,9 @@ impl Heatmap<'_> {
             .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)
             .map_err(draw_err)?;
         let x_values: Vec<String> = l.x.values.iter().map(|v| tick(&l.x.key, v)).collect();
-        let y_values: Vec<String> = l
-            .y
-            .as_ref()
-            .map_or_else(Vec::new, |y| y.values.iter().map(|v| tick(&y.key, v)).collect());
+        let y_values: Vec<String> = l.y.as_ref().map_or_else(Vec::new, |y| {
+            y.values.iter().map(|v| tick(&y.key, v)).collect()
+        });
         // Ticks at the centres of the cells: the label of the cell a tick falls in, only there.
         let centre_label = |values: &[String], v: f64| {
             let i = v.floor();
