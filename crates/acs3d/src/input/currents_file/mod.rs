@@ -168,6 +168,13 @@ const BYTES_PER_VALUE_READ: u64 = 3 * 8;
 
 /// Opens a NetCDF file on disk without reading it whole.
 fn open(path: &Path) -> Result<NcFile, CfError> {
+    // A file that cannot be read is said as such, not as "not a NetCDF file".
+    if let Err(e) = std::fs::File::open(path) {
+        return Err(CfError::Read {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        });
+    }
     NcFile::open(path).map_err(|e| CfError::NotNetcdf {
         path: path.display().to_string(),
         message: e.to_string(),

@@ -162,15 +162,14 @@ fn free_space(path: &Path) -> Option<(u64, std::path::PathBuf)> {
     Some((free, existing))
 }
 
-/// A byte count for messages: GiB, MiB or KiB with one decimal, or bytes below 1 KiB.
+/// A byte count for messages: GiB or MiB with one decimal, or bytes below 1 MiB (as the
+/// scenario's own refusal says them).
 pub fn size(bytes: u64) -> String {
     const MIB: u64 = 1 << 20;
     if bytes >= 1 << 30 {
         format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64)
     } else if bytes >= MIB {
         format!("{:.1} MiB", bytes as f64 / MIB as f64)
-    } else if bytes >= 1 << 10 {
-        format!("{:.1} KiB", bytes as f64 / 1024.0)
     } else {
         format!("{bytes} bytes")
     }
