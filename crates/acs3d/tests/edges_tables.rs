@@ -213,33 +213,20 @@ fn every_analysis_command_refuses_the_same_damage_in_the_same_line() {
         let _ = std::fs::remove_dir_all(d.join("ioh"));
         copy_dir(&pristine, &o);
         damage(&o);
-        let before = file_count(&o);
-        let mut refusals = Vec::new();
-        for args in [
-            &["summary", "o"][..],
-            &["compare", "o"][..],
-            &["anytime", "o", "--draws", "10"][..],
-            &["export", "o", "--format", "iohprofiler", "--out", "ioh"][..],
-        ] {
-            let out = acs3d(d, args);
-            let err = stderr(&out);
-            let one_line = err.lines().count() == 1;
-            if out.status.code() != Some(2) || !one_line || !err.contains(needle) {
-                failures.push(format!(
-                    "{what}: {} exited {:?}: {}",
-                    args[0],
-                    out.status.code(),
-                    err.trim()
-                ));
-            }
-            refusals.push(err.trim().to_string());
-        }
-        if refusals.iter().any(|r| *r != refusals[0]) {
-            failures.push(format!("{what}: the commands disagree: {refusals:?}"));
-        }
-        if file_count(&o) != before || d.join("ioh").exists() {
-            failures.push(format!("{what}: a refused command wrote files"));
-        }
+        refused_alike(
+            d,
+            &o,
+            what,
+            needle,
+            &[
+                &["summary", "o"][..],
+                &["compare", "o"][..],
+                &["anytime", "o", "--draws", "10"][..],
+                &["export", "o", "--format", "iohprofiler", "--out", "ioh"][..],
+            ],
+            "ioh",
+            &mut failures,
+        );
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -354,36 +341,58 @@ fn a_corrupt_paths_csv_is_refused_by_plot_and_every_analysis_command_in_one_line
         let _ = std::fs::remove_dir_all(&o);
         copy_dir(&pristine, &o);
         damage(&o);
-        let before = file_count(&o);
-        let mut refusals = Vec::new();
-        for args in [
-            &["plot", "o"][..],
-            &["summary", "o"][..],
-            &["compare", "o"][..],
-            &["export", "o", "--format", "gpx", "--out", "routes"][..],
-        ] {
-            let out = acs3d(d, args);
-            let err = stderr(&out);
-            let one_line = err.lines().count() == 1;
-            if out.status.code() != Some(2) || !one_line || !err.contains(needle) {
-                failures.push(format!(
-                    "{what}: {} exited {:?}: {}",
-                    args[0],
-                    out.status.code(),
-                    err.trim()
-                ));
-            }
-            refusals.push(err.trim().to_string());
-        }
-        if refusals.iter().any(|r| *r != refusals[0]) {
-            failures.push(format!("{what}: the commands disagree: {refusals:?}"));
-        }
-        if file_count(&o) != before || d.join("routes").exists() {
-            failures.push(format!("{what}: a refused command wrote files"));
-        }
+        refused_alike(
+            d,
+            &o,
+            what,
+            needle,
+            &[
+                &["plot", "o"][..],
+                &["summary", "o"][..],
+                &["compare", "o"][..],
+                &["export", "o", "--format", "gpx", "--out", "routes"][..],
+            ],
+            "routes",
+            &mut failures,
+        );
     }
     // The pristine folder is drawn.
     let out = acs3d(d, &["plot", "pristine"]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Runs each command on the damaged folder `o`: each must refuse in one line naming `needle`,
+/// exit 2, all with the same line, and write nothing (no file in `o`, no `out` folder in `d`).
+fn refused_alike(
+    d: &Path,
+    o: &Path,
+    what: &str,
+    needle: &str,
+    commands: &[&[&str]],
+    out: &str,
+    failures: &mut Vec<String>,
+) {
+    let before = file_count(o);
+    let mut refusals = Vec::new();
+    for args in commands {
+        let run = acs3d(d, args);
+        let err = stderr(&run);
+        let one_line = err.lines().count() == 1;
+        if run.status.code() != Some(2) || !one_line || !err.contains(needle) {
+            failures.push(format!(
+                "{what}: {} exited {:?}: {}",
+                args[0],
+                run.status.code(),
+                err.trim()
+            ));
+        }
+        refusals.push(err.trim().to_string());
+    }
+    if refusals.iter().any(|r| *r != refusals[0]) {
+        failures.push(format!("{what}: the commands disagree: {refusals:?}"));
+    }
+    if file_count(o) != before || d.join(out).exists() {
+        failures.push(format!("{what}: a refused command wrote files"));
+    }
 }
