@@ -6,7 +6,7 @@
 //!
 //! `cargo run --release -p acs3d --example marks_timing -- experiments/suite.toml BUILDS SEEDS`
 //! (medians of BUILDS batches, each the mean over ≥ 250 ms of CPU, 0 for none; SEEDS seeds per
-//! variant and mode, 0 for none).
+//! variant and mode, 0 for none; a run shorter than 250 ms of CPU is timed as a batch of repeats).
 use std::path::Path;
 
 use acs3d::input::experiment::Experiment;
@@ -128,6 +128,7 @@ fn main() -> anyhow::Result<()> {
         "| scenario | variant | die (ms) | prune (ms) | median prune / die | dead ants (die, median) |"
     );
     println!("| --- | --- | ---: | ---: | ---: | ---: |");
+    let batch = |one: f64| ((250.0 / one.max(1e-3)).ceil() as usize).max(1);
     for planner in &planners {
         for variant in ["basic", "improved"] {
             let algorithm = Algorithm::preset(variant)?;
@@ -138,7 +139,20 @@ fn main() -> anyhow::Result<()> {
                         dead_ends,
                         ..experiment.fixed.clone()
                     };
-                    let (record, ms) = timed(|| planner.run(&algorithm, &params, seed));
+                    let (record, once) = timed(|| planner.run(&algorithm, &params, seed));
+                    // A run of a few ticks is timed again as a batch of ≥ 250 ms of CPU (the
+                    // same run: it is a function of its seed), so that a tick is negligible.
+                    let n = batch(once);
+                    let ms = if n > 1 {
+                        let (_, total) = timed(|| {
+                            for _ in 0..n {
+                                std::hint::black_box(planner.run(&algorithm, &params, seed).ok());
+                            }
+                        });
+                        total / n as f64
+                    } else {
+                        once
+                    };
                     if dead_ends == DeadEnds::Die {
                         dead.push(record?.dead_ants as f64);
                     } else {
