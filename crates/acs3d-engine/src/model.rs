@@ -3,8 +3,9 @@
 //! [`Scenario`] is the built graph over an [`Environment`]: what a colony reads (slots, windows,
 //! masks, costs) is here; geometry stays in the environment. The exact optimum is solved over it
 //! by `optimum.rs` and stored with it by `scenario.rs`, the layer that builds scenarios.
-//! About 600 lines because the scenario has one small accessor per table, and the energy work
-//! (#27) added the edge-cost table and the battery's bounds beside the others; the next split is
+//! About 630 lines because the scenario has one small accessor per table, and the energy work
+//! (#27) added the edge-cost table and the battery's bounds beside the others (the clock's
+//! accessors are already apart, in `model_clock.rs`); the next split is
 //! its memory accounting (estimate, marks and heap bytes) and the edge-cost table into
 //! `model/memory.rs` and `model/edge_table.rs`.
 

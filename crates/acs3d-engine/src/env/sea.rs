@@ -4,6 +4,9 @@
 //! Geometry and the exact tests live in [`crate::sea`]; this module maps them onto the layered
 //! graph. Model coordinates are (distance along the line, signed offset to the left of it,
 //! elevation) in km, so edge lengths are the Euclidean lengths of the segments in the map.
+//! Just over 500 lines because the `Environment` impl carries the currents' methods (time cost,
+//! energy, the clock) beside the geometry's, each a short delegation to `sea_currents.rs`; the
+//! allowed-target verdicts are the next piece to move.
 
 use std::sync::Arc;
 

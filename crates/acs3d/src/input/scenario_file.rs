@@ -1,7 +1,8 @@
 //! Scenarios by name or from a TOML file (`kind = "spheres"` or `"seabed"`, a seabed optionally
 //! with `datum = "sea-level"`: map-coordinate endpoints and planes along start→goal), and terrain files.
-//! Just over 500 lines because the sea-level file gained the energy and CRS keys; its `SeaFile`
-//! table and checks are the next split (beside `scenario_file_checks.rs`).
+//! About 620 lines because the sea-level file gained the energy, CRS and departure keys and the
+//! departure override; its `SeaFile` table and checks are the next split
+//! (beside `scenario_file_checks.rs`).
 //!
 //! Every field of a scenario file is optional and defaults to the paper's value
 //! ([`SphereSpec::paper`], [`SeabedSpec::paper`]); unknown keys are refused with file, line and

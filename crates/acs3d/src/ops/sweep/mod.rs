@@ -1,6 +1,8 @@
 //! `acs3d sweep`: runs fanned out with rayon, each made durable in the journal as it finishes,
 //! final tables assembled in run-id order (see [`crate::tables::journal`]), the folder locked throughout
 //! (see [`crate::support::lock`]). `acs3d merge` is in [`crate::ops::merge`].
+//! Just over 500 lines because the scenario builds (one per departure of a grid) and the disk
+//! estimate joined the run loop here; the builds are the next piece to move (beside `budget.rs`).
 
 use std::ffi::OsStr;
 use std::fmt;

@@ -1,5 +1,7 @@
 //! `acs3d tune`: iterated racing of each variant's parameters on training instances, every
 //! evaluation journalled as a sweep run, with the tables and the elites' experiment file.
+//! Just over 500 lines because the memory check of the evaluations' traces joined the set-up
+//! here; that set-up (builds and estimates) is the next piece to move.
 
 pub mod elitist;
 pub mod figures;
