@@ -73,28 +73,35 @@ fn cost(speed: f64) -> TimeCost {
     TimeCost::new(speed, 4).expect("valid cost")
 }
 
-/// The best forward-timed cost over every path through allowed moves (turn limit included:
-/// [`Scenario::path_cost`] checks it and times the path from the departure).
-fn enumerate(sc: &Scenario) -> Option<f64> {
-    fn walk(sc: &Scenario, slots: &mut Vec<u32>, best: &mut Option<f64>) {
+/// Calls `visit` with every path through allowed moves, start to goal, in slot order.
+fn for_each_path(sc: &Scenario, visit: &mut impl FnMut(&[u32])) {
+    fn walk(sc: &Scenario, slots: &mut Vec<u32>, visit: &mut impl FnMut(&[u32])) {
         let a = slots.len() - 1;
         if a == sc.segments() {
-            if let Some(c) = sc.path_cost(slots) {
-                *best = Some(best.map_or(c, |b: f64| b.min(c)));
-            }
+            visit(slots);
             return;
         }
         let from = slots[a] as usize;
         for to in 0..sc.slots() {
             if sc.allowed(a, from, to) {
                 slots.push(to as u32);
-                walk(sc, slots, best);
+                walk(sc, slots, visit);
                 slots.pop();
             }
         }
     }
-    let mut best = None;
-    walk(sc, &mut vec![sc.start_slot() as u32], &mut best);
+    walk(sc, &mut vec![sc.start_slot() as u32], visit);
+}
+
+/// The best forward-timed cost over every path through allowed moves (turn limit included:
+/// [`Scenario::path_cost`] checks it and times the path from the departure).
+fn enumerate(sc: &Scenario) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for_each_path(sc, &mut |slots| {
+        if let Some(c) = sc.path_cost(slots) {
+            best = Some(best.map_or(c, |b| b.min(c)));
+        }
+    });
     best
 }
 
@@ -452,21 +459,6 @@ fn a_current_that_turns_within_minutes_is_reported_as_not_fifo() {
 /// impassable) its times are [`Scenario::path_time`]'s bit for bit.
 #[test]
 fn a_path_timer_reusing_shared_prefixes_times_as_path_time_does() {
-    fn walk(sc: &Scenario, slots: &mut Vec<u32>, all: &mut Vec<Vec<u32>>) {
-        let a = slots.len() - 1;
-        if a == sc.segments() {
-            all.push(slots.clone());
-            return;
-        }
-        let from = slots[a] as usize;
-        for to in 0..sc.slots() {
-            if sc.allowed(a, from, to) {
-                slots.push(to as u32);
-                walk(sc, slots, all);
-                slots.pop();
-            }
-        }
-    }
     // Steps end early enough that the slowest paths run past the last one (None).
     let series = tide(0.3, 0.5, 7200.0, 900.0, 6_600.0);
     let sc = build(ridge(
@@ -474,7 +466,7 @@ fn a_path_timer_reusing_shared_prefixes_times_as_path_time_does() {
         VehicleLimits::NONE,
     ));
     let mut all = Vec::new();
-    walk(&sc, &mut vec![sc.start_slot() as u32], &mut all);
+    for_each_path(&sc, &mut |slots| all.push(slots.to_vec()));
     assert!(all.len() > 100, "{} paths", all.len());
     let mut timer = PathTimer::default();
     let (mut timed, mut impassable) = (0, 0);
