@@ -11,19 +11,9 @@ bin=$(cd "$root" && realpath "${ACS3D_BIN:-target/release/acs3d}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 venv=${IOH_VENV:-$work/venv}
-if ! command -v python3 >/dev/null 2>&1; then
-    apt-get update -q
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends python3 python3-venv
-fi
-if [ ! -x "$venv/bin/python" ]; then
-    if ! python3 -m venv "$venv" 2>/dev/null; then
-        # Debian ships venv separately.
-        apt-get update -q
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends python3-venv
-        rm -rf "$venv"
-        python3 -m venv "$venv"
-    fi
-fi
+# shellcheck source=../lib/venv.sh
+. "$root/scripts/lib/venv.sh"
+make_venv "$venv"
 "$venv/bin/pip" install -q --disable-pip-version-check iohinspector==0.0.8 ioh==0.4.2
 "$bin" sweep "$root/experiments/ioh-ci.toml" --out "$work/sweep" --quiet
 "$bin" anytime "$work/sweep"
